@@ -1,0 +1,93 @@
+"""Agents: the :class:`Agent` protocol, the registry (:func:`make`, :func:`load`) and the learners.
+
+==================== ============================================================================
+name                 agent
+==================== ============================================================================
+ae-madm              :class:`MADMAgent` with adaptive exploration (the paper's method, Algorithm 2)
+ae                   :class:`TabularAgent` with adaptive exploration (Eq 18-21)
+madm                 :class:`MADMAgent` with epsilon-greedy exploration
+epsilon-greedy       :class:`TabularAgent`, fixed epsilon
+epsilon-decreasing   :class:`TabularAgent`, geometric epsilon schedule
+softmax              :class:`TabularAgent`, Boltzmann at a fixed temperature
+softmax-sa           :class:`TabularAgent`, Boltzmann with simulated annealing (Eq 4-5)
+vdbe                 :class:`TabularAgent`, value-difference based exploration (Tokic 2010)
+ucb                  :class:`TabularAgent`, UCB1
+==================== ============================================================================
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+from collections.abc import Callable
+from typing import Any
+
+from gymnasium import spaces
+
+from aemadm_arena.agents.base import Agent, TabularBase
+from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
+from aemadm_arena.qtable import load_checkpoint
+
+__all__ = ["Agent", "MADMAgent", "TabularAgent", "load", "make", "names", "register"]
+
+Factory = Callable[..., Agent]
+_REGISTRY: dict[str, Factory] = {}
+
+
+def register(name: str, factory: Factory, *, overwrite: bool = False) -> None:
+    """Make ``factory(name, observation_space, action_space, *, seed, **params)`` available as ``name``."""
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"name must be a non-empty string; got {name!r}")
+    if name in _REGISTRY and not overwrite:
+        raise ValueError(f"an agent named {name!r} is already registered (pass overwrite=True to replace it)")
+    _REGISTRY[name] = factory
+
+
+def names() -> list[str]:
+    """Registered agent names, in registration order."""
+    return list(_REGISTRY)
+
+
+def _unknown(name: object) -> ValueError:
+    close = difflib.get_close_matches(str(name), _REGISTRY, n=3, cutoff=0.5)
+    hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+    return ValueError(f"unknown agent name {name!r}{hint} (known: {', '.join(_REGISTRY)})")
+
+
+def make(
+    name: str,
+    observation_space: spaces.Space[Any],
+    action_space: spaces.Space[Any],
+    *,
+    seed: int | None = None,
+    **params: Any,
+) -> Agent:
+    """Build the agent registered as ``name`` for the given spaces, seeded by ``seed``."""
+    if name not in _REGISTRY:
+        raise _unknown(name)
+    return _REGISTRY[name](name, observation_space, action_space, seed=seed, **params)
+
+
+def load(path: str | os.PathLike[str]) -> Agent:
+    """Read an agent saved with ``agent.save(path)``: same parameters, tables, counters and RNG state."""
+    _, metadata = load_checkpoint(path, kind="agent")
+    name = metadata.get("agent")
+    if name not in _REGISTRY:
+        raise _unknown(name)
+    return TabularBase.from_checkpoint(path, make)
+
+
+def _preset(cls: type[TabularBase], strategy: str, **defaults: Any) -> Factory:
+    def factory(
+        name: str, observation_space: Any, action_space: Any, *, seed: int | None = None, **params: Any
+    ) -> Agent:
+        return cls(name, observation_space, action_space, seed=seed, strategy=strategy, **{**defaults, **params})
+
+    return factory
+
+
+register("ae-madm", _preset(MADMAgent, "ae"))
+register("ae", _preset(TabularAgent, "ae"))
+register("madm", _preset(MADMAgent, "epsilon-greedy"))
+for _strategy in ("epsilon-greedy", "epsilon-decreasing", "softmax", "softmax-sa", "vdbe", "ucb"):
+    register(_strategy, _preset(TabularAgent, _strategy))

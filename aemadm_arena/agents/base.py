@@ -1,0 +1,155 @@
+"""The agent interface every entrant meets, and the plumbing shared by the tabular learners."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, ClassVar, Protocol, runtime_checkable
+
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import ArrayLike, NDArray
+
+from aemadm_arena._validate import generator, in_range, real
+from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
+
+__all__ = ["Agent", "TabularBase"]
+
+
+@runtime_checkable
+class Agent(Protocol):
+    """What a tournament, a reproduction or a third-party loop needs from a policy.
+
+    ``act`` returns a valid action of the agent's action space; ``learn`` takes one transition (a no-op
+    for agents that do not learn); ``save`` writes a checkpoint that :func:`aemadm_arena.agents.load`
+    reads back.
+    """
+
+    name: str
+
+    def act(self, observation: Any, action_mask: ArrayLike | None = None) -> Any: ...
+
+    def learn(
+        self,
+        observation: Any,
+        action: Any,
+        reward: float,
+        next_observation: Any,
+        terminated: bool,
+        info: dict[str, Any] | None = None,
+    ) -> None: ...
+
+    def save(self, path: str | os.PathLike[str]) -> None: ...
+
+
+def _discrete(space: Any, name: str) -> spaces.Discrete:
+    if not isinstance(space, spaces.Discrete):
+        raise TypeError(f"tabular agents need a gymnasium.spaces.Discrete {name}; got {space!r}")
+    return space
+
+
+class TabularBase:
+    """Discrete spaces, the Generator, TD hyper-parameters, index checks and checkpoint plumbing.
+
+    Subclasses define ``_arrays()``/``_restore(arrays)`` for their learnable state and ``_params()``
+    for their constructor parameters.
+    """
+
+    name: str
+    kind: ClassVar[str] = "agent"
+
+    def __init__(
+        self,
+        name: str,
+        observation_space: spaces.Space[Any],
+        action_space: spaces.Space[Any],
+        *,
+        seed: int | None = None,
+        alpha: float = 0.1,
+        gamma: float = 0.9,
+    ) -> None:
+        self.name = name
+        self.observation_space = _discrete(observation_space, "observation_space")
+        self.action_space = _discrete(action_space, "action_space")
+        self.n_states = int(self.observation_space.n)
+        self.n_actions = int(self.action_space.n)
+        self.seed = seed
+        self.rng = generator(seed, "seed")
+        self.alpha = in_range(alpha, "alpha", 0.0, 1.0, low_open=True)
+        self.gamma = in_range(gamma, "gamma", 0.0, 1.0)
+
+    def _state(self, observation: Any, name: str = "observation") -> int:
+        """Row index of a Discrete observation, or a clear error."""
+        if isinstance(observation, np.ndarray) and observation.shape == ():
+            observation = observation.item()
+        if isinstance(observation, bool) or not isinstance(observation, (int, np.integer)):
+            raise TypeError(f"{name} must be an int of {self.observation_space}; got {observation!r}")
+        index = int(observation) - int(self.observation_space.start)
+        if not 0 <= index < self.n_states:
+            raise ValueError(f"{name} {observation} is outside {self.observation_space}")
+        return index
+
+    def _action(self, action: Any) -> int:
+        if isinstance(action, np.ndarray) and action.shape == ():
+            action = action.item()
+        if isinstance(action, bool) or not isinstance(action, (int, np.integer)):
+            raise TypeError(f"action must be an int of {self.action_space}; got {action!r}")
+        index = int(action) - int(self.action_space.start)
+        if not 0 <= index < self.n_actions:
+            raise ValueError(f"action {action} is outside {self.action_space}")
+        return index
+
+    def _to_action(self, index: int) -> int:
+        return index + int(self.action_space.start)
+
+    @staticmethod
+    def _transition(reward: Any, terminated: Any) -> tuple[float, bool]:
+        if not isinstance(terminated, (bool, np.bool_)):
+            raise TypeError(f"terminated must be a bool; got {type(terminated).__name__}")
+        return real(reward, "reward"), bool(terminated)
+
+    # -- checkpoints -------------------------------------------------------------------------------
+    def _params(self) -> dict[str, Any]:
+        return {"alpha": self.alpha, "gamma": self.gamma}
+
+    def _arrays(self) -> dict[str, NDArray[Any]]:
+        raise NotImplementedError
+
+    def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
+        raise NotImplementedError
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the full learnable state and the Generator's state to ``path`` (``.npz``)."""
+        metadata = {
+            "kind": self.kind,
+            "agent": self.name,
+            "params": self._params(),
+            "seed": self.seed,
+            "observation_space": {"n": self.n_states, "start": int(self.observation_space.start)},
+            "action_space": {"n": self.n_actions, "start": int(self.action_space.start)},
+            "rng_state": self.rng.bit_generator.state,
+        }
+        save_checkpoint(path, self._arrays(), metadata)
+
+    @classmethod
+    def from_checkpoint(cls, path: str | os.PathLike[str], factory: Any) -> TabularBase:
+        """Rebuild an agent with ``factory(name, obs_space, act_space, seed=..., **params)`` and restore it."""
+        arrays, meta = load_checkpoint(path, kind=cls.kind)
+        try:
+            obs_space = spaces.Discrete(meta["observation_space"]["n"], start=meta["observation_space"]["start"])
+            act_space = spaces.Discrete(meta["action_space"]["n"], start=meta["action_space"]["start"])
+            agent = factory(meta["agent"], obs_space, act_space, seed=meta["seed"], **meta["params"])
+            agent._restore(arrays)
+            agent.rng.bit_generator.state = meta["rng_state"]
+        except (KeyError, TypeError, ValueError) as exc:
+            raise CheckpointError(f"{path}: does not describe a valid {meta.get('agent')!r} agent ({exc})") from None
+        return agent
+
+
+def restore_array(arrays: dict[str, NDArray[Any]], key: str, like: NDArray[Any]) -> NDArray[Any]:
+    """``arrays[key]`` checked against the shape of ``like`` and cast to its dtype."""
+    if key not in arrays:
+        raise ValueError(f"missing array {key!r}")
+    value = arrays[key]
+    if value.shape != like.shape:
+        raise ValueError(f"array {key!r} must have shape {like.shape}; got {value.shape}")
+    return value.astype(like.dtype, copy=True)

@@ -1,0 +1,270 @@
+"""Tabular TD learners: one Q-table with any exploration strategy, and the MADM / AE-MADM agents."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any, Literal
+
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import ArrayLike, NDArray
+
+from aemadm_arena import madm
+from aemadm_arena._validate import as_float_array, choice, integer, real
+from aemadm_arena.agents.base import TabularBase, restore_array
+from aemadm_arena.exploration import Exploration, make_strategy
+from aemadm_arena.rewards import RunningStandardizer, source_reward_paper
+
+__all__ = ["MADMAgent", "TabularAgent"]
+
+Rule = Literal["q-learning", "sarsa"]
+RULES: tuple[Rule, ...] = ("q-learning", "sarsa")
+STANDARDIZATIONS = ("running", "paper")
+Transition = tuple[int, int, int, bool]  # (state, action, next_state, terminated) as row indices
+
+
+class _TDLearner(TabularBase):
+    """A source Q-table updated by Q-learning or SARSA (Algorithm 1), actions chosen by a strategy."""
+
+    def __init__(
+        self,
+        name: str,
+        observation_space: spaces.Space[Any],
+        action_space: spaces.Space[Any],
+        *,
+        seed: int | None = None,
+        strategy: str,
+        alpha: float = 0.1,
+        gamma: float = 0.9,
+        rule: Rule = "q-learning",
+        init_q: float = 0.0,
+        **strategy_params: Any,
+    ) -> None:
+        super().__init__(name, observation_space, action_space, seed=seed, alpha=alpha, gamma=gamma)
+        self.rule: Rule = choice(rule, "rule", RULES)  # type: ignore[assignment]
+        self.init_q = real(init_q, "init_q")
+        self.q = np.full((self.n_states, self.n_actions), self.init_q)
+        self.strategy: Exploration = make_strategy(strategy, self.n_states, self.n_actions, **strategy_params)
+        self._pending: tuple[int, int] | None = None  # SARSA: (s', a') chosen while learning
+
+    def _values(self, state: int) -> NDArray[np.float64]:
+        """The values the strategy is greedy on in ``state``."""
+        return self.q[state]
+
+    def _choose(self, state: int, action_mask: ArrayLike | None) -> int:
+        return self.strategy.select(state, self._values(state), self.rng, action_mask)
+
+    def act(self, observation: Any, action_mask: ArrayLike | None = None) -> int:
+        """An action for ``observation`` (honouring ``action_mask``: 1 = allowed)."""
+        state = self._state(observation)
+        pending, self._pending = self._pending, None
+        if (
+            pending is not None
+            and pending[0] == state
+            and (action_mask is None or bool(np.asarray(action_mask)[pending[1]]))
+        ):
+            return self._to_action(pending[1])
+        return self._to_action(self._choose(state, action_mask))
+
+    def _td_update(self, q: NDArray[np.float64], s: int, a: int, reward: float, s_next: int, terminated: bool) -> float:
+        """Apply one TD update to table ``q`` in place; returns the TD error."""
+        if terminated:
+            target = reward
+        elif self.rule == "sarsa":
+            if self._pending is None:
+                self._pending = (s_next, self._choose(s_next, None))
+            target = reward + self.gamma * q[s_next, self._pending[1]]
+        else:
+            target = reward + self.gamma * q[s_next].max()
+        td_error = float(target - q[s, a])
+        q[s, a] += self.alpha * td_error
+        return td_error
+
+    def _source_reward(self, reward: float, info: Mapping[str, Any] | None, transition: Transition) -> float:
+        """The reward the source table learns from (the env's own, for a single-table learner)."""
+        return reward
+
+    def learn(
+        self,
+        observation: Any,
+        action: Any,
+        reward: float,
+        next_observation: Any,
+        terminated: bool,
+        info: Mapping[str, Any] | None = None,
+    ) -> None:
+        """One TD step on the transition; with SARSA the next action is chosen here and reused by ``act``."""
+        s, a = self._state(observation), self._action(action)
+        s_next = self._state(next_observation, "next_observation")
+        reward, terminated = self._transition(reward, terminated)
+        self._pending = None
+        source_reward = self._source_reward(reward, info, (s, a, s_next, terminated))
+        td_error = self._td_update(self.q, s, a, source_reward, s_next, terminated)
+        self.strategy.observe(s, a, td_error, self.alpha * td_error)
+
+    def _params(self) -> dict[str, Any]:
+        return {**super()._params(), "rule": self.rule, "init_q": self.init_q, **self.strategy.params()}
+
+    def _arrays(self) -> dict[str, NDArray[Any]]:
+        return {"q": self.q, **{f"strategy__{k}": v for k, v in self.strategy.state_dict().items()}}
+
+    def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
+        self.q = restore_array(arrays, "q", self.q)
+        prefix = "strategy__"
+        self.strategy.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})
+
+
+class TabularAgent(_TDLearner):
+    """A single Q-table with one exploration strategy: ``epsilon-greedy``, ``ae``, ``softmax``, ... .
+
+    Keyword parameters: ``alpha`` (learning rate, (0, 1]), ``gamma`` (discount, [0, 1]), ``rule``
+    (``"q-learning"`` or ``"sarsa"``), ``init_q`` (initial Q-value); the rest go to the strategy
+    (see :mod:`aemadm_arena.exploration`).
+    """
+
+
+class MADMAgent(_TDLearner):
+    """MADM and AE-MADM (Algorithm 2): act greedily on VOWA scores of the sub-task and source Q-tables.
+
+    The decision matrix of a state stacks the m sub-task Q-rows and the source Q-row (Eq 22); every action
+    is scored by VOWA over its column (Eq 23-26, :func:`aemadm_arena.madm.vowa_scores`), and the strategy
+    explores around the argmax (``epsilon-greedy`` for ``madm``, the adaptive ``ae`` for ``ae-madm``).
+
+    Learning from ``info["reward_components"]`` (a mapping sub-task name -> reward): each sub-task table
+    takes a Q-learning step on its own reward (Algorithm 1) when ``learn_subtasks`` is true; the source
+    table learns from the sub-task rewards standardized (``standardization="running"``, or ``"paper"``
+    for Eq 14-17, which is identically 0) and averaged. Without sub-tasks the source table learns from
+    the env's reward, and the agent reduces to its strategy on one table.
+
+    Parameters beyond :class:`TabularAgent`'s: ``subtasks`` (names; ``None`` takes them from the first
+    ``reward_components`` seen), ``subtask_tables`` (pre-trained ``(n_states, n_actions)`` tables by
+    name), ``learn_subtasks``, ``standardization``, ``warmup`` and ``sigma_floor`` (of the running
+    standardizer), ``variant``, ``power`` (the support's exponent n) and ``normalize`` (of VOWA).
+    """
+
+    def __init__(
+        self,
+        name: str,
+        observation_space: spaces.Space[Any],
+        action_space: spaces.Space[Any],
+        *,
+        seed: int | None = None,
+        strategy: str,
+        subtasks: Sequence[str] | None = None,
+        subtask_tables: Mapping[str, ArrayLike] | None = None,
+        learn_subtasks: bool = True,
+        standardization: str = "running",
+        warmup: int = 10,
+        sigma_floor: float = 1e-6,
+        variant: madm.Variant = "repaired",
+        power: int = 1,
+        normalize: madm.Normalize = "minmax",
+        **td_and_strategy_params: Any,
+    ) -> None:
+        super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, **td_and_strategy_params)
+        if not isinstance(learn_subtasks, bool):
+            raise TypeError(f"learn_subtasks must be a bool; got {type(learn_subtasks).__name__}")
+        self.learn_subtasks = learn_subtasks
+        self.standardization = choice(standardization, "standardization", STANDARDIZATIONS)
+        self.warmup, self.sigma_floor = warmup, sigma_floor
+        self.variant: madm.Variant = choice(variant, "variant", madm.VARIANTS)  # type: ignore[assignment]
+        self.power = integer(power, "power", minimum=1)
+        madm.vowa([0.0], n=self.power)  # validates the upper bound
+        self.normalize: madm.Normalize = choice(normalize, "normalize", madm.NORMALIZATIONS)  # type: ignore[assignment]
+        self.subtasks: tuple[str, ...] = ()
+        self.subtask_q = np.zeros((0, self.n_states, self.n_actions))
+        self.standardizer: RunningStandardizer | None = None
+        names = list(subtasks) if subtasks is not None else (list(subtask_tables) if subtask_tables else None)
+        if names is not None:
+            self._set_subtasks(names)
+        for key, table in (subtask_tables or {}).items():
+            self.set_subtask_table(key, table)
+
+    def _set_subtasks(self, names: Sequence[str]) -> None:
+        if not names or not all(isinstance(x, str) and x for x in names) or len(set(names)) != len(names):
+            raise ValueError(f"subtasks must be distinct non-empty names; got {list(names)!r}")
+        self.subtasks = tuple(names)
+        self.subtask_q = np.full((len(names), self.n_states, self.n_actions), self.init_q)
+        self.standardizer = RunningStandardizer(len(names), warmup=self.warmup, sigma_floor=self.sigma_floor)
+
+    def set_subtask_table(self, subtask: str, table: ArrayLike) -> None:
+        """Install a pre-trained Q-table (``(n_states, n_actions)``) for ``subtask``."""
+        if subtask not in self.subtasks:
+            raise ValueError(f"subtask must be one of {list(self.subtasks)}; got {subtask!r}")
+        values = as_float_array(table, f"subtask_tables[{subtask!r}]", ndim=2)
+        if values.shape != (self.n_states, self.n_actions):
+            raise ValueError(
+                f"subtask_tables[{subtask!r}] must have shape {(self.n_states, self.n_actions)}; got {values.shape}"
+            )
+        self.subtask_q[self.subtasks.index(subtask)] = values
+
+    def decision_matrix(self, observation: Any) -> NDArray[np.float64]:
+        """The ``(m + 1, n_actions)`` matrix of Eq 22 for ``observation``: sub-task rows, then the source row."""
+        state = self._state(observation)
+        return np.concatenate([self.subtask_q[:, state, :], self.q[None, state, :]])
+
+    def _values(self, state: int) -> NDArray[np.float64]:
+        matrix = np.concatenate([self.subtask_q[:, state, :], self.q[None, state, :]])
+        return madm._scores(matrix, self.variant, self.power, self.normalize)
+
+    def all_scores(self) -> NDArray[np.float64]:
+        """VOWA scores of every action in every state, ``(n_states, n_actions)``, in one batched call."""
+        stacked = np.concatenate([self.subtask_q, self.q[None]], axis=0).transpose(1, 0, 2)
+        return madm._scores(stacked, self.variant, self.power, self.normalize)
+
+    def _components(self, info: Mapping[str, Any] | None) -> NDArray[np.float64] | None:
+        components = None if info is None else info.get("reward_components")
+        if components is None:
+            if self.subtasks:
+                raise ValueError(f"info['reward_components'] with keys {list(self.subtasks)} is required")
+            return None
+        if not isinstance(components, Mapping):
+            raise TypeError(f"info['reward_components'] must be a mapping; got {type(components).__name__}")
+        if not self.subtasks:
+            self._set_subtasks(list(components))
+        if set(components) != set(self.subtasks):
+            raise ValueError(f"info['reward_components'] must have keys {list(self.subtasks)}; got {list(components)}")
+        return np.array([real(components[k], f"reward_components[{k!r}]") for k in self.subtasks])
+
+    def _source_reward(self, reward: float, info: Mapping[str, Any] | None, transition: Transition) -> float:
+        rewards = self._components(info)
+        if rewards is None:
+            return reward
+        if self.learn_subtasks:
+            self._learn_subtasks(rewards, transition)
+        if self.standardization == "paper":
+            return float(source_reward_paper(rewards))
+        assert self.standardizer is not None
+        return self.standardizer(rewards)
+
+    def _learn_subtasks(self, rewards: NDArray[np.float64], transition: Transition) -> None:
+        s, a, s_next, terminated = transition
+        q = self.subtask_q
+        bootstrap = 0.0 if terminated else self.gamma * q[:, s_next, :].max(axis=1)
+        q[:, s, a] += self.alpha * (rewards + bootstrap - q[:, s, a])
+
+    def _params(self) -> dict[str, Any]:
+        return {
+            **super()._params(),
+            "subtasks": list(self.subtasks) or None,
+            "learn_subtasks": self.learn_subtasks,
+            "standardization": self.standardization,
+            "warmup": self.warmup,
+            "sigma_floor": self.sigma_floor,
+            "variant": self.variant,
+            "power": self.power,
+            "normalize": self.normalize,
+        }
+
+    def _arrays(self) -> dict[str, NDArray[Any]]:
+        arrays = {**super()._arrays(), "subtask_q": self.subtask_q}
+        if self.standardizer is not None:
+            arrays.update({f"standardizer__{k}": v for k, v in self.standardizer.state_dict().items()})
+        return arrays
+
+    def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
+        super()._restore(arrays)
+        self.subtask_q = restore_array(arrays, "subtask_q", self.subtask_q)
+        if self.standardizer is not None:
+            prefix = "standardizer__"
+            self.standardizer.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})

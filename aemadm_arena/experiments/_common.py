@@ -1,0 +1,80 @@
+"""What every reproduction shares: job seeding, a process pool with a progress bar, bootstrap statistics."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Hashable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from typing import Any, TypeVar
+
+import numpy as np
+from tqdm import tqdm
+
+__all__ = ["Summary", "job_seed", "run_jobs", "summarize"]
+
+J = TypeVar("J", bound=Hashable)
+R = TypeVar("R")
+
+
+def job_seed(base_seed: int, job_key: Sequence[int]) -> int:
+    """The seed of one job: ``SeedSequence(base_seed, spawn_key=job_key)``, never the worker or the order."""
+    return int(np.random.SeedSequence(base_seed, spawn_key=tuple(job_key)).generate_state(1, np.uint64)[0] >> 1)
+
+
+def _init_worker() -> None:
+    os.environ["OMP_NUM_THREADS"] = "1"
+
+
+def run_jobs(
+    fn: Callable[[J], R], jobs: Sequence[J], *, workers: int | None = None, desc: str = "jobs"
+) -> list[tuple[J, R]]:
+    """Run ``fn`` on every job (in a process pool when ``workers > 1``); results sorted by job key."""
+    workers = (os.cpu_count() or 1) if workers is None else workers
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1; got {workers}")
+    bar = tqdm(total=len(jobs), desc=desc, unit="run", leave=False, disable=None)
+    results: list[tuple[J, R]] = []
+    if workers == 1:
+        for job in jobs:
+            results.append((job, fn(job)))
+            bar.update()
+    else:
+        with ProcessPoolExecutor(max_workers=workers, initializer=_init_worker) as pool:
+            for job, result in zip(jobs, pool.map(fn, jobs, chunksize=1), strict=True):
+                results.append((job, result))
+                bar.update()
+    bar.close()
+    return sorted(results, key=lambda item: item[0])  # type: ignore[arg-type,return-value]
+
+
+@dataclass(frozen=True)
+class Summary:
+    """Median of a sample with a 95% percentile-bootstrap interval; ``inf`` marks runs that never converged."""
+
+    median: float
+    low: float
+    high: float
+    n: int
+    n_finite: int
+
+    def to_dict(self) -> dict[str, Any]:
+        return {k: (None if isinstance(v, float) and not np.isfinite(v) else v) for k, v in self.__dict__.items()}
+
+    def format(self, fmt: str = "{:.0f}") -> str:
+        def show(x: float) -> str:
+            return fmt.format(x) if np.isfinite(x) else "never"
+
+        return f"{show(self.median)} [{show(self.low)}, {show(self.high)}]"
+
+
+def summarize(values: Sequence[float], *, seed: int = 0, resamples: int = 2000) -> Summary:
+    """Median and 95% bootstrap CI (percentile method, ``resamples`` draws from a seeded Generator)."""
+    x = np.asarray(values, dtype=np.float64)
+    if x.size == 0:
+        raise ValueError("values must not be empty")
+    rng = np.random.default_rng(seed)
+    medians = np.median(x[rng.integers(0, x.size, size=(resamples, x.size))], axis=1)
+    low = np.quantile(medians, 0.025, method="lower")
+    high = np.quantile(medians, 0.975, method="higher")
+    return Summary(float(np.median(x)), float(low), float(high), int(x.size), int(np.isfinite(x).sum()))

@@ -1,0 +1,297 @@
+"""Figs 2 and 3: convergence of Q_15 (4 layers) and Q_3 (10 layers) on the robot migration network.
+
+Every method is a tabular Q-learner with Table 1's parameters (alpha 0.3, gamma 0.9, "exploring rate" 0.9,
+annealing 0.9, temperatures 0.1 / 0.01, H_c 0.02) and its own exploration strategy. Each run walks the
+tree for a fixed budget of env steps and records the tracked value after every step.
+
+Steps to convergence: the first env step ``t`` (counted from 1) after which the tracked value stays within
+``tolerance`` (5%) of its true optimal value until the end of the budget; the optimum is 1000 for
+``Q_15 = Q(7, right)`` and ``1000 * 0.9**8 = 430.47`` for ``Q_3 = Q(1, right)``. A run that is not within
+the band at the end of its budget did not converge and counts as infinitely slow (shown as "never").
+Episodes to convergence count the walks started up to and including step ``t``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field, replace
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import aemadm_arena.agents as agents
+from aemadm_arena.envs.migration import GOAL_REWARD, MigrationEnv
+from aemadm_arena.experiments._common import Summary, job_seed, run_jobs, summarize
+
+__all__ = ["METHODS", "PAPER", "Method", "MigrationConfig", "MigrationResult", "reproduce", "run"]
+
+TABLE1 = {"alpha": 0.3, "gamma": 0.9}
+PAPER = {
+    4: {"ae": 12, "boltzmann": 23, "epsilon-greedy": 43},
+    10: {"ae": 3746, "boltzmann": 3970, "epsilon-greedy": 5337},
+}
+TRACKED = {4: ("Q_15", 7, 1), 10: ("Q_3", 1, 1)}  # (label, node, action): the move into node 15 / node 3
+
+
+@dataclass(frozen=True)
+class Method:
+    """One row of the table: an agent of the registry with its parameters."""
+
+    label: str
+    agent: str
+    params: tuple[tuple[str, Any], ...] = ()
+    paper_row: str | None = None  # the paper's method this row stands for, if any
+
+
+METHODS: tuple[Method, ...] = (
+    Method("AE (repaired Eq 21)", "ae", (("h_c", 0.02),), "ae"),
+    Method("AE (paper Eq 21)", "ae", (("h_c", 0.02), ("variant", "paper")), "ae"),
+    Method(
+        "Boltzmann + SA (repaired Eq 5)", "softmax-sa", (("t_max", 0.1), ("t_min", 0.01), ("eta", 0.9)), "boltzmann"
+    ),
+    Method(
+        "Boltzmann + SA (paper Eq 5)",
+        "softmax-sa",
+        (("t_max", 0.1), ("t_min", 0.01), ("eta", 0.9), ("variant", "paper")),
+        "boltzmann",
+    ),
+    Method("Boltzmann, fixed T = 0.1", "softmax", (("temperature", 0.1),), "boltzmann"),
+    Method("epsilon-greedy, eps = 0.9 random", "epsilon-greedy", (("epsilon", 0.9),), "epsilon-greedy"),
+    Method("epsilon-greedy, eps = 0.1 (0.9 greedy)", "epsilon-greedy", (("epsilon", 0.1),), "epsilon-greedy"),
+    Method("VDBE (sigma = 1)", "vdbe", (("sigma", 1.0),)),
+    Method("UCB1 (c = 1)", "ucb", (("c", 1.0),)),
+)
+
+
+@dataclass(frozen=True)
+class MigrationConfig:
+    """What to run. ``quick()`` is the smoke-test size."""
+
+    seeds: int = 30
+    base_seed: int = 2020
+    budgets: dict[int, int] = field(default_factory=lambda: {4: 2000, 10: 60000})
+    tolerance: float = 0.05
+    curve_points: int = 200
+    workers: int | None = None
+
+    @classmethod
+    def quick(cls, **overrides: Any) -> MigrationConfig:
+        return replace(cls(seeds=5, budgets={4: 1000, 10: 20000}), **overrides)
+
+    def __post_init__(self) -> None:
+        if self.seeds < 1:
+            raise ValueError(f"seeds must be >= 1; got {self.seeds}")
+        if not 0 < self.tolerance < 1:
+            raise ValueError(f"tolerance must lie in (0, 1); got {self.tolerance}")
+        for layers, budget in self.budgets.items():
+            if layers not in TRACKED or budget < self.curve_points:
+                raise ValueError(
+                    f"budgets must map 4 and/or 10 layers to >= {self.curve_points} steps; got {self.budgets}"
+                )
+
+
+def optimum(layers: int) -> float:
+    """The true value of the tracked move: the goal reward discounted by the moves still to make after it."""
+    _, node, _ = TRACKED[layers]
+    depth_after = layers - 1 - int(np.log2(2 * node + 1))
+    return GOAL_REWARD * TABLE1["gamma"] ** depth_after
+
+
+def run_one(job: tuple[int, int, int], config: MigrationConfig) -> dict[str, Any]:
+    """Train one method on one tree with one seed; return its convergence point and a sampled curve."""
+    layers, method_index, seed_index = job
+    method = METHODS[method_index]
+    env = MigrationEnv(layers)
+    agent = agents.make(
+        method.agent,
+        env.observation_space,
+        env.action_space,
+        seed=job_seed(config.base_seed, (layers, seed_index)),
+        **TABLE1,
+        **dict(method.params),
+    )
+    _, node, action = TRACKED[layers]
+    budget = config.budgets[layers]
+    trace = np.empty(budget)
+    episode_of_step = np.empty(budget, dtype=np.int64)
+    q, row = agent.q, node - 1  # type: ignore[attr-defined]
+    episode = 1
+    obs, _ = env.reset()
+    for t in range(budget):
+        a = agent.act(obs)
+        nxt, reward, terminated, _, _ = env.step(a)
+        agent.learn(obs, a, reward, nxt, terminated)
+        trace[t], episode_of_step[t] = q[row, action], episode
+        obs = nxt
+        if terminated:
+            obs, _ = env.reset()
+            episode += 1
+    target = optimum(layers)
+    outside = np.flatnonzero(np.abs(trace - target) > config.tolerance * target)
+    last_out = -1 if outside.size == 0 else int(outside[-1])
+    converged = last_out + 1 < budget
+    sample = np.linspace(0, budget - 1, config.curve_points).astype(int)
+    return {
+        "steps": last_out + 2 if converged else float("inf"),
+        "episodes": int(episode_of_step[last_out + 1]) if converged else float("inf"),
+        "curve": trace[sample],
+    }
+
+
+@dataclass
+class MigrationResult:
+    """Per tree size and method: convergence steps and episodes of every seed, and the value curves."""
+
+    config: MigrationConfig
+    steps: dict[int, dict[str, list[float]]]
+    episodes: dict[int, dict[str, list[float]]]
+    curves: dict[int, dict[str, np.ndarray]]
+
+    def summary(self, layers: int, label: str, what: str = "steps") -> Summary:
+        data = self.steps if what == "steps" else self.episodes
+        return summarize(data[layers][label], seed=self.config.base_seed)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "config": asdict(self.config),
+            "optimum": {layers: optimum(layers) for layers in self.steps},
+            "paper": PAPER,
+            "results": {
+                layers: {
+                    label: {
+                        "steps": self.summary(layers, label).to_dict(),
+                        "episodes": self.summary(layers, label, "episodes").to_dict(),
+                        "steps_per_seed": [None if not np.isfinite(x) else x for x in self.steps[layers][label]],
+                    }
+                    for label in self.steps[layers]
+                }
+                for layers in self.steps
+            },
+        }
+
+
+def run(config: MigrationConfig | None = None) -> MigrationResult:
+    """Run every method on every configured tree for every seed."""
+    config = config or MigrationConfig()
+    jobs = [
+        (layers, m, s) for layers in sorted(config.budgets) for m in range(len(METHODS)) for s in range(config.seeds)
+    ]
+    results = run_jobs(partial(run_one, config=config), jobs, workers=config.workers, desc="migration")
+    steps: dict[int, dict[str, list[float]]] = {layers: {} for layers in config.budgets}
+    episodes: dict[int, dict[str, list[float]]] = {layers: {} for layers in config.budgets}
+    curves_raw: dict[int, dict[str, list[np.ndarray]]] = {layers: {} for layers in config.budgets}
+    for (layers, m, _), out in results:
+        label = METHODS[m].label
+        steps[layers].setdefault(label, []).append(out["steps"])
+        episodes[layers].setdefault(label, []).append(out["episodes"])
+        curves_raw[layers].setdefault(label, []).append(out["curve"])
+    curves = {layers: {k: np.stack(v) for k, v in by.items()} for layers, by in curves_raw.items()}
+    return MigrationResult(config, steps, episodes, curves)
+
+
+def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
+    """One PNG per tree: the median tracked value over env steps, with the interquartile band."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    paths = []
+    for layers, by_label in result.curves.items():
+        name, _, _ = TRACKED[layers]
+        budget = result.config.budgets[layers]
+        x = np.linspace(1, budget, result.config.curve_points)
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        for label, curves in by_label.items():
+            q25, q50, q75 = np.percentile(curves, [25, 50, 75], axis=0)
+            (line,) = ax.plot(x, q50, label=label, lw=1.4)
+            ax.fill_between(x, q25, q75, color=line.get_color(), alpha=0.12)
+        target = optimum(layers)
+        ax.axhline(target, color="k", ls=":", lw=1)
+        ax.axhspan(
+            target * (1 - result.config.tolerance), target * (1 + result.config.tolerance), color="k", alpha=0.05
+        )
+        ax.set(
+            xlabel="env steps",
+            ylabel=name,
+            title=f"{name} on the {layers}-layer migration network (median and IQR over {result.config.seeds} seeds)",
+        )
+        ax.legend(fontsize=7, loc="lower right")
+        fig.tight_layout()
+        path = out_dir / f"migration_{layers}_layers_{name.lower()}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def _paper_value(layers: int, method: Method) -> str:
+    return str(PAPER[layers][method.paper_row]) if method.paper_row else "-"
+
+
+def _comparison(result: MigrationResult, layers: int, fast: str, slow: str) -> str:
+    a, b = result.summary(layers, fast), result.summary(layers, slow)
+    if a.high < b.low:
+        return f"faster than {slow} (95% CIs of the medians do not overlap)"
+    if b.high < a.low:
+        return f"SLOWER than {slow} (95% CIs of the medians do not overlap)"
+    return f"not distinguishable from {slow} (95% CIs overlap)"
+
+
+def markdown(result: MigrationResult, command: str) -> str:
+    """The RESULTS.md section: tables with the paper's numbers beside ours, and a plain verdict."""
+    lines = [
+        "## Robot migration (Figs 2 and 3)",
+        "",
+        f"Made by `{command}` ({result.config.seeds} seeds per method; budgets "
+        + ", ".join(f"{k} layers: {v} steps" for k, v in sorted(result.config.budgets.items()))
+        + "). Steps to convergence: the first env step after which the tracked Q stays within "
+        f"{result.config.tolerance:.0%} of its optimum; median [95% bootstrap CI]. The paper's numbers "
+        '("time steps") are single curves with no stated seeds or definition.',
+        "",
+    ]
+    for layers in sorted(result.steps):
+        name, _, _ = TRACKED[layers]
+        lines += [
+            f"### {name}, {layers} layers (optimum {optimum(layers):.2f})",
+            "",
+            "| method | steps to converge | episodes to converge | converged | paper |",
+            "|---|---|---|---|---|",
+        ]
+        for method in METHODS:
+            s, e = result.summary(layers, method.label), result.summary(layers, method.label, "episodes")
+            paper = _paper_value(layers, method)
+            lines.append(f"| {method.label} | {s.format()} | {e.format()} | {s.n_finite}/{s.n} | {paper} |")
+        ae, sa, eg, eg01 = (m.label for m in (METHODS[0], METHODS[2], METHODS[5], METHODS[6]))
+        lines += [
+            "",
+            f"- AE (repaired) is {_comparison(result, layers, ae, sa)}.",
+            f"- AE (repaired) is {_comparison(result, layers, ae, eg)}.",
+            f"- AE (repaired) is {_comparison(result, layers, ae, eg01)}.",
+            "",
+            f"![{name}](figures/migration_{layers}_layers_{name.lower()}.png)",
+            "",
+        ]
+    return "\n".join(lines)
+
+
+def reproduce(
+    out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
+) -> list[Path]:
+    """Run the experiment, write ``migration.json``, ``migration.md`` and the PNGs to ``out_dir``."""
+    out = Path(out_dir)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    config = MigrationConfig.quick() if quick else MigrationConfig()
+    overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
+    config = replace(config, **overrides)
+    result = run(config)
+    command = (
+        "aemadm-arena reproduce migration" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
+    )
+    json_path = out / "migration.json"
+    json_path.write_text(json.dumps(result.to_json(), indent=2, sort_keys=True, default=float) + "\n")
+    md_path = out / "migration.md"
+    md_path.write_text(markdown(result, command) + "\n")
+    return [json_path, md_path, *plot(result, out / "figures")]

@@ -1,0 +1,385 @@
+"""Exploration strategies for tabular agents: one small class each behind one interface.
+
+Every strategy picks an action for a state from that state's action values (Q-values, or VOWA scores for
+the MADM agents), honours an optional action mask, and draws randomness only from the Generator it is
+handed. Strategies that adapt (schedules, per-state counts, per-state epsilons) are told about each
+learning step through :meth:`Exploration.observe`. Epsilon is always the probability of a uniformly random
+action (``docs/ERRATA.md``, item 6). Greedy ties are broken uniformly at random.
+
+==================== =========================================================================
+name                 rule
+==================== =========================================================================
+epsilon-greedy       fixed ``epsilon``
+epsilon-decreasing   ``eps_t = max(min_epsilon, epsilon * decay**t)``, t = learning steps so far
+softmax              Boltzmann at a fixed ``temperature`` (Eq 4)
+softmax-sa           Boltzmann with the annealed temperature of Eq 5 (``variant`` paper/repaired)
+ae                   the paper's entropy-based adaptive epsilon per state (Eq 18-21, Algorithm 2)
+vdbe                 value-difference based exploration (Tokic 2010)
+ucb                  UCB1 on the Q-table, untried actions first
+==================== =========================================================================
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from aemadm_arena._validate import action_mask as check_mask
+from aemadm_arena._validate import choice, in_range, integer, positive
+
+__all__ = [
+    "STRATEGIES",
+    "UCB1",
+    "VDBE",
+    "AdaptiveExploration",
+    "EpsilonDecreasing",
+    "EpsilonGreedy",
+    "Exploration",
+    "Softmax",
+    "SoftmaxAnnealing",
+    "greedy_action",
+    "make_strategy",
+    "normalized_entropy",
+]
+
+Variant = Literal["paper", "repaired"]
+_VARIANTS = ("paper", "repaired")
+_TINY_TEMPERATURE = 1e-12
+
+
+def greedy_action(values: NDArray[np.float64], rng: np.random.Generator, mask: NDArray[np.bool_] | None) -> int:
+    """Index of the largest allowed value, ties broken uniformly at random."""
+    allowed = values.tolist() if mask is None else [v if ok else -math.inf for v, ok in zip(values, mask, strict=True)]
+    best = max(allowed)
+    ties = [i for i, v in enumerate(allowed) if v == best]
+    return ties[0] if len(ties) == 1 else ties[int(rng.integers(len(ties)))]
+
+
+def random_action(n_actions: int, rng: np.random.Generator, mask: NDArray[np.bool_] | None) -> int:
+    """A uniformly random allowed action."""
+    if mask is None:
+        return int(rng.integers(n_actions))
+    allowed = np.flatnonzero(mask)
+    return int(allowed[rng.integers(allowed.size)])
+
+
+def boltzmann_action(
+    values: NDArray[np.float64], temperature: float, rng: np.random.Generator, mask: NDArray[np.bool_] | None
+) -> int:
+    """Sample ``P(a) ~ exp(Q(a) / T)`` over the allowed actions (Eq 4), computed stably."""
+    z = values / temperature
+    if mask is not None:
+        z = np.where(mask, z, -np.inf)
+    weights = np.exp(z - z.max())
+    cumulative = np.cumsum(weights)
+    return min(int(np.searchsorted(cumulative, rng.random() * cumulative[-1], side="right")), values.size - 1)
+
+
+def normalized_entropy(counts: ArrayLike) -> float:
+    """``Hbar = -sum p log p / log N_A`` of the action counts of one state (Eq 19-20), ``0 log 0 = 0``.
+
+    With a single action the entropy is defined as 1 (nothing is left to explore).
+    """
+    c = np.asarray(counts, dtype=np.float64)
+    total = c.sum()
+    if c.size < 2:
+        return 1.0
+    if total <= 0:
+        return 0.0
+    p = c[c > 0] / total
+    return float(-(p * np.log(p)).sum() / math.log(c.size))
+
+
+class Exploration(ABC):
+    """Shared interface: ``select`` an action, ``observe`` each learning step, expose learnable state."""
+
+    name: ClassVar[str]
+
+    def __init__(self, n_states: int, n_actions: int) -> None:
+        self.n_states = integer(n_states, "n_states", minimum=1)
+        self.n_actions = integer(n_actions, "n_actions", minimum=1)
+
+    @abstractmethod
+    def select(
+        self, state: int, values: NDArray[np.float64], rng: np.random.Generator, action_mask: ArrayLike | None = None
+    ) -> int:
+        """An action for ``state`` given that state's action ``values`` (shape ``(n_actions,)``)."""
+
+    def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:  # noqa: B027
+        """Called after each learning step; ``q_change = alpha * td_error`` is the change made to Q."""
+
+    def params(self) -> dict[str, Any]:
+        """Constructor parameters (JSON-able), for checkpoints and reports."""
+        return {}
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        """Learnable state as arrays (saved in checkpoints)."""
+        return {}
+
+    def load_state_dict(self, state: dict[str, NDArray[Any]]) -> None:
+        """Restore :meth:`state_dict`; shapes are checked."""
+        for key, current in self.state_dict().items():
+            if key not in state:
+                raise ValueError(f"{self.name} state is missing {key!r}")
+            value = np.asarray(state[key])
+            if value.shape != current.shape:
+                raise ValueError(f"{self.name} state {key!r} must have shape {current.shape}; got {value.shape}")
+            self._set(key, value.astype(current.dtype))
+
+    def _set(self, key: str, value: NDArray[Any]) -> None:
+        setattr(self, key, value)
+
+    def _mask(self, action_mask: ArrayLike | None) -> NDArray[np.bool_] | None:
+        return None if action_mask is None else check_mask(action_mask, self.n_actions)
+
+
+class _EpsilonBased(Exploration):
+    """With probability ``epsilon(state)`` a random allowed action, else the greedy one."""
+
+    @abstractmethod
+    def epsilon(self, state: int) -> float:
+        """Probability of a random action in ``state`` now."""
+
+    def select(
+        self, state: int, values: NDArray[np.float64], rng: np.random.Generator, action_mask: ArrayLike | None = None
+    ) -> int:
+        mask = self._mask(action_mask)
+        if rng.random() < self.epsilon(state):
+            return random_action(self.n_actions, rng, mask)
+        return greedy_action(values, rng, mask)
+
+
+class EpsilonGreedy(_EpsilonBased):
+    """Fixed probability ``epsilon`` of a random action."""
+
+    name = "epsilon-greedy"
+
+    def __init__(self, n_states: int, n_actions: int, *, epsilon: float = 0.1) -> None:
+        super().__init__(n_states, n_actions)
+        self.eps = in_range(epsilon, "epsilon", 0.0, 1.0)
+
+    def epsilon(self, state: int) -> float:
+        return self.eps
+
+    def params(self) -> dict[str, Any]:
+        return {"epsilon": self.eps}
+
+
+class EpsilonDecreasing(_EpsilonBased):
+    """``eps_t = max(min_epsilon, epsilon * decay**t)`` where t counts learning steps."""
+
+    name = "epsilon-decreasing"
+
+    def __init__(
+        self, n_states: int, n_actions: int, *, epsilon: float = 1.0, decay: float = 0.999, min_epsilon: float = 0.01
+    ) -> None:
+        super().__init__(n_states, n_actions)
+        self.eps0 = in_range(epsilon, "epsilon", 0.0, 1.0)
+        self.decay = in_range(decay, "decay", 0.0, 1.0, low_open=True)
+        self.min_epsilon = in_range(min_epsilon, "min_epsilon", 0.0, 1.0)
+        if self.min_epsilon > self.eps0:
+            raise ValueError(f"min_epsilon ({self.min_epsilon}) must be <= epsilon ({self.eps0})")
+        self.steps = np.zeros((), dtype=np.int64)
+
+    def epsilon(self, state: int) -> float:
+        return max(self.min_epsilon, self.eps0 * self.decay ** int(self.steps))
+
+    def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
+        self.steps += 1
+
+    def params(self) -> dict[str, Any]:
+        return {"epsilon": self.eps0, "decay": self.decay, "min_epsilon": self.min_epsilon}
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        return {"steps": self.steps}
+
+
+class Softmax(Exploration):
+    """Boltzmann selection at a fixed temperature (Eq 4)."""
+
+    name = "softmax"
+
+    def __init__(self, n_states: int, n_actions: int, *, temperature: float = 1.0) -> None:
+        super().__init__(n_states, n_actions)
+        self.temperature = positive(temperature, "temperature")
+
+    def select(
+        self, state: int, values: NDArray[np.float64], rng: np.random.Generator, action_mask: ArrayLike | None = None
+    ) -> int:
+        return boltzmann_action(values, self.temperature, rng, self._mask(action_mask))
+
+    def params(self) -> dict[str, Any]:
+        return {"temperature": self.temperature}
+
+
+class SoftmaxAnnealing(Exploration):
+    """Boltzmann selection with simulated annealing of the temperature after every learning step (Eq 5).
+
+    ``variant="repaired"`` (default): ``T <- eta (T - t_min) + t_min``, decaying from ``t_max`` to ``t_min``.
+    ``variant="paper"``: ``T <- eta (T - t_max) + t_min`` as printed; with the paper's numbers it is
+    0.1, 0.01, -0.071, ... and settles at ``(t_min - eta t_max) / (1 - eta) < 0``, which makes Boltzmann
+    prefer the worst action. The only guard: ``|T|`` below 1e-12 is held at +-1e-12 so no division by 0.
+    """
+
+    name = "softmax-sa"
+
+    def __init__(
+        self,
+        n_states: int,
+        n_actions: int,
+        *,
+        t_max: float = 0.1,
+        t_min: float = 0.01,
+        eta: float = 0.9,
+        variant: Variant = "repaired",
+    ) -> None:
+        super().__init__(n_states, n_actions)
+        self.t_max = positive(t_max, "t_max")
+        self.t_min = positive(t_min, "t_min")
+        if self.t_min > self.t_max:
+            raise ValueError(f"t_min ({self.t_min}) must be <= t_max ({self.t_max})")
+        self.eta = in_range(eta, "eta", 0.0, 1.0)
+        self.variant: Variant = choice(variant, "variant", _VARIANTS)  # type: ignore[assignment]
+        self.temperature = np.array(self.t_max)
+
+    def select(
+        self, state: int, values: NDArray[np.float64], rng: np.random.Generator, action_mask: ArrayLike | None = None
+    ) -> int:
+        t = float(self.temperature)
+        if abs(t) < _TINY_TEMPERATURE:
+            t = math.copysign(_TINY_TEMPERATURE, t)
+        return boltzmann_action(values, t, rng, self._mask(action_mask))
+
+    def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
+        anchor = self.t_max if self.variant == "paper" else self.t_min
+        self.temperature = np.array(self.eta * (float(self.temperature) - anchor) + self.t_min)
+
+    def params(self) -> dict[str, Any]:
+        return {"t_max": self.t_max, "t_min": self.t_min, "eta": self.eta, "variant": self.variant}
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        return {"temperature": self.temperature}
+
+
+class AdaptiveExploration(_EpsilonBased):
+    """The paper's adaptive exploration (AE): a per-state epsilon from the entropy of the action counts.
+
+    After each learning step in state s with TD error ``dQ`` (Eq 18), the count ``N(a, s)`` grows, the
+    normalised entropy ``Hbar(s)`` of the counts is computed (Eq 19-20) and
+
+    * ``variant="repaired"`` (default): ``x = |dQ| / max(1, sum_a N(a, s))``; ``eps = 1 - Hbar`` if
+      ``x >= h_c``, else ``eps = (1 - Hbar) (1 - exp(-x))``;
+    * ``variant="paper"``: the printed test ``-|dQ| / sum_a N(a, s) >= h_c`` never holds for ``h_c > 0``,
+      so ``eps = (1 - Hbar) (1 - exp(-|dQ| / sum_a N(a, s)))`` always.
+
+    Unvisited states have ``eps = 1`` (Algorithm 2, line 11).
+    """
+
+    name = "ae"
+
+    def __init__(self, n_states: int, n_actions: int, *, h_c: float = 0.02, variant: Variant = "repaired") -> None:
+        super().__init__(n_states, n_actions)
+        self.h_c = positive(h_c, "h_c")
+        self.variant: Variant = choice(variant, "variant", _VARIANTS)  # type: ignore[assignment]
+        self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
+        self.epsilons = np.ones(self.n_states, dtype=np.float64)
+
+    def epsilon(self, state: int) -> float:
+        return float(self.epsilons[state])
+
+    def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
+        counts = self.counts[state]
+        counts[action] += 1
+        explore = 1.0 - normalized_entropy(counts)
+        x = abs(td_error) / max(1, int(counts.sum()))
+        if self.variant == "repaired" and x >= self.h_c:
+            self.epsilons[state] = explore
+        else:
+            self.epsilons[state] = explore * (1.0 - math.exp(-x))
+
+    def params(self) -> dict[str, Any]:
+        return {"h_c": self.h_c, "variant": self.variant}
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        return {"counts": self.counts, "epsilons": self.epsilons}
+
+
+class VDBE(_EpsilonBased):
+    """Value-difference based exploration (Tokic 2010), a per-state epsilon driven by the size of Q changes.
+
+    ``f = (1 - exp(-|q_change| / sigma)) / (1 + exp(-|q_change| / sigma))`` and
+    ``eps(s) <- d f + (1 - d) eps(s)`` with ``d = 1 / n_actions``; every ``eps(s)`` starts at 1.
+    """
+
+    name = "vdbe"
+
+    def __init__(self, n_states: int, n_actions: int, *, sigma: float = 1.0) -> None:
+        super().__init__(n_states, n_actions)
+        self.sigma = positive(sigma, "sigma")
+        self.epsilons = np.ones(self.n_states, dtype=np.float64)
+
+    def epsilon(self, state: int) -> float:
+        return float(self.epsilons[state])
+
+    def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
+        e = math.exp(-abs(q_change) / self.sigma)
+        d = 1.0 / self.n_actions
+        self.epsilons[state] = d * (1.0 - e) / (1.0 + e) + (1.0 - d) * self.epsilons[state]
+
+    def params(self) -> dict[str, Any]:
+        return {"sigma": self.sigma}
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        return {"epsilons": self.epsilons}
+
+
+class UCB1(Exploration):
+    """``argmax_a Q(s, a) + c sqrt(2 ln N(s) / N(s, a))``; untried allowed actions first, at random."""
+
+    name = "ucb"
+
+    def __init__(self, n_states: int, n_actions: int, *, c: float = 1.0) -> None:
+        super().__init__(n_states, n_actions)
+        self.c = in_range(c, "c", 0.0, math.inf, high_open=True)
+        self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
+
+    def select(
+        self, state: int, values: NDArray[np.float64], rng: np.random.Generator, action_mask: ArrayLike | None = None
+    ) -> int:
+        mask = self._mask(action_mask)
+        counts = self.counts[state]
+        untried = counts == 0 if mask is None else (counts == 0) & mask
+        if untried.any():
+            return random_action(self.n_actions, rng, untried)
+        bonus = self.c * np.sqrt(2.0 * math.log(counts.sum()) / counts)
+        return greedy_action(values + bonus, rng, mask)
+
+    def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
+        self.counts[state, action] += 1
+
+    def params(self) -> dict[str, Any]:
+        return {"c": self.c}
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        return {"counts": self.counts}
+
+
+STRATEGIES: dict[str, type[Exploration]] = {
+    cls.name: cls
+    for cls in (EpsilonGreedy, EpsilonDecreasing, Softmax, SoftmaxAnnealing, AdaptiveExploration, VDBE, UCB1)
+}
+
+
+def make_strategy(name: str, n_states: int, n_actions: int, **params: Any) -> Exploration:
+    """Build the strategy registered as ``name`` with its keyword ``params``."""
+    choice(name, "strategy", tuple(STRATEGIES))
+    try:
+        return STRATEGIES[name](n_states, n_actions, **params)
+    except TypeError as exc:
+        if "unexpected keyword" in str(exc):
+            raise TypeError(f"strategy {name!r}: {exc}") from None
+        raise

@@ -1,0 +1,154 @@
+"""Q-tables and checkpoints: ``.npz`` arrays plus JSON metadata, written atomically, loaded without pickle.
+
+A checkpoint is one ``.npz`` file (a zip archive with a CRC per member). Besides the named arrays it holds
+``__metadata__``: UTF-8 JSON as a ``uint8`` array, with ``schema_version``, ``kind`` and ``shapes`` (every
+array's shape and dtype) plus whatever the writer adds (agent name, parameters, env id, seed). Loading
+uses ``allow_pickle=False`` and checks the archive, the schema and every shape and dtype against the
+metadata; anything wrong raises :class:`CheckpointError` naming the file and the problem. Nothing in the
+file is ever executed.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import zipfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from aemadm_arena._validate import as_float_array
+
+__all__ = ["SCHEMA_VERSION", "CheckpointError", "QTable", "load_checkpoint", "save_checkpoint"]
+
+SCHEMA_VERSION = 1
+_METADATA_KEY = "__metadata__"
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be trusted: truncated, corrupted, mismatched or carrying pickled objects."""
+
+
+class QTable:
+    """A dense ``(n_states, n_actions)`` table of action values."""
+
+    def __init__(self, values: ArrayLike) -> None:
+        self.values = as_float_array(values, "values", ndim=2).copy()
+
+    @classmethod
+    def zeros(cls, n_states: int, n_actions: int) -> QTable:
+        if n_states < 1 or n_actions < 1:
+            raise ValueError(f"n_states and n_actions must be >= 1; got {n_states}, {n_actions}")
+        return cls(np.zeros((n_states, n_actions)))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.values.shape  # type: ignore[return-value]
+
+    def save(self, path: str | os.PathLike[str], **metadata: Any) -> None:
+        save_checkpoint(path, {"q": self.values}, {"kind": "qtable", **metadata})
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> QTable:
+        arrays, _ = load_checkpoint(path, kind="qtable")
+        return cls(arrays["q"])
+
+
+def save_checkpoint(path: str | os.PathLike[str], arrays: Mapping[str, ArrayLike], metadata: Mapping[str, Any]) -> None:
+    """Write ``arrays`` and JSON ``metadata`` to ``path`` atomically (temp file, fsync, rename)."""
+    path = Path(path)
+    if path.suffix != ".npz":
+        raise ValueError(f"path must end in .npz; got {str(path)!r}")
+    prepared = {name: np.asarray(a) for name, a in arrays.items()}
+    for name, a in prepared.items():
+        if name == _METADATA_KEY or not name.isidentifier():
+            raise ValueError(f"array name {name!r} is not allowed (identifiers only, not {_METADATA_KEY!r})")
+        if a.dtype == object:
+            raise TypeError(f"array {name!r} has dtype object, which cannot be saved without pickle")
+    meta = {
+        **metadata,
+        "schema_version": SCHEMA_VERSION,
+        "shapes": {name: {"shape": list(a.shape), "dtype": a.dtype.str} for name, a in prepared.items()},
+    }
+    encoded = np.frombuffer(json.dumps(meta, sort_keys=True).encode(), dtype=np.uint8)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez_compressed(fh, **prepared, **{_METADATA_KEY: encoded})
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    dir_fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
+
+
+def load_checkpoint(
+    path: str | os.PathLike[str], *, kind: str | None = None
+) -> tuple[dict[str, NDArray[Any]], dict[str, Any]]:
+    """Read a checkpoint written by :func:`save_checkpoint`; returns ``(arrays, metadata)``.
+
+    ``kind``, when given, must match the metadata's ``kind``.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint {str(path)!r} does not exist")
+    try:
+        with np.load(path, allow_pickle=False) as npz:
+            names = list(npz.files)
+            if _METADATA_KEY not in names:
+                raise CheckpointError(f"{path}: not an aemadm-arena checkpoint (no {_METADATA_KEY} entry)")
+            arrays = {name: npz[name] for name in names}
+    except CheckpointError:
+        raise
+    except ValueError as exc:
+        if "pickle" in str(exc):
+            raise CheckpointError(f"{path}: holds pickled objects; refusing to load them") from None
+        raise CheckpointError(f"{path}: unreadable array data ({exc})") from None
+    except (zipfile.BadZipFile, OSError, EOFError, KeyError) as exc:
+        raise CheckpointError(f"{path}: truncated or corrupted ({type(exc).__name__}: {exc})") from None
+    metadata = _decode_metadata(path, arrays.pop(_METADATA_KEY))
+    _check_shapes(path, arrays, metadata)
+    if kind is not None and metadata.get("kind") != kind:
+        raise CheckpointError(f"{path}: holds a {metadata.get('kind')!r} checkpoint, expected {kind!r}")
+    return arrays, metadata
+
+
+def _decode_metadata(path: Path, raw: NDArray[Any]) -> dict[str, Any]:
+    if raw.dtype != np.uint8 or raw.ndim != 1:
+        raise CheckpointError(f"{path}: metadata entry must be a 1-D uint8 array; got {raw.dtype} {raw.shape}")
+    try:
+        metadata = json.loads(raw.tobytes().decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise CheckpointError(f"{path}: metadata is not valid JSON ({exc})") from None
+    if not isinstance(metadata, dict):
+        raise CheckpointError(f"{path}: metadata must be a JSON object")
+    version = metadata.get("schema_version")
+    if version != SCHEMA_VERSION:
+        raise CheckpointError(f"{path}: schema_version {version!r} is not supported (expected {SCHEMA_VERSION})")
+    return metadata
+
+
+def _check_shapes(path: Path, arrays: dict[str, NDArray[Any]], metadata: dict[str, Any]) -> None:
+    shapes = metadata.get("shapes")
+    if not isinstance(shapes, dict):
+        raise CheckpointError(f"{path}: metadata lacks the 'shapes' table")
+    if sorted(shapes) != sorted(arrays):
+        raise CheckpointError(f"{path}: arrays {sorted(arrays)} do not match the metadata's {sorted(shapes)}")
+    for name, spec in shapes.items():
+        a = arrays[name]
+        if list(a.shape) != spec.get("shape") or a.dtype.str != spec.get("dtype"):
+            raise CheckpointError(
+                f"{path}: array {name!r} is {a.dtype.str} {list(a.shape)}, metadata says "
+                f"{spec.get('dtype')} {spec.get('shape')}"
+            )

@@ -1,0 +1,98 @@
+"""Reward standardization for the source task: the paper's Eq 14-17 and the running form we ship.
+
+Eq 14-17 z-score the m sub-task rewards of one time step *across sub-tasks* and average the z-scores.
+The average of z-scores is 0 by construction, so the source task's reward is identically 0
+(``docs/ERRATA.md``, item 1). :func:`standardize_across_subtasks` and :func:`source_reward_paper` compute it
+as printed, to show that.
+
+:class:`RunningStandardizer` is the repaired default: each sub-task's reward is standardized *over time*
+with its own running mean and standard deviation (Welford's algorithm, population form, the current sample
+included), then the standardized rewards are averaged across sub-tasks.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from aemadm_arena._validate import as_float_array, integer, positive
+
+__all__ = ["RunningStandardizer", "source_reward_paper", "standardize_across_subtasks"]
+
+
+def standardize_across_subtasks(rewards: ArrayLike) -> NDArray[np.float64]:
+    """Eq 14-16 as printed: ``R_k = (r_k - mu) / sigma`` with mu, sigma over the m sub-tasks of one step.
+
+    The last axis holds the sub-tasks. Guard, only so the result is finite: where sigma is 0 (all
+    sub-task rewards equal) every ``R_k`` is 0.
+    """
+    r = as_float_array(rewards, "rewards", min_ndim=1)
+    mu = r.mean(axis=-1, keepdims=True)
+    sigma = r.std(axis=-1, keepdims=True)
+    return np.where(sigma > 0, (r - mu) / np.where(sigma > 0, sigma, 1.0), 0.0)
+
+
+def source_reward_paper(rewards: ArrayLike) -> float | NDArray[np.float64]:
+    """Eq 17 as printed: the mean of :func:`standardize_across_subtasks`. It is 0 up to rounding, always."""
+    mean = standardize_across_subtasks(rewards).mean(axis=-1)
+    return float(mean) if mean.ndim == 0 else mean
+
+
+class RunningStandardizer:
+    """Per-sub-task running standardization over time, then the average across sub-tasks.
+
+    For each sub-task k, after adding the current reward to its statistics:
+    ``z_k = (r_k - mean_k) / max(std_k, sigma_floor)``. During the first ``warmup`` samples the statistics
+    are collected but ``z_k = 0``: a mean and deviation from a handful of samples say little.
+    Including the current sample bounds a single outlier among n samples by ``|z| <= sqrt(n - 1)``.
+
+    Args:
+        n_subtasks: number of sub-tasks m (>= 1).
+        warmup: samples per sub-task before standardized values are emitted (>= 0).
+        sigma_floor: lower bound on the deviation used for scaling (> 0), so constant rewards give 0/floor.
+    """
+
+    def __init__(self, n_subtasks: int, *, warmup: int = 10, sigma_floor: float = 1e-6) -> None:
+        self.n_subtasks = integer(n_subtasks, "n_subtasks", minimum=1)
+        self.warmup = integer(warmup, "warmup", minimum=0)
+        self.sigma_floor = positive(sigma_floor, "sigma_floor")
+        self.count = np.zeros((), dtype=np.int64)
+        self.mean = np.zeros(self.n_subtasks)
+        self.m2 = np.zeros(self.n_subtasks)
+
+    @property
+    def std(self) -> NDArray[np.float64]:
+        """Population standard deviation of each sub-task's rewards so far."""
+        return np.sqrt(self.m2 / max(1, int(self.count)))
+
+    def update(self, rewards: ArrayLike) -> NDArray[np.float64]:
+        """Add one step's sub-task rewards to the statistics and return their standardized values ``z``."""
+        r = as_float_array(rewards, "rewards", ndim=1)
+        if r.size != self.n_subtasks:
+            raise ValueError(f"rewards must have {self.n_subtasks} entries (one per sub-task); got {r.size}")
+        self.count += 1
+        delta = r - self.mean
+        self.mean += delta / int(self.count)
+        self.m2 += delta * (r - self.mean)
+        if int(self.count) <= self.warmup:
+            return np.zeros(self.n_subtasks)
+        return (r - self.mean) / np.maximum(self.std, self.sigma_floor)
+
+    def __call__(self, rewards: ArrayLike) -> float:
+        """:meth:`update`, then the mean across sub-tasks: the source task's reward for this step."""
+        return float(self.update(rewards).mean())
+
+    def params(self) -> dict[str, Any]:
+        return {"warmup": self.warmup, "sigma_floor": self.sigma_floor}
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        return {"count": self.count, "mean": self.mean, "m2": self.m2}
+
+    def load_state_dict(self, state: dict[str, NDArray[Any]]) -> None:
+        for key, current in self.state_dict().items():
+            value = np.asarray(state[key])
+            if value.shape != current.shape:
+                raise ValueError(f"standardizer state {key!r} must have shape {current.shape}; got {value.shape}")
+            setattr(self, key, value.astype(current.dtype).copy())
