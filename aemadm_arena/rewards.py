@@ -26,12 +26,14 @@ def standardize_across_subtasks(rewards: ArrayLike) -> NDArray[np.float64]:
     """Eq 14-16 as printed: ``R_k = (r_k - mu) / sigma`` with mu, sigma over the m sub-tasks of one step.
 
     The last axis holds the sub-tasks. Guard, only so the result is finite: where sigma is 0 (all
-    sub-task rewards equal) every ``R_k`` is 0.
+    sub-task rewards equal; "0" meaning below 1e-12 of the rewards' magnitude, which rounding leaves
+    for equal values) every ``R_k`` is 0.
     """
     r = as_float_array(rewards, "rewards", min_ndim=1)
     mu = r.mean(axis=-1, keepdims=True)
     sigma = r.std(axis=-1, keepdims=True)
-    return np.where(sigma > 0, (r - mu) / np.where(sigma > 0, sigma, 1.0), 0.0)
+    spread = sigma > 1e-12 * np.maximum(1.0, np.abs(r).max(axis=-1, keepdims=True))
+    return np.where(spread, (r - mu) / np.where(spread, sigma, 1.0), 0.0)
 
 
 def source_reward_paper(rewards: ArrayLike) -> float | NDArray[np.float64]:

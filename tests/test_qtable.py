@@ -1,0 +1,113 @@
+import json
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aemadm_arena.qtable import CheckpointError, QTable, load_checkpoint, save_checkpoint
+
+MARKER = Path("/tmp/aemadm-arena-pickle-ran")
+
+
+class Exploit:
+    """Unpickling this would write MARKER: a loader that executes file content fails the test."""
+
+    def __reduce__(self):
+        return (MARKER.write_text, ("executed",))
+
+
+def test_round_trip(tmp_path):
+    path = tmp_path / "ck.npz"
+    arrays = {"q": np.arange(6.0).reshape(2, 3), "counts": np.array([1, 2], dtype=np.int64)}
+    save_checkpoint(path, arrays, {"kind": "test", "seed": 3})
+    loaded, meta = load_checkpoint(path, kind="test")
+    np.testing.assert_array_equal(loaded["q"], arrays["q"])
+    assert loaded["counts"].dtype == np.int64 and meta["seed"] == 3 and meta["schema_version"] == 1
+    assert meta["shapes"]["q"] == {"shape": [2, 3], "dtype": "<f8"}
+    assert [p.name for p in tmp_path.iterdir()] == ["ck.npz"]  # no temp file left behind
+
+
+def test_qtable_round_trip(tmp_path):
+    table = QTable(np.eye(3))
+    table.save(tmp_path / "q.npz", env_id="x")
+    np.testing.assert_array_equal(QTable.load(tmp_path / "q.npz").values, np.eye(3))
+
+
+def test_overwrite_is_atomic_and_keeps_the_old_file_on_failure(tmp_path):
+    path = tmp_path / "ck.npz"
+    save_checkpoint(path, {"q": np.zeros(2)}, {"kind": "test"})
+    with pytest.raises(TypeError, match="dtype object"):
+        save_checkpoint(path, {"q": np.array([object()], dtype=object)}, {"kind": "test"})
+    assert load_checkpoint(path)[0]["q"].shape == (2,)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ck.npz"]
+
+
+def test_truncated_file(tmp_path):
+    path = tmp_path / "ck.npz"
+    save_checkpoint(path, {"q": np.random.default_rng(0).normal(size=(50, 4))}, {"kind": "test"})
+    path.write_bytes(path.read_bytes()[:-40])
+    with pytest.raises(CheckpointError, match=r"ck\.npz.*(truncated|corrupted)"):
+        load_checkpoint(path)
+
+
+def test_corrupted_bytes(tmp_path):
+    path = tmp_path / "ck.npz"
+    save_checkpoint(path, {"q": np.random.default_rng(0).normal(size=(50, 4))}, {"kind": "test"})
+    data = bytearray(path.read_bytes())
+    middle = len(data) // 3
+    data[middle : middle + 8] = b"\xff" * 8
+    path.write_bytes(bytes(data))
+    with pytest.raises(CheckpointError, match=r"ck\.npz"):
+        load_checkpoint(path)
+
+
+def test_pickle_bearing_file_is_refused_and_never_executed(tmp_path):
+    MARKER.unlink(missing_ok=True)
+    path = tmp_path / "evil.npz"
+    with zipfile.ZipFile(path, "w") as zf:
+        with zf.open("q.npy", "w") as fh:
+            np.save(fh, np.array([Exploit()], dtype=object), allow_pickle=True)
+        meta = {"schema_version": 1, "kind": "test", "shapes": {"q": {"shape": [1], "dtype": "|O"}}}
+        with zf.open("__metadata__.npy", "w") as fh:
+            np.save(fh, np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
+    with pytest.raises(CheckpointError, match="pickled objects"):
+        load_checkpoint(path)
+    assert not MARKER.exists()
+
+
+def _write_raw(path, arrays, meta):
+    np.savez(path, **arrays, __metadata__=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
+
+
+@pytest.mark.parametrize(
+    ("meta", "message"),
+    [
+        ({"schema_version": 1, "kind": "test", "shapes": {"q": {"shape": [3], "dtype": "<f8"}}}, "metadata says"),
+        ({"schema_version": 1, "kind": "test", "shapes": {"other": {"shape": [2], "dtype": "<f8"}}}, "do not match"),
+        ({"schema_version": 99, "kind": "test", "shapes": {}}, "schema_version 99"),
+        ({"schema_version": 1, "kind": "test"}, "shapes"),
+    ],
+)
+def test_mismatched_metadata(tmp_path, meta, message):
+    path = tmp_path / "ck.npz"
+    _write_raw(path, {"q": np.zeros(2)}, meta)
+    with pytest.raises(CheckpointError, match=message):
+        load_checkpoint(path)
+
+
+def test_missing_metadata_wrong_kind_and_bad_path(tmp_path):
+    plain = tmp_path / "plain.npz"
+    np.savez(plain, q=np.zeros(2))
+    with pytest.raises(CheckpointError, match="not an aemadm-arena checkpoint"):
+        load_checkpoint(plain)
+    path = tmp_path / "ck.npz"
+    save_checkpoint(path, {"q": np.zeros(2)}, {"kind": "qtable"})
+    with pytest.raises(CheckpointError, match="expected 'agent'"):
+        load_checkpoint(path, kind="agent")
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        load_checkpoint(tmp_path / "missing.npz")
+    with pytest.raises(ValueError, match="must end in .npz"):
+        save_checkpoint(tmp_path / "ck.pkl", {"q": np.zeros(1)}, {})
+    with pytest.raises(ValueError, match="not allowed"):
+        save_checkpoint(path, {"__metadata__": np.zeros(1)}, {})

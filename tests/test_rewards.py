@@ -1,0 +1,68 @@
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from aemadm_arena.rewards import RunningStandardizer, source_reward_paper, standardize_across_subtasks
+
+rewards = st.lists(st.floats(-1e3, 1e3), min_size=1, max_size=6)
+
+
+def test_paper_standardization_hand_example():
+    np.testing.assert_allclose(standardize_across_subtasks([3.0, 0.0, -3.0]), [3 / np.sqrt(6), 0.0, -3 / np.sqrt(6)])
+    np.testing.assert_array_equal(standardize_across_subtasks([-2.0, -2.0]), [0.0, 0.0])  # sigma 0 guarded
+
+
+@given(rewards)
+def test_paper_source_reward_is_identically_zero(r):
+    assert source_reward_paper(r) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_running_standardizer_matches_numpy_after_warmup():
+    data = np.random.default_rng(0).normal([0.0, 5.0, -3.0], [1.0, 10.0, 0.1], size=(200, 3))
+    s = RunningStandardizer(3, warmup=0)
+    outputs = [s.update(row) for row in data]
+    np.testing.assert_allclose(s.mean, data.mean(axis=0))
+    np.testing.assert_allclose(s.std, data.std(axis=0))
+    np.testing.assert_allclose(outputs[-1], (data[-1] - data.mean(axis=0)) / data.std(axis=0))
+
+
+def test_running_standardizer_hand_example_and_mean():
+    s = RunningStandardizer(2, warmup=1)
+    assert s([0.0, 10.0]) == 0.0  # warm-up sample: collected, not emitted
+    z = s.update([2.0, 10.0])  # sub-task 0: mean 1, std 1 -> z 1; sub-task 1 constant -> 0 / floor = 0
+    np.testing.assert_allclose(z, [1.0, 0.0])
+    assert s([2.0, 10.0]) == pytest.approx(np.mean([(2 - 4 / 3) / np.std([0, 2, 2]), 0.0]))
+
+
+def test_a_sparse_outlier_is_bounded_by_sqrt_n_minus_1():
+    s = RunningStandardizer(1, warmup=0)
+    for _ in range(99):
+        s.update([0.0])
+    assert s.update([3.0])[0] == pytest.approx(np.sqrt(99))
+
+
+def test_running_standardizer_state_round_trip():
+    a = RunningStandardizer(2)
+    for r in ([1.0, 2.0], [3.0, -1.0]):
+        a.update(r)
+    b = RunningStandardizer(2)
+    b.load_state_dict(a.state_dict())
+    np.testing.assert_array_equal(b.m2, a.m2)
+    assert int(b.count) == 2
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "message"),
+    [
+        (lambda: RunningStandardizer(0), ValueError, "n_subtasks must be >= 1"),
+        (lambda: RunningStandardizer(2, warmup=-1), ValueError, "warmup must be >= 0"),
+        (lambda: RunningStandardizer(2, sigma_floor=0.0), ValueError, "sigma_floor must be > 0"),
+        (lambda: RunningStandardizer(2).update([1.0]), ValueError, "2 entries"),
+        (lambda: RunningStandardizer(1).update([np.nan]), ValueError, "finite"),
+        (lambda: standardize_across_subtasks([]), ValueError, "empty"),
+    ],
+)
+def test_bad_input(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
