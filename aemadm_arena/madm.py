@@ -58,7 +58,7 @@ _REPAIRED_VISIBILITY_TOL = 1e-9
 def owa(values: ArrayLike, weights: ArrayLike) -> float:
     """Ordered weighted average (Eq 6): ``sum_i w_i b_(i)`` with ``b`` sorted from large to small.
 
-    >>> owa([1.0, 3.0, 2.0], [0.5, 0.3, 0.2])
+    >>> round(owa([1.0, 3.0, 2.0], [0.5, 0.3, 0.2]), 12)
     2.3
     """
     b = as_float_array(values, "values", ndim=1)

@@ -1,3 +1,4 @@
+import itertools
 import math
 
 import numpy as np
@@ -22,7 +23,9 @@ ALL = sorted(STRATEGIES)
 
 def draws(strategy, values, n=4000, seed=0, mask=None, state=0):
     rng = np.random.default_rng(seed)
-    return np.bincount([strategy.select(state, np.asarray(values, float), rng, mask) for _ in range(n)], minlength=len(values))
+    return np.bincount(
+        [strategy.select(state, np.asarray(values, float), rng, mask) for _ in range(n)], minlength=len(values)
+    )
 
 
 def test_greedy_ties_are_broken_at_random():
@@ -102,14 +105,16 @@ def test_annealing_repaired_schedule_decays_to_t_min():
         s.observe(0, 0, 0.0, 0.0)
         temps.append(float(s.temperature))
     assert temps[:2] == pytest.approx([0.091, 0.0829])
-    assert all(a > b for a, b in zip(temps, temps[1:], strict=False) if a - 0.01 > 1e-12)
+    assert all(a > b for a, b in itertools.pairwise(temps) if a - 0.01 > 1e-12)
     assert temps[-1] == pytest.approx(0.01)
 
 
 def test_normalized_entropy_hand_values():
     assert normalized_entropy([1, 1]) == pytest.approx(1.0)
     assert normalized_entropy([3, 0]) == 0.0
-    assert normalized_entropy([2, 1]) == pytest.approx(-(2 / 3 * math.log(2 / 3) + 1 / 3 * math.log(1 / 3)) / math.log(2))
+    assert normalized_entropy([2, 1]) == pytest.approx(
+        -(2 / 3 * math.log(2 / 3) + 1 / 3 * math.log(1 / 3)) / math.log(2)
+    )
     assert normalized_entropy([0, 0, 0]) == 0.0
     assert normalized_entropy([5]) == 1.0
 
@@ -178,7 +183,7 @@ def test_bad_parameters_are_rejected(name, params, message):
 
 
 def test_unknown_parameter_names_the_strategy():
-    with pytest.raises(TypeError, match="strategy 'softmax'.*epsilon"):
+    with pytest.raises(TypeError, match=r"strategy 'softmax'.*epsilon"):
         make_strategy("softmax", 2, 2, epsilon=0.1)
 
 

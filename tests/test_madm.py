@@ -5,7 +5,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aemadm_arena.madm import natural_visibility, normalize_decision_matrix, owa, support, vowa, vowa_scores, vowa_weights
+from aemadm_arena.madm import (
+    natural_visibility,
+    normalize_decision_matrix,
+    owa,
+    support,
+    vowa,
+    vowa_scores,
+    vowa_weights,
+)
 
 finite = st.floats(min_value=-1e3, max_value=1e3, allow_nan=False, allow_infinity=False)
 sequences = st.lists(finite, min_size=1, max_size=7)
@@ -150,7 +158,9 @@ def test_scores_are_vowa_of_each_column():
     q = rng.normal(size=(4, 5))
     columns = normalize_decision_matrix(q).T
     np.testing.assert_allclose(vowa_scores(q), [vowa(c) for c in columns])
-    np.testing.assert_allclose(vowa_scores(q, normalize="none", variant="paper"), [vowa(c, variant="paper") for c in q.T])
+    np.testing.assert_allclose(
+        vowa_scores(q, normalize="none", variant="paper"), [vowa(c, variant="paper") for c in q.T]
+    )
 
 
 def test_batched_scores_match_state_by_state():

@@ -107,7 +107,7 @@ def test_missing_metadata_wrong_kind_and_bad_path(tmp_path):
         load_checkpoint(path, kind="agent")
     with pytest.raises(FileNotFoundError, match="does not exist"):
         load_checkpoint(tmp_path / "missing.npz")
-    with pytest.raises(ValueError, match="must end in .npz"):
+    with pytest.raises(ValueError, match=r"must end in \.npz"):
         save_checkpoint(tmp_path / "ck.pkl", {"q": np.zeros(1)}, {})
     with pytest.raises(ValueError, match="not allowed"):
         save_checkpoint(path, {"__metadata__": np.zeros(1)}, {})

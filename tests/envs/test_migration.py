@@ -46,7 +46,7 @@ def test_whole_episodes_are_deterministic():
         obs, _ = env.reset(seed=seed)
         trace = [obs]
         for _ in range(50):
-            obs, r, term, trunc, _ = env.step(env.action_space.sample())
+            obs, r, term, _trunc, _ = env.step(env.action_space.sample())
             trace.append((obs, r, term))
             if term:
                 trace.append(env.reset()[0])
@@ -72,7 +72,7 @@ def test_ansi_render_draws_the_tree_and_the_path():
 def test_step_after_termination_and_bad_actions():
     env = MigrationEnv(2)
     env.reset()
-    with pytest.raises(ValueError, match="action must be 0 .left. or 1 .right."):
+    with pytest.raises(ValueError, match=r"action must be 0 \(left\) or 1 \(right\)"):
         env.step(2)
     env.step(1)
     with pytest.raises(RuntimeError, match="call reset"):
