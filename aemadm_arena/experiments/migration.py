@@ -99,6 +99,11 @@ def optimum(layers: int) -> float:
     return GOAL_REWARD * TABLE1["gamma"] ** depth_after
 
 
+def sampled_steps(budget: int, points: int) -> np.ndarray:
+    """The env steps (1-based) at which curves are kept: log-spaced, so early learning is visible."""
+    return np.unique(np.geomspace(1, budget, points).astype(np.int64))
+
+
 def run_one(job: tuple[int, int, int], config: MigrationConfig) -> dict[str, Any]:
     """Train one method on one tree with one seed; return its convergence point and a sampled curve."""
     layers, method_index, seed_index = job
@@ -132,7 +137,7 @@ def run_one(job: tuple[int, int, int], config: MigrationConfig) -> dict[str, Any
     outside = np.flatnonzero(np.abs(trace - target) > config.tolerance * target)
     last_out = -1 if outside.size == 0 else int(outside[-1])
     converged = last_out + 1 < budget
-    sample = np.linspace(0, budget - 1, config.curve_points).astype(int)
+    sample = sampled_steps(budget, config.curve_points) - 1
     return {
         "steps": last_out + 2 if converged else float("inf"),
         "episodes": int(episode_of_step[last_out + 1]) if converged else float("inf"),
@@ -192,7 +197,7 @@ def run(config: MigrationConfig | None = None) -> MigrationResult:
 
 
 def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
-    """One PNG per tree: the median tracked value over env steps, with the interquartile band."""
+    """One PNG per tree: the median tracked value (IQR band) and the share of runs converged, over env steps."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -202,26 +207,37 @@ def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
     for layers, by_label in result.curves.items():
         name, _, _ = TRACKED[layers]
         budget = result.config.budgets[layers]
-        x = np.linspace(1, budget, result.config.curve_points)
-        fig, ax = plt.subplots(figsize=(8, 4.5))
+        x = sampled_steps(budget, result.config.curve_points)
+        fig, (ax, ax_done) = plt.subplots(1, 2, figsize=(13, 4.8), width_ratios=(3, 2))
         for label, curves in by_label.items():
             q25, q50, q75 = np.percentile(curves, [25, 50, 75], axis=0)
             (line,) = ax.plot(x, q50, label=label, lw=1.4)
             ax.fill_between(x, q25, q75, color=line.get_color(), alpha=0.12)
+            done = np.sort(np.asarray(result.steps[layers][label]))
+            ax_done.step(
+                np.r_[1, done[np.isfinite(done)], budget],
+                np.r_[0, np.arange(1, np.isfinite(done).sum() + 1), np.isfinite(done).sum()] / done.size,
+                where="post",
+                color=line.get_color(),
+                lw=1.4,
+            )
         target = optimum(layers)
         ax.axhline(target, color="k", ls=":", lw=1)
         ax.axhspan(
             target * (1 - result.config.tolerance), target * (1 + result.config.tolerance), color="k", alpha=0.05
         )
-        ax.set(
+        ax.set(xscale="log", xlabel="env steps", ylabel=name, title=f"{name}, {layers} layers: median and IQR")
+        ax_done.set(
+            xscale="log",
             xlabel="env steps",
-            ylabel=name,
-            title=f"{name} on the {layers}-layer migration network (median and IQR over {result.config.seeds} seeds)",
+            ylabel="share of runs converged",
+            ylim=(0, 1.02),
+            title=f"converged within {result.config.tolerance:.0%} ({result.config.seeds} seeds)",
         )
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="upper left")
         fig.tight_layout()
         path = out_dir / f"migration_{layers}_layers_{name.lower()}.png"
-        fig.savefig(path, dpi=110)
+        fig.savefig(path, dpi=100)
         plt.close(fig)
         paths.append(path)
     return paths

@@ -85,9 +85,9 @@ def test_step_after_termination_and_bad_actions():
         ({"layers": 1}, ValueError, "layers must be >= 2"),
         ({"layers": 31}, ValueError, r"layers must be an int in \[2, 30\]"),
         ({"layers": 4.0}, TypeError, "layers must be an int"),
-        ({"render_mode": "human"}, ValueError, "render_mode must be one of 'ansi'"),
+        ({"render_mode": "rgb_array"}, ValueError, "render_mode must be one of 'ansi'"),
     ],
 )
 def test_bad_arguments(kwargs, error, message):
     with pytest.raises(error, match=message):
-        gym.make("aemadm_arena/Migration-v0", **kwargs)
+        MigrationEnv(**kwargs)
