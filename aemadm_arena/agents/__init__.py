@@ -12,6 +12,11 @@ softmax              :class:`TabularAgent`, Boltzmann at a fixed temperature
 softmax-sa           :class:`TabularAgent`, Boltzmann with simulated annealing (Eq 4-5)
 vdbe                 :class:`TabularAgent`, value-difference based exploration (Tokic 2010)
 ucb                  :class:`TabularAgent`, UCB1
+sitting-duck         scripted tank bot (:mod:`aemadm_arena.agents.scripted`), never moves
+spinner              scripted tank bot, drives in circles
+walls                scripted tank bot, drives along the walls
+tracker              scripted tank bot, follows the nearest enemy at 100-150 px
+rammer               scripted tank bot, rams the nearest enemy
 ==================== ============================================================================
 """
 
@@ -24,11 +29,12 @@ from typing import Any
 
 from gymnasium import spaces
 
-from aemadm_arena.agents.base import Agent, TabularBase
+from aemadm_arena.agents.base import Agent, TabularBase, restore_agent
+from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
 from aemadm_arena.qtable import load_checkpoint
 
-__all__ = ["Agent", "MADMAgent", "TabularAgent", "load", "make", "names", "register"]
+__all__ = ["Agent", "MADMAgent", "ScriptedBot", "TabularAgent", "load", "make", "names", "register"]
 
 Factory = Callable[..., Agent]
 _REGISTRY: dict[str, Factory] = {}
@@ -74,7 +80,7 @@ def load(path: str | os.PathLike[str]) -> Agent:
     name = metadata.get("agent")
     if name not in _REGISTRY:
         raise _unknown(name)
-    return TabularBase.from_checkpoint(path, make)
+    return restore_agent(path, make)
 
 
 def _preset(cls: type[TabularBase], strategy: str, **defaults: Any) -> Factory:
@@ -91,3 +97,5 @@ register("ae", _preset(TabularAgent, "ae"))
 register("madm", _preset(MADMAgent, "epsilon-greedy"))
 for _strategy in ("epsilon-greedy", "epsilon-decreasing", "softmax", "softmax-sa", "vdbe", "ucb"):
     register(_strategy, _preset(TabularAgent, _strategy))
+for _bot, _cls in BOTS.items():
+    register(_bot, _cls)

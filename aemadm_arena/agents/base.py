@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import Any, ClassVar, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from gymnasium import spaces
@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from aemadm_arena._validate import generator, in_range, real
 from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
 
-__all__ = ["Agent", "TabularBase"]
+__all__ = ["Agent", "TabularBase", "restore_agent", "save_agent", "space_from_json", "space_to_json"]
 
 
 @runtime_checkable
@@ -41,6 +41,38 @@ class Agent(Protocol):
     def save(self, path: str | os.PathLike[str]) -> None: ...
 
 
+def space_to_json(space: spaces.Space[Any]) -> dict[str, Any]:
+    """A JSON description of a Discrete, Box or Dict space (checkpoints never pickle spaces)."""
+    if isinstance(space, spaces.Discrete):
+        return {"type": "Discrete", "n": int(space.n), "start": int(space.start)}
+    if isinstance(space, spaces.Box):
+        return {
+            "type": "Box",
+            "shape": list(space.shape),
+            "dtype": np.dtype(space.dtype).str,
+            "low": [float(x) for x in space.low.ravel()],
+            "high": [float(x) for x in space.high.ravel()],
+        }
+    if isinstance(space, spaces.Dict):
+        return {"type": "Dict", "spaces": {k: space_to_json(v) for k, v in space.spaces.items()}}
+    raise TypeError(f"cannot describe {space!r}; Discrete, Box and Dict spaces are supported")
+
+
+def space_from_json(data: dict[str, Any]) -> spaces.Space[Any]:
+    """The space :func:`space_to_json` described."""
+    kind = data.get("type")
+    if kind == "Discrete":
+        return spaces.Discrete(data["n"], start=data["start"])
+    if kind == "Box":
+        shape = tuple(data["shape"])
+        low = np.array(data["low"], dtype=np.float64).reshape(shape)
+        high = np.array(data["high"], dtype=np.float64).reshape(shape)
+        return spaces.Box(low, high, shape, np.dtype(data["dtype"]))
+    if kind == "Dict":
+        return spaces.Dict({k: space_from_json(v) for k, v in data["spaces"].items()})
+    raise ValueError(f"unknown space type {kind!r}")
+
+
 def _discrete(space: Any, name: str) -> spaces.Discrete:
     if not isinstance(space, spaces.Discrete):
         raise TypeError(f"tabular agents need a gymnasium.spaces.Discrete {name}; got {space!r}")
@@ -55,7 +87,6 @@ class TabularBase:
     """
 
     name: str
-    kind: ClassVar[str] = "agent"
 
     def __init__(
         self,
@@ -119,30 +150,37 @@ class TabularBase:
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the full learnable state and the Generator's state to ``path`` (``.npz``)."""
-        metadata = {
-            "kind": self.kind,
-            "agent": self.name,
-            "params": self._params(),
-            "seed": self.seed,
-            "observation_space": {"n": self.n_states, "start": int(self.observation_space.start)},
-            "action_space": {"n": self.n_actions, "start": int(self.action_space.start)},
-            "rng_state": self.rng.bit_generator.state,
-        }
-        save_checkpoint(path, self._arrays(), metadata)
+        save_agent(path, self, self._params(), self._arrays())
 
-    @classmethod
-    def from_checkpoint(cls, path: str | os.PathLike[str], factory: Any) -> TabularBase:
-        """Rebuild an agent with ``factory(name, obs_space, act_space, seed=..., **params)`` and restore it."""
-        arrays, meta = load_checkpoint(path, kind=cls.kind)
-        try:
-            obs_space = spaces.Discrete(meta["observation_space"]["n"], start=meta["observation_space"]["start"])
-            act_space = spaces.Discrete(meta["action_space"]["n"], start=meta["action_space"]["start"])
-            agent = factory(meta["agent"], obs_space, act_space, seed=meta["seed"], **meta["params"])
-            agent._restore(arrays)
-            agent.rng.bit_generator.state = meta["rng_state"]
-        except (KeyError, TypeError, ValueError) as exc:
-            raise CheckpointError(f"{path}: does not describe a valid {meta.get('agent')!r} agent ({exc})") from None
-        return agent
+
+def save_agent(
+    path: str | os.PathLike[str], agent: Any, params: dict[str, Any], arrays: dict[str, NDArray[Any]]
+) -> None:
+    """The checkpoint of any registry agent: name, parameters, seed, spaces, Generator state and arrays."""
+    metadata = {
+        "kind": "agent",
+        "agent": agent.name,
+        "params": params,
+        "seed": agent.seed,
+        "observation_space": space_to_json(agent.observation_space),
+        "action_space": space_to_json(agent.action_space),
+        "rng_state": agent.rng.bit_generator.state,
+    }
+    save_checkpoint(path, arrays, metadata)
+
+
+def restore_agent(path: str | os.PathLike[str], factory: Any) -> Any:
+    """Rebuild an agent with ``factory(name, obs_space, act_space, seed=..., **params)`` and restore its state."""
+    arrays, meta = load_checkpoint(path, kind="agent")
+    try:
+        obs_space = space_from_json(meta["observation_space"])
+        act_space = space_from_json(meta["action_space"])
+        agent = factory(meta["agent"], obs_space, act_space, seed=meta["seed"], **meta["params"])
+        agent._restore(arrays)
+        agent.rng.bit_generator.state = meta["rng_state"]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise CheckpointError(f"{path}: does not describe a valid {meta.get('agent')!r} agent ({exc})") from None
+    return agent
 
 
 def restore_array(arrays: dict[str, NDArray[Any]], key: str, like: NDArray[Any]) -> NDArray[Any]:

@@ -1,0 +1,438 @@
+"""The tank arena as a PettingZoo ``ParallelEnv``; its docs page is :mod:`aemadm_arena.envs.tank_arena_v0`."""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from pettingzoo import ParallelEnv
+
+from aemadm_arena import arena_spec as spec
+from aemadm_arena._validate import choice, integer
+from aemadm_arena.envs.tank_arena.rules import RULES, Rules, normal_relative_angle
+from aemadm_arena.envs.tank_arena.world import Robot, TickEvents, World
+
+__all__ = ["FORMATIONS", "TankArenaEnv"]
+
+FORMATIONS = ("line", "column", "wedge", "box", "random")
+OBS_TYPES = ("paper", "vector")
+ACTION_TYPES = ("paper", "full")
+TEAMS = ("blue", "red")
+MOVE_DISTANCE = 100.0  # px a forward/backward macro asks for (Robocode's setAhead(100))
+TURN_ANGLE = math.radians(30.0)  # a turn macro asks for 30 degrees (Robocode's setTurnRight(30))
+FORMATION_SPACING = 60.0
+SUBTASK_REWARDS = {"hit": 3.0, "hit_by": -3.0, "collision": -2.0}
+
+
+def gunner_power(distance: float) -> float:
+    """The scripted gunner's fire power by distance: 3 under 200 px, 2 under 400 px, else 1."""
+    return 3.0 if distance < 200 else 2.0 if distance < 400 else 1.0
+
+
+class TankArenaEnv(ParallelEnv):
+    """Robocode-rules tank battle; see :mod:`aemadm_arena.envs.tank_arena_v0` for the full docs."""
+
+    metadata: ClassVar[dict[str, Any]] = {
+        "name": "tank_arena_v0",
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 30,
+        "is_parallelizable": True,
+    }
+
+    def __init__(
+        self,
+        team_sizes: Sequence[int] = (1, 1),
+        formation: str = "line",
+        obs_type: str = "paper",
+        action_type: str = "paper",
+        friendly_fire: bool = False,
+        max_cycles: int = 2000,
+        action_ticks: int = 1,
+        rules: Rules = RULES,
+        render_mode: str | None = None,
+    ) -> None:
+        self.team_sizes = self._check_team_sizes(team_sizes)
+        self.formation = choice(formation, "formation", FORMATIONS)
+        self.obs_type = choice(obs_type, "obs_type", OBS_TYPES)
+        self.action_type = choice(action_type, "action_type", ACTION_TYPES)
+        if not isinstance(friendly_fire, bool):
+            raise TypeError(f"friendly_fire must be a bool; got {type(friendly_fire).__name__}")
+        self.friendly_fire = friendly_fire
+        self.max_cycles = integer(max_cycles, "max_cycles", minimum=1)
+        self.action_ticks = integer(action_ticks, "action_ticks", minimum=1)
+        if not isinstance(rules, Rules):
+            raise TypeError(f"rules must be a Rules instance; got {type(rules).__name__}")
+        self.rules = rules
+        if render_mode is not None:
+            choice(render_mode, "render_mode", self.metadata["render_modes"])
+        self.render_mode = render_mode
+        self.possible_agents = [f"{team}_{i}" for team, n in zip(TEAMS, self.team_sizes, strict=True) for i in range(n)]
+        self.agents: list[str] = []
+        self._index = {name: i for i, name in enumerate(self.possible_agents)}
+        self._team_of = [TEAMS.index(name.split("_")[0]) for name in self.possible_agents]
+        self._enemies = [[j for j, t in enumerate(self._team_of) if t != team] for team in self._team_of]
+        self.state_space = spaces.Box(-np.inf, np.inf, (10 * len(self.possible_agents),), np.float32)
+        self.np_random, _ = seeding.np_random(None)
+        self.world: World | None = None
+        self.cycles = 0
+        self._renderer: Any = None
+
+    @staticmethod
+    def _check_team_sizes(team_sizes: Sequence[int]) -> tuple[int, int]:
+        if isinstance(team_sizes, (str, bytes)) or not isinstance(team_sizes, Sequence) or len(team_sizes) != 2:
+            raise ValueError(f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {team_sizes!r}")
+        blue, red = (integer(n, "team_sizes entries", minimum=1) for n in team_sizes)
+        if blue > 8 or red > 8:
+            raise ValueError(f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {tuple(team_sizes)}")
+        return blue, red
+
+    # -- spaces ---------------------------------------------------------------------------------
+    @functools.cache  # noqa: B019 - PettingZoo's idiom; one entry per agent name
+    def observation_space(self, agent: str) -> spaces.Space[Any]:
+        self._check_agent(agent)
+        if self.obs_type == "paper":
+            base: spaces.Space[Any] = spaces.Discrete(spec.N_PAPER_STATES)
+        else:
+            n_enemies = len(self._enemies[self._index[agent]])
+            size = spec.vector_size(n_enemies)
+            low = np.full(size, -1.0, dtype=np.float32)
+            high = np.ones(size, dtype=np.float32)
+            low[spec.OWN_FIELDS.index("energy")] = 0.0
+            high[spec.OWN_FIELDS.index("energy")] = np.inf
+            for k in range(n_enemies):
+                offset = len(spec.OWN_FIELDS) + k * len(spec.ENEMY_FIELDS)
+                for name in ("distance", "energy", "alive"):
+                    low[offset + spec.ENEMY_FIELDS.index(name)] = 0.0
+                high[offset + spec.ENEMY_FIELDS.index("energy")] = np.inf
+            base = spaces.Box(low, high, dtype=np.float32)
+        if self.action_type == "paper":
+            return base
+        return spaces.Dict({"observation": base, "action_mask": spaces.Box(0, 1, (spec.N_FULL_ACTIONS,), np.int8)})
+
+    @functools.cache  # noqa: B019
+    def action_space(self, agent: str) -> spaces.Space[Any]:
+        self._check_agent(agent)
+        return spaces.Discrete(len(spec.PaperAction) if self.action_type == "paper" else spec.N_FULL_ACTIONS)
+
+    def _check_agent(self, agent: str) -> None:
+        if agent not in self._index:
+            raise ValueError(f"unknown agent {agent!r}; the agents are {', '.join(self.possible_agents)}")
+
+    # -- reset ----------------------------------------------------------------------------------
+    def reset(self, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[dict, dict]:
+        if seed is not None:
+            self.np_random, _ = seeding.np_random(seed)
+        poses = self._start_poses()
+        self.world = World(self.rules, self._team_of, poses, self.np_random, friendly_fire=self.friendly_fire)
+        self.agents = list(self.possible_agents)
+        self.cycles = 0
+        observations = {a: self._observe(self._index[a]) for a in self.agents}
+        infos = {a: self._info(self._index[a], _empty_components(), TickEvents()) for a in self.agents}
+        if self.render_mode == "human":
+            self.render()
+        return observations, infos
+
+    def _start_poses(self) -> list[tuple[float, float, float]]:
+        """Blue on the left third, red on the right third, each team in ``formation`` around a seeded centre."""
+        rng, rules = self.np_random, self.rules
+        margin = rules.robot_size * 2
+        poses: list[tuple[float, float, float]] = []
+        for team, size in enumerate(self.team_sizes):
+            offsets = _formation_offsets(self.formation, size, rng)
+            span_x = max(abs(dx) for dx, _ in offsets)
+            span_y = max(abs(dy) for _, dy in offsets)
+            third = rules.arena_width / 3
+            lo_x = (margin if team == 0 else 2 * third) + span_x
+            hi_x = (third if team == 0 else rules.arena_width - margin) - span_x
+            cx = rng.uniform(lo_x, max(lo_x, hi_x))
+            cy = rng.uniform(margin + span_y, rules.arena_height - margin - span_y)
+            facing = math.pi / 2 if team == 0 else 3 * math.pi / 2
+            mirror = 1.0 if team == 0 else -1.0
+            for dx, dy in offsets:
+                heading = rng.uniform(0, 2 * math.pi) if self.formation == "random" else facing
+                poses.append((cx + mirror * dx, cy + dy, heading))
+        return poses
+
+    # -- step -----------------------------------------------------------------------------------
+    def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+        if self.world is None:
+            raise RuntimeError("step() called before reset()")
+        world = self.world
+        self._apply_actions(actions)
+        components = {a: _empty_components() for a in self.agents}
+        scores_before = {a: world.robots[self._index[a]].stats.total for a in self.agents}
+        events = TickEvents()
+        for _ in range(self.action_ticks):
+            if self.action_type == "paper":
+                self._run_gunners()
+            tick = world.tick()
+            self._merge(events, tick)
+            if world.over:
+                break
+        self.cycles += 1
+        self._count_components(events, components)
+        observations, rewards, terminations, truncations, infos = {}, {}, {}, {}, {}
+        truncated = self.cycles >= self.max_cycles and not world.over
+        for agent in self.agents:
+            i = self._index[agent]
+            robot = world.robots[i]
+            observations[agent] = self._observe(i)
+            rewards[agent] = robot.stats.total - scores_before[agent]
+            terminations[agent] = world.over or not robot.alive
+            truncations[agent] = truncated
+            infos[agent] = self._info(i, components[agent], events)
+        self.agents = [a for a in self.agents if not (terminations[a] or truncations[a])]
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def _apply_actions(self, actions: dict[str, Any]) -> None:
+        if not isinstance(actions, dict):
+            raise TypeError(f"actions must be a dict agent -> action; got {type(actions).__name__}")
+        for agent in actions:
+            if agent not in self._index:
+                raise ValueError(
+                    f"action for unknown agent {agent!r}; the agents are {', '.join(self.possible_agents)}"
+                )
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"missing actions for live agents {missing}; every agent in env.agents must act")
+        assert self.world is not None
+        for (
+            agent
+        ) in self.agents:  # actions of agents already done are ignored, as PettingZoo's AEC conversion sends None
+            robot = self.world.robots[self._index[agent]]
+            action = self._check_action(agent, actions[agent], robot)
+            if not robot.disabled:
+                self._command(robot, action)
+
+    def _check_action(self, agent: str, action: Any, robot: Robot) -> int:
+        if isinstance(action, np.ndarray) and action.shape == ():
+            action = action.item()
+        space = self.action_space(agent)
+        if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or not 0 <= action < space.n:
+            raise ValueError(f"action for {agent!r} must be an int in [0, {space.n}); got {action!r}")
+        if self.action_type == "full" and not self._mask(robot)[int(action)]:
+            raise ValueError(f"action {int(action)} for {agent!r} is masked out (the gun is hot or energy is 0)")
+        return int(action)
+
+    def _command(self, robot: Robot, action: int) -> None:
+        if self.action_type == "paper":
+            body = spec.BodyAction(action + 1)
+        else:
+            body, gun, fire = spec.decode_full_action(action)
+            rate = self.rules.gun_turn_rate
+            robot.gun_turn_remaining = {spec.GunAction.HOLD: 0.0, spec.GunAction.TURN_CW: rate}.get(gun, -rate)
+            robot.fire_request = spec.FIRE_POWERS[fire]
+        if body == spec.BodyAction.FORWARD:
+            robot.distance_remaining, robot.turn_remaining = MOVE_DISTANCE, 0.0
+        elif body == spec.BodyAction.BACKWARD:
+            robot.distance_remaining, robot.turn_remaining = -MOVE_DISTANCE, 0.0
+        elif body == spec.BodyAction.TURN_CW:
+            robot.distance_remaining, robot.turn_remaining = 0.0, TURN_ANGLE
+        elif body == spec.BodyAction.TURN_CCW:
+            robot.distance_remaining, robot.turn_remaining = 0.0, -TURN_ANGLE
+
+    def _run_gunners(self) -> None:
+        """The shared scripted gunner: turn towards the nearest live enemy, fire when cool and on target."""
+        assert self.world is not None
+        robots = self.world.robots
+        for robot in robots:
+            if not robot.alive or robot.disabled:
+                continue
+            target = self._nearest_enemy(robot.index, live_only=True)
+            if target is None:
+                robot.gun_turn_remaining = 0.0
+                continue
+            dx, dy = target.x - robot.x, target.y - robot.y
+            distance = math.hypot(dx, dy)
+            error = normal_relative_angle(math.atan2(dx, dy) - robot.gun_heading)
+            robot.gun_turn_remaining = error - self.world.body_turn_this_tick(robot)  # the body carries the gun
+            if robot.gun_heat == 0.0 and abs(error) <= math.atan2(self.rules.half_size, max(distance, 1.0)):
+                robot.fire_request = gunner_power(distance)
+
+    def _nearest_enemy(self, index: int, *, live_only: bool) -> Robot | None:
+        assert self.world is not None
+        robots, me = self.world.robots, self.world.robots[index]
+        best, best_d2 = None, math.inf
+        for j in self._enemies[index]:
+            other = robots[j]
+            if live_only and not other.alive:
+                continue
+            d2 = (other.x - me.x) ** 2 + (other.y - me.y) ** 2
+            if d2 < best_d2:
+                best, best_d2 = other, d2
+        return best
+
+    @staticmethod
+    def _merge(total: TickEvents, tick: TickEvents) -> None:
+        total.fired += tick.fired
+        total.hits += tick.hits
+        total.rams += tick.rams
+        total.walls += tick.walls
+        total.deaths += tick.deaths
+        total.bullet_collisions += tick.bullet_collisions
+
+    def _count_components(self, events: TickEvents, components: dict[str, dict[str, float]]) -> None:
+        """The paper's sub-task rewards (Eq 27 and the two after it), summed over the step's ticks."""
+        names, team = self.possible_agents, self._team_of
+        for shooter, victim, _ in events.hits:
+            if team[shooter] == team[victim]:
+                continue
+            if names[shooter] in components:
+                components[names[shooter]]["attack"] += SUBTASK_REWARDS["hit"]
+            if names[victim] in components:
+                components[names[victim]]["attack"] += SUBTASK_REWARDS["hit_by"]
+                components[names[victim]]["evade"] += SUBTASK_REWARDS["hit_by"]
+        for a, b in events.rams:
+            if team[a] == team[b]:
+                continue
+            for k in (a, b):
+                if names[k] in components:
+                    components[names[k]]["avoid_collision"] += SUBTASK_REWARDS["collision"]
+
+    # -- observations and infos -----------------------------------------------------------------
+    def _observe(self, index: int) -> Any:
+        base = self._observe_paper(index) if self.obs_type == "paper" else self._observe_vector(index)
+        if self.action_type == "paper":
+            return base
+        assert self.world is not None
+        return {"observation": base, "action_mask": self._mask(self.world.robots[index]).astype(np.int8)}
+
+    def _observe_paper(self, index: int) -> np.int64:
+        assert self.world is not None
+        me = self.world.robots[index]
+        target = self._nearest_enemy(index, live_only=True) or self._nearest_enemy(index, live_only=False)
+        assert target is not None
+        dx, dy = target.x - me.x, target.y - me.y
+        bearing = math.atan2(dx, dy) - me.heading
+        return np.int64(spec.encode_paper_observation(me.heading, bearing, math.hypot(dx, dy)))
+
+    def _observe_vector(self, index: int) -> np.ndarray:
+        assert self.world is not None
+        rules, robots = self.rules, self.world.robots
+        me = robots[index]
+        gun = me.gun_heading - me.heading
+        values = [
+            2 * me.x / rules.arena_width - 1,
+            2 * me.y / rules.arena_height - 1,
+            math.sin(me.heading),
+            math.cos(me.heading),
+            me.velocity / rules.max_velocity,
+            me.energy / rules.initial_energy,
+            me.gun_heat / rules.initial_gun_heat,
+            math.sin(gun),
+            math.cos(gun),
+        ]
+        for j in self._enemies[index]:
+            other = robots[j]
+            if not other.alive:
+                values += [0.0] * len(spec.ENEMY_FIELDS)
+                continue
+            dx, dy = other.x - me.x, other.y - me.y
+            bearing = math.atan2(dx, dy) - me.heading
+            relative = other.heading - me.heading
+            values += [
+                math.sin(bearing),
+                math.cos(bearing),
+                min(1.0, math.hypot(dx, dy) / spec.MAX_DISTANCE),
+                math.sin(relative),
+                math.cos(relative),
+                other.velocity / rules.max_velocity,
+                other.energy / rules.initial_energy,
+                1.0,
+            ]
+        return np.array(values, dtype=np.float32)
+
+    def _mask(self, robot: Robot) -> np.ndarray:
+        mask = np.ones(spec.N_FULL_ACTIONS, dtype=bool)
+        if robot.gun_heat > 0 or robot.energy == 0 or not robot.alive:
+            mask.reshape(-1, len(spec.FIRE_POWERS))[:, 1:] = False
+        return mask
+
+    def _info(self, index: int, components: dict[str, float], events: TickEvents) -> dict[str, Any]:
+        assert self.world is not None
+        robot, names = self.world.robots[index], self.possible_agents
+        return {
+            "reward_components": components,
+            "energy": robot.energy,
+            "score": robot.stats.total,
+            "alive": robot.alive,
+            "disabled": robot.disabled,
+            "events": {
+                "hits": [names[v] for s, v, _ in events.hits if s == index],
+                "hit_by": [names[s] for s, v, _ in events.hits if v == index],
+                "rams": [names[o] for a, o in events.rams if a == index],
+                "rammed_by": [names[a] for a, o in events.rams if o == index],
+                "deaths": [names[d] for d in events.deaths],
+            },
+        }
+
+    def state(self) -> np.ndarray:
+        """Every robot's pose, motion, energy, gun and life, for centralized critics (``state_space``)."""
+        if self.world is None:
+            raise RuntimeError("state() called before reset()")
+        rules, out = self.rules, []
+        for r in self.world.robots:
+            out += [
+                2 * r.x / rules.arena_width - 1,
+                2 * r.y / rules.arena_height - 1,
+                math.sin(r.heading),
+                math.cos(r.heading),
+                r.velocity / rules.max_velocity,
+                r.energy / rules.initial_energy,
+                r.gun_heat / rules.initial_gun_heat,
+                math.sin(r.gun_heading),
+                math.cos(r.gun_heading),
+                float(r.alive),
+            ]
+        return np.array(out, dtype=np.float32)
+
+    # -- rendering ------------------------------------------------------------------------------
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            return None
+        if self.world is None:
+            raise RuntimeError("render() called before reset()")
+        if self._renderer is None:
+            from aemadm_arena.envs.tank_arena.render import Renderer
+
+            self._renderer = Renderer(self.rules, self.render_mode, self.metadata["render_fps"])
+        return self._renderer.draw(self.world, self.possible_agents, self.cycles)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+def _empty_components() -> dict[str, float]:
+    return {"attack": 0.0, "evade": 0.0, "avoid_collision": 0.0}
+
+
+def _formation_offsets(formation: str, size: int, rng: np.random.Generator) -> list[tuple[float, float]]:
+    """Offsets (dx towards the enemy, dy) of a team's robots from its centre."""
+    s = FORMATION_SPACING
+    if formation == "line":  # side by side, facing the enemy
+        return [(0.0, (k - (size - 1) / 2) * s) for k in range(size)]
+    if formation == "column":  # one behind the other
+        return [(-(k - (size - 1) / 2) * s, 0.0) for k in range(size)]
+    if formation == "wedge":  # a V with its point towards the enemy
+        return [
+            (-((k + 1) // 2) * s * 0.8 + (size // 2) * s * 0.4, ((k + 1) // 2) * s * (1 if k % 2 else -1))
+            for k in range(size)
+        ]
+    if formation == "box":  # rows of two
+        rows = math.ceil(size / 2)
+        return [((k // 2 - (rows - 1) / 2) * s, (k % 2 - 0.5) * s if size > 1 else 0.0) for k in range(size)]
+    # "random": the box's places, each shifted by up to 10 px, so that no two robots overlap
+    jitter = rng.uniform(-10.0, 10.0, size=(size, 2))
+    return [
+        (dx + float(jx), dy + float(jy))
+        for (dx, dy), (jx, jy) in zip(_formation_offsets("box", size, rng), jitter, strict=True)
+    ]

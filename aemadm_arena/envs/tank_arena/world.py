@@ -1,0 +1,432 @@
+"""The battle simulation: Robocode's turn order, kinematics and scoring on pymunk geometry.
+
+One :meth:`World.tick` is one Robocode turn (``Battle.runTurn``):
+
+1. every robot fires the shot it queued (``Robot.fire_request``) if its gun is cool and it has energy;
+2. bullets, in a random order, move, then hit a wall, a robot (a pymunk segment query along the whole
+   path, so nothing tunnels) or another bullet (segment intersection);
+3. robots, in a random order, cool their gun, turn the body (not while recovering from a ram), turn the
+   gun, accelerate or brake (Robocode's ``getNewVelocity``), move, hit walls, then hit robots (a pymunk
+   shape query): only the robot at fault (moving towards the other) is stopped and scores the ram;
+   after 450 turns of inactivity every robot is drained 0.1 energy a turn;
+4. deaths are scored (50 survival points to each living robot of another team), and when at most one
+   team has living robots the round is over and its survivors get the last-survivor bonus.
+
+Geometry uses pymunk: each robot is a kinematic body with a 36 x 36 box whose angle stays 0 (Robocode's
+box never rotates; the heading lives in :class:`Robot`), the walls are static segments. Kinematics are
+Robocode's, computed here: no forces, no momentum. As in Robocode, the gun turns with the body. One
+deviation, for determinism, documented on the env's page: a bullet hits the nearest robot along its
+path (Robocode takes the first of a random order).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pymunk
+
+from aemadm_arena.envs.tank_arena.rules import Rules, normal_absolute_angle, normal_relative_angle
+
+__all__ = ["Bullet", "Robot", "Statistics", "TickEvents", "World"]
+
+_WALL_CATEGORY = 1 << 30
+
+
+@dataclass
+class Statistics:
+    """Robocode's per-round score components (``RobotStatistics``)."""
+
+    survival: float = 0.0
+    last_survivor: float = 0.0
+    bullet_damage: float = 0.0
+    bullet_kill: float = 0.0
+    ram_damage: float = 0.0
+    ram_kill: float = 0.0
+    damage_dealt: dict[int, float] = field(default_factory=dict)  # victim index -> bullet and ram damage
+
+    @property
+    def total(self) -> float:
+        return (
+            self.survival + self.last_survivor + self.bullet_damage + self.bullet_kill + self.ram_damage + self.ram_kill
+        )
+
+
+class Robot:
+    """One tank: pose, motion, gun, energy, the commands it holds and its score."""
+
+    __slots__ = (
+        "alive",
+        "body",
+        "distance_remaining",
+        "energy",
+        "fire_request",
+        "gun_heading",
+        "gun_heat",
+        "gun_turn_remaining",
+        "heading",
+        "in_collision",
+        "index",
+        "over_driving",
+        "shape",
+        "stats",
+        "team",
+        "turn_remaining",
+        "velocity",
+        "x",
+        "y",
+    )
+
+    def __init__(self, index: int, team: int, x: float, y: float, heading: float, rules: Rules) -> None:
+        self.index, self.team = index, team
+        self.x, self.y, self.heading, self.gun_heading = x, y, heading, heading
+        self.velocity = 0.0
+        self.energy = rules.initial_energy
+        self.gun_heat = rules.initial_gun_heat
+        self.distance_remaining = 0.0
+        self.turn_remaining = 0.0
+        self.gun_turn_remaining = 0.0
+        self.fire_request = 0.0
+        self.over_driving = False
+        self.in_collision = False
+        self.alive = True
+        self.stats = Statistics()
+        self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.body.position = (x, y)
+        self.shape = pymunk.Poly.create_box(self.body, (rules.robot_size, rules.robot_size))
+        self.shape.filter = pymunk.ShapeFilter(group=index + 1, categories=1 << team)
+
+    @property
+    def disabled(self) -> bool:
+        """Alive with no energy: it cannot move, turn or fire, and the next damage kills it."""
+        return self.alive and self.energy == 0.0
+
+
+class Bullet:
+    """A bullet in flight: its last path segment is ``(last_x, last_y) -> (x, y)``."""
+
+    __slots__ = ("active", "heading", "last_x", "last_y", "owner", "power", "speed", "x", "y")
+
+    def __init__(self, owner: Robot, power: float, rules: Rules) -> None:
+        self.owner, self.power, self.heading = owner, power, owner.gun_heading
+        self.speed = rules.bullet_speed(power)
+        self.x = self.last_x = owner.x
+        self.y = self.last_y = owner.y
+        self.active = True
+
+
+@dataclass
+class TickEvents:
+    """What happened during one tick, by robot index."""
+
+    fired: list[tuple[int, float]] = field(default_factory=list)  # (shooter, power)
+    hits: list[tuple[int, int, float]] = field(default_factory=list)  # (shooter, victim, damage)
+    rams: list[tuple[int, int]] = field(default_factory=list)  # (at fault, rammed)
+    walls: list[int] = field(default_factory=list)
+    deaths: list[int] = field(default_factory=list)
+    bullet_collisions: int = 0
+
+
+def _segments_intersect(a: Bullet, b: Bullet) -> bool:
+    """Robocode's ``BulletPeer.intersect``: closed segments, parallel ones never intersect."""
+    dx21, dy21 = a.x - a.last_x, a.y - a.last_y
+    dx43, dy43 = b.x - b.last_x, b.y - b.last_y
+    dn = dy43 * dx21 - dx43 * dy21
+    if dn == 0:
+        return False
+    dx13, dy13 = a.last_x - b.last_x, a.last_y - b.last_y
+    ua = (dx43 * dy13 - dy43 * dx13) / dn
+    ub = (dx21 * dy13 - dy21 * dx13) / dn
+    return 0 <= ua <= 1 and 0 <= ub <= 1
+
+
+class World:
+    """A round in progress: robots, bullets, the pymunk space and the inactivity counter."""
+
+    def __init__(
+        self,
+        rules: Rules,
+        team_of: list[int],
+        poses: list[tuple[float, float, float]],
+        rng: np.random.Generator,
+        *,
+        friendly_fire: bool = False,
+    ) -> None:
+        self.rules, self.rng, self.friendly_fire = rules, rng, friendly_fire
+        self.space = pymunk.Space()
+        self.robots = [Robot(i, team, *pose, rules) for i, (team, pose) in enumerate(zip(team_of, poses, strict=True))]
+        self.teams = sorted(set(team_of))
+        self.team_size = {t: team_of.count(t) for t in self.teams}
+        self.bullets: list[Bullet] = []
+        self.time = 0
+        self.inactive_turns = 0
+        self.inactivity_energy = 0.0
+        self.over = False
+        self.winner: int | None = None
+        w, h = rules.arena_width, rules.arena_height
+        walls = [
+            pymunk.Segment(self.space.static_body, a, b, 0.0)
+            for a, b in (((0, 0), (w, 0)), ((w, 0), (w, h)), ((w, h), (0, h)), ((0, h), (0, 0)))
+        ]
+        for wall in walls:
+            wall.filter = pymunk.ShapeFilter(categories=_WALL_CATEGORY)
+        self.space.add(*walls)
+        for robot in self.robots:
+            self.space.add(robot.body, robot.shape)
+        all_teams = sum(1 << t for t in self.teams)
+        self._bullet_mask = {t: (all_teams if friendly_fire else all_teams & ~(1 << t)) for t in self.teams}
+
+    # -- energy and death (RobotPeer.updateEnergy / setEnergy / kill) --------------------------------
+    def _lose_energy(self, robot: Robot, amount: float, *, counts_as_activity: bool = True) -> None:
+        if counts_as_activity and amount > 0:
+            self.inactivity_energy += amount
+            while self.inactivity_energy >= self.rules.inactivity_energy:
+                self.inactivity_energy -= self.rules.inactivity_energy
+                self.inactive_turns = 0
+        robot.energy -= amount
+        if robot.energy < self.rules.disabled_energy:
+            robot.energy = 0.0
+            robot.distance_remaining = robot.turn_remaining = 0.0
+
+    def _kill(self, robot: Robot, events: TickEvents) -> None:
+        self.inactive_turns = 0
+        if robot.alive:
+            robot.alive = False
+            robot.energy = 0.0
+            robot.velocity = 0.0
+            self.space.remove(robot.body, robot.shape)
+            events.deaths.append(robot.index)
+
+    def _credit(self, scorer: Robot, victim: Robot, damage: float, kind: str) -> None:
+        scorer.stats.damage_dealt[victim.index] = scorer.stats.damage_dealt.get(victim.index, 0.0) + damage
+        if kind == "bullet":
+            scorer.stats.bullet_damage += damage
+        else:
+            scorer.stats.ram_damage += self.rules.robot_hit_bonus
+
+    def _kill_bonus(self, scorer: Robot, victim: Robot, share: float) -> float:
+        """Robocode's kill bonus: a share of the damage the scorer's whole team dealt to the victim."""
+        return share * sum(r.stats.damage_dealt.get(victim.index, 0.0) for r in self.robots if r.team == scorer.team)
+
+    # -- one turn --------------------------------------------------------------------------------
+    def tick(self) -> TickEvents:
+        """Advance one Robocode turn; robots' commands (fields of :class:`Robot`) must be set before."""
+        if self.over:
+            raise RuntimeError("the round is over; start a new World")
+        events = TickEvents()
+        self._fire(events)
+        self._update_bullets(events)
+        self._update_robots(events)
+        self._score_deaths(events)
+        self.inactive_turns += 1
+        self.time += 1
+        return events
+
+    def _fire(self, events: TickEvents) -> None:
+        rules = self.rules
+        for robot in self.robots:
+            request, robot.fire_request = robot.fire_request, 0.0
+            if request <= 0 or not robot.alive or robot.gun_heat > 0 or robot.energy == 0:
+                continue
+            power = rules.fire_power(request, robot.energy)
+            self._lose_energy(robot, power)
+            robot.gun_heat += rules.gun_heat(power)
+            self.bullets.append(Bullet(robot, power, rules))
+            events.fired.append((robot.index, power))
+
+    def _update_bullets(self, events: TickEvents) -> None:
+        rules, radius = self.rules, self.rules.bullet_radius
+        w, h = rules.arena_width, rules.arena_height
+        for i in self.rng.permutation(len(self.bullets)).tolist():
+            bullet = self.bullets[i]
+            if not bullet.active:
+                continue
+            bullet.last_x, bullet.last_y = bullet.x, bullet.y
+            bullet.x += bullet.speed * math.sin(bullet.heading)
+            bullet.y += bullet.speed * math.cos(bullet.heading)
+            if bullet.x - radius <= 0 or bullet.y - radius <= 0 or bullet.x + radius >= w or bullet.y + radius >= h:
+                bullet.active = False
+                continue
+            owner = bullet.owner
+            query = pymunk.ShapeFilter(group=owner.index + 1, mask=self._bullet_mask[owner.team])
+            hit = self.space.segment_query_first((bullet.last_x, bullet.last_y), (bullet.x, bullet.y), 0.0, query)
+            if hit is not None:
+                self._bullet_hits(bullet, self.robots[hit.shape.filter.group - 1], events)
+                continue
+            for other in self.bullets:
+                if (
+                    other is not bullet
+                    and other.active
+                    and other.owner is not owner
+                    and _segments_intersect(bullet, other)
+                ):
+                    bullet.active = other.active = False
+                    bullet.x, bullet.y, other.x, other.y = bullet.last_x, bullet.last_y, other.last_x, other.last_y
+                    events.bullet_collisions += 1
+                    break
+        self.bullets = [b for b in self.bullets if b.active]
+
+    def _bullet_hits(self, bullet: Bullet, victim: Robot, events: TickEvents) -> None:
+        rules, owner = self.rules, bullet.owner
+        bullet.active = False
+        damage = rules.bullet_damage(bullet.power)
+        scored = min(damage, victim.energy)
+        self._lose_energy(victim, damage)
+        team_fire = owner.team == victim.team
+        if not team_fire:
+            self._credit(owner, victim, scored, "bullet")
+        events.hits.append((owner.index, victim.index, scored))
+        if victim.energy == 0.0 and victim.alive:
+            self._kill(victim, events)
+            if not team_fire:
+                owner.stats.bullet_kill += self._kill_bonus(owner, victim, rules.bullet_kill_bonus)
+        if owner.alive:
+            owner.energy += rules.bullet_hit_bonus(bullet.power)
+
+    def _update_robots(self, events: TickEvents) -> None:
+        zap = self.rules.inactivity_zap if self.inactive_turns > self.rules.inactivity_time else 0.0
+        for i in self.rng.permutation(len(self.robots)).tolist():
+            robot = self.robots[i]
+            if robot.alive:
+                self._move(robot, events)
+                if zap and robot.alive:
+                    self._zap(robot, zap, events)
+
+    def _zap(self, robot: Robot, amount: float, events: TickEvents) -> None:
+        if robot.energy == 0.0:
+            self._kill(robot, events)
+            return
+        robot.energy -= amount
+        if robot.energy < 0.1:
+            robot.energy = 0.0
+            robot.distance_remaining = robot.turn_remaining = 0.0
+
+    def _move(self, robot: Robot, events: TickEvents) -> None:
+        rules = self.rules
+        robot.gun_heat = max(0.0, robot.gun_heat - rules.gun_cooling_rate)
+        if not robot.in_collision:
+            self._turn_body(robot)
+        self._turn_gun(robot)
+        self._advance(robot)
+        robot.body.position = (robot.x, robot.y)
+        self.space.reindex_shapes_for_body(robot.body)
+        contacts = self.space.shape_query(robot.shape)
+        if any(c.shape.filter.categories == _WALL_CATEGORY for c in contacts) and self._hit_wall(robot):
+            events.walls.append(robot.index)
+            robot.body.position = (robot.x, robot.y)
+            self.space.reindex_shapes_for_body(robot.body)
+            contacts = self.space.shape_query(robot.shape)
+        self._hit_robots(robot, [c.shape for c in contacts if c.shape.filter.categories != _WALL_CATEGORY], events)
+
+    def body_turn_this_tick(self, robot: Robot) -> float:
+        """How far the body (and with it the gun) will turn in the coming tick, radians."""
+        if robot.in_collision or robot.turn_remaining == 0.0:
+            return 0.0
+        rate = self.rules.turn_rate(robot.velocity)
+        return max(-rate, min(rate, robot.turn_remaining))
+
+    def _turn_body(self, robot: Robot) -> None:
+        remaining = robot.turn_remaining
+        if remaining == 0.0:
+            return
+        step = self.body_turn_this_tick(robot)
+        robot.heading = normal_absolute_angle(robot.heading + step)
+        robot.gun_heading = normal_absolute_angle(robot.gun_heading + step)  # the gun turns with the body
+        robot.turn_remaining = remaining - step
+
+    def _turn_gun(self, robot: Robot) -> None:
+        remaining = robot.gun_turn_remaining
+        if remaining == 0.0:
+            return
+        rate = self.rules.gun_turn_rate
+        step = max(-rate, min(rate, remaining))
+        robot.gun_heading = normal_absolute_angle(robot.gun_heading + step)
+        robot.gun_turn_remaining = remaining - step
+
+    def _advance(self, robot: Robot) -> None:
+        """RobotPeer.updateMovement: new velocity, the over-driving flag, then the move."""
+        rules = self.rules
+        distance = robot.distance_remaining
+        robot.velocity = velocity = rules.new_velocity(robot.velocity, distance)
+        if abs(velocity) < 1e-9 and robot.over_driving:
+            distance = 0.0
+            robot.over_driving = False
+        if distance * velocity >= 0:
+            robot.over_driving = rules.distance_to_stop(velocity) > abs(distance)
+        robot.distance_remaining = distance - velocity
+        if velocity != 0.0:
+            robot.x += velocity * math.sin(robot.heading)
+            robot.y += velocity * math.cos(robot.heading)
+
+    def _hit_wall(self, robot: Robot) -> bool:
+        """RobotPeer.checkWallCollision: push back along the heading, damage, stop. True if it hit."""
+        rules, half = self.rules, self.rules.half_size
+        min_x, min_y = half, half
+        max_x, max_y = rules.arena_width - half, rules.arena_height - half
+        adjust_x = min_x - robot.x if robot.x < min_x else (max_x - robot.x if robot.x > max_x else 0.0)
+        adjust_y = min_y - robot.y if robot.y < min_y else (max_y - robot.y if robot.y > max_y else 0.0)
+        if adjust_x == 0.0 and adjust_y == 0.0:
+            return False
+        if robot.heading % (math.pi / 2) != 0:
+            tan_heading = math.tan(robot.heading)
+            if adjust_x == 0.0:
+                adjust_x = adjust_y * tan_heading
+            elif adjust_y == 0.0 or abs(adjust_x / tan_heading) > abs(adjust_y):
+                adjust_y = adjust_x / tan_heading
+            elif abs(adjust_y * tan_heading) > abs(adjust_x):
+                adjust_x = adjust_y * tan_heading
+        robot.x = min(max(robot.x + adjust_x, min_x), max_x)
+        robot.y = min(max(robot.y + adjust_y, min_y), max_y)
+        self._lose_energy(robot, rules.wall_hit_damage(robot.velocity), counts_as_activity=False)
+        robot.distance_remaining = 0.0
+        robot.velocity = 0.0
+        return True
+
+    def _hit_robots(self, robot: Robot, shapes: list[pymunk.Shape], events: TickEvents) -> None:
+        """RobotPeer.checkRobotCollision: only the robot moving towards the other is at fault."""
+        rules, size = self.rules, self.rules.robot_size
+        robot.in_collision = False
+        for shape in shapes:
+            other = self.robots[shape.filter.group - 1]
+            if not other.alive or abs(other.x - robot.x) >= size or abs(other.y - robot.y) >= size:
+                continue
+            bearing = normal_relative_angle(math.atan2(other.x - robot.x, other.y - robot.y) - robot.heading)
+            ahead = -math.pi / 2 < bearing < math.pi / 2
+            if not ((robot.velocity > 0 and ahead) or (robot.velocity < 0 and not ahead)):
+                continue
+            robot.in_collision = True
+            robot.x -= robot.velocity * math.sin(robot.heading)
+            robot.y -= robot.velocity * math.cos(robot.heading)
+            robot.velocity = robot.distance_remaining = 0.0
+            team_fire = robot.team == other.team
+            events.rams.append((robot.index, other.index))
+            if team_fire and not self.friendly_fire:
+                continue  # teammates still block each other, but do not hurt each other
+            if not team_fire:
+                self._credit(robot, other, rules.robot_hit_damage, "ram")
+            self._lose_energy(robot, rules.robot_hit_damage)
+            self._lose_energy(other, rules.robot_hit_damage)
+            if other.energy == 0.0 and other.alive:
+                self._kill(other, events)
+                if not team_fire:
+                    robot.stats.ram_kill += self._kill_bonus(robot, other, rules.ram_kill_bonus)
+        if robot.in_collision:
+            robot.body.position = (robot.x, robot.y)
+            self.space.reindex_shapes_for_body(robot.body)
+
+    def _score_deaths(self, events: TickEvents) -> None:
+        rules = self.rules
+        for i in self.rng.permutation(len(events.deaths)).tolist():
+            dead = self.robots[events.deaths[i]]
+            for robot in self.robots:
+                if robot.alive and robot.team != dead.team:
+                    robot.stats.survival += rules.survival_score
+        alive_teams = {r.team for r in self.robots if r.alive}
+        if len(alive_teams) <= 1:
+            self.over = True
+            self.winner = next(iter(alive_teams)) if alive_teams else None
+            for robot in self.robots:
+                if robot.alive:
+                    enemies = len(self.robots) - self.team_size[robot.team]
+                    robot.stats.last_survivor += rules.last_survivor_bonus * enemies

@@ -1,0 +1,140 @@
+"""Tank arena: Robocode's rules on a pymunk arena, as a PettingZoo parallel env.
+
+```python
+from aemadm_arena.envs import tank_arena_v0
+env = tank_arena_v0.parallel_env(team_sizes=(1, 4), formation="wedge", render_mode="rgb_array")
+observations, infos = env.reset(seed=42)
+while env.agents:
+    actions = {agent: env.action_space(agent).sample() for agent in env.agents}
+    observations, rewards, terminations, truncations, infos = env.step(actions)
+```
+
+| | |
+|---|---|
+| Import | `from aemadm_arena.envs import tank_arena_v0` |
+| Actions | Discrete |
+| Parallel API | Yes (native); AEC through `tank_arena_v0.env()` |
+| Manual control | No |
+| Agents | `blue_0 ... blue_{a-1}, red_0 ... red_{b-1}` for `team_sizes=(a, b)` |
+| Action shape | `Discrete(4)` (`"paper"`) or `Discrete(60)` (`"full"`) |
+| Observation shape | `Discrete(320)` (`"paper"`) or `Box(9 + 8 n_enemies)` (`"vector"`); a `Dict` with `action_mask` for `"full"` actions |
+| State shape | `Box(10 n_robots)` |
+
+## Description
+
+The robot-confrontation experiments of Hu & Xu (2020) ran on Robocode. This env keeps Robocode's rules
+(robo-code/robocode `Rules.java`, `RobotPeer.java`, `BulletPeer.java`, `Battle.java`,
+`RobotStatistics.java`; all numbers in `aemadm_arena.envs.tank_arena.Rules`): an 800 x 600 arena; 36 x 36
+robots whose box never rotates; energy 100; speed up to 8 px/turn, accelerating by 1 and braking by 2;
+the body turns `10 - 0.75 |v|` degrees a turn, the gun 20; bullets of power 0.1 to 3 fly at `20 - 3p`
+px/turn, deal `4p + 2 max(0, p - 1)` damage and give the shooter `3p` energy back; firing heats the gun by
+`1 + p / 5`, which cools by 0.1 a turn, and the gun starts at heat 3; a ram costs both robots 0.6; hitting
+a wall costs `max(|v| / 2 - 1, 0)`; a robot at energy 0 is disabled and dies on the next damage; after
+450 turns in which less than 10 energy was lost in total, every robot is drained 0.1 a turn.
+
+One turn follows `Battle.runTurn`: robots fire the shots they queued, bullets move and hit (walls,
+robots, other bullets), robots in a seeded random order cool their gun, turn, move, hit walls and hit
+robots (only the robot moving towards the other is at fault: it stops, and scores the ram), then deaths
+are scored. Geometry is pymunk (kinematic bodies, a segment query along each bullet's path so nothing
+tunnels, a shape query per moving robot); the kinematics are Robocode's, computed exactly; the gun turns
+with the body, as in Robocode. One documented deviation: a bullet hits the *nearest* robot along its path
+(Robocode: the first in a random order).
+
+One env step lasts `action_ticks` turns (default 1). Blue starts in the left third of the arena and red in
+the right third, each team in `formation` around a seeded centre, facing the other side.
+
+## Agents
+
+Blue is the learner's side, red the opponents'. Teammates do not hurt each other unless
+`friendly_fire=True` (Robocode's own behaviour: team damage without score); they always block each other.
+
+## Action Space
+
+`action_type="paper"`: `Discrete(4)`, the paper's movements, each a Robocode command that replaces the
+robot's current one: 0 forward (`setAhead(100)`), 1 backward (`setBack(100)`), 2 turn clockwise
+(`setTurnRight(30)` and stop moving), 3 turn anticlockwise. A scripted gunner shared by every robot turns
+the gun towards the nearest live enemy every turn and fires when the gun is cool and on target (within
+the angle the target's half width subtends), with power 3 under 200 px, 2 under 400 px, else 1.
+
+`action_type="full"`: `Discrete(60)`, the flat index of (body, gun, fire) =
+`(body * 3 + gun) * 4 + fire` with body 0 none, 1 forward, 2 backward, 3 turn clockwise, 4 turn
+anticlockwise; gun 0 hold, 1 turn clockwise 20 degrees, 2 anticlockwise; fire 0 none, 1-3 the power. The
+observation is then `{"observation": ..., "action_mask": int8[60]}` (PettingZoo's placement); firing
+actions are masked out while the gun is hot or energy is 0. `aemadm_arena.arena_spec` encodes and decodes.
+
+## Observation Space
+
+`obs_type="paper"`: `Discrete(320)`, `(heading_bin * 4 + bearing_bin) * 20 + distance_bin`: the absolute
+heading in 4 bins centred on north, east, south, west; the bearing of the nearest live enemy relative to
+the body in 4 bins centred on ahead, right, behind, left; its distance in 20 bins of 50 px.
+
+`obs_type="vector"`: float32, own `x, y` (scaled to [-1, 1]), `sin, cos` of the heading, velocity / 8,
+energy / 100, gun heat / 3, `sin, cos` of the gun relative to the body; then for each enemy (fixed order)
+`sin, cos` of its bearing relative to the body, distance / 1000, `sin, cos` of its heading relative to
+ours, velocity / 8, energy / 100 and an alive flag; dead enemies are all zeros.
+
+`state()`: for every robot `x, y, sin, cos` of heading, velocity, energy, gun heat, `sin, cos` of the
+gun, alive.
+
+## Rewards
+
+The agent's Robocode score gained during the step (`RobotStatistics`): bullet damage dealt, 20% of the
+damage its team dealt to a robot it kills by bullet, 1.2 per ram it is at fault for, 30% ram-kill bonus,
+50 for each enemy that dies while it lives, and 10 per enemy for each survivor of the winning team.
+
+`infos[agent]` holds `reward_components`, the paper's sub-task rewards for the step:
+`{"attack": +3 per hit on an enemy, -3 per hit taken, "evade": -3 per hit taken, "avoid_collision": -2
+per collision with an enemy}`; and `energy`, `score` (this round's total), `alive`, `disabled`, and the
+step's `events` (`hits`, `hit_by`, `rams`, `rammed_by`, `deaths`, as agent names).
+
+## Termination and Truncation
+
+An agent terminates when it dies; every agent terminates when at most one team has living robots (the
+round is over). All agents are truncated after `max_cycles` steps. Agents that are done leave
+`env.agents`; actions passed for them (or for agents that died this cycle) are ignored, as PettingZoo's
+AEC conversion expects. An action for an unknown agent, a missing action for a live agent, an action out
+of the space or masked out raise `ValueError` naming the agent. A disabled robot's actions are accepted
+and have no effect.
+
+## Arguments
+
+`tank_arena_v0.parallel_env(team_sizes=(1, 1), formation="line", obs_type="paper", action_type="paper",
+friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=None)`
+
+- `team_sizes`: `(blue, red)`, each 1 to 8; the paper uses (1, 1), (1, 2) and (1, 4).
+- `formation`: `"line"`, `"column"`, `"wedge"`, `"box"` or `"random"` (seeded jitter around the box).
+- `obs_type`, `action_type`: see above.
+- `friendly_fire`: whether teammates' bullets and rams hurt each other.
+- `max_cycles`: env steps before truncation (>= 1).
+- `action_ticks`: Robocode turns per env step (>= 1).
+- `rules`: a `Rules` instance, to change the game's numbers.
+- `render_mode`: `None`, `"rgb_array"` (headless) or `"human"` (a pygame window at `render_fps`).
+
+## Version History
+
+- v0: initial version.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pettingzoo.utils import conversions, wrappers
+
+from aemadm_arena.envs.tank_arena.env import TankArenaEnv
+
+__all__ = ["env", "parallel_env", "raw_env"]
+
+raw_env = TankArenaEnv
+
+
+def parallel_env(**kwargs: Any) -> TankArenaEnv:
+    """The native PettingZoo ``ParallelEnv``."""
+    return TankArenaEnv(**kwargs)
+
+
+def env(**kwargs: Any) -> Any:
+    """The AEC form: PettingZoo's own conversion, then its bounds and order-enforcing wrappers."""
+    aec = conversions.parallel_to_aec(TankArenaEnv(**kwargs))
+    aec = wrappers.AssertOutOfBoundsWrapper(aec)
+    return wrappers.OrderEnforcingWrapper(aec)
