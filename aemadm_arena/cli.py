@@ -10,7 +10,7 @@ import gymnasium as gym
 
 import aemadm_arena
 import aemadm_arena.agents as agents
-from aemadm_arena.envs import ENV_IDS
+from aemadm_arena.envs import ENV_IDS, PETTINGZOO_IDS
 from aemadm_arena.experiments import EXPERIMENTS
 
 __all__ = ["main"]
@@ -43,7 +43,9 @@ def _parser() -> argparse.ArgumentParser:
 def _list() -> None:
     print("environments:")
     for env_id in ENV_IDS:
-        print(f"  {env_id}  ({gym.spec(env_id).entry_point})")
+        print(f"  {env_id}  (gymnasium: {gym.spec(env_id).entry_point})")
+    for env_id in PETTINGZOO_IDS:
+        print(f"  {env_id}  (pettingzoo: parallel and aec)")
     print("agents:")
     for name in agents.names():
         print(f"  {name}")

@@ -74,7 +74,11 @@ def save_checkpoint(path: str | os.PathLike[str], arrays: Mapping[str, ArrayLike
         "schema_version": SCHEMA_VERSION,
         "shapes": {name: {"shape": list(a.shape), "dtype": a.dtype.str} for name, a in prepared.items()},
     }
-    encoded = np.frombuffer(json.dumps(meta, sort_keys=True).encode(), dtype=np.uint8)
+    try:
+        text = json.dumps(meta, sort_keys=True, allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"metadata must be JSON-serializable with finite numbers ({exc})") from None
+    encoded = np.frombuffer(text.encode(), dtype=np.uint8)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:

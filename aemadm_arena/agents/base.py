@@ -41,6 +41,11 @@ class Agent(Protocol):
     def save(self, path: str | os.PathLike[str]) -> None: ...
 
 
+def _bound(x: float) -> float | str:
+    """A Box bound for strict JSON: infinities as the strings 'inf' / '-inf' (``float()`` reads them)."""
+    return x if np.isfinite(x) else ("inf" if x > 0 else "-inf")
+
+
 def space_to_json(space: spaces.Space[Any]) -> dict[str, Any]:
     """A JSON description of a Discrete, Box or Dict space (checkpoints never pickle spaces)."""
     if isinstance(space, spaces.Discrete):
@@ -50,8 +55,8 @@ def space_to_json(space: spaces.Space[Any]) -> dict[str, Any]:
             "type": "Box",
             "shape": list(space.shape),
             "dtype": np.dtype(space.dtype).str,
-            "low": [float(x) for x in space.low.ravel()],
-            "high": [float(x) for x in space.high.ravel()],
+            "low": [_bound(x) for x in space.low.ravel().tolist()],
+            "high": [_bound(x) for x in space.high.ravel().tolist()],
         }
     if isinstance(space, spaces.Dict):
         return {"type": "Dict", "spaces": {k: space_to_json(v) for k, v in space.spaces.items()}}
@@ -64,10 +69,10 @@ def space_from_json(data: dict[str, Any]) -> spaces.Space[Any]:
     if kind == "Discrete":
         return spaces.Discrete(data["n"], start=data["start"])
     if kind == "Box":
-        shape = tuple(data["shape"])
-        low = np.array(data["low"], dtype=np.float64).reshape(shape)
-        high = np.array(data["high"], dtype=np.float64).reshape(shape)
-        return spaces.Box(low, high, shape, np.dtype(data["dtype"]))
+        shape, dtype = tuple(data["shape"]), np.dtype(data["dtype"])
+        low = np.array([float(x) for x in data["low"]], dtype=dtype).reshape(shape)
+        high = np.array([float(x) for x in data["high"]], dtype=dtype).reshape(shape)
+        return spaces.Box(low, high, shape, dtype)
     if kind == "Dict":
         return spaces.Dict({k: space_from_json(v) for k, v in data["spaces"].items()})
     raise ValueError(f"unknown space type {kind!r}")

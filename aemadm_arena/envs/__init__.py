@@ -1,18 +1,46 @@
-"""Environments. Gymnasium ids are registered by :func:`register_envs` (called on ``import aemadm_arena``)."""
+"""Environments. :func:`register_envs` (called on ``import aemadm_arena``) registers every id.
+
+Gymnasium: ``aemadm_arena/Migration-v0``, ``aemadm_arena/TankDuel-v0``. PettingZoo (where the installed
+PettingZoo has a registry, 1.27 does): ``aemadm_arena/tank_arena-v0`` as ``"parallel"`` and ``"aec"``.
+The PettingZoo module is :mod:`aemadm_arena.envs.tank_arena_v0`.
+"""
 
 from __future__ import annotations
 
+from typing import Any
+
 import gymnasium as gym
 
-__all__ = ["ENV_IDS", "register_envs"]
+__all__ = ["ENV_IDS", "PETTINGZOO_IDS", "register_envs"]
 
-ENV_IDS: dict[str, str] = {
-    "aemadm_arena/Migration-v0": "aemadm_arena.envs.migration:MigrationEnv",
+ENV_IDS: dict[str, dict[str, Any]] = {
+    "aemadm_arena/Migration-v0": {"entry_point": "aemadm_arena.envs.migration:MigrationEnv"},
+    "aemadm_arena/TankDuel-v0": {
+        "entry_point": "aemadm_arena.envs.tank_duel:TankDuelEnv",
+        "kwargs": {"make_policy": "aemadm_arena.agents:make"},
+    },
+}
+PETTINGZOO_IDS: dict[str, dict[str, str]] = {
+    "aemadm_arena/tank_arena-v0": {
+        "parallel": "aemadm_arena.envs.tank_arena_v0:parallel_env",
+        "aec": "aemadm_arena.envs.tank_arena_v0:env",
+    },
 }
 
 
 def register_envs() -> None:
-    """Register every Gymnasium id of the package (idempotent)."""
-    for env_id, entry_point in ENV_IDS.items():
+    """Register every id of the package with Gymnasium and PettingZoo (idempotent)."""
+    for env_id, spec in ENV_IDS.items():
         if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point=entry_point)
+            gym.register(id=env_id, **spec)
+    try:
+        import pettingzoo
+    except ImportError:  # pragma: no cover - pettingzoo is a dependency
+        return
+    if not hasattr(pettingzoo, "register"):  # PettingZoo before its registry (< 1.27)
+        return
+    for env_id, entry_points in PETTINGZOO_IDS.items():
+        for kind, entry_point in entry_points.items():
+            registry = pettingzoo.parallel_registry if kind == "parallel" else pettingzoo.aec_registry
+            if env_id not in registry:
+                pettingzoo.register(kind, env_id, entry_point)

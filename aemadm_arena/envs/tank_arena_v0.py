@@ -17,7 +17,7 @@ while env.agents:
 | Manual control | No |
 | Agents | `blue_0 ... blue_{a-1}, red_0 ... red_{b-1}` for `team_sizes=(a, b)` |
 | Action shape | `Discrete(4)` (`"paper"`) or `Discrete(60)` (`"full"`) |
-| Observation shape | `Discrete(320)` (`"paper"`) or `Box(9 + 8 n_enemies)` (`"vector"`); a `Dict` with `action_mask` for `"full"` actions |
+| Observation shape | `Discrete(320)` (`"paper"`) or `Box(9 + 8 max(a, b))` (`"vector"`); a `Dict` with `action_mask` for `"full"` actions |
 | State shape | `Box(10 n_robots)` |
 
 ## Description
@@ -70,8 +70,9 @@ the body in 4 bins centred on ahead, right, behind, left; its distance in 20 bin
 
 `obs_type="vector"`: float32, own `x, y` (scaled to [-1, 1]), `sin, cos` of the heading, velocity / 8,
 energy / 100, gun heat / 3, `sin, cos` of the gun relative to the body; then for each enemy (fixed order)
-`sin, cos` of its bearing relative to the body, distance / 1000, `sin, cos` of its heading relative to
-ours, velocity / 8, energy / 100 and an alive flag; dead enemies are all zeros.
+`sin, cos` of its bearing relative to the body, distance / the arena's diagonal (1000 px), `sin, cos` of its heading relative to
+ours, velocity / 8, energy / 100 and an alive flag. There are `max(a, b)` enemy slots for every agent, so
+all agents share one shape; dead and absent enemies are all zeros.
 
 `state()`: for every robot `x, y, sin, cos` of heading, velocity, energy, gun heat, `sin, cos` of the
 gun, alive.

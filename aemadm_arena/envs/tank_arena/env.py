@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
@@ -27,6 +27,26 @@ MOVE_DISTANCE = 100.0  # px a forward/backward macro asks for (Robocode's setAhe
 TURN_ANGLE = math.radians(30.0)  # a turn macro asks for 30 degrees (Robocode's setTurnRight(30))
 FORMATION_SPACING = 60.0
 SUBTASK_REWARDS = {"hit": 3.0, "hit_by": -3.0, "collision": -2.0}
+
+
+class MaskedDiscrete(spaces.Discrete):
+    """A ``Discrete`` whose ``sample()`` without a mask draws among the actions allowed right now.
+
+    The env's strictness stays (a masked action raises), while checkers and random baselines that call
+    ``action_space(agent).sample()`` get valid actions.
+    """
+
+    def __init__(self, n: int, current_mask: Callable[[], np.ndarray | None]) -> None:
+        super().__init__(n)
+        self._current_mask = current_mask
+
+    def sample(self, mask: Any = None, probability: Any = None) -> np.int64:
+        if mask is None and probability is None:
+            mask = self._current_mask()
+        return super().sample(mask=mask, probability=probability)
+
+    def __reduce__(self) -> Any:  # copies and pickles are plain Discrete spaces
+        return (spaces.Discrete, (int(self.n),))
 
 
 def gunner_power(distance: float) -> float:
@@ -76,6 +96,8 @@ class TankArenaEnv(ParallelEnv):
         self._index = {name: i for i, name in enumerate(self.possible_agents)}
         self._team_of = [TEAMS.index(name.split("_")[0]) for name in self.possible_agents]
         self._enemies = [[j for j, t in enumerate(self._team_of) if t != team] for team in self._team_of]
+        self._diagonal = math.hypot(rules.arena_width, rules.arena_height)  # 1000 px in Robocode's arena
+        self._enemy_slots = max(self.team_sizes)  # every agent's vector has as many enemy slots: one shape for all
         self.state_space = spaces.Box(-np.inf, np.inf, (10 * len(self.possible_agents),), np.float32)
         self.np_random, _ = seeding.np_random(None)
         self.world: World | None = None
@@ -98,7 +120,7 @@ class TankArenaEnv(ParallelEnv):
         if self.obs_type == "paper":
             base: spaces.Space[Any] = spaces.Discrete(spec.N_PAPER_STATES)
         else:
-            n_enemies = len(self._enemies[self._index[agent]])
+            n_enemies = self._enemy_slots
             size = spec.vector_size(n_enemies)
             low = np.full(size, -1.0, dtype=np.float32)
             high = np.ones(size, dtype=np.float32)
@@ -117,7 +139,14 @@ class TankArenaEnv(ParallelEnv):
     @functools.cache  # noqa: B019
     def action_space(self, agent: str) -> spaces.Space[Any]:
         self._check_agent(agent)
-        return spaces.Discrete(len(spec.PaperAction) if self.action_type == "paper" else spec.N_FULL_ACTIONS)
+        if self.action_type == "paper":
+            return spaces.Discrete(len(spec.PaperAction))
+        return MaskedDiscrete(spec.N_FULL_ACTIONS, lambda: self._current_mask(agent))
+
+    def _current_mask(self, agent: str) -> np.ndarray | None:
+        if self.world is None or agent not in self.agents:
+            return None
+        return self._mask(self.world.robots[self._index[agent]]).astype(np.int8)
 
     def _check_agent(self, agent: str) -> None:
         if agent not in self._index:
@@ -340,13 +369,14 @@ class TankArenaEnv(ParallelEnv):
             values += [
                 math.sin(bearing),
                 math.cos(bearing),
-                min(1.0, math.hypot(dx, dy) / spec.MAX_DISTANCE),
+                math.hypot(dx, dy) / self._diagonal,
                 math.sin(relative),
                 math.cos(relative),
                 other.velocity / rules.max_velocity,
                 other.energy / rules.initial_energy,
                 1.0,
             ]
+        values += [0.0] * (len(spec.ENEMY_FIELDS) * (self._enemy_slots - len(self._enemies[index])))
         return np.array(values, dtype=np.float32)
 
     def _mask(self, robot: Robot) -> np.ndarray:

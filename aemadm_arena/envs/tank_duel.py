@@ -1,0 +1,158 @@
+"""TankDuel: the tank arena as a single-agent Gymnasium env, ``blue_0`` against policy-driven red robots.
+
+## Description
+
+``blue_0`` of :mod:`aemadm_arena.envs.tank_arena_v0` is the learner; every red robot is driven by a fixed
+policy: any object with ``act(observation, action_mask=None)`` (a scripted bot by default, or a frozen
+trained agent). One episode is one Robocode round. Everything else (rules, spaces, rewards, rendering) is
+the tank arena's: see its docs page.
+
+## Action and Observation Spaces
+
+``blue_0``'s: ``Discrete(4)`` or ``Discrete(60)``; ``Discrete(320)``, a ``Box``, or a ``Dict`` with
+``action_mask`` for ``action_type="full"``.
+
+## Rewards
+
+``blue_0``'s Robocode score gained in the step; ``info`` is ``blue_0``'s (``reward_components``,
+``energy``, ``score``, ``events``) plus ``opponents_score``, the red team's round score so far.
+
+## Episode End
+
+Terminated when ``blue_0`` dies or the round is over; truncated after ``max_cycles`` steps.
+
+## Arguments
+
+```python
+import gymnasium as gym
+import aemadm_arena
+env = gym.make("aemadm_arena/TankDuel-v0", opponent="tracker", team_sizes=(1, 2), formation="wedge")
+```
+
+- ``opponent``: a registry name (built for every red robot with ``make_policy``), one policy object for
+  all red robots, or a mapping red agent name -> name or policy. Default ``"tracker"``.
+- ``make_policy``: ``(name, observation_space, action_space, *, seed) -> policy``, or a
+  ``"module:function"`` string naming one; registered as ``"aemadm_arena.agents:make"``. This env imports
+  no agents: the factory is configuration.
+- ``team_sizes``: ``(1, red)``; the other keyword arguments are the tank arena's.
+
+## Version History
+
+- v0: initial version.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from aemadm_arena.envs.tank_arena.env import TankArenaEnv
+
+__all__ = ["TankDuelEnv"]
+
+LEARNER = "blue_0"
+
+
+def _load_factory(factory: Callable[..., Any] | str | None) -> Callable[..., Any] | None:
+    if factory is None or callable(factory):
+        return factory
+    if isinstance(factory, str) and ":" in factory:
+        module, _, attr = factory.partition(":")
+        return getattr(importlib.import_module(module), attr)
+    raise TypeError(f"make_policy must be a callable or a 'module:function' string; got {factory!r}")
+
+
+class TankDuelEnv(gym.Env[Any, Any]):
+    """``blue_0`` learns; the red robots follow fixed policies (see the module docstring)."""
+
+    metadata = TankArenaEnv.metadata
+
+    def __init__(
+        self,
+        opponent: Any = "tracker",
+        make_policy: Callable[..., Any] | str | None = None,
+        team_sizes: tuple[int, int] = (1, 1),
+        render_mode: str | None = None,
+        **arena_kwargs: Any,
+    ) -> None:
+        if tuple(team_sizes)[:1] != (1,):
+            raise ValueError(f"team_sizes must be (1, red) in TankDuel: blue_0 is the only learner; got {team_sizes!r}")
+        self.arena = TankArenaEnv(team_sizes=team_sizes, render_mode=render_mode, **arena_kwargs)
+        self.render_mode = render_mode
+        self.observation_space = self.arena.observation_space(LEARNER)
+        self.action_space = self.arena.action_space(LEARNER)
+        self._factory = _load_factory(make_policy)
+        self._opponent = opponent
+        self._reds = [a for a in self.arena.possible_agents if a != LEARNER]
+        self._check_opponent(opponent)
+        self.policies: dict[str, Any] = {}
+        self._observations: dict[str, Any] = {}
+
+    def _check_opponent(self, opponent: Any) -> None:
+        specs = opponent if isinstance(opponent, Mapping) else dict.fromkeys(self._reds, opponent)
+        unknown = sorted(set(specs) - set(self._reds))
+        if unknown or set(specs) != set(self._reds):
+            raise ValueError(f"opponent mapping must name exactly the red agents {self._reds}; got {sorted(specs)}")
+        for spec in specs.values():
+            if isinstance(spec, str):
+                if self._factory is None:
+                    raise ValueError(
+                        f"opponent {spec!r} is a name: pass make_policy (for example 'aemadm_arena.agents:make') "
+                        "or give policy objects"
+                    )
+            elif not callable(getattr(spec, "act", None)):
+                raise TypeError(f"an opponent must be a name or have act(observation, action_mask=None); got {spec!r}")
+
+    def _build_policies(self, seed: int) -> None:
+        specs = self._opponent if isinstance(self._opponent, Mapping) else dict.fromkeys(self._reds, self._opponent)
+        self.policies = {}
+        for k, agent in enumerate(self._reds):
+            spec = specs[agent]
+            if isinstance(spec, str):
+                assert self._factory is not None
+                obs_space, act_space = self.arena.observation_space(agent), self.arena.action_space(agent)
+                spec = self._factory(spec, obs_space, act_space, seed=seed + k)
+            self.policies[agent] = spec
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+        super().reset(seed=seed)
+        arena_seed = int(self.np_random.integers(2**31 - 1))
+        if seed is not None or not self.policies:
+            self._build_policies(arena_seed)
+        self._observations, infos = self.arena.reset(seed=arena_seed, options=options)
+        return self._observations[LEARNER], self._info(infos)
+
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        if LEARNER not in self.arena.agents:
+            raise RuntimeError("step() called after the episode ended; call reset() first")
+        actions = {LEARNER: action}
+        for agent in self.arena.agents:
+            if agent != LEARNER:
+                obs = self._observations[agent]
+                mask = obs["action_mask"] if isinstance(obs, dict) else None
+                actions[agent] = self.policies[agent].act(obs, mask)
+        self._observations, rewards, terminations, truncations, infos = self.arena.step(actions)
+        return (
+            self._observations[LEARNER],
+            float(rewards[LEARNER]),
+            bool(terminations[LEARNER]),
+            bool(truncations[LEARNER]),
+            self._info(infos),
+        )
+
+    def _info(self, infos: dict[str, Any]) -> dict[str, Any]:
+        assert self.arena.world is not None
+        opponents = float(
+            np.sum([self.arena.world.robots[i].stats.total for i in range(1, len(self.arena.world.robots))])
+        )
+        return {**infos[LEARNER], "opponents_score": opponents}
+
+    def render(self) -> np.ndarray | None:
+        return self.arena.render()
+
+    def close(self) -> None:
+        self.arena.close()

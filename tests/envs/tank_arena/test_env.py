@@ -1,0 +1,257 @@
+import itertools
+from functools import partial
+
+import numpy as np
+import pettingzoo
+import pytest
+from pettingzoo.test import api_test, max_cycles_test, parallel_api_test, parallel_seed_test, render_test
+
+import aemadm_arena  # noqa: F401  (registers the ids)
+from aemadm_arena import arena_spec as spec
+from aemadm_arena.envs import tank_arena_v0
+
+TEAM_SIZES = [(1, 1), (1, 2), (1, 4), (2, 2)]
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:Agent's maximum observation space value is infinity"),  # energy is unbounded
+    pytest.mark.filterwarnings("ignore:Observation space for each agent probably should be"),  # the action-mask Dict
+    pytest.mark.filterwarnings("ignore:Observation is not a NumPy array"),  # the action-mask Dict
+]
+VARIANTS = [
+    {"team_sizes": t, "obs_type": o, "action_type": a}
+    for t, o, a in itertools.product(TEAM_SIZES, ("paper", "vector"), ("paper", "full"))
+]
+IDS = [f"{v['team_sizes'][0]}v{v['team_sizes'][1]}-{v['obs_type']}-{v['action_type']}" for v in VARIANTS]
+
+
+@pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
+def test_pettingzoo_parallel_api(kwargs):
+    parallel_api_test(tank_arena_v0.parallel_env(**kwargs), num_cycles=300)
+
+
+@pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
+def test_pettingzoo_aec_api(kwargs):
+    api_test(tank_arena_v0.env(**kwargs), num_cycles=300)  # also checks observations lie in their spaces
+
+
+@pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
+def test_pettingzoo_parallel_seed(kwargs):
+    parallel_seed_test(partial(tank_arena_v0.parallel_env, **kwargs), num_cycles=200)
+
+
+def test_pettingzoo_max_cycles():
+    max_cycles_test(tank_arena_v0)
+
+
+@pytest.mark.parametrize("kwargs", [VARIANTS[0], VARIANTS[-1]], ids=[IDS[0], IDS[-1]])
+def test_pettingzoo_render(kwargs, monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    render_test(lambda render_mode=None: tank_arena_v0.env(render_mode=render_mode, **kwargs))
+
+
+def play_round(seed, **kwargs):
+    """A whole round with seeded random actions: every step's outputs."""
+    env = tank_arena_v0.parallel_env(**kwargs)
+    rng = np.random.default_rng(seed)
+    observations, infos = env.reset(seed=seed)
+    trace = [(observations, infos)]
+    while env.agents:
+        actions = {}
+        for agent in env.agents:
+            obs = observations[agent]
+            mask = obs["action_mask"] if isinstance(obs, dict) else np.ones(env.action_space(agent).n, np.int8)
+            actions[agent] = int(rng.choice(np.flatnonzero(mask)))
+        step = env.step(actions)
+        observations = step[0]
+        trace.append(step)
+    return trace
+
+
+def assert_same(a, b):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys()
+        for k in a:
+            assert_same(a[k], b[k])
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b)
+        for x, y in zip(a, b, strict=True):
+            assert_same(x, y)
+    elif isinstance(a, np.ndarray):
+        np.testing.assert_array_equal(a, b)
+    else:
+        assert a == b
+
+
+@pytest.mark.parametrize("kwargs", [VARIANTS[0], VARIANTS[7], VARIANTS[11]], ids=[IDS[0], IDS[7], IDS[11]])
+def test_whole_rounds_are_deterministic(kwargs):
+    first, second = play_round(3, **kwargs), play_round(3, **kwargs)
+    assert len(first) > 20
+    assert_same(first, second)
+    assert len(play_round(4, **kwargs)) != len(first) or play_round(4, **kwargs)[1] != first[1]
+
+
+def test_rewards_add_up_to_the_robocode_score_and_components_match_events():
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 2), obs_type="vector", max_cycles=3000)
+    rng = np.random.default_rng(0)
+    env.reset(seed=1)
+    totals = dict.fromkeys(env.possible_agents, 0.0)
+    components = {a: dict.fromkeys(("attack", "evade", "avoid_collision"), 0.0) for a in env.possible_agents}
+    hits = dict.fromkeys(env.possible_agents, 0)
+    hit_by = dict.fromkeys(env.possible_agents, 0)
+    last_info = {}
+    while env.agents:
+        actions = {a: int(rng.integers(4)) for a in env.agents}
+        _, rewards, _, _, infos = env.step(actions)
+        for agent, info in infos.items():
+            totals[agent] += rewards[agent]
+            for k, v in info["reward_components"].items():
+                components[agent][k] += v
+            hits[agent] += len(info["events"]["hits"])
+            hit_by[agent] += len(info["events"]["hit_by"])
+            last_info[agent] = info
+    for agent in env.possible_agents:
+        assert totals[agent] == pytest.approx(last_info[agent]["score"])
+        assert components[agent]["evade"] == -3.0 * hit_by[agent]
+        assert components[agent]["attack"] == 3.0 * hits[agent] - 3.0 * hit_by[agent]
+    assert sum(hits.values()) > 0
+
+
+def test_paper_observation_encodes_heading_bearing_and_distance():
+    env = tank_arena_v0.parallel_env()
+    env.reset(seed=0)
+    blue, red = env.world.robots
+    blue.x, blue.y, blue.heading = 100.0, 300.0, np.pi / 2  # facing east
+    red.x, red.y = 340.0, 300.0  # straight ahead, 240 px
+    assert spec.decode_paper_observation(int(env._observe(0))) == (1, 0, 4)  # east, ahead, 200-250 px
+
+
+def test_vector_observation_and_state():
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 2), obs_type="vector")
+    observations, _ = env.reset(seed=0)
+    obs = observations["blue_0"]
+    assert obs.shape == (spec.vector_size(2),) and obs.dtype == np.float32
+    assert observations["red_0"].shape == obs.shape  # red's one enemy is padded to the same two slots
+    assert not observations["red_0"][spec.vector_size(1) :].any()
+    assert obs[spec.OWN_FIELDS.index("energy")] == 1.0
+    state = env.state()
+    assert env.state_space.contains(state) and state.shape == (30,)
+
+
+def test_full_actions_carry_a_mask_that_forbids_firing_while_hot():
+    env = tank_arena_v0.parallel_env(action_type="full")
+    observations, _ = env.reset(seed=0)
+    mask = observations["blue_0"]["action_mask"]
+    assert mask.dtype == np.int8 and mask.sum() == 15  # gun starts hot: 5 body x 3 gun, no fire
+    fire = spec.encode_full_action(spec.BodyAction.NONE, spec.GunAction.HOLD, 3)
+    with pytest.raises(ValueError, match="action 3 for 'blue_0' is masked out"):
+        env.step({"blue_0": fire, "red_0": 0})
+    assert all(env.action_space("blue_0").sample() % 4 == 0 for _ in range(50))  # sampling honours the mask
+
+
+def test_rgb_array_render_opens_no_window_and_none_renders_nothing(monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 4), formation="wedge", render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (628, 800, 3) and frame.dtype == np.uint8
+    assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 10
+    import pygame
+
+    assert not pygame.display.get_init()
+    silent = tank_arena_v0.parallel_env()
+    silent.reset(seed=0)
+    assert silent.render() is None and silent._renderer is None
+
+
+@pytest.mark.parametrize("formation", ["line", "column", "wedge", "box", "random"])
+def test_formations_start_inside_and_apart(formation):
+    env = tank_arena_v0.parallel_env(team_sizes=(4, 4), formation=formation)
+    for seed in range(5):
+        env.reset(seed=seed)
+        robots = env.world.robots
+        for r in robots:
+            assert 18 <= r.x <= 782 and 18 <= r.y <= 582
+        for a, b in itertools.combinations(robots, 2):
+            assert max(abs(a.x - b.x), abs(a.y - b.y)) >= 36
+
+
+def test_registered_with_pettingzoo():
+    env = pettingzoo.make("parallel", "aemadm_arena/tank_arena-v0", team_sizes=(1, 2))
+    assert env.possible_agents == ["blue_0", "red_0", "red_1"]
+    aec = pettingzoo.make("aec", "aemadm_arena/tank_arena-v0")
+    aec.reset(seed=0)
+    assert aec.agent_selection == "blue_0"
+
+
+def test_metadata():
+    meta = tank_arena_v0.raw_env.metadata
+    assert meta["name"] == "tank_arena_v0" and meta["is_parallelizable"] and meta["render_fps"] > 0
+    assert set(meta["render_modes"]) == {"human", "rgb_array"}
+
+
+def test_dead_agents_leave_and_their_actions_are_ignored():
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 2))
+    env.reset(seed=0)
+    env.world.robots[2].energy = 0.0
+    env.world.robots[2].alive = False
+    env.world.space.remove(env.world.robots[2].body, env.world.robots[2].shape)
+    env.agents.remove("red_1")
+    _, _, terms, _, _ = env.step({"blue_0": 0, "red_0": 0, "red_1": 0})
+    assert "red_1" not in terms
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "message"),
+    [
+        ({"team_sizes": (0, 1)}, ValueError, "team_sizes entries must be >= 1"),
+        ({"team_sizes": (1, 9)}, ValueError, r"pair \(blue, red\) of ints in \[1, 8\]"),
+        ({"team_sizes": "1,1"}, ValueError, "pair"),
+        ({"team_sizes": (1, 1, 1)}, ValueError, "pair"),
+        ({"formation": "circle"}, ValueError, "formation must be one of 'line', 'column'"),
+        ({"obs_type": "pixels"}, ValueError, "obs_type must be one of 'paper', 'vector'"),
+        ({"action_type": "any"}, ValueError, "action_type must be one of 'paper', 'full'"),
+        ({"max_cycles": -1}, ValueError, "max_cycles must be >= 1"),
+        ({"max_cycles": 2.5}, TypeError, "max_cycles must be an int"),
+        ({"action_ticks": 0}, ValueError, "action_ticks must be >= 1"),
+        ({"friendly_fire": "yes"}, TypeError, "friendly_fire must be a bool"),
+        ({"render_mode": "ansi"}, ValueError, "render_mode must be one of 'human', 'rgb_array'"),
+        ({"rules": {"max_velocity": 9}}, TypeError, "rules must be a Rules instance"),
+        ({"speed": 3}, TypeError, "unexpected keyword argument 'speed'"),
+    ],
+)
+def test_bad_arguments(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        tank_arena_v0.parallel_env(**kwargs)
+
+
+@pytest.mark.parametrize(
+    ("actions", "message"),
+    [
+        ({"blue_0": 0}, r"missing actions for live agents \['red_0'\]"),
+        ({"blue_0": 0, "red_0": 0, "green_0": 1}, "action for unknown agent 'green_0'"),
+        ({"blue_0": 4, "red_0": 0}, r"action for 'blue_0' must be an int in \[0, 4\); got 4"),
+        ({"blue_0": 1.0, "red_0": 0}, "action for 'blue_0' must be an int"),
+    ],
+)
+def test_bad_actions(actions, message):
+    env = tank_arena_v0.parallel_env()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=message):
+        env.step(actions)
+    assert env.cycles == 0
+
+
+def test_step_and_state_before_reset():
+    env = tank_arena_v0.parallel_env()
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.step({})
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.state()
+    with pytest.raises(ValueError, match="unknown agent 'red_7'"):
+        env.observation_space("red_7")
+
+
+def test_no_module_level_state_between_envs():
+    a, b = tank_arena_v0.parallel_env(), tank_arena_v0.parallel_env()
+    a.reset(seed=0)
+    b.reset(seed=0)
+    assert a.world.space is not b.world.space

@@ -1,0 +1,202 @@
+import math
+
+import numpy as np
+import pytest
+
+from aemadm_arena.envs.tank_arena.rules import RULES
+from aemadm_arena.envs.tank_arena.world import Bullet, World
+
+EAST, WEST, NORTH = math.pi / 2, 3 * math.pi / 2, 0.0
+
+
+def world(*poses, teams=None, friendly_fire=False, seed=0):
+    teams = teams or list(range(len(poses)))
+    return World(RULES, teams, list(poses), np.random.default_rng(seed), friendly_fire=friendly_fire)
+
+
+def cool(w):
+    for robot in w.robots:
+        robot.gun_heat = 0.0
+
+
+def test_power_3_bullet_travels_11_hits_for_16_and_refunds_9():
+    w = world((100.0, 300.0, EAST), (300.0, 300.0, WEST))
+    cool(w)
+    shooter, target = w.robots
+    shooter.fire_request = 3.0
+    w.tick()
+    assert len(w.bullets) == 1 and w.bullets[0].x == pytest.approx(111.0)
+    assert shooter.energy == pytest.approx(97.0) and shooter.gun_heat == pytest.approx(1.5)  # 1.6, cooled once
+    hits = []
+    for _ in range(30):
+        hits += w.tick().hits
+        if hits:
+            break
+    assert hits == [(0, 1, 16.0)]
+    assert target.energy == pytest.approx(84.0)
+    assert shooter.energy == pytest.approx(97.0 + 9.0)
+    assert shooter.stats.bullet_damage == 16.0
+
+
+def test_gun_heat_after_power_3_takes_16_turns_to_cool():
+    w = world((100.0, 300.0, EAST), (700.0, 300.0, WEST))
+    cool(w)
+    shooter = w.robots[0]
+    shooter.fire_request = 3.0
+    w.tick()  # fires (heat 1.6), then cools once in the same turn
+    turns = 1
+    while shooter.gun_heat > 0:
+        w.tick()
+        turns += 1
+    assert turns == 16
+
+
+def test_first_shot_waits_for_the_initial_heat_of_3():
+    w = world((100.0, 300.0, EAST), (700.0, 300.0, WEST))
+    shooter, fired_at = w.robots[0], None
+    for t in range(1, 40):
+        shooter.fire_request = 1.0
+        if w.tick().fired:
+            fired_at = t
+            break
+    assert fired_at is not None and fired_at > 30
+
+
+def test_stopping_from_8_covers_12_px():
+    w = world((100.0, 300.0, EAST), (700.0, 300.0, WEST))
+    robot = w.robots[0]
+    robot.velocity, robot.distance_remaining = 8.0, 0.0
+    start = robot.x
+    for _ in range(5):
+        w.tick()
+    assert robot.x - start == pytest.approx(12.0) and robot.velocity == 0.0
+
+
+def test_body_turns_at_most_4_degrees_at_speed_8_and_carries_the_gun():
+    w = world((100.0, 300.0, NORTH), (700.0, 300.0, WEST))
+    robot = w.robots[0]
+    robot.velocity, robot.distance_remaining, robot.turn_remaining = 8.0, math.inf, math.radians(90)
+    w.tick()
+    assert math.degrees(robot.heading) == pytest.approx(4.0)
+    assert math.degrees(robot.gun_heading) == pytest.approx(4.0)
+
+
+def test_hitting_a_wall_at_speed_8_costs_3_and_stops():
+    w = world((30.0, 300.0, WEST), (700.0, 300.0, WEST))
+    robot = w.robots[0]
+    robot.velocity, robot.distance_remaining = 8.0, math.inf
+    events = w.tick()  # 30 - 8 = 22: inside
+    events = w.tick()  # 22 - 8 = 14 < 18: the wall
+    assert events.walls == [0]
+    assert robot.x == 18.0 and robot.velocity == 0.0 and robot.energy == pytest.approx(97.0)
+
+
+def test_ram_only_the_robot_at_fault_stops_and_scores():
+    w = world((100.0, 300.0, EAST), (140.0, 300.0, NORTH))
+    rammer, rammed = w.robots
+    rammer.velocity, rammer.distance_remaining = 8.0, math.inf
+    events = w.tick()
+    assert events.rams == [(0, 1)]
+    assert rammer.velocity == 0.0 and rammer.x == pytest.approx(100.0)  # moved back
+    assert rammer.stats.ram_damage == pytest.approx(1.2)
+    assert rammer.energy == pytest.approx(99.4) and rammed.energy == pytest.approx(99.4)
+    assert rammed.stats.ram_damage == 0.0
+
+
+def test_disabled_at_zero_energy_then_dead_on_the_next_damage():
+    w = world((100.0, 300.0, EAST), (300.0, 300.0, NORTH))
+    cool(w)
+    shooter, victim = w.robots
+    victim.energy = 0.3
+    victim.fire_request = 0.3  # its last energy: disabled, not dead
+    w.tick()
+    assert victim.alive and victim.disabled
+    shooter.fire_request = 0.1
+    deaths = []
+    for _ in range(30):
+        deaths += w.tick().deaths
+        if deaths:
+            break
+    assert deaths == [1] and not victim.alive
+    # 1v1 kill: survival 50, last survivor 10 per enemy, bullet damage scored up to the energy left (0),
+    # kill bonus 20% of the damage dealt to the victim (0)
+    assert shooter.stats.survival == 50.0 and shooter.stats.last_survivor == 10.0
+    assert w.over and w.winner == 0
+
+
+def test_kill_bonus_is_20_percent_of_damage_dealt():
+    w = world((100.0, 300.0, EAST), (300.0, 300.0, WEST))
+    cool(w)
+    shooter, victim = w.robots
+    victim.energy = 10.0
+    victim.gun_heat = 99.0
+    shooter.fire_request = 3.0
+    for _ in range(40):
+        w.tick()
+        if w.over:
+            break
+    assert not victim.alive
+    assert shooter.stats.bullet_damage == pytest.approx(10.0)  # only the energy it had counts
+    assert shooter.stats.bullet_kill == pytest.approx(2.0)
+    assert shooter.stats.total == pytest.approx(10.0 + 2.0 + 50.0 + 10.0)
+
+
+def test_crossing_bullets_collide():
+    w = world((100.0, 300.0, EAST), (300.0, 100.0, NORTH))
+    cool(w)
+    for robot in w.robots:
+        robot.fire_request = 1.0
+    collisions = 0
+    for _ in range(20):
+        collisions += w.tick().bullet_collisions
+    assert collisions == 1 and not w.bullets
+    assert all(r.energy == pytest.approx(99.0) for r in w.robots)
+
+
+def test_head_on_bullets_on_one_line_pass_each_other_as_in_robocode():
+    w = world((100.0, 300.0, EAST), (400.0, 300.0, WEST))  # parallel segments never intersect
+    cool(w)
+    for robot in w.robots:
+        robot.fire_request = 1.0
+    assert sum(w.tick().bullet_collisions for _ in range(10)) == 0
+
+
+def test_a_bullet_clipping_a_corner_between_turns_still_hits():
+    w = world((600.0, 100.0, NORTH), (200.0, 200.0, NORTH))
+    owner = w.robots[0]
+    bullet = Bullet(owner, 0.1, RULES)  # 19.7 px/turn
+    bullet.x, bullet.y, bullet.heading = 170.0, 205.0, math.pi / 4
+    end = (170.0 + 19.7 * math.sin(math.pi / 4), 205.0 + 19.7 * math.cos(math.pi / 4))
+    assert not (182 < end[0] < 218 and 182 < end[1] < 218)  # both ends outside the box
+    w.bullets.append(bullet)
+    assert w.tick().hits == [(0, 1, 0.4)]
+
+
+@pytest.mark.parametrize(("friendly_fire", "damaged"), [(False, False), (True, True)])
+def test_friendly_fire(friendly_fire, damaged):
+    w = world(
+        (100.0, 300.0, EAST), (300.0, 300.0, WEST), (700.0, 100.0, WEST), teams=[0, 0, 1], friendly_fire=friendly_fire
+    )
+    cool(w)
+    w.robots[0].fire_request = 3.0
+    hits = []
+    for _ in range(30):
+        hits += w.tick().hits
+    assert (w.robots[1].energy < 100.0) == damaged
+    assert w.robots[0].stats.bullet_damage == 0.0  # team damage never scores
+
+
+def test_inactivity_drain_after_450_turns():
+    w = world((100.0, 300.0, EAST), (700.0, 300.0, WEST))
+    for _ in range(451):
+        w.tick()
+    assert all(r.energy == pytest.approx(100.0) for r in w.robots)
+    w.tick()
+    assert all(r.energy == pytest.approx(99.9) for r in w.robots)
+
+
+def test_a_round_that_is_over_refuses_more_turns():
+    w = world((100.0, 300.0, EAST), (300.0, 300.0, WEST))
+    w.over = True
+    with pytest.raises(RuntimeError, match="round is over"):
+        w.tick()
