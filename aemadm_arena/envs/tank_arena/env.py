@@ -191,6 +191,8 @@ class TankArenaEnv(ParallelEnv):
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         if self.world is None:
             raise RuntimeError("step() called before reset()")
+        if not self.agents:
+            raise RuntimeError("step() called after every agent is done (the round is over); call reset()")
         world = self.world
         self._apply_actions(actions)
         components = {a: _empty_components() for a in self.agents}

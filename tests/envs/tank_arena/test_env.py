@@ -240,6 +240,14 @@ def test_bad_actions(actions, message):
     assert env.cycles == 0
 
 
+def test_step_after_the_round_is_over():
+    env = tank_arena_v0.parallel_env(max_cycles=1)
+    env.reset(seed=0)
+    env.step({"blue_0": 0, "red_0": 0})
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.step({})
+
+
 def test_step_and_state_before_reset():
     env = tank_arena_v0.parallel_env()
     with pytest.raises(RuntimeError, match="before reset"):
