@@ -79,7 +79,9 @@ def main() -> None:
     args = parser.parse_args()
     pistonball = run(pistonball_v6.parallel_env(), args.seconds)
     results = {}
-    for (blue, red), obs_type, action_type in itertools.product(((1, 1), (1, 2), (1, 4)), ("paper", "vector"), ("paper", "full")):
+    for (blue, red), obs_type, action_type in itertools.product(
+        ((1, 1), (1, 2), (1, 4)), ("paper", "vector"), ("paper", "full")
+    ):
         env = tank_arena_v0.parallel_env(team_sizes=(blue, red), obs_type=obs_type, action_type=action_type)
         results[f"{blue}v{red}/{obs_type}/{action_type}"] = run(env, args.seconds)
     one_v_one = results["1v1/paper/paper"]["agent_steps_per_s"]
