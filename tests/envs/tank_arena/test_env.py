@@ -1,5 +1,6 @@
 import itertools
 from functools import partial
+from types import SimpleNamespace
 
 import numpy as np
 import pettingzoo
@@ -38,11 +39,15 @@ def test_pettingzoo_parallel_seed(kwargs):
     parallel_seed_test(partial(tank_arena_v0.parallel_env, **kwargs), num_cycles=200)
 
 
-def test_pettingzoo_max_cycles():
-    max_cycles_test(tank_arena_v0)
+@pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
+def test_pettingzoo_max_cycles(kwargs):
+    module = SimpleNamespace(
+        parallel_env=partial(tank_arena_v0.parallel_env, **kwargs), env=partial(tank_arena_v0.env, **kwargs)
+    )
+    max_cycles_test(module)
 
 
-@pytest.mark.parametrize("kwargs", [VARIANTS[0], VARIANTS[-1]], ids=[IDS[0], IDS[-1]])
+@pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
 def test_pettingzoo_render(kwargs, monkeypatch):
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
     render_test(lambda render_mode=None: tank_arena_v0.env(render_mode=render_mode, **kwargs))
