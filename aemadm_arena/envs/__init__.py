@@ -1,6 +1,7 @@
 """Environments. :func:`register_envs` (called on ``import aemadm_arena``) registers every id.
 
-Gymnasium: ``aemadm_arena/Migration-v0``, ``aemadm_arena/TankDuel-v0``. PettingZoo (where the installed
+Gymnasium: ``aemadm_arena/Migration-v0``, ``aemadm_arena/TankDuel-v0``, ``aemadm_arena/WMRServo-v0`` and
+``aemadm_arena/WMRServoReal-v0``. PettingZoo (where the installed
 PettingZoo has a registry, 1.27 does): ``aemadm_arena/tank_arena-v0`` as ``"parallel"`` and ``"aec"``.
 The PettingZoo module is :mod:`aemadm_arena.envs.tank_arena_v0`.
 """
@@ -18,6 +19,14 @@ ENV_IDS: dict[str, dict[str, Any]] = {
     "aemadm_arena/TankDuel-v0": {
         "entry_point": "aemadm_arena.envs.tank_duel:TankDuelEnv",
         "kwargs": {"make_policy": "aemadm_arena.agents:make"},
+    },
+    "aemadm_arena/WMRServo-v0": {
+        "entry_point": "aemadm_arena.envs.wmr.env:WMRServoEnv",
+        "kwargs": {"plant": "nominal"},
+    },
+    "aemadm_arena/WMRServoReal-v0": {
+        "entry_point": "aemadm_arena.envs.wmr.env:WMRServoEnv",
+        "kwargs": {"plant": "real"},
     },
 }
 PETTINGZOO_IDS: dict[str, dict[str, str]] = {
