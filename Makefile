@@ -25,6 +25,7 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py --out docs/benchmarks/core.json
 	SDL_VIDEODRIVER=dummy $(BIN)/python benchmarks/bench_tank_arena.py --out docs/benchmarks/tank_arena.json
+	$(BIN)/python benchmarks/bench_wmr.py --out docs/benchmarks/wmr.json
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis

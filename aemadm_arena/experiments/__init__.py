@@ -9,10 +9,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from aemadm_arena.experiments import migration
+from aemadm_arena.experiments import migration, wmr
 
 __all__ = ["EXPERIMENTS"]
 
 EXPERIMENTS: dict[str, Callable[..., list[Path]]] = {
     "migration": migration.reproduce,
+    "wmr": wmr.reproduce,
 }

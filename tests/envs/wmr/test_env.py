@@ -53,7 +53,7 @@ def test_reward_components_follow_eq_29_to_31():
 def test_tabular_bins_hand_example():
     camera = Camera()
     desired = np.array([[200.0, 120.0], [440.0, 120.0], [440.0, 360.0], [200.0, 360.0]])
-    shifted = desired + [30.0, 0.0]  # 30 px right: error bin 3 (20-40), border 200 - 30 = 170 -> bin 2
+    shifted = desired + np.array([30.0, 0.0])  # 30 px right: error bin 3 (20-40), border 200 - 30 = 170 -> bin 2
     assert observation_bins(shifted, desired, camera) == (3, 2, 2)
     assert observation_bins(desired, desired, camera) == (0, 2, 1)
 
