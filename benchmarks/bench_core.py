@@ -10,14 +10,12 @@ amortized in the batched path and under 100 us unbatched.
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import platform
 import time
 from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
+from _common import emit, machine
 
 import aemadm_arena
 import aemadm_arena.agents as agents
@@ -112,13 +110,7 @@ def main() -> None:
     result = {
         "benchmark": "core",
         "aemadm_arena": aemadm_arena.__version__,
-        "machine": {
-            "platform": platform.platform(),
-            "processor": platform.processor() or platform.machine(),
-            "cpu_count": os.cpu_count(),
-            "python": platform.python_version(),
-            "numpy": np.__version__,
-        },
+        "machine": machine(),
         "vowa": vowa,
         "act_learn_steps_per_s": bench_act_learn(args.repeat),
         "migration_env_steps_per_s": bench_migration_env(args.repeat),
@@ -127,11 +119,7 @@ def main() -> None:
             "ae_madm_decision_unbatched_under_100us": vowa["ae_madm_decision_unbatched_us"] < 100,
         },
     }
-    text = json.dumps(result, indent=2, sort_keys=True)
-    print(text)
-    if args.out:
-        with open(args.out, "w") as fh:
-            fh.write(text + "\n")
+    emit(result, args.out)
 
 
 if __name__ == "__main__":

@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import os
-import platform
 import time
 from typing import Any
 
 import numpy as np
+from _common import emit, machine
 from pettingzoo.butterfly import pistonball_v6
 
 from aemadm_arena.envs import tank_arena_v0
@@ -88,7 +87,7 @@ def main() -> None:
     memory = memory_flat(args.memory_steps) if args.memory_steps else None
     out = {
         "benchmark": "tank_arena",
-        "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count(), "python": platform.python_version()},
+        "machine": machine(),
         "seconds_per_measure": args.seconds,
         "pistonball_v6": pistonball,
         "tank_arena": results,
@@ -100,11 +99,7 @@ def main() -> None:
             "memory_within_10_percent": None if memory is None else abs(memory["growth"]) <= 0.10,
         },
     }
-    text = json.dumps(out, indent=2, sort_keys=True)
-    print(text)
-    if args.out:
-        with open(args.out, "w") as fh:
-            fh.write(text + "\n")
+    emit(out, args.out)
 
 
 if __name__ == "__main__":

@@ -8,12 +8,10 @@ Random beta indices, ``render_mode=None``, resets counted as part of the work, o
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import platform
 import time
 
 import numpy as np
+from _common import emit, machine
 
 from aemadm_arena.envs.wmr.env import WMRServoEnv
 
@@ -43,14 +41,10 @@ def main() -> None:
     }
     out = {
         "benchmark": "wmr",
-        "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count(), "python": platform.python_version()},
+        "machine": machine(),
         "env_steps_per_s": results,
     }
-    text = json.dumps(out, indent=2, sort_keys=True)
-    print(text)
-    if args.out:
-        with open(args.out, "w") as fh:
-            fh.write(text + "\n")
+    emit(out, args.out)
 
 
 if __name__ == "__main__":

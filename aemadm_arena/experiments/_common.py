@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import json
 import os
 from collections.abc import Callable, Hashable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
 from tqdm import tqdm
 
-__all__ = ["Summary", "job_seed", "run_jobs", "summarize"]
+__all__ = ["Summary", "command_line", "job_seed", "run_jobs", "summarize", "write_report"]
 
 J = TypeVar("J", bound=Hashable)
 R = TypeVar("R")
@@ -78,3 +80,22 @@ def summarize(values: Sequence[float], *, seed: int = 0, resamples: int = 2000) 
     low = np.quantile(medians, 0.025, method="lower")
     high = np.quantile(medians, 0.975, method="higher")
     return Summary(float(np.median(x)), float(low), float(high), int(x.size), int(np.isfinite(x).sum()))
+
+
+def command_line(experiment: str, *, quick: bool, seeds: int | None) -> str:
+    """The ``aemadm-arena reproduce`` command that makes a report, as it is written into the report."""
+    return (
+        f"aemadm-arena reproduce {experiment}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
+    )
+
+
+def write_report(
+    out_dir: str | Path, name: str, data: dict[str, Any], markdown: str, plot: Callable[[Path], list[Path]]
+) -> list[Path]:
+    """Write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``) to ``out_dir``; return the paths."""
+    out = Path(out_dir)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    json_path, md_path = out / f"{name}.json", out / f"{name}.md"
+    json_path.write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
+    md_path.write_text(markdown + "\n")
+    return [json_path, md_path, *plot(out / "figures")]

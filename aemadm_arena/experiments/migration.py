@@ -13,7 +13,6 @@ Episodes to convergence count the walks started up to and including step ``t``.
 
 from __future__ import annotations
 
-import json
 from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 from pathlib import Path
@@ -23,7 +22,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.migration import GOAL_REWARD, MigrationEnv
-from aemadm_arena.experiments._common import Summary, job_seed, run_jobs, summarize
+from aemadm_arena.experiments._common import Summary, command_line, job_seed, run_jobs, summarize, write_report
 
 __all__ = ["METHODS", "PAPER", "Method", "MigrationConfig", "MigrationResult", "reproduce", "run"]
 
@@ -297,17 +296,8 @@ def reproduce(
     out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
 ) -> list[Path]:
     """Run the experiment, write ``migration.json``, ``migration.md`` and the PNGs to ``out_dir``."""
-    out = Path(out_dir)
-    (out / "figures").mkdir(parents=True, exist_ok=True)
     config = MigrationConfig.quick() if quick else MigrationConfig()
-    overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
-    config = replace(config, **overrides)
+    config = replace(config, **{k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None})
     result = run(config)
-    command = (
-        "aemadm-arena reproduce migration" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
-    )
-    json_path = out / "migration.json"
-    json_path.write_text(json.dumps(result.to_json(), indent=2, sort_keys=True, default=float) + "\n")
-    md_path = out / "migration.md"
-    md_path.write_text(markdown(result, command) + "\n")
-    return [json_path, md_path, *plot(result, out / "figures")]
+    text = markdown(result, command_line("migration", quick=quick, seeds=seeds))
+    return write_report(out_dir, "migration", result.to_json(), text, lambda figures: plot(result, figures))

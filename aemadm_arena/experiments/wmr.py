@@ -16,7 +16,6 @@ as the greedy probability (``docs/ERRATA.md``, item 6).
 
 from __future__ import annotations
 
-import json
 from dataclasses import asdict, dataclass, replace
 from functools import partial
 from pathlib import Path
@@ -26,7 +25,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.wmr.env import DEFAULT_BETAS, WMRServoEnv
-from aemadm_arena.experiments._common import job_seed, run_jobs, summarize
+from aemadm_arena.experiments._common import command_line, job_seed, run_jobs, summarize, write_report
 
 __all__ = ["LEARNERS", "PAPER", "WMRConfig", "reproduce", "run"]
 
@@ -250,14 +249,9 @@ def _paired(result: WMRResult, plant: str, a: str, b: str) -> str:
 def reproduce(
     out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
 ) -> list[Path]:
-    out = Path(out_dir)
-    (out / "figures").mkdir(parents=True, exist_ok=True)
+    """Run the experiment, write ``wmr.json``, ``wmr.md`` and the PNG to ``out_dir``."""
     config = WMRConfig.quick() if quick else WMRConfig()
     config = replace(config, **{k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None})
     result = run(config)
-    command = "aemadm-arena reproduce wmr" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
-    json_path = out / "wmr.json"
-    json_path.write_text(json.dumps(result.to_json(), indent=2, sort_keys=True) + "\n")
-    md_path = out / "wmr.md"
-    md_path.write_text(markdown(result, command) + "\n")
-    return [json_path, md_path, *plot(result, out / "figures")]
+    text = markdown(result, command_line("wmr", quick=quick, seeds=seeds))
+    return write_report(out_dir, "wmr", result.to_json(), text, lambda figures: plot(result, figures))

@@ -348,18 +348,7 @@ class TankArenaEnv(ParallelEnv):
         assert self.world is not None
         rules, robots = self.rules, self.world.robots
         me = robots[index]
-        gun = me.gun_heading - me.heading
-        values = [
-            2 * me.x / rules.arena_width - 1,
-            2 * me.y / rules.arena_height - 1,
-            math.sin(me.heading),
-            math.cos(me.heading),
-            me.velocity / rules.max_velocity,
-            me.energy / rules.initial_energy,
-            me.gun_heat / rules.initial_gun_heat,
-            math.sin(gun),
-            math.cos(gun),
-        ]
+        values = self._robot_features(me, me.gun_heading - me.heading)
         for j in self._enemies[index]:
             other = robots[j]
             if not other.alive:
@@ -409,21 +398,25 @@ class TankArenaEnv(ParallelEnv):
         """Every robot's pose, motion, energy, gun and life, for centralized critics (``state_space``)."""
         if self.world is None:
             raise RuntimeError("state() called before reset()")
-        rules, out = self.rules, []
+        out: list[float] = []
         for r in self.world.robots:
-            out += [
-                2 * r.x / rules.arena_width - 1,
-                2 * r.y / rules.arena_height - 1,
-                math.sin(r.heading),
-                math.cos(r.heading),
-                r.velocity / rules.max_velocity,
-                r.energy / rules.initial_energy,
-                r.gun_heat / rules.initial_gun_heat,
-                math.sin(r.gun_heading),
-                math.cos(r.gun_heading),
-                float(r.alive),
-            ]
+            out += [*self._robot_features(r, r.gun_heading), float(r.alive)]
         return np.array(out, dtype=np.float32)
+
+    def _robot_features(self, r: Robot, gun_angle: float) -> list[float]:
+        """Position in [-1, 1], sin/cos heading, speed, energy, gun heat, sin/cos of ``gun_angle``."""
+        rules = self.rules
+        return [
+            2 * r.x / rules.arena_width - 1,
+            2 * r.y / rules.arena_height - 1,
+            math.sin(r.heading),
+            math.cos(r.heading),
+            r.velocity / rules.max_velocity,
+            r.energy / rules.initial_energy,
+            r.gun_heat / rules.initial_gun_heat,
+            math.sin(gun_angle),
+            math.cos(gun_angle),
+        ]
 
     # -- rendering ------------------------------------------------------------------------------
     def render(self) -> np.ndarray | None:

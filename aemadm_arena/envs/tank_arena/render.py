@@ -8,14 +8,11 @@ Imported only when an env has a ``render_mode``, so nothing of pygame runs with 
 from __future__ import annotations
 
 import math
-import os
 from typing import Any
 
 import numpy as np
 
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-import pygame
-
+from aemadm_arena.envs._pygame import Canvas, pygame
 from aemadm_arena.envs.tank_arena.rules import Rules
 from aemadm_arena.envs.tank_arena.world import World
 
@@ -30,16 +27,10 @@ class Renderer:
     """Draws a :class:`World`; one per env, created on the first ``render()``."""
 
     def __init__(self, rules: Rules, mode: str, fps: int) -> None:
-        self.rules, self.mode, self.fps = rules, mode, fps
-        self.size = (int(rules.arena_width), int(rules.arena_height) + HUD_HEIGHT)
-        pygame.font.init()
-        self.font = pygame.font.SysFont(None, 18)
-        if mode == "human":
-            pygame.display.init()
-            pygame.display.set_caption("aemadm-arena: tank_arena_v0")
-            self.screen = pygame.display.set_mode(self.size)
-            self.clock = pygame.time.Clock()
-        self.canvas = pygame.Surface(self.size)
+        self.rules = rules
+        size = (int(rules.arena_width), int(rules.arena_height) + HUD_HEIGHT)
+        self.window = Canvas(size, mode, fps, "aemadm-arena: tank_arena_v0")
+        self.canvas, self.font, self.size = self.window.surface, self.window.font, size
 
     def _to_screen(self, x: float, y: float) -> tuple[int, int]:
         """Robocode's y grows upwards; the screen's grows downwards."""
@@ -60,13 +51,7 @@ class Renderer:
         hud = self.font.render(f"tick {world.time}  cycle {cycle}   {scores}", True, TEXT)
         pygame.draw.rect(c, (14, 15, 18), (0, 0, self.size[0], HUD_HEIGHT))
         c.blit(hud, (8, 7))
-        if self.mode == "human":
-            pygame.event.pump()
-            self.screen.blit(c, (0, 0))
-            pygame.display.flip()
-            self.clock.tick(self.fps)
-            return None
-        return np.transpose(pygame.surfarray.array3d(c), (1, 0, 2)).copy()
+        return self.window.present()
 
     def _draw_robot(self, robot: Any, name: str) -> None:
         c, half = self.canvas, self.rules.half_size
@@ -92,5 +77,4 @@ class Renderer:
         c.blit(label, (cx - label.get_width() // 2, cy + half + 2))
 
     def close(self) -> None:
-        if self.mode == "human":
-            pygame.display.quit()
+        self.window.close()

@@ -4,14 +4,11 @@ a top view of the robot and the target. Imported only when the env has a ``rende
 from __future__ import annotations
 
 import math
-import os
 from typing import Any
 
 import numpy as np
 
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-import pygame
-
+from aemadm_arena.envs._pygame import Canvas, pygame
 from aemadm_arena.envs.wmr.model import Camera, Geometry
 
 __all__ = ["Renderer"]
@@ -22,16 +19,9 @@ CORNER_COLOURS = ((240, 90, 90), (90, 200, 120), (90, 150, 240), (240, 200, 80))
 
 class Renderer:
     def __init__(self, camera: Camera, geometry: Geometry, mode: str, fps: int) -> None:
-        self.camera, self.geometry, self.mode, self.fps = camera, geometry, mode, fps
-        self.size = (camera.width + TOP_WIDTH, camera.height)
-        pygame.font.init()
-        self.font = pygame.font.SysFont(None, 18)
-        if mode == "human":
-            pygame.display.init()
-            pygame.display.set_caption("aemadm-arena: WMR visual servoing")
-            self.screen = pygame.display.set_mode(self.size)
-            self.clock = pygame.time.Clock()
-        self.canvas = pygame.Surface(self.size)
+        self.camera, self.geometry = camera, geometry
+        self.window = Canvas((camera.width + TOP_WIDTH, camera.height), mode, fps, "aemadm-arena: WMR visual servoing")
+        self.canvas, self.font = self.window.surface, self.window.font
 
     def draw(self, history: list[np.ndarray], desired: np.ndarray, poses: list[Any], step: int) -> np.ndarray | None:
         c = self.canvas
@@ -48,13 +38,7 @@ class Renderer:
         error = float(np.linalg.norm(history[-1] - desired, axis=1).mean())
         c.blit(self.font.render(f"step {step}   feature error {error:.1f} px", True, (230, 230, 230)), (8, 8))
         self._draw_top_view(poses)
-        if self.mode == "human":
-            pygame.event.pump()
-            self.screen.blit(c, (0, 0))
-            pygame.display.flip()
-            self.clock.tick(self.fps)
-            return None
-        return np.transpose(pygame.surfarray.array3d(c), (1, 0, 2)).copy()
+        return self.window.present()
 
     def _draw_top_view(self, poses: list[Any]) -> None:
         """World X to the right, Y up, 125 px per metre; the wall near the right edge."""
@@ -85,5 +69,4 @@ class Renderer:
         pygame.draw.polygon(c, (50, 100, 220), [tip, left, right])
 
     def close(self) -> None:
-        if self.mode == "human":
-            pygame.display.quit()
+        self.window.close()
