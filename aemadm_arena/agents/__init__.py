@@ -66,12 +66,20 @@ def make(
     action_space: spaces.Space[Any],
     *,
     seed: int | None = None,
+    env_id: str | None = None,
     **params: Any,
 ) -> Agent:
-    """Build the agent registered as ``name`` for the given spaces, seeded by ``seed``."""
+    """Build the agent registered as ``name`` for the given spaces, seeded by ``seed``.
+
+    ``env_id``, if given, is kept as ``agent.env_id`` and written into the agent's checkpoints.
+    """
     if name not in _REGISTRY:
         raise _unknown(name)
-    return _REGISTRY[name](name, observation_space, action_space, seed=seed, **params)
+    if env_id is not None and not isinstance(env_id, str):
+        raise TypeError(f"env_id must be a string or None; got {type(env_id).__name__}")
+    agent = _REGISTRY[name](name, observation_space, action_space, seed=seed, **params)
+    agent.env_id = env_id  # type: ignore[attr-defined]
+    return agent
 
 
 def load(path: str | os.PathLike[str]) -> Agent:

@@ -167,6 +167,7 @@ def save_agent(
         "agent": agent.name,
         "params": params,
         "seed": agent.seed,
+        "env_id": getattr(agent, "env_id", None),
         "observation_space": space_to_json(agent.observation_space),
         "action_space": space_to_json(agent.action_space),
         "rng_state": agent.rng.bit_generator.state,
@@ -183,6 +184,7 @@ def restore_agent(path: str | os.PathLike[str], factory: Any) -> Any:
         agent = factory(meta["agent"], obs_space, act_space, seed=meta["seed"], **meta["params"])
         agent._restore(arrays)
         agent.rng.bit_generator.state = meta["rng_state"]
+        agent.env_id = meta.get("env_id")
     except (KeyError, TypeError, ValueError) as exc:
         raise CheckpointError(f"{path}: does not describe a valid {meta.get('agent')!r} agent ({exc})") from None
     return agent

@@ -53,6 +53,17 @@ def test_save_load_round_trip_continues_identically(name, tmp_path):
     np.testing.assert_array_equal(clone.q, agent.q)
 
 
+def test_checkpoint_metadata_names_the_env_and_the_seed(tmp_path):
+    from aemadm_arena.qtable import load_checkpoint
+
+    agent = agents.make("ae-madm", OBS, ACT, seed=9, env_id="aemadm_arena/TankDuel-v0")
+    agent.save(tmp_path / "a.npz")
+    _, meta = load_checkpoint(tmp_path / "a.npz", kind="agent")
+    assert meta["env_id"] == "aemadm_arena/TankDuel-v0" and meta["seed"] == 9 and meta["agent"] == "ae-madm"
+    assert meta["params"]["alpha"] == 0.1 and "strategy__counts" in meta["shapes"]
+    assert agents.load(tmp_path / "a.npz").env_id == "aemadm_arena/TankDuel-v0"
+
+
 def test_unknown_name_suggests_close_ones():
     with pytest.raises(ValueError, match="unknown agent name 'ae-mdam'; did you mean 'ae-madm'"):
         agents.make("ae-mdam", OBS, ACT)

@@ -140,3 +140,13 @@ def test_bad_actions():
     for action in (5, -1, 1.0, True):
         with pytest.raises(ValueError, match=r"action must be an int in \[0, 5\)"):
             env.step(action)
+
+
+def test_human_render_shows_a_window_and_returns_none(monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    env = WMRServoEnv(render_mode="human")
+    env.reset(seed=0)
+    env.step(0)
+    assert env.render() is None
+    env.close()
+    assert env._renderer is None
