@@ -28,9 +28,26 @@ def test_reproduce_migration_quick(tmp_path, capsys):
     assert (tmp_path / "migration" / "figures").is_dir()
 
 
+def test_watch_records_a_gif(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    out = tmp_path / "match.gif"
+    assert main(["watch", "--team-sizes", "1,2", "--max-cycles", "40", "--every", "5", "--out", str(out)]) == 0
+    from PIL import Image
+
+    with Image.open(out) as gif:
+        assert gif.n_frames == 9  # the start and every 5th of 40 steps
+    assert "blue_0" in capsys.readouterr().out
+
+
+def test_watch_refuses_other_video_formats():
+    with pytest.raises(SystemExit, match="must name a .gif"):
+        main(["watch", "--out", "match.mp4"])
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
+        (["watch", "--team-sizes", "1x2"], "expected two integers"),
         (["reproduce", "migration", "--seeds", "0"], "expected a positive integer"),
         (["reproduce", "nothing"], "invalid choice"),
         (["bogus"], "invalid choice"),
