@@ -40,7 +40,7 @@ def test_watch_records_a_gif(tmp_path, capsys, monkeypatch):
 
 
 def test_watch_refuses_other_video_formats():
-    with pytest.raises(SystemExit, match="must name a .gif"):
+    with pytest.raises(SystemExit, match=r"must name a \.gif"):
         main(["watch", "--out", "match.mp4"])
 
 
