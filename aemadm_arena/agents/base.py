@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
@@ -78,6 +79,10 @@ def space_from_json(data: dict[str, Any]) -> spaces.Space[Any]:
     raise ValueError(f"unknown space type {kind!r}")
 
 
+def _is_masked(space: Any) -> bool:
+    return isinstance(space, spaces.Dict) and set(space.spaces) == {"observation", "action_mask"}
+
+
 def _discrete(space: Any, name: str) -> spaces.Discrete:
     if not isinstance(space, spaces.Discrete):
         raise TypeError(f"tabular agents need a gymnasium.spaces.Discrete {name}; got {space!r}")
@@ -104,9 +109,12 @@ class TabularBase:
         gamma: float = 0.9,
     ) -> None:
         self.name = name
-        self.observation_space = _discrete(observation_space, "observation_space")
+        self.observation_space = observation_space
+        self.masked = _is_masked(observation_space)  # PettingZoo's {"observation", "action_mask"} dict
+        inner = observation_space["observation"] if self.masked else observation_space  # type: ignore[index]
+        self.states = _discrete(inner, "observation_space")
         self.action_space = _discrete(action_space, "action_space")
-        self.n_states = int(self.observation_space.n)
+        self.n_states = int(self.states.n)
         self.n_actions = int(self.action_space.n)
         self.seed = seed
         self.rng = generator(seed, "seed")
@@ -114,15 +122,25 @@ class TabularBase:
         self.gamma = in_range(gamma, "gamma", 0.0, 1.0)
 
     def _state(self, observation: Any, name: str = "observation") -> int:
-        """Row index of a Discrete observation, or a clear error."""
+        """Row index of a Discrete observation (or of a masked dict's ``"observation"``), or a clear error."""
+        if self.masked:
+            if not isinstance(observation, Mapping) or "observation" not in observation:
+                raise TypeError(f"{name} must be a dict with 'observation' and 'action_mask'; got {observation!r}")
+            observation = observation["observation"]
         if isinstance(observation, np.ndarray) and observation.shape == ():
             observation = observation.item()
         if isinstance(observation, bool) or not isinstance(observation, (int, np.integer)):
-            raise TypeError(f"{name} must be an int of {self.observation_space}; got {observation!r}")
-        index = int(observation) - int(self.observation_space.start)
+            raise TypeError(f"{name} must be an int of {self.states}; got {observation!r}")
+        index = int(observation) - int(self.states.start)
         if not 0 <= index < self.n_states:
-            raise ValueError(f"{name} {observation} is outside {self.observation_space}")
+            raise ValueError(f"{name} {observation} is outside {self.states}")
         return index
+
+    def _mask_of(self, observation: Any, action_mask: ArrayLike | None) -> ArrayLike | None:
+        """The explicit ``action_mask``, else the one a masked observation carries."""
+        if action_mask is None and self.masked and isinstance(observation, Mapping):
+            return observation.get("action_mask")
+        return action_mask
 
     def _action(self, action: Any) -> int:
         if isinstance(action, np.ndarray) and action.shape == ():

@@ -57,6 +57,7 @@ class _TDLearner(TabularBase):
     def act(self, observation: Any, action_mask: ArrayLike | None = None) -> int:
         """An action for ``observation`` (honouring ``action_mask``: 1 = allowed)."""
         state = self._state(observation)
+        action_mask = self._mask_of(observation, action_mask)
         pending, self._pending = self._pending, None
         if (
             pending is not None
@@ -116,6 +117,9 @@ class _TDLearner(TabularBase):
 
 class TabularAgent(_TDLearner):
     """A single Q-table with one exploration strategy: ``epsilon-greedy``, ``ae``, ``softmax``, ... .
+
+    The observation space is ``Discrete``, or PettingZoo's ``Dict(observation=Discrete, action_mask=...)``,
+    whose mask ``act`` then honours unless an explicit ``action_mask`` is given.
 
     Keyword parameters: ``alpha`` (learning rate, (0, 1]), ``gamma`` (discount, [0, 1]), ``rule``
     (``"q-learning"`` or ``"sarsa"``), ``init_q`` (initial Q-value); the rest go to the strategy

@@ -174,3 +174,20 @@ def test_checkpoint_with_tampered_shapes_is_refused(tmp_path):
     np.savez(tmp_path / "c.npz", **arrays, __metadata__=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
     with pytest.raises(CheckpointError, match=r"c\.npz: does not describe a valid 'ae' agent.*shape"):
         agents.load(tmp_path / "c.npz")
+
+
+def test_tabular_agents_take_pettingzoo_masked_observations():
+    from aemadm_arena.envs import tank_arena_v0
+
+    env = tank_arena_v0.parallel_env(action_type="full")
+    observations, _ = env.reset(seed=0)
+    learners = {a: agents.make("ae-madm", env.observation_space(a), env.action_space(a), seed=1) for a in env.agents}
+    for _ in range(60):
+        actions = {a: learners[a].act(observations[a]) for a in env.agents}  # the mask comes from the dict
+        next_observations, rewards, terms, truncs, infos = env.step(actions)
+        for a in actions:
+            learners[a].learn(observations[a], actions[a], rewards[a], next_observations[a], terms[a], infos[a])
+        observations = next_observations
+    assert learners["blue_0"].subtasks == ("attack", "evade", "avoid_collision")
+    with pytest.raises(TypeError, match="dict with 'observation' and 'action_mask'"):
+        learners["blue_0"].act(3)
