@@ -184,7 +184,7 @@ def test_tabular_agents_take_pettingzoo_masked_observations():
     learners = {a: agents.make("ae-madm", env.observation_space(a), env.action_space(a), seed=1) for a in env.agents}
     for _ in range(60):
         actions = {a: learners[a].act(observations[a]) for a in env.agents}  # the mask comes from the dict
-        next_observations, rewards, terms, truncs, infos = env.step(actions)
+        next_observations, rewards, terms, _, infos = env.step(actions)
         for a in actions:
             learners[a].learn(observations[a], actions[a], rewards[a], next_observations[a], terms[a], infos[a])
         observations = next_observations
