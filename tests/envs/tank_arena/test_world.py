@@ -2,6 +2,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from aemadm_arena.envs.tank_arena.rules import RULES
 from aemadm_arena.envs.tank_arena.world import Bullet, World
@@ -200,3 +202,31 @@ def test_a_round_that_is_over_refuses_more_turns():
     w.over = True
     with pytest.raises(RuntimeError, match="round is over"):
         w.tick()
+
+
+commands = st.lists(
+    st.tuples(st.floats(-200, 200), st.floats(-1.0, 1.0), st.floats(-1.0, 1.0), st.sampled_from([0.0, 0.5, 1.0, 3.0])),
+    min_size=1,
+    max_size=4,
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**16), st.lists(commands, min_size=1, max_size=60))
+def test_invariants_hold_for_any_commands(seed, script):
+    w = world((100.0, 300.0, EAST), (160.0, 330.0, WEST), (700.0, 100.0, NORTH), teams=[0, 1, 1], seed=seed)
+    for step, orders in enumerate(script):
+        for robot, (distance, turn, gun, fire) in zip(w.robots, orders * 3, strict=False):
+            robot.distance_remaining, robot.turn_remaining, robot.gun_turn_remaining = distance, turn, gun
+            robot.fire_request = fire
+        w.tick()
+        for r in w.robots:
+            assert r.energy >= 0.0
+            assert abs(r.velocity) <= RULES.max_velocity
+            if r.alive:
+                assert 18.0 <= r.x <= 782.0 and 18.0 <= r.y <= 582.0
+                assert 0.0 <= r.heading < 2 * math.pi and 0.0 <= r.gun_heading < 2 * math.pi
+            assert min(r.stats.survival, r.stats.bullet_damage, r.stats.ram_damage, r.stats.bullet_kill) >= 0.0
+        if w.over:
+            assert len({r.team for r in w.robots if r.alive}) <= 1
+            break

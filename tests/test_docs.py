@@ -1,0 +1,36 @@
+import importlib.util
+from pathlib import Path
+
+DOCS = Path(__file__).parent.parent / "docs"
+
+
+def load_page_maker():
+    spec = importlib.util.spec_from_file_location("make_env_pages", DOCS / "make_env_pages.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_env_pages_match_the_env_docstrings():
+    maker = load_page_maker()
+    for name, (module, title) in maker.PAGES.items():
+        assert (DOCS / "envs" / name).read_text() == maker.page(module, title), (
+            f"run python docs/make_env_pages.py ({name})"
+        )
+
+
+def test_every_registered_env_has_a_page():
+    from aemadm_arena.envs import ENV_IDS, PETTINGZOO_IDS
+
+    maker = load_page_maker()
+    documented = " ".join(title for _, title in maker.PAGES.values())
+    for env_id in [*ENV_IDS, *PETTINGZOO_IDS]:
+        short = env_id.split("/")[1].replace("tank_arena-v0", "tank_arena_v0")
+        assert short in documented, env_id
+
+
+def test_readme_starts_with_the_two_commands():
+    lines = (DOCS.parent / "README.md").read_text().splitlines()
+    block = lines[lines.index("```bash") + 1 : lines.index("```bash") + 3]
+    assert block[0].startswith("make demo") and block[1].startswith("make test")
+    assert "make test" in (DOCS.parent / ".ci" / "run").read_text()
