@@ -21,7 +21,8 @@ HERE = Path(__file__).parent / "envs"
 
 def page(module: str, title: str) -> str:
     doc = importlib.import_module(module).__doc__ or ""
-    return f"<!-- made by docs/make_env_pages.py from {module}'s docstring; edit that instead -->\n# {title}\n\n{doc.strip()}\n"
+    banner = f"<!-- made by docs/make_env_pages.py from {module}'s docstring; edit that instead -->"
+    return f"{banner}\n# {title}\n\n{doc.strip()}\n"
 
 
 def main() -> int:

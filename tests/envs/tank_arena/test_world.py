@@ -215,7 +215,7 @@ commands = st.lists(
 @given(st.integers(0, 2**16), st.lists(commands, min_size=1, max_size=60))
 def test_invariants_hold_for_any_commands(seed, script):
     w = world((100.0, 300.0, EAST), (160.0, 330.0, WEST), (700.0, 100.0, NORTH), teams=[0, 1, 1], seed=seed)
-    for step, orders in enumerate(script):
+    for orders in script:
         for robot, (distance, turn, gun, fire) in zip(w.robots, orders * 3, strict=False):
             robot.distance_remaining, robot.turn_remaining, robot.gun_turn_remaining = distance, turn, gun
             robot.fire_request = fire
