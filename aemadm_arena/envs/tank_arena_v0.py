@@ -47,6 +47,7 @@ the right third, each team in `formation` around a seeded centre, facing the oth
 
 Blue is the learner's side, red the opponents'. Teammates do not hurt each other unless
 `friendly_fire=True` (Robocode's own behaviour: team damage without score); they always block each other.
+Robocode's team leaders and droids are not modelled: every robot is a plain `AdvancedRobot`.
 
 ## Action Space
 
