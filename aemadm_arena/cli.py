@@ -110,7 +110,7 @@ def _watch(args: argparse.Namespace) -> None:
     if args.out:
         from PIL import Image
 
-        images = [Image.fromarray(frame) for frame in frames]
+        images = [Image.fromarray(frame) for frame in frames if frame is not None]
         duration = round(1000 * args.every / env.metadata["render_fps"])
         images[0].save(args.out, save_all=True, append_images=images[1:], duration=duration, loop=0)
         print(args.out)

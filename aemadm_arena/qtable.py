@@ -83,7 +83,7 @@ def save_checkpoint(path: str | os.PathLike[str], arrays: Mapping[str, ArrayLike
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as fh:
-            np.savez_compressed(fh, **prepared, **{_METADATA_KEY: encoded})
+            np.savez_compressed(fh, **prepared, **{_METADATA_KEY: encoded})  # type: ignore[arg-type]
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)

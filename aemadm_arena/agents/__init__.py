@@ -29,7 +29,7 @@ from typing import Any
 
 from gymnasium import spaces
 
-from aemadm_arena.agents.base import Agent, TabularBase, restore_agent
+from aemadm_arena.agents.base import Agent, restore_agent
 from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
 from aemadm_arena.qtable import load_checkpoint
@@ -91,7 +91,7 @@ def load(path: str | os.PathLike[str]) -> Agent:
     return restore_agent(path, make)
 
 
-def _preset(cls: type[TabularBase], strategy: str, **defaults: Any) -> Factory:
+def _preset(cls: Callable[..., Agent], strategy: str, **defaults: Any) -> Factory:
     def factory(
         name: str, observation_space: Any, action_space: Any, *, seed: int | None = None, **params: Any
     ) -> Agent:

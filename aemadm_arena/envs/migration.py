@@ -51,7 +51,7 @@ env = gym.make("aemadm_arena/Migration-v0", layers=4, render_mode="ansi")
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 from gymnasium import spaces
@@ -64,10 +64,10 @@ GOAL_REWARD = 1000.0
 _MAX_DRAWN_LAYERS = 5
 
 
-class MigrationEnv(gym.Env[int, int]):
+class MigrationEnv(gym.Env[Any, Any]):
     """Binary-tree robot migration (see the module docstring)."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["ansi"], "render_fps": 4}
+    metadata = {"render_modes": ["ansi"], "render_fps": 4}  # noqa: RUF012 - gymnasium declares it on Env
 
     def __init__(self, layers: int = 4, render_mode: str | None = None) -> None:
         self.layers = integer(layers, "layers", minimum=2)

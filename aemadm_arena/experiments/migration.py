@@ -26,7 +26,7 @@ from aemadm_arena.experiments._common import Summary, command_line, job_seed, ru
 
 __all__ = ["METHODS", "PAPER", "Method", "MigrationConfig", "MigrationResult", "reproduce", "run"]
 
-TABLE1 = {"alpha": 0.3, "gamma": 0.9}
+TABLE1: dict[str, Any] = {"alpha": 0.3, "gamma": 0.9}
 PAPER = {
     4: {"ae": 12, "boltzmann": 23, "epsilon-greedy": 43},
     10: {"ae": 3746, "boltzmann": 3970, "epsilon-greedy": 5337},
@@ -297,7 +297,8 @@ def reproduce(
 ) -> list[Path]:
     """Run the experiment, write ``migration.json``, ``migration.md`` and the PNGs to ``out_dir``."""
     config = MigrationConfig.quick() if quick else MigrationConfig()
-    config = replace(config, **{k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None})
+    overrides: dict[str, Any] = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
+    config = replace(config, **overrides)
     result = run(config)
     text = markdown(result, command_line("migration", quick=quick, seeds=seeds))
     return write_report(out_dir, "migration", result.to_json(), text, lambda figures: plot(result, figures))

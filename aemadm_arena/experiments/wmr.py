@@ -29,7 +29,7 @@ from aemadm_arena.experiments._common import command_line, job_seed, run_jobs, s
 
 __all__ = ["LEARNERS", "PAPER", "WMRConfig", "reproduce", "run"]
 
-TABLE3 = {"alpha": 0.15, "gamma": 0.9}
+TABLE3: dict[str, Any] = {"alpha": 0.15, "gamma": 0.9}
 PAPER = {"AE-MADM": 148, "Softmax-SA": 181, "epsilon-greedy": 198}
 PLANTS = ("nominal", "real")
 LEARNERS: dict[str, tuple[str, dict[str, Any]]] = {
@@ -251,7 +251,8 @@ def reproduce(
 ) -> list[Path]:
     """Run the experiment, write ``wmr.json``, ``wmr.md`` and the PNG to ``out_dir``."""
     config = WMRConfig.quick() if quick else WMRConfig()
-    config = replace(config, **{k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None})
+    overrides: dict[str, Any] = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
+    config = replace(config, **overrides)
     result = run(config)
     text = markdown(result, command_line("wmr", quick=quick, seeds=seeds))
     return write_report(out_dir, "wmr", result.to_json(), text, lambda figures: plot(result, figures))

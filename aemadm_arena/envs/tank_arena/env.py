@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Sequence
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import numpy as np
 from gymnasium import spaces
@@ -245,7 +245,7 @@ class TankArenaEnv(ParallelEnv):
     def _check_action(self, agent: str, action: Any, robot: Robot) -> int:
         if isinstance(action, np.ndarray) and action.shape == ():
             action = action.item()
-        space = self.action_space(agent)
+        space = cast(spaces.Discrete, self.action_space(agent))
         if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or not 0 <= action < space.n:
             raise ValueError(f"action for {agent!r} must be an int in [0, {space.n}); got {action!r}")
         if self.action_type == "full" and not self._mask(robot)[int(action)]:

@@ -72,7 +72,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Sequence
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -106,10 +106,10 @@ def observation_bins(pixels: np.ndarray, desired: np.ndarray, camera: Camera) ->
     )
 
 
-class WMRServoEnv(gym.Env[Any, int]):
+class WMRServoEnv(gym.Env[Any, Any]):
     """IBVS of a WMR with the mixture parameter beta as the action (see the module docstring)."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 25}  # noqa: RUF012 - declared on gym.Env
 
     def __init__(
         self,
