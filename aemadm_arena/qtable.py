@@ -47,7 +47,7 @@ class QTable:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.values.shape  # type: ignore[return-value]
+        return self.values.shape
 
     def save(self, path: str | os.PathLike[str], **metadata: Any) -> None:
         save_checkpoint(path, {"q": self.values}, {"kind": "qtable", **metadata})
