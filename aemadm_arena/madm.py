@@ -23,6 +23,7 @@ actions or states.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import lru_cache
 from typing import Literal
 
@@ -40,6 +41,7 @@ __all__ = [
     "support",
     "vowa",
     "vowa_scores",
+    "vowa_scores_tables",
     "vowa_weights",
 ]
 
@@ -235,6 +237,26 @@ def vowa_scores(
     choice(variant, "variant", VARIANTS)
     choice(normalize, "normalize", NORMALIZATIONS)
     return _scores(q, variant, _check_power(n), normalize)
+
+
+def vowa_scores_tables(
+    tables: Sequence[ArrayLike],
+    *,
+    variant: Variant = "repaired",
+    n: int = 1,
+    normalize: Normalize = "minmax",
+) -> NDArray[np.float64]:
+    """Score every action of every state of a set of Q-tables at once.
+
+    ``tables`` are the m sub-task tables then the source table, each ``(n_states, n_actions)``; returns
+    ``(n_states, n_actions)``, row ``s`` being :func:`vowa_scores` of state ``s``'s decision matrix.
+    """
+    if isinstance(tables, np.ndarray) or not isinstance(tables, Sequence) or len(tables) == 0:
+        raise TypeError("tables must be a non-empty sequence of (n_states, n_actions) arrays")
+    arrays = [as_float_array(t, f"tables[{i}]", ndim=2) for i, t in enumerate(tables)]
+    if len({a.shape for a in arrays}) != 1:
+        raise ValueError(f"tables must all have one shape; got {[a.shape for a in arrays]}")
+    return vowa_scores(np.stack(arrays, axis=1), variant=variant, n=n, normalize=normalize)
 
 
 def _scores(q: NDArray[np.float64], variant: Variant, n: int, normalize: Normalize) -> NDArray[np.float64]:

@@ -12,6 +12,7 @@ from aemadm_arena.madm import (
     support,
     vowa,
     vowa_scores,
+    vowa_scores_tables,
     vowa_weights,
 )
 
@@ -170,6 +171,16 @@ def test_batched_scores_match_state_by_state():
     assert batched.shape == (320, 4)
     for state in (0, 17, 319):
         np.testing.assert_allclose(batched[state], vowa_scores(tables[:, state, :]))
+
+
+def test_scores_of_a_set_of_tables():
+    rng = np.random.default_rng(2)
+    tables = [rng.normal(size=(320, 4)) for _ in range(4)]
+    np.testing.assert_allclose(vowa_scores_tables(tables), vowa_scores(np.stack(tables, axis=1)))
+    with pytest.raises(ValueError, match="one shape"):
+        vowa_scores_tables([np.zeros((3, 2)), np.zeros((4, 2))])
+    with pytest.raises(TypeError, match="non-empty sequence"):
+        vowa_scores_tables([])
 
 
 # -- bad input -------------------------------------------------------------------------------------

@@ -86,12 +86,14 @@ def assert_same(a, b):
         assert a == b
 
 
-@pytest.mark.parametrize("kwargs", [VARIANTS[0], VARIANTS[7], VARIANTS[11]], ids=[IDS[0], IDS[7], IDS[11]])
+@pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
 def test_whole_rounds_are_deterministic(kwargs):
-    first, second = play_round(3, **kwargs), play_round(3, **kwargs)
+    first, second = play_round(3, max_cycles=400, **kwargs), play_round(3, max_cycles=400, **kwargs)
     assert len(first) > 20
-    assert_same(first, second)
-    assert len(play_round(4, **kwargs)) != len(first) or play_round(4, **kwargs)[1] != first[1]
+    assert_same(first, second)  # observations, rewards, terminations, truncations and infos at every step
+    other = play_round(4, max_cycles=400, **kwargs)
+    with pytest.raises(AssertionError):
+        assert_same(first, other)  # and another seed gives another round
 
 
 def test_rewards_add_up_to_the_robocode_score_and_components_match_events():
