@@ -6,14 +6,14 @@ import json
 import os
 from collections.abc import Callable, Hashable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
 from tqdm import tqdm
 
-__all__ = ["Summary", "command_line", "job_seed", "run_jobs", "summarize", "write_report"]
+__all__ = ["Summary", "job_seed", "reproduce_with", "run_jobs", "summarize"]
 
 J = TypeVar("J", bound=Hashable)
 R = TypeVar("R")
@@ -82,20 +82,27 @@ def summarize(values: Sequence[float], *, seed: int = 0, resamples: int = 2000) 
     return Summary(float(np.median(x)), float(low), float(high), int(x.size), int(np.isfinite(x).sum()))
 
 
-def command_line(experiment: str, *, quick: bool, seeds: int | None) -> str:
-    """The ``aemadm-arena reproduce`` command that makes a report, as it is written into the report."""
-    return (
-        f"aemadm-arena reproduce {experiment}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
-    )
-
-
-def write_report(
-    out_dir: str | Path, name: str, data: dict[str, Any], markdown: str, plot: Callable[[Path], list[Path]]
+def reproduce_with(
+    name: str,
+    config_type: Any,
+    run: Callable[[Any], Any],
+    markdown: Callable[[Any, str], str],
+    plot: Callable[[Any, Path], list[Path]],
+    out_dir: str | Path,
+    *,
+    quick: bool,
+    seeds: int | None,
+    workers: int | None,
 ) -> list[Path]:
-    """Write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``) to ``out_dir``; return the paths."""
+    """What every ``reproduce`` does: build the config (``config_type.quick()`` or the full one, with the
+    overrides), run, and write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``) to ``out_dir``."""
+    config = config_type.quick() if quick else config_type()
+    overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
+    result = run(replace(config, **overrides))
+    command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
     out = Path(out_dir)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     json_path, md_path = out / f"{name}.json", out / f"{name}.md"
-    json_path.write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
-    md_path.write_text(markdown + "\n")
-    return [json_path, md_path, *plot(out / "figures")]
+    json_path.write_text(json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n")
+    md_path.write_text(markdown(result, command) + "\n")
+    return [json_path, md_path, *plot(result, out / "figures")]

@@ -22,7 +22,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.migration import GOAL_REWARD, MigrationEnv
-from aemadm_arena.experiments._common import Summary, command_line, job_seed, run_jobs, summarize, write_report
+from aemadm_arena.experiments._common import Summary, job_seed, reproduce_with, run_jobs, summarize
 
 __all__ = ["METHODS", "PAPER", "Method", "MigrationConfig", "MigrationResult", "reproduce", "run"]
 
@@ -295,10 +295,7 @@ def markdown(result: MigrationResult, command: str) -> str:
 def reproduce(
     out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
 ) -> list[Path]:
-    """Run the experiment, write ``migration.json``, ``migration.md`` and the PNGs to ``out_dir``."""
-    config = MigrationConfig.quick() if quick else MigrationConfig()
-    overrides: dict[str, Any] = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
-    config = replace(config, **overrides)
-    result = run(config)
-    text = markdown(result, command_line("migration", quick=quick, seeds=seeds))
-    return write_report(out_dir, "migration", result.to_json(), text, lambda figures: plot(result, figures))
+    """Run the experiment and write ``migration.json``, ``migration.md`` and the PNGs to ``out_dir``."""
+    return reproduce_with(
+        "migration", MigrationConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers
+    )

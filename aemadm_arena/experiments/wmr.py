@@ -25,7 +25,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.wmr.env import DEFAULT_BETAS, WMRServoEnv
-from aemadm_arena.experiments._common import command_line, job_seed, run_jobs, summarize, write_report
+from aemadm_arena.experiments._common import job_seed, reproduce_with, run_jobs, summarize
 
 __all__ = ["LEARNERS", "PAPER", "WMRConfig", "reproduce", "run"]
 
@@ -249,10 +249,5 @@ def _paired(result: WMRResult, plant: str, a: str, b: str) -> str:
 def reproduce(
     out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
 ) -> list[Path]:
-    """Run the experiment, write ``wmr.json``, ``wmr.md`` and the PNG to ``out_dir``."""
-    config = WMRConfig.quick() if quick else WMRConfig()
-    overrides: dict[str, Any] = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
-    config = replace(config, **overrides)
-    result = run(config)
-    text = markdown(result, command_line("wmr", quick=quick, seeds=seeds))
-    return write_report(out_dir, "wmr", result.to_json(), text, lambda figures: plot(result, figures))
+    """Run the experiment and write ``wmr.json``, ``wmr.md`` and the PNG to ``out_dir``."""
+    return reproduce_with("wmr", WMRConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers)
