@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Callable, Sequence
 from typing import Any, ClassVar, cast
@@ -98,6 +97,8 @@ class TankArenaEnv(ParallelEnv):
         self._enemies = [[j for j, t in enumerate(self._team_of) if t != team] for team in self._team_of]
         self._diagonal = math.hypot(rules.arena_width, rules.arena_height)  # 1000 px in Robocode's arena
         self._enemy_slots = max(self.team_sizes)  # every agent's vector has as many enemy slots: one shape for all
+        self._observation_spaces = {a: self._build_observation_space() for a in self.possible_agents}
+        self._action_spaces = {a: self._build_action_space(a) for a in self.possible_agents}
         self.state_space = spaces.Box(-np.inf, np.inf, (10 * len(self.possible_agents),), np.float32)
         self.np_random, _ = seeding.np_random(None)
         self.world: World | None = None
@@ -114,9 +115,16 @@ class TankArenaEnv(ParallelEnv):
         return blue, red
 
     # -- spaces ---------------------------------------------------------------------------------
-    @functools.cache  # noqa: B019 - PettingZoo's idiom; one entry per agent name
     def observation_space(self, agent: str) -> spaces.Space[Any]:
         self._check_agent(agent)
+        return self._observation_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Space[Any]:
+        self._check_agent(agent)
+        return self._action_spaces[agent]
+
+    def _build_observation_space(self) -> spaces.Space[Any]:
+        """Every agent's observation space: one shape for all (enemy slots are padded to the larger team)."""
         if self.obs_type == "paper":
             base: spaces.Space[Any] = spaces.Discrete(spec.N_PAPER_STATES)
         else:
@@ -136,9 +144,7 @@ class TankArenaEnv(ParallelEnv):
             return base
         return spaces.Dict({"observation": base, "action_mask": spaces.Box(0, 1, (spec.N_FULL_ACTIONS,), np.int8)})
 
-    @functools.cache  # noqa: B019
-    def action_space(self, agent: str) -> spaces.Space[Any]:
-        self._check_agent(agent)
+    def _build_action_space(self, agent: str) -> spaces.Space[Any]:
         if self.action_type == "paper":
             return spaces.Discrete(len(spec.PaperAction))
         return MaskedDiscrete(spec.N_FULL_ACTIONS, lambda: self._current_mask(agent))

@@ -270,3 +270,17 @@ def test_no_module_level_state_between_envs():
     a.reset(seed=0)
     b.reset(seed=0)
     assert a.world.space is not b.world.space
+
+
+def test_envs_are_garbage_collected():
+    import gc
+    import weakref
+
+    env = tank_arena_v0.parallel_env(action_type="full")
+    env.reset(seed=0)
+    env.observation_space("blue_0")
+    env.action_space("blue_0").sample()
+    ref = weakref.ref(env)
+    del env
+    gc.collect()
+    assert ref() is None  # no cache or space keeps a finished env (and its pymunk space) alive
