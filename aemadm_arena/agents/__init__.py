@@ -30,11 +30,22 @@ from typing import Any
 from gymnasium import spaces
 
 from aemadm_arena.agents.base import Agent, restore_agent
+from aemadm_arena.agents.pretrain import pretrain_subtasks
 from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
 from aemadm_arena.qtable import load_checkpoint
 
-__all__ = ["Agent", "MADMAgent", "ScriptedBot", "TabularAgent", "load", "make", "names", "register"]
+__all__ = [
+    "Agent",
+    "MADMAgent",
+    "ScriptedBot",
+    "TabularAgent",
+    "load",
+    "make",
+    "names",
+    "pretrain_subtasks",
+    "register",
+]
 
 Factory = Callable[..., Agent]
 _REGISTRY: dict[str, Factory] = {}

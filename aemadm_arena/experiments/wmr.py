@@ -12,6 +12,9 @@ terminates there); a run that loses a corner or reaches 400 periods did not conv
 ``seeds`` independent trainings per learner, ``tests_per_seed`` test runs each per plant (5 x 10 = the
 paper's 50 runs). The epsilon-greedy learner uses epsilon = 0.05, reading Table 3's "exploring rate 0.95"
 as the greedy probability (``docs/ERRATA.md``, item 6).
+AE-MADM learns its three sub-task tables online from the same training episodes (no separate Algorithm 1
+pre-training, which ``aemadm_arena.agents.pretrain_subtasks`` offers), so every learner gets the same
+experience.
 """
 
 from __future__ import annotations
