@@ -103,6 +103,7 @@ class TankArenaEnv(ParallelEnv):
         self.np_random, _ = seeding.np_random(None)
         self.world: World | None = None
         self.cycles = 0
+        self.rounds = 0  # rounds started by this env (reset() starts one)
         self._renderer: Any = None
 
     @staticmethod
@@ -166,6 +167,7 @@ class TankArenaEnv(ParallelEnv):
         self.world = World(self.rules, self._team_of, poses, self.np_random, friendly_fire=self.friendly_fire)
         self.agents = list(self.possible_agents)
         self.cycles = 0
+        self.rounds += 1
         observations = {a: self._observe(self._index[a]) for a in self.agents}
         infos = {a: self._info(self._index[a], _empty_components(), TickEvents()) for a in self.agents}
         if self.render_mode == "human":
@@ -434,7 +436,7 @@ class TankArenaEnv(ParallelEnv):
             from aemadm_arena.envs.tank_arena.render import Renderer
 
             self._renderer = Renderer(self.rules, self.render_mode, self.metadata["render_fps"])
-        return self._renderer.draw(self.world, self.possible_agents, self.cycles)
+        return self._renderer.draw(self.world, self.possible_agents, self.rounds, self.cycles)
 
     def close(self) -> None:
         if self._renderer is not None:

@@ -36,7 +36,7 @@ class Renderer:
         """Robocode's y grows upwards; the screen's grows downwards."""
         return round(x), round(self.rules.arena_height - y) + HUD_HEIGHT
 
-    def draw(self, world: World, names: list[str], cycle: int) -> np.ndarray | None:
+    def draw(self, world: World, names: list[str], round_number: int, cycle: int) -> np.ndarray | None:
         c, rules = self.canvas, self.rules
         c.fill(BACKGROUND)
         for gx in range(0, int(rules.arena_width), 100):
@@ -48,7 +48,7 @@ class Renderer:
         for robot, name in zip(world.robots, names, strict=True):
             self._draw_robot(robot, name)
         scores = "   ".join(f"{n}: {r.stats.total:.0f}" for n, r in zip(names, world.robots, strict=True))
-        hud = self.font.render(f"tick {world.time}  cycle {cycle}   {scores}", True, TEXT)
+        hud = self.font.render(f"round {round_number}  tick {world.time}  cycle {cycle}   {scores}", True, TEXT)
         pygame.draw.rect(c, (14, 15, 18), (0, 0, self.size[0], HUD_HEIGHT))
         c.blit(hud, (8, 7))
         return self.window.present()
