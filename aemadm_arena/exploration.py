@@ -355,7 +355,8 @@ class UCB1(Exploration):
         untried = counts == 0 if mask is None else (counts == 0) & mask
         if untried.any():
             return random_action(self.n_actions, rng, untried)
-        bonus = self.c * np.sqrt(2.0 * math.log(counts.sum()) / counts)
+        # every allowed action has been tried here; masked-out ones may not have been, and are never picked
+        bonus = self.c * np.sqrt(2.0 * math.log(counts.sum()) / np.maximum(counts, 1))
         return greedy_action(values + bonus, rng, mask)
 
     def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:

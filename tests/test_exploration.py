@@ -3,6 +3,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from aemadm_arena.exploration import (
     STRATEGIES,
@@ -209,3 +211,21 @@ def test_state_dict_round_trip_and_shape_check():
     np.testing.assert_array_equal(b.counts, a.counts)
     with pytest.raises(ValueError, match="must have shape"):
         AdaptiveExploration(4, 2).load_state_dict(a.state_dict())
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.sampled_from(ALL),
+    st.lists(st.floats(-1e3, 1e3), min_size=1, max_size=6).flatmap(
+        lambda v: st.tuples(st.just(v), st.lists(st.booleans(), min_size=len(v), max_size=len(v)).filter(any))
+    ),
+    st.integers(0, 2**16),
+)
+def test_any_strategy_picks_an_allowed_action_for_any_values_and_mask(name, values_and_mask, seed):
+    values, mask = values_and_mask
+    strategy = make_strategy(name, 2, len(values))
+    rng = np.random.default_rng(seed)
+    for t in range(5):
+        action = strategy.select(t % 2, np.array(values), rng, np.array(mask))
+        assert 0 <= action < len(values) and mask[action]
+        strategy.observe(t % 2, action, td_error=float(values[action]), q_change=0.1 * float(values[action]))
