@@ -55,6 +55,7 @@ _PAPER_TIE_DISTANCE = 1e-12
 # Relative slack of the repaired visibility test on range-normalised values, so that rounding cannot turn
 # an exactly collinear (blocking) point into a visible one after an affine change of the inputs.
 _REPAIRED_VISIBILITY_TOL = 1e-9
+_OVERFLOW_SPAN = 1e300  # spans beyond this (near float max) are computed on scaled values
 
 
 def owa(values: ArrayLike, weights: ArrayLike) -> float:
@@ -152,9 +153,24 @@ def _support(d: NDArray[np.float64], variant: Variant, n: int) -> NDArray[np.flo
     return np.where(visible, _pairwise_support(d, variant, n), 0.0)
 
 
+def _unoverflowed(d: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``d`` itself, or, where ``max - min`` along the last axis would overflow, ``d`` scaled by its largest
+    magnitude. Only for scale-free computations (range normalisation, the repaired weights)."""
+    if float(d.max()) - float(d.min()) < _OVERFLOW_SPAN:
+        return d
+    scale = np.abs(d).max(axis=-1, keepdims=True)
+    return d / np.where(scale > 0, scale, 1.0)
+
+
 def _sorted_weights(d_sorted: NDArray[np.float64], variant: Variant, n: int) -> NDArray[np.float64]:
     """Eq 24-25 on values already sorted from large to small: one weight per sorted position."""
-    sums = _support(d_sorted, variant, n).sum(axis=-1)
+    if variant == "repaired":
+        sums = _support(_unoverflowed(d_sorted), variant, n).sum(axis=-1)
+    else:
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow is detected just below and reported
+            sums = _support(d_sorted, variant, n).sum(axis=-1)
+        if not np.all(np.isfinite(sums)):
+            raise ValueError("values are too large for the paper's support function: D_i D_j / |D_i - D_j|^n overflows")
     total = sums.sum(axis=-1, keepdims=True)
     k = d_sorted.shape[-1]
     degenerate = total == 0  # all values equal (repaired) or supports cancelling / all zero (paper)
@@ -214,6 +230,7 @@ def normalize_decision_matrix(matrix: ArrayLike, how: Normalize = "minmax") -> N
 def _normalize(q: NDArray[np.float64], how: Normalize) -> NDArray[np.float64]:
     if how == "none":
         return q
+    q = _unoverflowed(q)
     low = q.min(axis=-1, keepdims=True)
     span = q.max(axis=-1, keepdims=True) - low
     return np.where(span > 0, (q - low) / np.where(span > 0, span, 1.0), 0.5)

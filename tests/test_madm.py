@@ -143,6 +143,18 @@ def test_repaired_vowa_is_affine_equivariant(values, a, b):
     assert vowa(a * x + b) == pytest.approx(a * vowa(x) + b, rel=1e-9, abs=1e-6 * a * max(1.0, np.abs(x).max()))
 
 
+def test_extreme_finite_values_neither_overflow_nor_give_nan():
+    x = [1e308, -1e308, 0.0, 5e307]
+    result = vowa(x)
+    assert np.isfinite(result) and -1e308 <= result <= 1e308
+    assert np.all(np.isfinite(vowa_scores(np.array([x, x]).T)))
+    spread = vowa_scores([[1e308, -1e308, 0.0], [1.0, 2.0, 3.0]])
+    assert np.all(np.isfinite(spread))
+    np.testing.assert_allclose(normalize_decision_matrix([[1e308, -1e308, 0.0]]), [[1.0, 0.0, 0.5]])
+    with pytest.raises(ValueError, match="too large for the paper's support"):
+        vowa(x, variant="paper")
+
+
 def test_power_n_changes_the_repaired_weights():
     assert not np.allclose(vowa_weights([4.0, 1.0, 0.0], n=1), vowa_weights([4.0, 1.0, 0.0], n=3))
 
