@@ -173,7 +173,9 @@ def _sorted_weights(d_sorted: NDArray[np.float64], variant: Variant, n: int) -> 
             raise ValueError("values are too large for the paper's support function: D_i D_j / |D_i - D_j|^n overflows")
     total = sums.sum(axis=-1, keepdims=True)
     k = d_sorted.shape[-1]
-    degenerate = total == 0  # all values equal (repaired) or supports cancelling / all zero (paper)
+    degenerate = total == 0  # supports cancelling or all zero (paper)
+    if variant == "repaired":
+        degenerate = degenerate | (d_sorted[..., :1] == d_sorted[..., -1:])  # all values equal
     return np.where(degenerate, 1.0 / k, sums / np.where(degenerate, 1.0, total))
 
 
@@ -199,7 +201,8 @@ def vowa_weights(values: ArrayLike, *, variant: Variant = "repaired", n: int = 1
 
 def _vowa(d: NDArray[np.float64], variant: Variant, n: int) -> NDArray[np.float64]:
     d_sorted = -np.sort(-d, axis=-1)
-    return (_sorted_weights(d_sorted, variant, n) * d_sorted).sum(axis=-1)
+    weighted = (_sorted_weights(d_sorted, variant, n) * d_sorted).sum(axis=-1)
+    return np.where(d_sorted[..., 0] == d_sorted[..., -1], d_sorted[..., 0], weighted)  # VOWA(c, ..., c) = c exactly
 
 
 def vowa(values: ArrayLike, *, variant: Variant = "repaired", n: int = 1) -> float | NDArray[np.float64]:

@@ -130,7 +130,8 @@ def test_repaired_vowa_lies_between_min_and_max(values):
 
 @given(finite, st.integers(1, 7))
 def test_repaired_vowa_of_a_constant_is_the_constant(c, k):
-    assert vowa([c] * k) == pytest.approx(c)
+    assert vowa([c] * k) == c
+    np.testing.assert_array_equal(vowa_weights([c] * k), np.full(k, 1 / k))  # uniform weights
 
 
 @settings(max_examples=200)
@@ -216,3 +217,13 @@ def test_scores_of_a_set_of_tables():
 def test_bad_input_is_rejected_with_a_clear_message(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+@settings(max_examples=300)
+@given(st.lists(st.floats(-1e300, 1e300), min_size=1, max_size=7))
+def test_repaired_vowa_is_a_convex_combination_for_any_finite_magnitude(values):
+    w = vowa_weights(values)
+    assert np.all(w >= 0) and w.sum() == pytest.approx(1.0)
+    low, high = min(values), max(values)
+    slack = 1e-12 * max(abs(low), abs(high))
+    assert low - slack <= vowa(values) <= high + slack
