@@ -23,6 +23,7 @@ actions or states.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from functools import lru_cache
 from typing import Literal
@@ -55,7 +56,6 @@ _PAPER_TIE_DISTANCE = 1e-12
 # Relative slack of the repaired visibility test on range-normalised values, so that rounding cannot turn
 # an exactly collinear (blocking) point into a visible one after an affine change of the inputs.
 _REPAIRED_VISIBILITY_TOL = 1e-9
-_OVERFLOW_SPAN = 1e300  # spans beyond this (near float max) are computed on scaled values
 
 
 def owa(values: ArrayLike, weights: ArrayLike) -> float:
@@ -76,29 +76,27 @@ def owa(values: ArrayLike, weights: ArrayLike) -> float:
 
 
 @lru_cache(maxsize=64)
-def _triples(k: int) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
-    """For sequence length ``k``: which (i, j, m) have ``i < m < j``, and ``(j - m) / (j - i)`` there."""
+def _triples(k: int) -> tuple[NDArray[np.bool_], NDArray[np.float64], NDArray[np.bool_]]:
+    """For sequence length ``k``: which (i, j, m) have ``i < m < j``, ``(j - m) / (j - i)`` there, and i < j."""
     i, j, m = np.ogrid[:k, :k, :k]
     between = (i < m) & (m < j)
     with np.errstate(divide="ignore", invalid="ignore"):
         fraction = np.where(between, (j - m) / np.where(j > i, j - i, 1), 0.0)
-    return between, fraction
+    return between, fraction, np.triu(np.ones((k, k), dtype=bool), k=1)
 
 
-def _visibility(d: NDArray[np.float64], tol: NDArray[np.float64] | float = 0.0) -> NDArray[np.bool_]:
+def _visibility(d: NDArray[np.float64], tol: float = 0.0) -> NDArray[np.bool_]:
     """Natural visibility adjacency of ``d`` along its last axis: shape ``(..., k, k)``, symmetric, no loops.
 
     Nodes ``i < j`` see each other when every ``m`` between them lies strictly below the chord:
     ``d_m < d_j + (d_i - d_j) (j - m) / (j - i)`` (Lacasa et al. 2008; equal or collinear values block).
     """
-    k = d.shape[-1]
-    between, fraction = _triples(k)
+    between, fraction, pairs = _triples(d.shape[-1])
     di = d[..., :, None, None]
     dj = d[..., None, :, None]
     dm = d[..., None, None, :]
     chord = dj + (di - dj) * fraction
-    blocked = (between & (dm >= chord - np.asarray(tol)[..., None, None, None])).any(axis=-1)
-    upper = np.triu(~blocked, k=1)
+    upper = ~(between & (dm >= chord - tol)).any(axis=-1) & pairs
     return upper | np.swapaxes(upper, -1, -2)
 
 
@@ -121,16 +119,27 @@ def _check_power(n: int) -> int:
     return n
 
 
-def _pairwise_support(d: NDArray[np.float64], variant: Variant, n: int) -> NDArray[np.float64]:
-    """Support of every pair of ``d`` (last axis), before restricting to visible pairs."""
-    if variant == "paper":
-        scale = _PAPER_TIE_DISTANCE * np.maximum(1.0, np.abs(d).max(axis=-1, keepdims=True))[..., None]
-        distance = np.abs(d[..., :, None] - d[..., None, :])
-        return d[..., :, None] * d[..., None, :] / np.maximum(distance, scale) ** n
-    low = d.min(axis=-1, keepdims=True)
-    span = d.max(axis=-1, keepdims=True) - low
-    u = (d - low) / np.where(span > 0, span, 1.0)
-    return 1.0 / (1.0 + np.abs(u[..., :, None] - u[..., None, :]) ** n)
+def _range_normalized(d: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """``(d - min) / (max - min)`` along the last axis (0 where all values are equal), and where they are.
+
+    When ``max - min`` overflows (values near the float limit) ``d`` is first divided by its largest
+    magnitude: the result does not depend on scale, so it stays exact and finite.
+    """
+    low, high = d.min(axis=-1, keepdims=True), d.max(axis=-1, keepdims=True)
+    if math.isinf(float(high.max()) - float(low.min())):  # Python floats: overflow gives inf, not a warning
+        scale = np.abs(d).max(axis=-1, keepdims=True)
+        d = d / np.where(scale > 0, scale, 1.0)
+        low, high = d.min(axis=-1, keepdims=True), d.max(axis=-1, keepdims=True)
+    span = high - low
+    flat = span == 0
+    return (d - low) / np.where(flat, 1.0, span), flat
+
+
+def _paper_pair_support(d: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+    """Eq 8 for every pair of ``d`` (last axis), a zero distance replaced by the documented guard."""
+    scale = _PAPER_TIE_DISTANCE * np.maximum(1.0, np.abs(d).max(axis=-1, keepdims=True))[..., None]
+    distance = np.abs(d[..., :, None] - d[..., None, :])
+    return d[..., :, None] * d[..., None, :] / np.maximum(distance, scale) ** n
 
 
 def support(values: ArrayLike, *, variant: Variant = "repaired", n: int = 1) -> NDArray[np.float64]:
@@ -146,26 +155,16 @@ def support(values: ArrayLike, *, variant: Variant = "repaired", n: int = 1) -> 
 
 def _support(d: NDArray[np.float64], variant: Variant, n: int) -> NDArray[np.float64]:
     if variant == "paper":
-        visible = _visibility(d)
-    else:
-        span = d.max(axis=-1) - d.min(axis=-1)
-        visible = _visibility(d, _REPAIRED_VISIBILITY_TOL * span)
-    return np.where(visible, _pairwise_support(d, variant, n), 0.0)
-
-
-def _unoverflowed(d: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``d`` itself, or, where ``max - min`` along the last axis would overflow, ``d`` scaled by its largest
-    magnitude. Only for scale-free computations (range normalisation, the repaired weights)."""
-    if float(d.max()) - float(d.min()) < _OVERFLOW_SPAN:
-        return d
-    scale = np.abs(d).max(axis=-1, keepdims=True)
-    return d / np.where(scale > 0, scale, 1.0)
+        return np.where(_visibility(d), _paper_pair_support(d, n), 0.0)
+    u, _ = _range_normalized(d)  # visibility is unchanged by the positive affine map to [0, 1]
+    pair_support = 1.0 / (1.0 + np.abs(u[..., :, None] - u[..., None, :]) ** n)
+    return np.where(_visibility(u, _REPAIRED_VISIBILITY_TOL), pair_support, 0.0)
 
 
 def _sorted_weights(d_sorted: NDArray[np.float64], variant: Variant, n: int) -> NDArray[np.float64]:
     """Eq 24-25 on values already sorted from large to small: one weight per sorted position."""
     if variant == "repaired":
-        sums = _support(_unoverflowed(d_sorted), variant, n).sum(axis=-1)
+        sums = _support(d_sorted, variant, n).sum(axis=-1)
     else:
         with np.errstate(over="ignore", invalid="ignore"):  # overflow is detected just below and reported
             sums = _support(d_sorted, variant, n).sum(axis=-1)
@@ -233,10 +232,8 @@ def normalize_decision_matrix(matrix: ArrayLike, how: Normalize = "minmax") -> N
 def _normalize(q: NDArray[np.float64], how: Normalize) -> NDArray[np.float64]:
     if how == "none":
         return q
-    q = _unoverflowed(q)
-    low = q.min(axis=-1, keepdims=True)
-    span = q.max(axis=-1, keepdims=True) - low
-    return np.where(span > 0, (q - low) / np.where(span > 0, span, 1.0), 0.5)
+    u, flat = _range_normalized(q)
+    return np.where(flat, 0.5, u)
 
 
 def vowa_scores(
