@@ -1,4 +1,5 @@
 import importlib.util
+import json
 from pathlib import Path
 
 DOCS = Path(__file__).parent.parent / "docs"
@@ -34,3 +35,13 @@ def test_readme_starts_with_the_two_commands():
     block = lines[lines.index("```bash") + 1 : lines.index("```bash") + 3]
     assert block[0].startswith("make demo") and block[1].startswith("make test")
     assert "make test" in (DOCS.parent / ".ci" / "run").read_text()
+
+
+def test_results_tables_match_the_benchmark_json():
+    spec = importlib.util.spec_from_file_location("make_benchmark_tables", DOCS / "make_benchmark_tables.py")
+    maker = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(maker)
+    results = (DOCS / "RESULTS.md").read_text()
+    for name, make in (("core", maker.core), ("tank_arena", maker.tank), ("wmr", maker.wmr)):
+        data = json.loads((DOCS / "benchmarks" / f"{name}.json").read_text())
+        assert make(data) in results, f"run python docs/make_benchmark_tables.py ({name})"

@@ -1,0 +1,98 @@
+"""Rewrite the benchmark tables of docs/RESULTS.md from docs/benchmarks/*.json (made by benchmarks/*.py).
+
+    python docs/make_benchmark_tables.py
+
+Each table sits between ``<!-- NAME -->`` and ``<!-- /NAME -->`` markers; nothing else is touched.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+DOCS = Path(__file__).parent
+
+
+def core(b: dict) -> str:
+    v = b["vowa"]
+    rows = [
+        (
+            "AE-MADM decision, 4 actions, 3 sub-task tables, batched over all 320 states (amortized)",
+            f"{v['ae_madm_decision_batched_amortized_us']:.1f} us",
+            "< 20 us",
+        ),
+        (
+            "AE-MADM decision, the same, one state (`agent.act`)",
+            f"{v['ae_madm_decision_unbatched_us']:.1f} us",
+            "< 100 us",
+        ),
+        ("`vowa_scores` of one (4 x 4) decision matrix", f"{v['vowa_scores_single_state_per_s']:,.0f} /s", ""),
+        ("`vowa_scores` batched, states", f"{v['vowa_scores_batched_states_per_s']:,.0f} /s", ""),
+        (
+            "Migration-v0 env steps (raw env, 10 layers)",
+            f"{b['migration_env_steps_per_s']['raw_layers_10']:,.0f} /s",
+            "",
+        ),
+        (
+            "Migration-v0 env steps (through `gym.make`, 10 layers)",
+            f"{b['migration_env_steps_per_s']['gym_make_layers_10']:,.0f} /s",
+            "",
+        ),
+    ]
+    lines = ["| measure | value | goal |", "|---|---|---|", *(f"| {a} | {x} | {g} |" for a, x, g in rows), ""]
+    lines += ["`act` + `learn` per second, 320 states x 4 actions (MADM agents with 3 sub-task tables):", ""]
+    lines += [
+        "| agent | steps/s |",
+        "|---|---|",
+        *(f"| {k} | {x:,.0f} |" for k, x in b["act_learn_steps_per_s"].items()),
+    ]
+    return "\n".join(lines)
+
+
+def tank(d: dict) -> str:
+    p, m = d["pistonball_v6"], d["memory"]
+    lines = ["| env | env steps/s | agent-steps/s |", "|---|---|---|"]
+    lines.append(f"| pistonball_v6 (anchor) | {p['env_steps_per_s']:,.0f} | {p['agent_steps_per_s']:,.0f} |")
+    lines += [
+        f"| {k} | {x['env_steps_per_s']:,.0f} | {x['agent_steps_per_s']:,.0f} |"
+        for k, x in sorted(d["tank_arena"].items())
+    ]
+    one, goals = d["tank_arena"]["1v1/paper/paper"]["agent_steps_per_s"], d["goals"]
+    speed_met = goals["at_least_10x_pistonball"] and goals["1v1_paper_at_least_20000_agent_steps_per_s"]
+    lines += [
+        "",
+        f"- 1v1 paper mode: {one:,.0f} agent-steps/s, {d['ratio_1v1_paper_to_pistonball']:.1f}x pistonball in the "
+        f"same run (goals >= 20,000 and >= 10x: {'met' if speed_met else 'NOT met'}).",
+        f"- Resident memory over {m['steps']:,} steps of 1v1 with random actions: {m['rss_mib_after_10k']:.1f} MiB "
+        f"after 10,000 steps, {m['rss_mib_end']:.1f} MiB at the end ({m['growth']:+.2%}; goal within 10%: "
+        f"{'met' if goals['memory_within_10_percent'] else 'NOT met'}).",
+    ]
+    return "\n".join(lines)
+
+
+def wmr(w: dict) -> str:
+    s = w["env_steps_per_s"]
+    return (
+        f"nominal {s['nominal/tabular']:,.0f} steps/s (tabular obs), {s['nominal/vector']:,.0f} (vector); "
+        f'"real" {s["real/tabular"]:,.0f} and {s["real/vector"]:,.0f}.'
+    )
+
+
+def main() -> None:
+    path = DOCS / "RESULTS.md"
+    text = path.read_text()
+    for name, make in (("core-benchmark", core), ("tank-benchmark", tank), ("wmr-benchmark", wmr)):
+        data = json.loads(
+            (DOCS / "benchmarks" / f"{name.split('-')[0].replace('tank', 'tank_arena')}.json").read_text()
+        )
+        pattern = re.compile(rf"(<!-- {name} -->\n).*?(<!-- /{name} -->)", re.S)
+        if not pattern.search(text):
+            raise SystemExit(f"RESULTS.md has no <!-- {name} --> markers")
+        body = make(data)
+        text = pattern.sub(lambda m, body=body: m.group(1) + body + "\n" + m.group(2), text)
+    path.write_text(text)
+
+
+if __name__ == "__main__":
+    main()
