@@ -244,7 +244,3 @@ class PerturbedPlant(NominalPlant):
     def step_clock(self) -> None:
         super().step_clock()
         self._queue.append(self._noisy(self._observe_now()))
-
-    def true_features_visible(self) -> bool:
-        """Whether the robot (not the delayed camera) still sees every corner."""
-        return self._observe_now().visible
