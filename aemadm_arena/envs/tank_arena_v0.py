@@ -86,7 +86,7 @@ damage its team dealt to a robot it kills by bullet, 1.2 per ram it is at fault 
 
 `infos[agent]` holds `reward_components`, the paper's sub-task rewards for the step:
 `{"attack": +3 per hit on an enemy, -3 per hit taken, "evade": -3 per hit taken, "avoid_collision": -2
-per collision with an enemy}`; and `energy`, `score` (this round's total), `alive`, `disabled`, and the
+per collision with an enemy}`; and `energy`, `score` (this round's total), `alive`, `disabled`, `masked_action`, and the
 step's `events` (`hits`, `hit_by`, `rams`, `rammed_by`, `deaths`, as agent names).
 
 ## Termination and Truncation
@@ -95,13 +95,15 @@ An agent terminates when it dies; every agent terminates when at most one team h
 round is over). All agents are truncated after `max_cycles` steps. Agents that are done leave
 `env.agents`; actions passed for them (or for agents that died this cycle) are ignored, as PettingZoo's
 AEC conversion expects. An action for an unknown agent, a missing action for a live agent, an action out
-of the space or masked out raise `ValueError` naming the agent. A disabled robot's actions are accepted
-and have no effect.
+of the space or masked out raise `ValueError` naming the agent; every action is checked before any is
+applied. With `masked_actions="hold_fire"` (for learners that ignore masks, such as SB3's PPO) a masked
+action is carried out without its shot and `infos[agent]["masked_action"]` is True. `action_space(agent)`'s
+`sample()` draws among the actions allowed now. A disabled robot's actions are accepted and have no effect.
 
 ## Arguments
 
 `tank_arena_v0.parallel_env(team_sizes=(1, 1), formation="line", obs_type="paper", action_type="paper",
-friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=None)`
+friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=None, masked_actions="raise")`
 
 - `team_sizes`: `(blue, red)`, each 1 to 8; the paper uses (1, 1), (1, 2) and (1, 4).
 - `formation`: `"line"`, `"column"`, `"wedge"`, `"box"` or `"random"` (seeded jitter around the box).
@@ -111,6 +113,7 @@ friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=N
 - `action_ticks`: Robocode turns per env step (>= 1).
 - `rules`: a `Rules` instance, to change the game's numbers.
 - `render_mode`: `None`, `"rgb_array"` (headless) or `"human"` (a pygame window at `render_fps`).
+- `masked_actions`: `"raise"` (default) or `"hold_fire"`, what a masked `"full"` action does.
 
 ## Version History
 

@@ -74,6 +74,7 @@ class TankArenaEnv(ParallelEnv):
         action_ticks: int = 1,
         rules: Rules = RULES,
         render_mode: str | None = None,
+        masked_actions: str = "raise",
     ) -> None:
         self.team_sizes = self._check_team_sizes(team_sizes)
         self.formation = choice(formation, "formation", FORMATIONS)
@@ -84,6 +85,8 @@ class TankArenaEnv(ParallelEnv):
         self.friendly_fire = friendly_fire
         self.max_cycles = integer(max_cycles, "max_cycles", minimum=1)
         self.action_ticks = integer(action_ticks, "action_ticks", minimum=1)
+        self.masked_actions = choice(masked_actions, "masked_actions", ("raise", "hold_fire"))
+        self._masked_this_step: set[str] = set()
         if not isinstance(rules, Rules):
             raise TypeError(f"rules must be a Rules instance; got {type(rules).__name__}")
         self.rules = rules
@@ -202,6 +205,7 @@ class TankArenaEnv(ParallelEnv):
         if not self.agents:
             raise RuntimeError("step() called after every agent is done (the round is over); call reset()")
         world = self.world
+        self._masked_this_step = set()
         self._apply_actions(actions)
         components = {a: _empty_components() for a in self.agents}
         scores_before = {a: world.robots[self._index[a]].stats.total for a in self.agents}
@@ -242,13 +246,13 @@ class TankArenaEnv(ParallelEnv):
         if missing:
             raise ValueError(f"missing actions for live agents {missing}; every agent in env.agents must act")
         assert self.world is not None
-        for (
-            agent
-        ) in self.agents:  # actions of agents already done are ignored, as PettingZoo's AEC conversion sends None
-            robot = self.world.robots[self._index[agent]]
-            action = self._check_action(agent, actions[agent], robot)
-            if not robot.disabled:
-                self._command(robot, action)
+        # every action is checked before any is applied, so a bad one changes nothing; actions of agents
+        # already done are ignored, as PettingZoo's AEC conversion sends them (as None)
+        robots = {agent: self.world.robots[self._index[agent]] for agent in self.agents}
+        checked = {agent: self._check_action(agent, actions[agent], robot) for agent, robot in robots.items()}
+        for agent, action in checked.items():
+            if not robots[agent].disabled:
+                self._command(robots[agent], action)
 
     def _check_action(self, agent: str, action: Any, robot: Robot) -> int:
         if isinstance(action, np.ndarray) and action.shape == ():
@@ -257,7 +261,10 @@ class TankArenaEnv(ParallelEnv):
         if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or not 0 <= action < space.n:
             raise ValueError(f"action for {agent!r} must be an int in [0, {space.n}); got {action!r}")
         if self.action_type == "full" and not self._mask(robot)[int(action)]:
-            raise ValueError(f"action {int(action)} for {agent!r} is masked out (the gun is hot or energy is 0)")
+            if self.masked_actions == "raise":
+                raise ValueError(f"action {int(action)} for {agent!r} is masked out (the gun is hot or energy is 0)")
+            self._masked_this_step.add(agent)  # "hold_fire": move and aim as asked, do not fire; infos say so
+            return int(action) - int(action) % len(spec.FIRE_POWERS)
         return int(action)
 
     def _command(self, robot: Robot, action: int) -> None:
@@ -393,6 +400,7 @@ class TankArenaEnv(ParallelEnv):
             "score": robot.stats.total,
             "alive": robot.alive,
             "disabled": robot.disabled,
+            "masked_action": names[index] in self._masked_this_step,
             "events": {
                 "hits": [names[v] for s, v, _ in events.hits if s == index],
                 "hit_by": [names[s] for s, v, _ in events.hits if v == index],

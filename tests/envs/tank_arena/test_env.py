@@ -284,3 +284,24 @@ def test_envs_are_garbage_collected():
     del env
     gc.collect()
     assert ref() is None  # no cache or space keeps a finished env (and its pymunk space) alive
+
+
+def test_hold_fire_carries_out_a_masked_action_without_the_shot_and_says_so():
+    env = tank_arena_v0.parallel_env(action_type="full", masked_actions="hold_fire")
+    env.reset(seed=0)
+    fire = spec.encode_full_action(spec.BodyAction.FORWARD, spec.GunAction.TURN_CW, 3)  # the gun is still hot
+    _, _, _, _, infos = env.step({"blue_0": fire, "red_0": 0})
+    blue = env.world.robots[0]
+    assert infos["blue_0"]["masked_action"] and not infos["red_0"]["masked_action"]
+    assert blue.distance_remaining > 0 and not env.world.bullets  # moved, did not fire
+    with pytest.raises(ValueError, match="masked_actions must be one of 'raise', 'hold_fire'"):
+        tank_arena_v0.parallel_env(masked_actions="ignore")
+
+
+def test_a_bad_action_changes_nothing():
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 2))
+    env.reset(seed=0)
+    before = [(r.distance_remaining, r.turn_remaining) for r in env.world.robots]
+    with pytest.raises(ValueError, match="action for 'red_1'"):
+        env.step({"blue_0": 0, "red_0": 2, "red_1": 9})
+    assert [(r.distance_remaining, r.turn_remaining) for r in env.world.robots] == before
