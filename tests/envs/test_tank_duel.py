@@ -84,3 +84,19 @@ def test_policy_objects_and_mappings():
 def test_bad_arguments(kwargs, error, message):
     with pytest.raises(error, match=message):
         TankDuelEnv(**kwargs)
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+def test_sb3_ppo_trains_on_both_action_types():
+    from stable_baselines3 import PPO
+
+    for kwargs, policy in (
+        ({"obs_type": "vector"}, "MlpPolicy"),
+        ({"obs_type": "vector", "action_type": "full", "masked_actions": "hold_fire"}, "MultiInputPolicy"),
+    ):
+        env = gym.make("aemadm_arena/TankDuel-v0", opponent="rammer", **kwargs)
+        model = PPO(policy, env, n_steps=128, batch_size=64, n_epochs=1, seed=0, device="cpu")
+        model.learn(256)
+        obs, _ = env.reset(seed=0)
+        action, _ = model.predict(obs, deterministic=True)
+        assert env.action_space.contains(int(action))
