@@ -125,8 +125,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         names = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
         for name in names:
             paths = EXPERIMENTS[name](f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers)
+            report = next((p for p in paths if p.suffix == ".md"), None)
+            if report is not None:
+                print(report.read_text())
+            print("written:")
             for path in paths:
-                print(path)
+                print(f"  {path}")
     elif args.command == "watch":
         _watch(args)
     return 0
