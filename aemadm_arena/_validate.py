@@ -87,6 +87,16 @@ def generator(seed: Any, name: str = "rng") -> np.random.Generator:
     return np.random.default_rng(integer(seed, name, minimum=0))
 
 
+def restored(state: Any, key: str, like: NDArray[Any], owner: str) -> NDArray[Any]:
+    """``state[key]`` checked against the shape of ``like`` and copied with its dtype (checkpoint restores)."""
+    if key not in state:
+        raise ValueError(f"{owner} state is missing {key!r}")
+    value = np.asarray(state[key])
+    if value.shape != like.shape:
+        raise ValueError(f"{owner} state {key!r} must have shape {like.shape}; got {value.shape}")
+    return value.astype(like.dtype, copy=True)
+
+
 def action_mask(mask: ArrayLike | None, n_actions: int, name: str = "action_mask") -> NDArray[np.bool_] | None:
     """A boolean mask of length ``n_actions`` with at least one allowed action, or None."""
     if mask is None:

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import action_mask as check_mask
-from aemadm_arena._validate import choice, in_range, integer, positive
+from aemadm_arena._validate import choice, in_range, integer, positive, restored
 
 __all__ = [
     "STRATEGIES",
@@ -123,15 +123,7 @@ class Exploration(ABC):
     def load_state_dict(self, state: dict[str, NDArray[Any]]) -> None:
         """Restore :meth:`state_dict`; shapes are checked."""
         for key, current in self.state_dict().items():
-            if key not in state:
-                raise ValueError(f"{self.name} state is missing {key!r}")
-            value = np.asarray(state[key])
-            if value.shape != current.shape:
-                raise ValueError(f"{self.name} state {key!r} must have shape {current.shape}; got {value.shape}")
-            self._set(key, value.astype(current.dtype))
-
-    def _set(self, key: str, value: NDArray[Any]) -> None:
-        setattr(self, key, value)
+            setattr(self, key, restored(state, key, current, self.name))
 
     def _mask(self, action_mask: ArrayLike | None) -> NDArray[np.bool_] | None:
         return None if action_mask is None else check_mask(action_mask, self.n_actions)

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from aemadm_arena._validate import as_float_array, integer, positive
+from aemadm_arena._validate import as_float_array, integer, positive, restored
 
 __all__ = ["RunningStandardizer", "source_reward_paper", "standardize_across_subtasks"]
 
@@ -94,7 +94,4 @@ class RunningStandardizer:
 
     def load_state_dict(self, state: dict[str, NDArray[Any]]) -> None:
         for key, current in self.state_dict().items():
-            value = np.asarray(state[key])
-            if value.shape != current.shape:
-                raise ValueError(f"standardizer state {key!r} must have shape {current.shape}; got {value.shape}")
-            setattr(self, key, value.astype(current.dtype).copy())
+            setattr(self, key, restored(state, key, current, "standardizer"))

@@ -206,13 +206,3 @@ def restore_agent(path: str | os.PathLike[str], factory: Any) -> Any:
     except (KeyError, TypeError, ValueError) as exc:
         raise CheckpointError(f"{path}: does not describe a valid {meta.get('agent')!r} agent ({exc})") from None
     return agent
-
-
-def restore_array(arrays: dict[str, NDArray[Any]], key: str, like: NDArray[Any]) -> NDArray[Any]:
-    """``arrays[key]`` checked against the shape of ``like`` and cast to its dtype."""
-    if key not in arrays:
-        raise ValueError(f"missing array {key!r}")
-    value = arrays[key]
-    if value.shape != like.shape:
-        raise ValueError(f"array {key!r} must have shape {like.shape}; got {value.shape}")
-    return value.astype(like.dtype, copy=True)

@@ -10,8 +10,8 @@ from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena import madm
-from aemadm_arena._validate import as_float_array, choice, integer, real
-from aemadm_arena.agents.base import TabularBase, restore_array
+from aemadm_arena._validate import as_float_array, choice, integer, real, restored
+from aemadm_arena.agents.base import TabularBase
 from aemadm_arena.exploration import Exploration, make_strategy
 from aemadm_arena.rewards import RunningStandardizer, source_reward_paper
 
@@ -110,7 +110,7 @@ class _TDLearner(TabularBase):
         return {"q": self.q, **{f"strategy__{k}": v for k, v in self.strategy.state_dict().items()}}
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
-        self.q = restore_array(arrays, "q", self.q)
+        self.q = restored(arrays, "q", self.q, self.name)
         prefix = "strategy__"
         self.strategy.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})
 
@@ -268,7 +268,7 @@ class MADMAgent(_TDLearner):
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         super()._restore(arrays)
-        self.subtask_q = restore_array(arrays, "subtask_q", self.subtask_q)
+        self.subtask_q = restored(arrays, "subtask_q", self.subtask_q, self.name)
         if self.standardizer is not None:
             prefix = "standardizer__"
             self.standardizer.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})
