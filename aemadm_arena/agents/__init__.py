@@ -33,7 +33,6 @@ from aemadm_arena.agents.base import Agent, restore_agent
 from aemadm_arena.agents.pretrain import pretrain_subtasks
 from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
-from aemadm_arena.qtable import load_checkpoint
 
 __all__ = [
     "Agent",
@@ -95,11 +94,7 @@ def make(
 
 def load(path: str | os.PathLike[str]) -> Agent:
     """Read an agent saved with ``agent.save(path)``: same parameters, tables, counters and RNG state."""
-    _, metadata = load_checkpoint(path, kind="agent")
-    name = metadata.get("agent")
-    if name not in _REGISTRY:
-        raise _unknown(name)
-    return restore_agent(path, make)
+    return restore_agent(path, make)  # an unregistered name fails in make(), with the close names
 
 
 def _preset(cls: Callable[..., Agent], strategy: str, **defaults: Any) -> Factory:

@@ -64,6 +64,19 @@ def test_checkpoint_metadata_names_the_env_and_the_seed(tmp_path):
     assert agents.load(tmp_path / "a.npz").env_id == "aemadm_arena/TankDuel-v0"
 
 
+def test_checkpoint_of_an_unregistered_agent_names_the_file_and_close_names(tmp_path):
+    import json
+
+    agents.make("ae", OBS, ACT, seed=0).save(tmp_path / "a.npz")
+    with np.load(tmp_path / "a.npz") as npz:
+        arrays = {k: npz[k] for k in npz.files}
+    meta = json.loads(arrays.pop("__metadata__").tobytes())
+    meta["agent"] = "ae-mdam"
+    np.savez(tmp_path / "b.npz", **arrays, __metadata__=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
+    with pytest.raises(ValueError, match=r"b\.npz: does not describe a valid 'ae-mdam' agent.*did you mean 'ae-madm'"):
+        agents.load(tmp_path / "b.npz")
+
+
 def test_unknown_name_suggests_close_ones():
     with pytest.raises(ValueError, match="unknown agent name 'ae-mdam'; did you mean 'ae-madm'"):
         agents.make("ae-mdam", OBS, ACT)
