@@ -204,12 +204,13 @@ class MADMAgent(_TDLearner):
 
     def decision_matrix(self, observation: Any) -> NDArray[np.float64]:
         """The ``(m + 1, n_actions)`` matrix of Eq 22 for ``observation``: sub-task rows, then the source row."""
-        state = self._state(observation)
+        return self._matrix(self._state(observation))
+
+    def _matrix(self, state: int) -> NDArray[np.float64]:
         return np.concatenate([self.subtask_q[:, state, :], self.q[None, state, :]])
 
     def _values(self, state: int) -> NDArray[np.float64]:
-        matrix = np.concatenate([self.subtask_q[:, state, :], self.q[None, state, :]])
-        return madm._scores(matrix, self.variant, self.power, self.normalize)
+        return madm._scores(self._matrix(state), self.variant, self.power, self.normalize)
 
     def all_scores(self) -> NDArray[np.float64]:
         """VOWA scores of every action in every state, ``(n_states, n_actions)``, in one batched call."""

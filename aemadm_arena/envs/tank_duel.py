@@ -86,16 +86,15 @@ class TankDuelEnv(gym.Env[Any, Any]):
         self.observation_space = self.arena.observation_space(LEARNER)
         self.action_space = self.arena.action_space(LEARNER)
         self._factory = _load_factory(make_policy)
-        self._opponent = opponent
         self._reds = [a for a in self.arena.possible_agents if a != LEARNER]
-        self._check_opponent(opponent)
+        self._specs = self._opponent_specs(opponent)
         self.policies: dict[str, Any] = {}
         self._observations: dict[str, Any] = {}
 
-    def _check_opponent(self, opponent: Any) -> None:
-        specs = opponent if isinstance(opponent, Mapping) else dict.fromkeys(self._reds, opponent)
-        unknown = sorted(set(specs) - set(self._reds))
-        if unknown or set(specs) != set(self._reds):
+    def _opponent_specs(self, opponent: Any) -> dict[str, Any]:
+        """Red agent name -> registry name or policy object, checked."""
+        specs = dict(opponent) if isinstance(opponent, Mapping) else dict.fromkeys(self._reds, opponent)
+        if set(specs) != set(self._reds):
             raise ValueError(f"opponent mapping must name exactly the red agents {self._reds}; got {sorted(specs)}")
         for spec in specs.values():
             if isinstance(spec, str):
@@ -106,12 +105,12 @@ class TankDuelEnv(gym.Env[Any, Any]):
                     )
             elif not callable(getattr(spec, "act", None)):
                 raise TypeError(f"an opponent must be a name or have act(observation, action_mask=None); got {spec!r}")
+        return specs
 
     def _build_policies(self, seed: int) -> None:
-        specs = self._opponent if isinstance(self._opponent, Mapping) else dict.fromkeys(self._reds, self._opponent)
         self.policies = {}
         for k, agent in enumerate(self._reds):
-            spec = specs[agent]
+            spec = self._specs[agent]
             if isinstance(spec, str):
                 assert self._factory is not None
                 obs_space, act_space = self.arena.observation_space(agent), self.arena.action_space(agent)
