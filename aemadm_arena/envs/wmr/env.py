@@ -92,11 +92,16 @@ N_TABULAR = (len(ERROR_EDGES_PX) + 1) * (len(BORDER_EDGES_PX) + 1) * 3
 VECTOR_SIZE = 18
 
 
+def border_distance(pixels: np.ndarray, camera: Camera) -> float:
+    """The smallest distance in pixels of a corner to the image border."""
+    u, v = pixels[:, 0], pixels[:, 1]
+    return float(min(u.min(), v.min(), camera.width - u.max(), camera.height - v.max()))
+
+
 def observation_bins(pixels: np.ndarray, desired: np.ndarray, camera: Camera) -> tuple[int, int, int]:
     """``(error_bin, border_bin, side_bin)`` of the tabular observation."""
     error = float(np.linalg.norm(pixels - desired, axis=1).mean())
-    u, v = pixels[:, 0], pixels[:, 1]
-    border = float(min(u.min(), v.min(), camera.width - u.max(), camera.height - v.max()))
+    border = border_distance(pixels, camera)
     side = float(pixels[:, 0].mean() - desired[:, 0].mean())
     side_bin = 0 if side < -SIDE_PX else (2 if side > SIDE_PX else 1)
     return (
@@ -183,7 +188,8 @@ class WMRServoEnv(gym.Env[Any, Any]):
         self.steps = 0
         self.history = [self.reading.pixels.copy()]
         self.poses = [self.plant.pose] if hasattr(self.plant, "pose") else []
-        info = self._info(self._zero_components(), 0.0, 0.0, float("nan"), converged=False, lost=False)
+        error = self.feature_error(self.reading)
+        info = self._info(self._zero_components(), error, 0.0, 0.0, float("nan"), converged=False, lost=False)
         if self.render_mode == "human":
             self.render()
         return self._observe(self.reading, lost=False), info
@@ -215,7 +221,7 @@ class WMRServoEnv(gym.Env[Any, Any]):
             "reach_faster": -100.0 * error / self.plant.camera.diagonal,
         }
         truncated = self.steps >= self.max_steps and not (converged or lost)
-        info = self._info(components, v, omega, beta, converged=converged, lost=lost)
+        info = self._info(components, error, v, omega, beta, converged=converged, lost=lost)
         if self.render_mode == "human":
             self.render()
         return self._observe(self.reading, lost), float(sum(components.values())), converged or lost, truncated, info
@@ -249,13 +255,11 @@ class WMRServoEnv(gym.Env[Any, Any]):
                 b = 0
             return np.int64((e * (len(BORDER_EDGES_PX) + 1) + b) * 3 + side)
         scale = np.array([camera.width, camera.height])
-        u, v = pixels[:, 0], pixels[:, 1]
-        border = min(u.min(), v.min(), camera.width - u.max(), camera.height - v.max())
         return np.concatenate(
             [
                 ((pixels - self.desired_pixels) / scale).ravel(),
                 (2 * pixels / scale - 1).ravel(),
-                [border / (camera.height / 2), float(lost)],
+                [border_distance(pixels, camera) / (camera.height / 2), float(lost)],
             ]
         ).astype(np.float32)
 
@@ -264,12 +268,20 @@ class WMRServoEnv(gym.Env[Any, Any]):
         return {"reach_goal": 0.0, "keep_features": 0.0, "reach_faster": 0.0}
 
     def _info(
-        self, components: dict[str, float], v: float, omega: float, beta: float, *, converged: bool, lost: bool
+        self,
+        components: dict[str, float],
+        error: float,
+        v: float,
+        omega: float,
+        beta: float,
+        *,
+        converged: bool,
+        lost: bool,
     ) -> dict[str, Any]:
         assert self.reading is not None
         return {
             "reward_components": components,
-            "feature_error_px": self.feature_error(self.reading),
+            "feature_error_px": error,
             "pixels": self.reading.pixels.copy(),
             "v": v,
             "omega": omega,
