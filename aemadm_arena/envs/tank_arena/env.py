@@ -214,7 +214,7 @@ class TankArenaEnv(ParallelEnv):
             if self.action_type == "paper":
                 self._run_gunners()
             tick = world.tick()
-            self._merge(events, tick)
+            events.add(tick)
             if world.over:
                 break
         self.cycles += 1
@@ -314,15 +314,6 @@ class TankArenaEnv(ParallelEnv):
             if d2 < best_d2:
                 best, best_d2 = other, d2
         return best
-
-    @staticmethod
-    def _merge(total: TickEvents, tick: TickEvents) -> None:
-        total.fired += tick.fired
-        total.hits += tick.hits
-        total.rams += tick.rams
-        total.walls += tick.walls
-        total.deaths += tick.deaths
-        total.bullet_collisions += tick.bullet_collisions
 
     def _count_components(self, events: TickEvents, components: dict[str, dict[str, float]]) -> None:
         """The paper's sub-task rewards (Eq 27 and the two after it), summed over the step's ticks."""

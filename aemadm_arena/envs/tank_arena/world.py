@@ -127,6 +127,15 @@ class TickEvents:
     deaths: list[int] = field(default_factory=list)
     bullet_collisions: int = 0
 
+    def add(self, other: TickEvents) -> None:
+        """Append ``other``'s events (a later tick of the same env step)."""
+        self.fired += other.fired
+        self.hits += other.hits
+        self.rams += other.rams
+        self.walls += other.walls
+        self.deaths += other.deaths
+        self.bullet_collisions += other.bullet_collisions
+
 
 def _segments_intersect(a: Bullet, b: Bullet) -> bool:
     """Robocode's ``BulletPeer.intersect``: closed segments, parallel ones never intersect."""
