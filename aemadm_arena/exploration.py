@@ -13,7 +13,7 @@ epsilon-greedy       fixed ``epsilon``
 epsilon-decreasing   ``eps_t = max(min_epsilon, epsilon * decay**t)``, t = learning steps so far
 softmax              Boltzmann at a fixed ``temperature`` (Eq 4)
 softmax-sa           Boltzmann with the annealed temperature of Eq 5 (``variant`` paper/repaired)
-ae                   the paper's entropy-based adaptive epsilon per state (Eq 18-21, Algorithm 2)
+ae                   the paper's entropy-based adaptive epsilon, per state or global (Eq 18-21, Alg. 2)
 vdbe                 value-difference based exploration (Tokic 2010)
 ucb                  UCB1 on the Q-table, untried actions first
 ==================== =========================================================================
@@ -48,6 +48,8 @@ __all__ = [
 
 Variant = Literal["paper", "repaired"]
 _VARIANTS = ("paper", "repaired")
+Scope = Literal["state", "global"]
+SCOPES = ("state", "global")
 _TINY_TEMPERATURE = 1e-12
 
 
@@ -128,9 +130,20 @@ class Exploration(ABC):
     def _mask(self, action_mask: ArrayLike | None) -> NDArray[np.bool_] | None:
         return None if action_mask is None else check_mask(action_mask, self.n_actions)
 
+    def mean_epsilon(self, *, reset: bool = True) -> float | None:
+        """Mean probability of a random action over the selections since the last reset (None: no epsilon)."""
+        return None
+
 
 class _EpsilonBased(Exploration):
-    """With probability ``epsilon(state)`` a random allowed action, else the greedy one."""
+    """With probability ``epsilon(state)`` a random allowed action, else the greedy one.
+
+    The epsilons used are summed (``epsilon_used = [sum, count]``) so an agent can report how much it explored.
+    """
+
+    def __init__(self, n_states: int, n_actions: int) -> None:
+        super().__init__(n_states, n_actions)
+        self.epsilon_used = np.zeros(2)
 
     @abstractmethod
     def epsilon(self, state: int) -> float:
@@ -140,9 +153,20 @@ class _EpsilonBased(Exploration):
         self, state: int, values: NDArray[np.float64], rng: np.random.Generator, action_mask: ArrayLike | None = None
     ) -> int:
         mask = self._mask(action_mask)
-        if rng.random() < self.epsilon(state):
+        eps = self.epsilon(state)
+        self.epsilon_used += (eps, 1.0)
+        if rng.random() < eps:
             return random_action(self.n_actions, rng, mask)
         return greedy_action(values, rng, mask)
+
+    def mean_epsilon(self, *, reset: bool = True) -> float | None:
+        total, count = self.epsilon_used.tolist()
+        if reset:
+            self.epsilon_used = np.zeros(2)
+        return total / count if count else None
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        return {"epsilon_used": self.epsilon_used}
 
 
 class EpsilonGreedy(_EpsilonBased):
@@ -187,7 +211,7 @@ class EpsilonDecreasing(_EpsilonBased):
         return {"epsilon": self.eps0, "decay": self.decay, "min_epsilon": self.min_epsilon}
 
     def state_dict(self) -> dict[str, NDArray[Any]]:
-        return {"steps": self.steps}
+        return {**super().state_dict(), "steps": self.steps}
 
 
 class Softmax(Exploration):
@@ -258,7 +282,7 @@ class SoftmaxAnnealing(Exploration):
 
 
 class AdaptiveExploration(_EpsilonBased):
-    """The paper's adaptive exploration (AE): a per-state epsilon from the entropy of the action counts.
+    """The paper's adaptive exploration (AE): epsilon from the entropy of the action counts (Eq 18-21).
 
     After each learning step in state s with TD error ``dQ`` (Eq 18), the count ``N(a, s)`` grows, the
     normalised entropy ``Hbar(s)`` of the counts is computed (Eq 19-20) and
@@ -268,36 +292,55 @@ class AdaptiveExploration(_EpsilonBased):
     * ``variant="paper"``: the printed test ``-|dQ| / sum_a N(a, s) >= h_c`` never holds for ``h_c > 0``,
       so ``eps = (1 - Hbar) (1 - exp(-|dQ| / sum_a N(a, s)))`` always.
 
-    Unvisited states have ``eps = 1`` (Algorithm 2, line 11).
+    ``scope`` says where the new epsilon is kept:
+
+    * ``"state"`` (default): one epsilon per state, used the next time that state is visited; unvisited
+      states have ``eps = 1`` (Algorithm 2, line 11, read per state).
+    * ``"global"``: Algorithm 2 as printed, one scalar computed at ``s_t`` and used at ``s_{t+1}``, whatever
+      that state is; it starts at 1.
+
+    ``h_c`` is an absolute threshold in the units of the TD error, so what it does depends on the reward
+    scale: on rewards of order 1 and counts in the tens, ``x`` falls below 0.02 quickly and epsilon follows
+    ``1 - exp(-x)`` toward 0 (``docs/ERRATA.md``, item 2). The reproductions record the epsilon used.
     """
 
     name = "ae"
 
-    def __init__(self, n_states: int, n_actions: int, *, h_c: float = 0.02, variant: Variant = "repaired") -> None:
+    def __init__(
+        self,
+        n_states: int,
+        n_actions: int,
+        *,
+        h_c: float = 0.02,
+        variant: Variant = "repaired",
+        scope: Scope = "state",
+    ) -> None:
         super().__init__(n_states, n_actions)
         self.h_c = positive(h_c, "h_c")
         self.variant: Variant = choice(variant, "variant", _VARIANTS)  # type: ignore[assignment]
+        self.scope: Scope = choice(scope, "scope", SCOPES)  # type: ignore[assignment]
         self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
-        self.epsilons = np.ones(self.n_states, dtype=np.float64)
+        self.epsilons = np.ones(self.n_states if self.scope == "state" else 1, dtype=np.float64)
 
     def epsilon(self, state: int) -> float:
-        return float(self.epsilons[state])
+        return float(self.epsilons[state if self.scope == "state" else 0])
 
     def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
         counts = self.counts[state]
         counts[action] += 1
         explore = 1.0 - normalized_entropy(counts)
         x = abs(td_error) / max(1, int(counts.sum()))
+        slot = state if self.scope == "state" else 0
         if self.variant == "repaired" and x >= self.h_c:
-            self.epsilons[state] = explore
+            self.epsilons[slot] = explore
         else:
-            self.epsilons[state] = explore * (1.0 - math.exp(-x))
+            self.epsilons[slot] = explore * (1.0 - math.exp(-x))
 
     def params(self) -> dict[str, Any]:
-        return {"h_c": self.h_c, "variant": self.variant}
+        return {"h_c": self.h_c, "variant": self.variant, "scope": self.scope}
 
     def state_dict(self) -> dict[str, NDArray[Any]]:
-        return {"counts": self.counts, "epsilons": self.epsilons}
+        return {**super().state_dict(), "counts": self.counts, "epsilons": self.epsilons}
 
 
 class VDBE(_EpsilonBased):
@@ -326,7 +369,7 @@ class VDBE(_EpsilonBased):
         return {"sigma": self.sigma}
 
     def state_dict(self) -> dict[str, NDArray[Any]]:
-        return {"epsilons": self.epsilons}
+        return {**super().state_dict(), "epsilons": self.epsilons}
 
 
 class UCB1(Exploration):

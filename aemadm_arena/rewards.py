@@ -5,9 +5,19 @@ The average of z-scores is 0 by construction, so the source task's reward is ide
 (``docs/ERRATA.md``, item 1). :func:`standardize_across_subtasks` and :func:`source_reward_paper` compute it
 as printed, to show that.
 
-:class:`RunningStandardizer` is the repaired default: each sub-task's reward is standardized *over time*
-with its own running mean and standard deviation (Welford's algorithm, population form, the current sample
-included), then the standardized rewards are averaged across sub-tasks.
+Two repaired forms, both per sub-task and over time, then averaged across sub-tasks:
+
+* :class:`RunningScale` (scale only): each sub-task's reward divided by the largest ``|r|`` that sub-task
+  has produced so far. Sign-preserving (a cost stays a cost), zero stays zero, invariant to each sub-task's
+  positive scale, and stationary once the largest reward has been seen (a rare event is worth ``+-1``
+  however rare it is).
+* :class:`RunningStandardizer` (z-score): each sub-task's reward standardized with its running mean and
+  standard deviation (Welford's algorithm). Centring is shift-variant: a constant per-step cost becomes 0
+  (or a living bonus once the mean is below it), and an event seen once in n steps is worth about
+  ``sqrt(n)``, so the reward drifts as training goes on.
+
+Why the largest ``|r|`` and not a running RMS: an RMS shrinks with an event's frequency, so a rare event is
+again worth about ``1 / sqrt(frequency)``; the maximum does not depend on how often a reward occurs.
 """
 
 from __future__ import annotations
@@ -19,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import as_float_array, integer, positive, restored
 
-__all__ = ["RunningStandardizer", "source_reward_paper", "standardize_across_subtasks"]
+__all__ = ["RunningScale", "RunningStandardizer", "source_reward_paper", "standardize_across_subtasks"]
 
 
 def standardize_across_subtasks(rewards: ArrayLike) -> NDArray[np.float64]:
@@ -95,3 +105,40 @@ class RunningStandardizer:
     def load_state_dict(self, state: dict[str, NDArray[Any]]) -> None:
         for key, current in self.state_dict().items():
             setattr(self, key, restored(state, key, current, "standardizer"))
+
+
+class RunningScale:
+    """Per-sub-task scale-only normalisation over time, then the average across sub-tasks.
+
+    For each sub-task k: ``scale_k = max(|r_k|`` seen so far, including the current reward``)`` and
+    ``u_k = r_k / scale_k`` (0 while a sub-task has only produced zeros). So ``|u_k| <= 1``, ``sign(u_k) =
+    sign(r_k)``, and multiplying one sub-task's rewards by any ``c > 0`` leaves its ``u_k`` unchanged.
+    """
+
+    def __init__(self, n_subtasks: int) -> None:
+        self.n_subtasks = integer(n_subtasks, "n_subtasks", minimum=1)
+        self.scale = np.zeros(self.n_subtasks)
+
+    def update(self, rewards: ArrayLike) -> NDArray[np.float64]:
+        """Add one step's sub-task rewards to the scales and return the scaled rewards ``u``."""
+        r = as_float_array(rewards, "rewards", ndim=1)
+        if r.size != self.n_subtasks:
+            raise ValueError(f"rewards must have {self.n_subtasks} entries (one per sub-task); got {r.size}")
+        self.scale = np.maximum(self.scale, np.abs(r))
+        return np.divide(r, self.scale, out=np.zeros_like(r), where=self.scale > 0)
+
+    def __call__(self, rewards: ArrayLike) -> float:
+        """:meth:`update`, then the mean across sub-tasks: the source task's reward for this step."""
+        return float(self.update(rewards).mean())
+
+    def params(self) -> dict[str, Any]:
+        return {}
+
+    def state_dict(self) -> dict[str, NDArray[Any]]:
+        return {"scale": self.scale}
+
+    def load_state_dict(self, state: dict[str, NDArray[Any]]) -> None:
+        scale = restored(state, "scale", self.scale, "scale")
+        if not np.all(np.isfinite(scale)) or np.any(scale < 0):
+            raise ValueError("scale state 'scale' must be finite and >= 0")
+        self.scale = scale

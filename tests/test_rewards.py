@@ -3,7 +3,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from aemadm_arena.rewards import RunningStandardizer, source_reward_paper, standardize_across_subtasks
+from aemadm_arena.rewards import RunningScale, RunningStandardizer, source_reward_paper, standardize_across_subtasks
 
 rewards = st.lists(st.floats(-1e3, 1e3), min_size=1, max_size=6)
 
@@ -66,3 +66,48 @@ def test_running_standardizer_state_round_trip():
 def test_bad_input(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+# -- the scale-only form ----------------------------------------------------------------------------
+# magnitudes from 1e-100 (smaller ones can underflow to 0 when divided by a scale of 1e6) to 1e6, and 0
+value = st.one_of(st.just(0.0), st.floats(1e-100, 1e6), st.floats(-1e6, -1e-100))
+steps = st.lists(st.lists(value, min_size=3, max_size=3), min_size=1, max_size=30)
+
+
+@given(steps)
+def test_running_scale_keeps_signs_and_zeros_and_stays_within_one(data):
+    scale = RunningScale(3)
+    for row in data:
+        u = scale.update(row)
+        np.testing.assert_array_equal(np.sign(u), np.sign(row))
+        assert np.all(np.abs(u) <= 1.0)
+
+
+@given(steps, st.lists(st.integers(-20, 20), min_size=3, max_size=3))
+def test_running_scale_is_invariant_to_each_subtasks_positive_scale(data, exponents):
+    factors = np.exp2(exponents)  # powers of two: exact in floating point
+    plain, scaled = RunningScale(3), RunningScale(3)
+    for row in data:
+        np.testing.assert_array_equal(plain.update(row), scaled.update(np.asarray(row) * factors))
+
+
+def test_running_scale_hand_example_and_state_round_trip():
+    scale = RunningScale(2)
+    np.testing.assert_array_equal(scale.update([0.0, -2.0]), [0.0, -1.0])
+    np.testing.assert_array_equal(scale.update([3.0, 1.0]), [1.0, 0.5])
+    assert scale([-1.5, -4.0]) == pytest.approx((-0.5 - 1.0) / 2)
+    other = RunningScale(2)
+    other.load_state_dict(scale.state_dict())
+    np.testing.assert_array_equal(other.scale, [3.0, 4.0])
+    with pytest.raises(ValueError, match="finite and >= 0"):
+        other.load_state_dict({"scale": np.array([-1.0, 1.0])})
+
+
+def test_a_rare_event_is_worth_the_same_however_rare_with_the_scale_form():
+    for n in (10, 10_000):
+        scale, zscore = RunningScale(1), RunningStandardizer(1, warmup=0)
+        for _ in range(n):
+            scale.update([0.0])
+            zscore.update([0.0])
+        assert scale.update([3.0])[0] == 1.0
+        assert zscore.update([3.0])[0] == pytest.approx(np.sqrt(n), rel=1e-3)  # the z-score's drift

@@ -10,16 +10,16 @@ from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena import madm
-from aemadm_arena._validate import as_float_array, choice, integer, real, restored
+from aemadm_arena._validate import as_float_array, choice, integer, positive, real, restored
 from aemadm_arena.agents.base import TabularBase
 from aemadm_arena.exploration import Exploration, make_strategy
-from aemadm_arena.rewards import RunningStandardizer, source_reward_paper
+from aemadm_arena.rewards import RunningScale, RunningStandardizer, source_reward_paper
 
 __all__ = ["MADMAgent", "TabularAgent"]
 
 Rule = Literal["q-learning", "sarsa"]
 RULES: tuple[Rule, ...] = ("q-learning", "sarsa")
-STANDARDIZATIONS = ("running", "paper")
+STANDARDIZATIONS = ("scale", "running", "paper")
 Transition = tuple[int, int, int, bool]  # (state, action, next_state, terminated) as row indices
 
 
@@ -45,7 +45,7 @@ class _TDLearner(TabularBase):
         self.init_q = real(init_q, "init_q")
         self.q = np.full((self.n_states, self.n_actions), self.init_q)
         self.strategy: Exploration = make_strategy(strategy, self.n_states, self.n_actions, **strategy_params)
-        self._pending: tuple[int, int] | None = None  # SARSA: (s', a') chosen while learning
+        self._pending: tuple[int, int] | None = None  # SARSA: (s', a') chosen while learning, taken by act
 
     def _values(self, state: int) -> NDArray[np.float64]:
         """The values the strategy is greedy on in ``state``."""
@@ -67,21 +67,58 @@ class _TDLearner(TabularBase):
             return self._to_action(pending[1])
         return self._to_action(self._choose(state, action_mask))
 
-    def _td_update(self, q: NDArray[np.float64], s: int, a: int, reward: float, s_next: int, terminated: bool) -> float:
-        """Apply one TD update to table ``q`` in place; returns the TD error."""
-        if terminated:
+    def _next_mask(self, next_observation: Any, info: Mapping[str, Any] | None) -> NDArray[np.bool_] | None:
+        """The actions allowed in the next state: the masked observation's, else ``info["action_mask"]``.
+
+        An env's step info describes the state it returns, so its ``action_mask`` is the next state's.
+        """
+        mask = self._mask_of(next_observation, None)
+        if mask is None and info is not None:
+            mask = info.get("action_mask")
+        if mask is None:
+            return None
+        array = np.asarray(mask)
+        if array.shape != (self.n_actions,):
+            raise ValueError(f"the next action_mask must have shape ({self.n_actions},); got {array.shape}")
+        if not (array.dtype == bool or np.issubdtype(array.dtype, np.integer)):
+            raise TypeError(f"the next action_mask must be bool or int8 (0/1); got dtype {array.dtype}")
+        return array.astype(bool)
+
+    def _td_update(
+        self,
+        q: NDArray[np.float64],
+        s: int,
+        a: int,
+        reward: float,
+        s_next: int,
+        terminated: bool,
+        next_mask: NDArray[np.bool_] | None,
+    ) -> float:
+        """Apply one TD update to table ``q`` in place; returns the TD error.
+
+        The bootstrap only looks at actions allowed in ``s_next``: Q-learning maxes over them (0 where none is
+        allowed, as for a terminal state); SARSA draws its next action under the next mask, and ``act`` then
+        returns exactly that action.
+        """
+        if terminated or (next_mask is not None and not next_mask.any()):
             target = reward
         elif self.rule == "sarsa":
             if self._pending is None:
-                self._pending = (s_next, self._choose(s_next, None))
+                self._pending = (s_next, self._choose(s_next, next_mask))
             target = reward + self.gamma * q[s_next, self._pending[1]]
         else:
-            target = reward + self.gamma * q[s_next].max()
+            target = reward + self.gamma * _allowed_max(q[s_next], next_mask)
         td_error = float(target - q[s, a])
         q[s, a] += self.alpha * td_error
         return td_error
 
-    def _source_reward(self, reward: float, info: Mapping[str, Any] | None, transition: Transition) -> float:
+    def _source_reward(
+        self,
+        reward: float,
+        info: Mapping[str, Any] | None,
+        transition: Transition,
+        next_mask: NDArray[np.bool_] | None,
+    ) -> float:
         """The reward the source table learns from (the env's own, for a single-table learner)."""
         return reward
 
@@ -98,21 +135,42 @@ class _TDLearner(TabularBase):
         s, a = self._state(observation), self._action(action)
         s_next = self._state(next_observation, "next_observation")
         reward, terminated = self._transition(reward, terminated)
+        next_mask = self._next_mask(next_observation, info)
         self._pending = None
-        source_reward = self._source_reward(reward, info, (s, a, s_next, terminated))
-        td_error = self._td_update(self.q, s, a, source_reward, s_next, terminated)
+        source_reward = self._source_reward(reward, info, (s, a, s_next, terminated), next_mask)
+        td_error = self._td_update(self.q, s, a, source_reward, s_next, terminated, next_mask)
         self.strategy.observe(s, a, td_error, self.alpha * td_error)
+
+    def mean_epsilon(self, *, reset: bool = True) -> float | None:
+        """The mean probability of a random action over the ``act`` calls since the last reset.
+
+        ``None`` for strategies without an epsilon (softmax, UCB) or before any call. Reproductions call it
+        at the end of every episode to plot how much an agent explored.
+        """
+        return self.strategy.mean_epsilon(reset=reset)
 
     def _params(self) -> dict[str, Any]:
         return {**super()._params(), "rule": self.rule, "init_q": self.init_q, **self.strategy.params()}
 
     def _arrays(self) -> dict[str, NDArray[Any]]:
-        return {"q": self.q, **{f"strategy__{k}": v for k, v in self.strategy.state_dict().items()}}
+        pending = np.array(self._pending if self._pending is not None else (-1, -1), dtype=np.int64)
+        return {"q": self.q, "pending": pending, **{f"strategy__{k}": v for k, v in self.strategy.state_dict().items()}}
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         self.q = restored(arrays, "q", self.q, self.name)
+        s_next, a_next = (int(x) for x in restored(arrays, "pending", np.zeros(2, np.int64), self.name))
+        if (s_next, a_next) == (-1, -1):
+            self._pending = None
+        elif 0 <= s_next < self.n_states and 0 <= a_next < self.n_actions:
+            self._pending = (s_next, a_next)
+        else:
+            raise ValueError(f"{self.name} state 'pending' must be (-1, -1) or a (state, action); got {s_next, a_next}")
         prefix = "strategy__"
         self.strategy.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})
+
+
+def _allowed_max(values: NDArray[np.float64], mask: NDArray[np.bool_] | None) -> float:
+    return float(values.max() if mask is None else values[mask].max())
 
 
 class TabularAgent(_TDLearner):
@@ -136,14 +194,16 @@ class MADMAgent(_TDLearner):
 
     Learning from ``info["reward_components"]`` (a mapping sub-task name -> reward): each sub-task table
     takes a Q-learning step on its own reward (Algorithm 1) when ``learn_subtasks`` is true; the source
-    table learns from the sub-task rewards standardized (``standardization="running"``, or ``"paper"``
-    for Eq 14-17, which is identically 0) and averaged. Without sub-tasks the source table learns from
-    the env's reward, and the agent reduces to its strategy on one table.
+    table learns from the sub-task rewards normalised over time and averaged: ``standardization="scale"``
+    (default: each divided by its largest ``|r|`` so far, :class:`~aemadm_arena.rewards.RunningScale`),
+    ``"running"`` (running z-score, :class:`~aemadm_arena.rewards.RunningStandardizer`) or ``"paper"``
+    (Eq 14-17 as printed, identically 0); ``docs/ERRATA.md`` item 1 compares them. Without sub-tasks the
+    source table learns from the env's reward, and the agent reduces to its strategy on one table.
 
     Parameters beyond :class:`TabularAgent`'s: ``subtasks`` (names; ``None`` takes them from the first
     ``reward_components`` seen), ``subtask_tables`` (pre-trained ``(n_states, n_actions)`` tables by
     name), ``learn_subtasks``, ``standardization``, ``warmup`` and ``sigma_floor`` (of the running
-    standardizer), ``variant``, ``power`` (the support's exponent n) and ``normalize`` (of VOWA).
+    z-score), ``variant``, ``power`` (the support's exponent n) and ``normalize`` (of VOWA).
     """
 
     def __init__(
@@ -157,7 +217,7 @@ class MADMAgent(_TDLearner):
         subtasks: Sequence[str] | None = None,
         subtask_tables: Mapping[str, ArrayLike] | None = None,
         learn_subtasks: bool = True,
-        standardization: str = "running",
+        standardization: str = "scale",
         warmup: int = 10,
         sigma_floor: float = 1e-6,
         variant: madm.Variant = "repaired",
@@ -170,14 +230,15 @@ class MADMAgent(_TDLearner):
             raise TypeError(f"learn_subtasks must be a bool; got {type(learn_subtasks).__name__}")
         self.learn_subtasks = learn_subtasks
         self.standardization = choice(standardization, "standardization", STANDARDIZATIONS)
-        self.warmup, self.sigma_floor = warmup, sigma_floor
+        self.warmup = integer(warmup, "warmup", minimum=0)
+        self.sigma_floor = positive(sigma_floor, "sigma_floor")
         self.variant: madm.Variant = choice(variant, "variant", madm.VARIANTS)  # type: ignore[assignment]
         self.power = integer(power, "power", minimum=1)
         madm.vowa([0.0], n=self.power)  # validates the upper bound
         self.normalize: madm.Normalize = choice(normalize, "normalize", madm.NORMALIZATIONS)  # type: ignore[assignment]
         self.subtasks: tuple[str, ...] = ()
         self.subtask_q = np.zeros((0, self.n_states, self.n_actions))
-        self.standardizer: RunningStandardizer | None = None
+        self.standardizer: RunningScale | RunningStandardizer | None = None
         names = list(subtasks) if subtasks is not None else (list(subtask_tables) if subtask_tables else None)
         if names is not None:
             self._set_subtasks(names)
@@ -189,7 +250,10 @@ class MADMAgent(_TDLearner):
             raise ValueError(f"subtasks must be distinct non-empty names; got {list(names)!r}")
         self.subtasks = tuple(names)
         self.subtask_q = np.full((len(names), self.n_states, self.n_actions), self.init_q)
-        self.standardizer = RunningStandardizer(len(names), warmup=self.warmup, sigma_floor=self.sigma_floor)
+        if self.standardization == "running":
+            self.standardizer = RunningStandardizer(len(names), warmup=self.warmup, sigma_floor=self.sigma_floor)
+        else:
+            self.standardizer = RunningScale(len(names))
 
     def set_subtask_table(self, subtask: str, table: ArrayLike) -> None:
         """Install a pre-trained Q-table (``(n_states, n_actions)``) for ``subtask``."""
@@ -231,21 +295,34 @@ class MADMAgent(_TDLearner):
             raise ValueError(f"info['reward_components'] must have keys {list(self.subtasks)}; got {list(components)}")
         return np.array([real(components[k], f"reward_components[{k!r}]") for k in self.subtasks])
 
-    def _source_reward(self, reward: float, info: Mapping[str, Any] | None, transition: Transition) -> float:
+    def _source_reward(
+        self,
+        reward: float,
+        info: Mapping[str, Any] | None,
+        transition: Transition,
+        next_mask: NDArray[np.bool_] | None,
+    ) -> float:
         rewards = self._components(info)
         if rewards is None:
             return reward
         if self.learn_subtasks:
-            self._learn_subtasks(rewards, transition)
+            self._learn_subtasks(rewards, transition, next_mask)
         if self.standardization == "paper":
             return float(source_reward_paper(rewards))
         assert self.standardizer is not None
         return self.standardizer(rewards)
 
-    def _learn_subtasks(self, rewards: NDArray[np.float64], transition: Transition) -> None:
+    def _learn_subtasks(
+        self, rewards: NDArray[np.float64], transition: Transition, next_mask: NDArray[np.bool_] | None
+    ) -> None:
+        """Algorithm 1's Q-learning step for every sub-task table, maxing over the next state's allowed actions."""
         s, a, s_next, terminated = transition
         q = self.subtask_q
-        bootstrap = 0.0 if terminated else self.gamma * q[:, s_next, :].max(axis=1)
+        if terminated or (next_mask is not None and not next_mask.any()):
+            bootstrap: Any = 0.0
+        else:
+            nxt = q[:, s_next, :] if next_mask is None else q[:, s_next, next_mask]
+            bootstrap = self.gamma * nxt.max(axis=1)
         q[:, s, a] += self.alpha * (rewards + bootstrap - q[:, s, a])
 
     def _params(self) -> dict[str, Any]:

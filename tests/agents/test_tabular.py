@@ -170,7 +170,9 @@ def test_checkpoint_with_tampered_shapes_is_refused(tmp_path):
         meta["shapes"]["q"] = {"shape": [5, 2], "dtype": "<f8"}
         meta["shapes"]["strategy__counts"] = {"shape": [5, 2], "dtype": "<i8"}
         meta["shapes"]["strategy__epsilons"] = {"shape": [5], "dtype": "<f8"}
-        arrays = {"q": b["q"], "strategy__counts": b["strategy__counts"], "strategy__epsilons": b["strategy__epsilons"]}
+        arrays = {k: b[k] for k in b.files if k != "__metadata__"}
+        for key in arrays:
+            meta["shapes"][key] = {"shape": list(b[key].shape), "dtype": b[key].dtype.str}
     np.savez(tmp_path / "c.npz", **arrays, __metadata__=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
     with pytest.raises(CheckpointError, match=r"c\.npz: does not describe a valid 'ae' agent.*shape"):
         agents.load(tmp_path / "c.npz")

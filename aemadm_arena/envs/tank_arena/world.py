@@ -4,7 +4,8 @@ One :meth:`World.tick` is one Robocode turn (``Battle.runTurn``):
 
 1. every robot fires the shot it queued (``Robot.fire_request``) if its gun is cool and it has energy;
 2. bullets, in a random order, move, then hit a wall, a robot (a pymunk segment query along the whole
-   path, so nothing tunnels) or another bullet (segment intersection);
+   path, so nothing tunnels; the box is closed, as Robocode's, so a path that ends on or slides along an
+   edge hits) or another bullet (segment intersection);
 3. robots, in a random order, cool their gun, turn the body (not while recovering from a ram), turn the
    gun, accelerate or brake (Robocode's ``getNewVelocity``), move, hit walls, then hit robots (a pymunk
    shape query): only the robot at fault (moving towards the other) is stopped and scores the ram;
@@ -32,6 +33,7 @@ from aemadm_arena.envs.tank_arena.rules import Rules, normal_absolute_angle, nor
 __all__ = ["Bullet", "Robot", "Statistics", "TickEvents", "World"]
 
 _WALL_CATEGORY = 1 << 30
+NEAR_DELTA = 1e-5  # Robocode Utils.NEAR_DELTA: isNear(a, b) is |a - b| < 1e-5
 
 
 @dataclass
@@ -135,6 +137,23 @@ class TickEvents:
         self.walls += other.walls
         self.deaths += other.deaths
         self.bullet_collisions += other.bullet_collisions
+
+
+def _closed_box_entry(
+    x0: float, y0: float, x1: float, y1: float, left: float, bottom: float, right: float, top: float
+) -> float | None:
+    """Where the segment first meets the closed box, as a fraction of its length (Liang-Barsky), or None."""
+    t_in, t_out = 0.0, 1.0
+    for start, delta, low, high in ((x0, x1 - x0, left, right), (y0, y1 - y0, bottom, top)):
+        if delta == 0.0:
+            if not low <= start <= high:
+                return None
+            continue
+        a, b = sorted(((low - start) / delta, (high - start) / delta))
+        t_in, t_out = max(t_in, a), min(t_out, b)
+        if t_in > t_out:
+            return None
+    return t_in
 
 
 def _segments_intersect(a: Bullet, b: Bullet) -> bool:
@@ -260,8 +279,9 @@ class World:
             owner = bullet.owner
             query = pymunk.ShapeFilter(group=owner.index + 1, mask=self._bullet_mask[owner.team])
             hit = self.space.segment_query_first((bullet.last_x, bullet.last_y), (bullet.x, bullet.y), 0.0, query)
-            if hit is not None:
-                self._bullet_hits(bullet, self.robots[hit.shape.filter.group - 1], events)
+            victim = self.robots[hit.shape.filter.group - 1] if hit is not None else self._edge_hit(bullet, query)
+            if victim is not None:
+                self._bullet_hits(bullet, victim, events)
                 continue
             for other in self.bullets:
                 if (
@@ -275,6 +295,22 @@ class World:
                     events.bullet_collisions += 1
                     break
         self.bullets = [b for b in self.bullets if b.active]
+
+    def _edge_hit(self, bullet: Bullet, query: pymunk.ShapeFilter) -> Robot | None:
+        """The nearest robot whose box the path only touches (ends on or slides along an edge).
+
+        Robocode's box is closed (``Rectangle2D.intersectsLine``); pymunk's segment query misses a path that
+        ends exactly on an edge, so those are found here from the boxes the path's bounding box touches.
+        """
+        x0, y0, x1, y1 = bullet.last_x, bullet.last_y, bullet.x, bullet.y
+        bb = pymunk.BB(min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1))
+        half, best, nearest = self.rules.robot_size / 2, None, math.inf
+        for shape in self.space.bb_query(bb, query):
+            robot = self.robots[shape.filter.group - 1]
+            t = _closed_box_entry(x0, y0, x1, y1, robot.x - half, robot.y - half, robot.x + half, robot.y + half)
+            if t is not None and (t, robot.index) < (nearest, best.index if best else math.inf):
+                best, nearest = robot, t
+        return best
 
     def _bullet_hits(self, bullet: Bullet, victim: Robot, events: TickEvents) -> None:
         rules, owner = self.rules, bullet.owner
@@ -358,7 +394,7 @@ class World:
         rules = self.rules
         distance = robot.distance_remaining
         robot.velocity = velocity = rules.new_velocity(robot.velocity, distance)
-        if abs(velocity) < 1e-9 and robot.over_driving:
+        if abs(velocity) < NEAR_DELTA and robot.over_driving:  # Robocode's Utils.isNear
             distance = 0.0
             robot.over_driving = False
         if distance * velocity >= 0:

@@ -230,3 +230,37 @@ def test_invariants_hold_for_any_commands(seed, script):
         if w.over:
             assert len({r.team for r in w.robots if r.alive}) <= 1
             break
+
+
+def test_a_bullet_whose_move_ends_exactly_on_a_robots_edge_hits_that_turn():
+    w = world((600.0, 100.0, NORTH), (200.0, 200.0, NORTH))
+    bullet = Bullet(w.robots[0], 1.0, RULES)  # 17 px/turn
+    bullet.x, bullet.y, bullet.heading = 165.0, 200.0, EAST  # ends at x = 182.0, the target's left edge
+    w.bullets.append(bullet)
+    assert w.tick().hits == [(0, 1, 4.0)]
+
+
+def test_a_bullet_sliding_along_a_robots_edge_hits():
+    w = world((600.0, 100.0, NORTH), (200.0, 200.0, NORTH))
+    bullet = Bullet(w.robots[0], 1.0, RULES)
+    bullet.x, bullet.y, bullet.heading = 182.0, 170.0, NORTH  # along x = 182 into y in [182, 218]
+    w.bullets.append(bullet)
+    assert w.tick().hits == [(0, 1, 4.0)]
+
+
+def test_a_bullet_passing_just_beside_an_edge_misses():
+    w = world((600.0, 100.0, NORTH), (200.0, 200.0, NORTH))
+    bullet = Bullet(w.robots[0], 1.0, RULES)
+    bullet.x, bullet.y, bullet.heading = 181.999, 170.0, NORTH
+    w.bullets.append(bullet)
+    assert w.tick().hits == []
+
+
+def test_an_overdrive_stop_uses_robocodes_is_near_tolerance():
+    """RobotPeer.updateMovement: ``isNear(velocity, 0)`` is ``|v| < 1e-5``, so a creeping 3e-6 px/turn counts."""
+    w = world((100.0, 300.0, EAST), (700.0, 300.0, WEST))
+    robot = w.robots[0]
+    robot.velocity, robot.distance_remaining, robot.over_driving = 0.0, 3e-6, True
+    w.tick()
+    assert robot.velocity == pytest.approx(3e-6)
+    assert robot.distance_remaining == pytest.approx(-3e-6)  # the remaining distance was dropped, then moved
