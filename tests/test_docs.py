@@ -45,3 +45,17 @@ def test_results_tables_match_the_benchmark_json():
     for name, make in (("core", maker.core), ("tank_arena", maker.tank), ("wmr", maker.wmr)):
         data = json.loads((DOCS / "benchmarks" / f"{name}.json").read_text())
         assert make(data) in results, f"run python docs/make_benchmark_tables.py ({name})"
+
+
+def test_results_sections_are_the_reproductions_own_reports():
+    spec = importlib.util.spec_from_file_location("make_results", DOCS / "make_results.py")
+    maker = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(maker)
+    results = (DOCS / "RESULTS.md").read_text()
+    for name in maker.REPORTS:
+        body = maker.section(name)
+        if body is not None:
+            assert f"<!-- reproduce:{name} -->\n{body}\n<!-- /reproduce:{name} -->" in results, (
+                f"run python docs/make_results.py ({name})"
+            )
+            assert "Smoke run" not in body, f"docs/results/{name} holds a --quick run"

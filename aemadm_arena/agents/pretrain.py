@@ -31,8 +31,9 @@ def pretrain_subtasks(
     """One Q-table per sub-task (Algorithm 1), learnt for ``episodes`` episodes each on that sub-task's reward.
 
     Each sub-task's learner acts with its own ``strategy`` (epsilon-greedy by default) and TD ``params``
-    (``alpha``, ``gamma``, ``rule``, and the strategy's); episode ``e`` of every learner starts from
-    ``env.reset(seed=SeedSequence(seed).spawn(...)[e])`` so the sub-tasks see the same start states.
+    (``alpha``, ``gamma``, ``rule``, and the strategy's) and is seeded ``seed + k`` (k: the sub-task's
+    position); episode ``e`` of every learner starts from ``env.reset(seed=SeedSequence(seed).generate_state
+    (episodes)[e])``, so the sub-tasks see the same start states.
     Returns ``{sub-task: (n_states, n_actions) table}``, ready for ``make("ae-madm", ..., subtask_tables=...)``.
     """
     episodes = integer(episodes, "episodes", minimum=1)

@@ -194,10 +194,11 @@ class MADMAgent(_TDLearner):
 
     Learning from ``info["reward_components"]`` (a mapping sub-task name -> reward): each sub-task table
     takes a Q-learning step on its own reward (Algorithm 1) when ``learn_subtasks`` is true; the source
-    table learns from the sub-task rewards normalised over time and averaged: ``standardization="scale"``
-    (default: each divided by its largest ``|r|`` so far, :class:`~aemadm_arena.rewards.RunningScale`),
-    ``"running"`` (running z-score, :class:`~aemadm_arena.rewards.RunningStandardizer`) or ``"paper"``
-    (Eq 14-17 as printed, identically 0); ``docs/ERRATA.md`` item 1 compares them. Without sub-tasks the
+    table learns from the sub-task rewards normalised over time and averaged: ``standardization="running"``
+    (default, chosen on the WMR evidence: running z-score, :class:`~aemadm_arena.rewards.RunningStandardizer`),
+    ``"scale"`` (each divided by its largest ``|r|`` so far, :class:`~aemadm_arena.rewards.RunningScale`:
+    sign-preserving, keeps the task) or ``"paper"`` (Eq 14-17 as printed, identically 0); ``docs/ERRATA.md``
+    item 1 compares them. Without sub-tasks the
     source table learns from the env's reward, and the agent reduces to its strategy on one table.
 
     Parameters beyond :class:`TabularAgent`'s: ``subtasks`` (names; ``None`` takes them from the first
@@ -217,7 +218,7 @@ class MADMAgent(_TDLearner):
         subtasks: Sequence[str] | None = None,
         subtask_tables: Mapping[str, ArrayLike] | None = None,
         learn_subtasks: bool = True,
-        standardization: str = "scale",
+        standardization: str = "running",
         warmup: int = 10,
         sigma_floor: float = 1e-6,
         variant: madm.Variant = "repaired",

@@ -94,9 +94,9 @@ def reproduce_with(
     seeds: int | None,
     workers: int | None,
 ) -> list[Path]:
-    """What every ``reproduce`` does: build the config (``config_type.quick()`` or the full one, with the
+    """What every ``reproduce`` does: build the config (``config_type.smoke()`` or the full one, with the
     overrides), run, and write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``) to ``out_dir``."""
-    config = config_type.quick() if quick else config_type()
+    config = config_type.smoke() if quick else config_type()
     overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
     result = run(replace(config, **overrides))
     command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")

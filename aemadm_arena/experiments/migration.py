@@ -9,6 +9,16 @@ Steps to convergence: the first env step ``t`` (counted from 1) after which the 
 ``Q_15 = Q(7, right)`` and ``1000 * 0.9**8 = 430.47`` for ``Q_3 = Q(1, right)``. A run that is not within
 the band at the end of its budget did not converge and counts as infinitely slow (shown as "never").
 Episodes to convergence count the walks started up to and including step ``t``.
+
+Statistics (:mod:`aemadm_arena.experiments._stats`): runs of different methods are independent, so AE
+(repaired) is compared with every other method, and each of the paper's claims is tested, by a two-sided
+Mann-Whitney U test with a bootstrap CI of the difference of the medians; runs that did not converge are
+censored at the budget; the p-values of one tree are Holm-adjusted together.
+
+Besides the paper's methods: AE with one global epsilon (Algorithm 2 as printed, ``scope="global"``), the
+ablation "AE with epsilon = 0" (greedy on the same table with random tie-breaking: does AE's exploration
+help at all?), VDBE and UCB1. The mean epsilon each epsilon-based run used per episode is recorded and
+plotted.
 """
 
 from __future__ import annotations
@@ -23,6 +33,7 @@ import numpy as np
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.migration import GOAL_REWARD, MigrationEnv
 from aemadm_arena.experiments._common import Summary, job_seed, reproduce_with, run_jobs, summarize
+from aemadm_arena.experiments._stats import Comparison, claim, compare_unpaired, holm, smoke_banner, table
 
 __all__ = ["METHODS", "PAPER", "Method", "MigrationConfig", "MigrationResult", "reproduce", "run"]
 
@@ -32,6 +43,9 @@ PAPER = {
     10: {"ae": 3746, "boltzmann": 3970, "epsilon-greedy": 5337},
 }
 TRACKED = {4: ("Q_15", 7, 1), 10: ("Q_3", 1, 1)}  # (label, node, action): the move into node 15 / node 3
+BOLTZMANN = "Boltzmann + SA (repaired Eq 5)"
+EPSILON_GREEDY_RANDOM = "epsilon-greedy, eps = 0.9 random"
+EPSILON_GREEDY_GREEDY = "epsilon-greedy, eps = 0.1 (0.9 greedy)"
 
 
 @dataclass(frozen=True)
@@ -47,6 +61,8 @@ class Method:
 METHODS: tuple[Method, ...] = (
     Method("AE (repaired Eq 21)", "ae", (("h_c", 0.02),), "ae"),
     Method("AE (paper Eq 21)", "ae", (("h_c", 0.02), ("variant", "paper")), "ae"),
+    Method("AE (global epsilon, Algorithm 2)", "ae", (("h_c", 0.02), ("scope", "global")), "ae"),
+    Method("AE ablation: epsilon = 0 (greedy)", "epsilon-greedy", (("epsilon", 0.0),)),
     Method(
         "Boltzmann + SA (repaired Eq 5)", "softmax-sa", (("t_max", 0.1), ("t_min", 0.01), ("eta", 0.9)), "boltzmann"
     ),
@@ -66,7 +82,7 @@ METHODS: tuple[Method, ...] = (
 
 @dataclass(frozen=True)
 class MigrationConfig:
-    """What to run. ``quick()`` is the smoke-test size."""
+    """What to run. ``smoke()`` is the `--quick` size."""
 
     seeds: int = 30
     base_seed: int = 2020
@@ -74,10 +90,12 @@ class MigrationConfig:
     tolerance: float = 0.05
     curve_points: int = 200
     workers: int | None = None
+    quick: bool = False
 
     @classmethod
-    def quick(cls, **overrides: Any) -> MigrationConfig:
-        return replace(cls(seeds=5, budgets={4: 1000, 10: 20000}), **overrides)
+    def smoke(cls, **overrides: Any) -> MigrationConfig:
+        """The ``--quick`` size: 5 seeds, a third of the budgets."""
+        return replace(cls(seeds=5, budgets={4: 1000, 10: 20000}, quick=True), **overrides)
 
     def __post_init__(self) -> None:
         if self.seeds < 1:
@@ -119,9 +137,10 @@ def run_one(job: tuple[int, int, int], config: MigrationConfig) -> dict[str, Any
     _, node, action = TRACKED[layers]
     budget = config.budgets[layers]
     trace = np.empty(budget)
+    epsilon = np.full(budget, np.nan)  # mean epsilon of the last finished episode
     episode_of_step = np.empty(budget, dtype=np.int64)
     q, row = agent.q, node - 1  # type: ignore[attr-defined]
-    episode = 1
+    episode, last_epsilon = 1, np.nan
     obs, _ = env.reset()
     for t in range(budget):
         a = agent.act(obs)
@@ -130,8 +149,11 @@ def run_one(job: tuple[int, int, int], config: MigrationConfig) -> dict[str, Any
         trace[t], episode_of_step[t] = q[row, action], episode
         obs = nxt
         if terminated:
+            used = agent.mean_epsilon()  # type: ignore[attr-defined]
+            last_epsilon = np.nan if used is None else used
             obs, _ = env.reset()
             episode += 1
+        epsilon[t] = last_epsilon
     target = optimum(layers)
     outside = np.flatnonzero(np.abs(trace - target) > config.tolerance * target)
     last_out = -1 if outside.size == 0 else int(outside[-1])
@@ -141,6 +163,7 @@ def run_one(job: tuple[int, int, int], config: MigrationConfig) -> dict[str, Any
         "steps": last_out + 2 if converged else float("inf"),
         "episodes": int(episode_of_step[last_out + 1]) if converged else float("inf"),
         "curve": trace[sample],
+        "epsilon": epsilon[sample],
     }
 
 
@@ -152,16 +175,40 @@ class MigrationResult:
     steps: dict[int, dict[str, list[float]]]
     episodes: dict[int, dict[str, list[float]]]
     curves: dict[int, dict[str, np.ndarray]]
+    epsilons: dict[int, dict[str, np.ndarray]]
 
     def summary(self, layers: int, label: str, what: str = "steps") -> Summary:
         data = self.steps if what == "steps" else self.episodes
         return summarize(data[layers][label], seed=self.config.base_seed)
+
+    def comparisons(self, layers: int) -> list[Comparison]:
+        """AE (repaired) against every other method, then the paper's other claims; Holm-adjusted per tree."""
+        budget = self.config.budgets[layers] + 1
+        pairs = [(METHODS[0].label, m.label) for m in METHODS[1:]] + [
+            (BOLTZMANN, EPSILON_GREEDY_RANDOM),
+            (BOLTZMANN, EPSILON_GREEDY_GREEDY),
+        ]
+        tests = [
+            compare_unpaired(
+                self.steps[layers][a],
+                self.steps[layers][b],
+                censor_at=budget,
+                labels=(a, b),
+                seed=self.config.base_seed,
+            )
+            for a, b in pairs
+        ]
+        return holm(tests)
 
     def to_json(self) -> dict[str, Any]:
         return {
             "config": asdict(self.config),
             "optimum": {layers: optimum(layers) for layers in self.steps},
             "paper": PAPER,
+            "comparisons": {layers: [c.to_dict() for c in self.comparisons(layers)] for layers in self.steps},
+            "median_epsilon_at_end": {
+                layers: {k: _final_epsilon(v) for k, v in by.items()} for layers, by in self.epsilons.items()
+            },
             "results": {
                 layers: {
                     label: {
@@ -176,6 +223,11 @@ class MigrationResult:
         }
 
 
+def _final_epsilon(epsilons: np.ndarray) -> float | None:
+    last = epsilons[:, -1]
+    return float(np.median(last)) if np.isfinite(last).all() else None
+
+
 def run(config: MigrationConfig | None = None) -> MigrationResult:
     """Run every method on every configured tree for every seed."""
     config = config or MigrationConfig()
@@ -186,17 +238,29 @@ def run(config: MigrationConfig | None = None) -> MigrationResult:
     steps: dict[int, dict[str, list[float]]] = {layers: {} for layers in config.budgets}
     episodes: dict[int, dict[str, list[float]]] = {layers: {} for layers in config.budgets}
     curves_raw: dict[int, dict[str, list[np.ndarray]]] = {layers: {} for layers in config.budgets}
+    epsilons_raw: dict[int, dict[str, list[np.ndarray]]] = {layers: {} for layers in config.budgets}
     for (layers, m, _), out in results:
         label = METHODS[m].label
         steps[layers].setdefault(label, []).append(out["steps"])
         episodes[layers].setdefault(label, []).append(out["episodes"])
         curves_raw[layers].setdefault(label, []).append(out["curve"])
+        epsilons_raw[layers].setdefault(label, []).append(out["epsilon"])
     curves = {layers: {k: np.stack(v) for k, v in by.items()} for layers, by in curves_raw.items()}
-    return MigrationResult(config, steps, episodes, curves)
+    epsilons = {layers: {k: np.stack(v) for k, v in by.items()} for layers, by in epsilons_raw.items()}
+    return MigrationResult(config, steps, episodes, curves, epsilons)
+
+
+STYLES = ("-", "--", ":", "-.")
+MARKERS = ("o", "s", "^", "v", "D", "x", "+", "*", "P", "h", "<")
+
+
+def _style(index: int) -> dict[str, Any]:
+    """Line style and marker per method, so that curves that coincide can both be seen."""
+    return {"ls": STYLES[index % len(STYLES)], "marker": MARKERS[index % len(MARKERS)], "markevery": 0.1, "ms": 4}
 
 
 def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
-    """One PNG per tree: the median tracked value (IQR band) and the share of runs converged, over env steps."""
+    """One PNG per tree: the median tracked value (IQR band), the share of runs converged, the epsilon used."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -207,10 +271,11 @@ def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
         name, _, _ = TRACKED[layers]
         budget = result.config.budgets[layers]
         x = sampled_steps(budget, result.config.curve_points)
-        fig, (ax, ax_done) = plt.subplots(1, 2, figsize=(13, 4.8), width_ratios=(3, 2))
-        for label, curves in by_label.items():
+        fig, (ax, ax_done, ax_eps) = plt.subplots(1, 3, figsize=(17, 4.8), width_ratios=(3, 2, 2))
+        for index, (label, curves) in enumerate(by_label.items()):
+            style = _style(index)
             q25, q50, q75 = np.percentile(curves, [25, 50, 75], axis=0)
-            (line,) = ax.plot(x, q50, label=label, lw=1.4)
+            (line,) = ax.plot(x, q50, label=label, lw=1.4, **style)
             ax.fill_between(x, q25, q75, color=line.get_color(), alpha=0.12)
             done = np.sort(np.asarray(result.steps[layers][label]))
             ax_done.step(
@@ -219,7 +284,12 @@ def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
                 where="post",
                 color=line.get_color(),
                 lw=1.4,
+                ls=style["ls"],
             )
+            eps = result.epsilons[layers][label]
+            seen = np.isfinite(eps).any(axis=0)
+            if seen.any():
+                ax_eps.plot(x[seen], np.nanmedian(eps[:, seen], axis=0), color=line.get_color(), lw=1.4, **style)
         target = optimum(layers)
         ax.axhline(target, color="k", ls=":", lw=1)
         ax.axhspan(
@@ -232,6 +302,13 @@ def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
             ylabel="share of runs converged",
             ylim=(0, 1.02),
             title=f"converged within {result.config.tolerance:.0%} ({result.config.seeds} seeds)",
+        )
+        ax_eps.set(
+            xscale="log",
+            xlabel="env steps",
+            ylabel="mean epsilon of the last episode",
+            ylim=(-0.02, 1.02),
+            title="exploration used (median over seeds)",
         )
         ax.legend(fontsize=7, loc="upper left")
         fig.tight_layout()
@@ -246,25 +323,20 @@ def _paper_value(layers: int, method: Method) -> str:
     return str(PAPER[layers][method.paper_row]) if method.paper_row else "-"
 
 
-def _comparison(result: MigrationResult, layers: int, fast: str, slow: str) -> str:
-    a, b = result.summary(layers, fast), result.summary(layers, slow)
-    if a.high < b.low:
-        return f"faster than {slow} (95% CIs of the medians do not overlap)"
-    if b.high < a.low:
-        return f"SLOWER than {slow} (95% CIs of the medians do not overlap)"
-    return f"not distinguishable from {slow} (95% CIs overlap)"
-
-
 def markdown(result: MigrationResult, command: str) -> str:
-    """The RESULTS.md section: tables with the paper's numbers beside ours, and a plain verdict."""
-    lines = [
+    """The RESULTS.md section: tables with the paper's numbers beside ours, tests, and verdicts made from them."""
+    config, quick = result.config, result.config.quick
+    lines = [smoke_banner(command), ""] if quick else []
+    lines += [
         "## Robot migration (Figs 2 and 3)",
         "",
-        f"Made by `{command}` ({result.config.seeds} seeds per method; budgets "
-        + ", ".join(f"{k} layers: {v} steps" for k, v in sorted(result.config.budgets.items()))
+        f"Made by `{command}` ({config.seeds} seeds per method; budgets "
+        + ", ".join(f"{k} layers: {v} steps" for k, v in sorted(config.budgets.items()))
         + "). Steps to convergence: the first env step after which the tracked Q stays within "
-        f"{result.config.tolerance:.0%} of its optimum; median [95% bootstrap CI]. The paper's numbers "
-        '("time steps") are single curves with no stated seeds or definition.',
+        f"{config.tolerance:.0%} of its optimum; median [95% bootstrap CI]. The paper's numbers "
+        '("time steps") are single curves with no stated seeds or definition. Tests: two-sided Mann-Whitney U '
+        "on the steps (runs that never converged censored at the budget), Holm-adjusted over the "
+        "comparisons of each tree; the difference is of the medians, with its 95% bootstrap CI.",
         "",
     ]
     for layers in sorted(result.steps):
@@ -276,15 +348,47 @@ def markdown(result: MigrationResult, command: str) -> str:
             "|---|---|---|---|---|",
         ]
         for method in METHODS:
-            s, e = result.summary(layers, method.label), result.summary(layers, method.label, "episodes")
+            st, ep = result.summary(layers, method.label), result.summary(layers, method.label, "episodes")
             paper = _paper_value(layers, method)
-            lines.append(f"| {method.label} | {s.format()} | {e.format()} | {s.n_finite}/{s.n} | {paper} |")
-        ae, sa, eg, eg01 = (m.label for m in (METHODS[0], METHODS[2], METHODS[5], METHODS[6]))
+            lines.append(f"| {method.label} | {st.format()} | {ep.format()} | {st.n_finite}/{st.n} | {paper} |")
+        tests = result.comparisons(layers)
+        by_pair = {(c.a, c.b): c for c in tests}
+        ae = METHODS[0].label
+        lines += ["", *table(tests, unit="steps", quick=quick)]
         lines += [
             "",
-            f"- AE (repaired) is {_comparison(result, layers, ae, sa)}.",
-            f"- AE (repaired) is {_comparison(result, layers, ae, eg)}.",
-            f"- AE (repaired) is {_comparison(result, layers, ae, eg01)}.",
+            f"The paper's claims on {layers} layers:",
+            "",
+            "- " + claim("AE converges faster than Boltzmann + SA", by_pair[ae, BOLTZMANN], unit="steps", quick=quick),
+        ]
+        for eg, reading in ((EPSILON_GREEDY_RANDOM, "0.9 random"), (EPSILON_GREEDY_GREEDY, "0.9 greedy")):
+            lines.append(
+                "- "
+                + claim(
+                    f"AE converges faster than epsilon-greedy (exploring rate read as {reading})",
+                    by_pair[ae, eg],
+                    unit="steps",
+                    quick=quick,
+                )
+            )
+            lines.append(
+                "- "
+                + claim(
+                    f"Boltzmann + SA converges faster than epsilon-greedy ({reading})",
+                    by_pair[BOLTZMANN, eg],
+                    unit="steps",
+                    quick=quick,
+                )
+            )
+        ablation = by_pair[ae, "AE ablation: epsilon = 0 (greedy)"]
+        lines += [
+            "- "
+            + claim(
+                "AE's exploration helps: AE converges faster than the same learner with epsilon = 0",
+                ablation,
+                unit="steps",
+                quick=quick,
+            ),
             "",
             f"![{name}](figures/migration_{layers}_layers_{name.lower()}.png)",
             "",

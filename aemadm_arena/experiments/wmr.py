@@ -9,12 +9,24 @@ its own strategy and no longer learning, from the same seeded start poses on bot
 
 Convergence time: the control period at which the mean corner error first falls under 5 px (the episode
 terminates there); a run that loses a corner or reaches 400 periods did not converge ("never").
-``seeds`` independent trainings per learner, ``tests_per_seed`` test runs each per plant (5 x 10 = the
-paper's 50 runs). The epsilon-greedy learner uses epsilon = 0.05, reading Table 3's "exploring rate 0.95"
-as the greedy probability (``docs/ERRATA.md``, item 6).
+``seeds`` independent trainings per learner, ``tests_per_seed`` test runs each per plant (20 x 5: the
+paper's 50 runs, doubled: with 30 Holm-adjusted comparisons per table, 10 trainings could never
+show a difference). Table 3's "exploring rate 0.95" is run at both readings (``docs/ERRATA.md``, item 6):
+epsilon = 0.05 (0.95 is the greedy probability) and epsilon = 0.95 (the random probability).
 AE-MADM learns its three sub-task tables online from the same training episodes (no separate Algorithm 1
 pre-training, which ``aemadm_arena.agents.pretrain_subtasks`` offers), so every learner gets the same
-experience.
+experience. Its ``H_c`` is Table 1's 0.02: Table 3 gives none.
+
+Besides the paper's rows: AE-MADM with the scale-only normalisation of the sub-task rewards instead of
+the default running z-score (the evidence for the default, ``docs/ERRATA.md`` item 1), and the ablation "AE-MADM with
+epsilon = 0" (greedy VOWA on the same tables: does AE explore usefully at all?). The mean epsilon of every
+training episode is recorded.
+
+Statistics (:mod:`aemadm_arena.experiments._stats`): every method is tested from the same start poses, so
+comparisons are paired (pose by pose); runs of one training share a policy, so the unit is the training:
+a Wilcoxon signed-rank test on the per-training medians of the paired differences and a cluster bootstrap
+CI; runs that did not converge are censored at the episode limit; all p-values of the table are
+Holm-adjusted together.
 """
 
 from __future__ import annotations
@@ -29,17 +41,25 @@ import numpy as np
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.wmr.env import DEFAULT_BETAS, WMRServoEnv
 from aemadm_arena.experiments._common import job_seed, reproduce_with, run_jobs, summarize
+from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 
 __all__ = ["LEARNERS", "PAPER", "WMRConfig", "reproduce", "run"]
 
 TABLE3: dict[str, Any] = {"alpha": 0.15, "gamma": 0.9}
 PAPER = {"AE-MADM": 148, "Softmax-SA": 181, "epsilon-greedy": 198}
 PLANTS = ("nominal", "real")
+AE_MADM, SCALE_ONLY, GREEDY_VOWA = "AE-MADM", "AE-MADM, scale-only rewards", "AE-MADM ablation: epsilon = 0"
+SOFTMAX_SA = "Softmax-SA"
+EG_GREEDY, EG_RANDOM = "epsilon-greedy, eps = 0.05 (0.95 greedy)", "epsilon-greedy, eps = 0.95 random"
 LEARNERS: dict[str, tuple[str, dict[str, Any]]] = {
-    "AE-MADM": ("ae-madm", {}),
-    "Softmax-SA": ("softmax-sa", {"t_max": 0.1, "t_min": 0.01, "eta": 0.9}),
-    "epsilon-greedy": ("epsilon-greedy", {"epsilon": 0.05}),
+    AE_MADM: ("ae-madm", {"h_c": 0.02}),
+    SCALE_ONLY: ("ae-madm", {"h_c": 0.02, "standardization": "scale"}),
+    GREEDY_VOWA: ("madm", {"epsilon": 0.0}),
+    SOFTMAX_SA: ("softmax-sa", {"t_max": 0.1, "t_min": 0.01, "eta": 0.9}),
+    EG_GREEDY: ("epsilon-greedy", {"epsilon": 0.05}),
+    EG_RANDOM: ("epsilon-greedy", {"epsilon": 0.95}),
 }
+PAPER_ROW = {AE_MADM: "AE-MADM", SOFTMAX_SA: "Softmax-SA", EG_GREEDY: "epsilon-greedy", EG_RANDOM: "epsilon-greedy"}
 FIXED_BETAS = {"fixed beta = 0": 0.0, "fixed beta = 0.5": 0.5, "fixed beta = 1": 1.0}
 METHODS = (*LEARNERS, *FIXED_BETAS)
 DIAGONAL = (0, 2)  # the top-left and bottom-right corners, shown in Fig 10
@@ -47,15 +67,17 @@ DIAGONAL = (0, 2)  # the top-left and bottom-right corners, shown in Fig 10
 
 @dataclass(frozen=True)
 class WMRConfig:
-    seeds: int = 5
-    tests_per_seed: int = 10
+    seeds: int = 20
+    tests_per_seed: int = 5
     train_episodes: int = 200
     base_seed: int = 2020
     workers: int | None = None
+    quick: bool = False
 
     @classmethod
-    def quick(cls, **overrides: Any) -> WMRConfig:
-        return replace(cls(seeds=2, tests_per_seed=5, train_episodes=30), **overrides)
+    def smoke(cls, **overrides: Any) -> WMRConfig:
+        """The ``--quick`` size: 3 trainings of 30 episodes, 3 tests each."""
+        return replace(cls(seeds=3, tests_per_seed=3, train_episodes=30, quick=True), **overrides)
 
     def __post_init__(self) -> None:
         for name in ("seeds", "tests_per_seed", "train_episodes"):
@@ -73,12 +95,12 @@ class FixedBeta:
         return self.action
 
 
-def _train(method: str, seed: int, config: WMRConfig) -> tuple[Any, list[int]]:
+def _train(method: str, seed: int, config: WMRConfig) -> tuple[Any, list[int], list[float | None]]:
     name, params = LEARNERS[method]
     env = WMRServoEnv(plant="nominal")
     agent = agents.make(name, env.observation_space, env.action_space, seed=seed, **TABLE3, **params)
     episode_seeds = np.random.SeedSequence(seed).generate_state(config.train_episodes)
-    lengths = []
+    lengths, epsilons = [], []
     for episode_seed in episode_seeds.tolist():
         obs, info = env.reset(seed=int(episode_seed))
         while True:
@@ -88,8 +110,9 @@ def _train(method: str, seed: int, config: WMRConfig) -> tuple[Any, list[int]]:
             obs = next_obs
             if terminated or truncated:
                 lengths.append(env.steps if info["converged"] else -env.steps)
+                epsilons.append(agent.mean_epsilon())  # type: ignore[attr-defined]
                 break
-    return agent, lengths
+    return agent, lengths, epsilons
 
 
 def _test(policy: Any, plant: str, seed_index: int, config: WMRConfig) -> list[dict[str, Any]]:
@@ -112,10 +135,14 @@ def run_one(job: tuple[int, int], config: WMRConfig) -> dict[str, Any]:
     method_index, seed_index = job
     method = METHODS[method_index]
     if method in LEARNERS:
-        policy, lengths = _train(method, job_seed(config.base_seed, (method_index, seed_index)), config)
+        policy, lengths, epsilons = _train(method, job_seed(config.base_seed, (method_index, seed_index)), config)
     else:
-        policy, lengths = FixedBeta(FIXED_BETAS[method]), []
-    return {"train_lengths": lengths, **{plant: _test(policy, plant, seed_index, config) for plant in PLANTS}}
+        policy, lengths, epsilons = FixedBeta(FIXED_BETAS[method]), [], []
+    return {
+        "train_lengths": lengths,
+        "train_epsilons": epsilons,
+        **{plant: _test(policy, plant, seed_index, config) for plant in PLANTS},
+    }
 
 
 @dataclass
@@ -124,11 +151,37 @@ class WMRResult:
     steps: dict[str, dict[str, list[float]]]  # method -> plant -> convergence steps of every test run
     curves: dict[str, np.ndarray]  # method -> (runs, 401, 2) diagonal errors on the real plant, padded
     train_lengths: dict[str, list[list[int]]]
+    train_epsilons: dict[str, list[list[float | None]]]  # learner -> training -> mean epsilon per episode
+
+    @property
+    def clusters(self) -> list[int]:
+        """The training (seed index) each test run belongs to, in the order of ``steps``."""
+        return [s for s in range(self.config.seeds) for _ in range(self.config.tests_per_seed)]
+
+    def comparisons(self) -> list[Comparison]:
+        """AE-MADM against every other method and Softmax-SA against epsilon-greedy, on both plants, Holm-adjusted."""
+        censor_at = WMRServoEnv().max_steps + 1
+        pairs = [(AE_MADM, m) for m in METHODS if m != AE_MADM] + [(SOFTMAX_SA, EG_GREEDY), (SOFTMAX_SA, EG_RANDOM)]
+        tests = [
+            compare_paired(
+                self.steps[a][plant],
+                self.steps[b][plant],
+                censor_at=censor_at,
+                labels=(f"{a} ({plant})", f"{b} ({plant})"),
+                clusters=self.clusters,
+                seed=self.config.base_seed,
+            )
+            for plant in PLANTS
+            for a, b in pairs
+        ]
+        return holm(tests)
 
     def to_json(self) -> dict[str, Any]:
         return {
             "config": asdict(self.config),
             "paper": PAPER,
+            "comparisons": [c.to_dict() for c in self.comparisons()],
+            "train_epsilons": self.train_epsilons,
             "results": {
                 m: {
                     p: {
@@ -154,6 +207,7 @@ def run(config: WMRConfig | None = None) -> WMRResult:
     steps: dict[str, dict[str, list[float]]] = {m: {p: [] for p in PLANTS} for m in METHODS}
     curves: dict[str, list[np.ndarray]] = {m: [] for m in METHODS}
     train: dict[str, list[list[int]]] = {m: [] for m in LEARNERS}
+    train_eps: dict[str, list[list[float | None]]] = {m: [] for m in LEARNERS}
     length = WMRServoEnv().max_steps + 1
     for (m, _), out in results:
         method = METHODS[m]
@@ -162,17 +216,19 @@ def run(config: WMRConfig | None = None) -> WMRResult:
         curves[method] += [_pad(r["diagonal_error"], length) for r in out["real"]]
         if method in train:
             train[method].append(out["train_lengths"])
-    return WMRResult(config, steps, {m: np.stack(c) for m, c in curves.items()}, train)
+            train_eps[method].append(out["train_epsilons"])
+    return WMRResult(config, steps, {m: np.stack(c) for m, c in curves.items()}, train, train_eps)
 
 
 def plot(result: WMRResult, out_dir: Path) -> list[Path]:
-    """Fig 10: the two diagonal corners' errors over time on the real plant, one panel per learner."""
+    """Fig 10: the two diagonal corners' errors over time on the real plant, one panel per method; and the
+    mean epsilon of every training episode of the epsilon-based learners."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, grid = plt.subplots(2, 3, figsize=(12, 6.6), sharey=True, sharex=True)
+    fig, grid = plt.subplots(3, 3, figsize=(13, 9.6), sharey=True, sharex=True)
     axes = grid.ravel()
     x = np.arange(next(iter(result.curves.values())).shape[1])
     for ax, method in zip(axes, METHODS, strict=True):
@@ -184,9 +240,9 @@ def plot(result: WMRResult, out_dir: Path) -> list[Path]:
             ax.fill_between(x, q25, q75, color=line.get_color(), alpha=0.15)
         s = summarize(result.steps[method]["real"], seed=result.config.base_seed)
         ax.axhline(5.0, color="k", lw=0.8, ls=":")
-        ax.set(title=f"{method}: converged {s.n_finite}/{s.n}, median {s.format()}", xlim=(0, 250))
-        ax.title.set_fontsize(9)
-    for ax in grid[1]:
+        ax.set(title=f"{method}\nconverged {s.n_finite}/{s.n}, median {s.format()}", xlim=(0, 250))
+        ax.title.set_fontsize(8)
+    for ax in grid[-1]:
         ax.set_xlabel("time step (control period)")
     for ax in grid[:, 0]:
         ax.set_ylabel("corner error (px), real plant")
@@ -198,55 +254,119 @@ def plot(result: WMRResult, out_dir: Path) -> list[Path]:
     path = out_dir / "wmr_feature_error.png"
     fig.savefig(path, dpi=100)
     plt.close(fig)
-    return [path]
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for index, (method, trainings) in enumerate(result.train_epsilons.items()):
+        eps = np.array([[np.nan if e is None else e for e in run] for run in trainings], dtype=np.float64)
+        if np.isfinite(eps).any():
+            ax.plot(
+                np.arange(1, eps.shape[1] + 1),
+                np.median(eps, axis=0),
+                label=method,
+                ls=("-", "--", ":", "-.")[index % 4],
+            )
+    ax.set(xlabel="training episode", ylabel="mean epsilon used (median over trainings)", ylim=(-0.02, 1.02))
+    ax.set_title("How much each epsilon-based learner explored while training", fontsize=10)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    eps_path = out_dir / "wmr_epsilon.png"
+    fig.savefig(eps_path, dpi=100)
+    plt.close(fig)
+    return [path, eps_path]
+
+
+def _median_epsilon(trainings: list[list[float | None]], last: int) -> str:
+    values = [e for run in trainings for e in run[-last:] if e is not None]
+    return f"{np.median(values):.3f}" if values else "-"
 
 
 def markdown(result: WMRResult, command: str) -> str:
-    c = result.config
+    c, quick = result.config, result.config.quick
     n = c.seeds * c.tests_per_seed
-    lines = [
+    lines = [smoke_banner(command), ""] if quick else []
+    lines += [
         "## WMR visual servoing, sim to real (Table 3, Fig 10)",
         "",
         f"Made by `{command}`: {c.seeds} trainings of {c.train_episodes} episodes per learner in WMRServo-v0, "
         f"each tested {c.tests_per_seed} times per plant from shared seeded start poses ({n} runs per cell). "
         "Convergence time: control periods until the mean corner error is under 5 px; median [95% bootstrap "
-        "CI over the runs]; 'never' counts runs that lost a corner or hit 400 periods.",
+        "CI over the runs]; 'never' counts runs that lost a corner or hit 400 periods. H_c = 0.02 (Table 1's; "
+        "Table 3 gives none). Mean epsilon: the median over trainings of the epsilon used in the last 20 "
+        "training episodes.",
         "",
-        '| method | WMRServo-v0 (sim) | converged | WMRServoReal-v0 ("real") | converged | paper (real robot) |',
-        "|---|---|---|---|---|---|",
+        '| method | WMRServo-v0 (sim) | converged | WMRServoReal-v0 ("real") | converged | mean epsilon | '
+        "paper (real robot) |",
+        "|---|---|---|---|---|---|---|",
     ]
     for method in METHODS:
         sim = summarize(result.steps[method]["nominal"], seed=c.base_seed)
         real = summarize(result.steps[method]["real"], seed=c.base_seed)
-        cells = [
-            sim.format(),
-            f"{sim.n_finite}/{sim.n}",
-            real.format(),
-            f"{real.n_finite}/{real.n}",
-            PAPER.get(method, "-"),
-        ]
+        paper = PAPER.get(PAPER_ROW.get(method, ""), "-")
+        eps = _median_epsilon(result.train_epsilons.get(method, []), 20)
+        cells = [sim.format(), f"{sim.n_finite}/{sim.n}", real.format(), f"{real.n_finite}/{real.n}", eps, paper]
         lines.append(f"| {method} | " + " | ".join(str(x) for x in cells) + " |")
+    tests = result.comparisons()
+    by_pair = {(t.a, t.b): t for t in tests}
+
+    def test(a: str, b: str, plant: str = "real") -> Comparison:
+        return by_pair[f"{a} ({plant})", f"{b} ({plant})"]
+
     lines += [
         "",
-        "Paired comparisons on the same start poses (median of the per-run differences in periods, 95% CI):",
+        "Paired comparisons on the same start poses, per training (differences in control periods, a - b):",
+        "",
+        *table(tests, unit="periods", quick=quick),
+        "",
+        "The paper's claims (Table 3, on the real robot; here the perturbed plant):",
+        "",
+        "- "
+        + claim("AE-MADM converges faster than Softmax-SA", test(AE_MADM, SOFTMAX_SA), unit="periods", quick=quick),
+    ]
+    for eg, reading in ((EG_GREEDY, "0.95 greedy"), (EG_RANDOM, "0.95 random")):
+        lines += [
+            "- "
+            + claim(
+                f"AE-MADM converges faster than epsilon-greedy ({reading})",
+                test(AE_MADM, eg),
+                unit="periods",
+                quick=quick,
+            ),
+            "- "
+            + claim(
+                f"Softmax-SA converges faster than epsilon-greedy ({reading})",
+                test(SOFTMAX_SA, eg),
+                unit="periods",
+                quick=quick,
+            ),
+        ]
+    lines += [
+        "- "
+        + claim(
+            "AE's exploration helps: AE-MADM converges faster than greedy VOWA (epsilon = 0)",
+            test(AE_MADM, GREEDY_VOWA),
+            unit="periods",
+            quick=quick,
+        ),
+        "- "
+        + claim(
+            "AE-MADM beats the best fixed gain (beta = 1)", test(AE_MADM, "fixed beta = 1"), unit="periods", quick=quick
+        ),
+        "",
+        "Reward normalisation (the evidence for MADM's default, ERRATA 1), on both plants:",
         "",
     ]
     for plant in PLANTS:
-        for other in METHODS[1:]:
-            lines.append(f"- {plant}: AE-MADM vs {other}: {_paired(result, plant, 'AE-MADM', other)}")
-    lines += ["", "![feature errors](figures/wmr_feature_error.png)", ""]
+        t = test(AE_MADM, SCALE_ONLY, plant)
+        outcome = f"{t.outcome(quick=quick)} ({t.evidence('periods')})"
+        lines.append(f"- {plant}: AE-MADM with z-score rewards (the default) vs scale-only: {outcome}.")
+    lines += [
+        "",
+        "![feature errors](figures/wmr_feature_error.png)",
+        "",
+        "![epsilon used](figures/wmr_epsilon.png)",
+        "",
+    ]
     return "\n".join(lines)
-
-
-def _paired(result: WMRResult, plant: str, a: str, b: str) -> str:
-    """Median of ``a - b`` over the runs both converged in, with its CI, and what it says."""
-    x, y = np.array(result.steps[a][plant]), np.array(result.steps[b][plant])
-    both = np.isfinite(x) & np.isfinite(y)
-    if both.sum() < 2:
-        return "too few runs converged in both to compare"
-    s = summarize(x[both] - y[both], seed=result.config.base_seed)
-    verdict = "faster" if s.high < 0 else "slower" if s.low > 0 else "no difference shown"
-    return f"{s.median:+.1f} [{s.low:+.1f}, {s.high:+.1f}] over {s.n} runs: {verdict}"
 
 
 def reproduce(

@@ -170,8 +170,8 @@ def test_madm_warmup_and_sigma_floor_are_checked_in_the_constructor():
 # -- 4. reward normalisation that keeps the task ----------------------------------------------------
 def test_a_constant_cost_stays_a_cost_with_the_scale_form_and_vanishes_with_the_z_score():
     info = {"reward_components": {"attack": -1.0, "evade": -1.0}}
-    scale = agents.make("madm", PLAIN, ACT, seed=0, alpha=1.0, gamma=0.0)
-    zscore = agents.make("madm", PLAIN, ACT, seed=0, alpha=1.0, gamma=0.0, standardization="running", warmup=0)
+    scale = agents.make("madm", PLAIN, ACT, seed=0, alpha=1.0, gamma=0.0, standardization="scale")
+    zscore = agents.make("madm", PLAIN, ACT, seed=0, alpha=1.0, gamma=0.0, warmup=0)  # the default z-score
     for _ in range(30):
         scale.learn(0, 0, 0.0, 1, False, info)
         zscore.learn(0, 0, 0.0, 1, False, info)

@@ -31,8 +31,8 @@ def test_convergence_definition_on_a_run():
 
 
 def test_paper_annealing_never_converges():
-    label = migration.METHODS[3].label
-    assert "paper Eq 5" in label
+    label = "Boltzmann + SA (paper Eq 5)"
+    assert label in {m.label for m in migration.METHODS}
     result = migration.run(migration.MigrationConfig(workers=1, **TINY))
     assert all(x == float("inf") for x in result.steps[4][label])
 
@@ -46,6 +46,24 @@ def test_reproduce_writes_json_markdown_and_pngs(tmp_path):
     data = result.to_json()
     json.dumps(data)  # finite numbers or null only
     assert set(data["results"][4]) == {m.label for m in migration.METHODS}
+    assert len(data["comparisons"][4]) == len(migration.METHODS) + 1  # AE vs the others, Boltzmann vs both eps
+    assert all(0 <= c["p"] <= c["p_holm"] <= 1 for c in data["comparisons"][4])
+    assert "The paper's claims on 4 layers" in text and "AE's exploration helps" in text
+
+
+def test_a_quick_report_says_so_first_and_gives_no_verdict_without_a_significant_test():
+    result = migration.run(migration.MigrationConfig.smoke(workers=1, seeds=2, budgets={4: 400}, curve_points=20))
+    text = migration.markdown(result, "aemadm-arena reproduce migration --quick")
+    assert text.startswith("> **Smoke run**")
+    assert "Not reproduced" not in text  # a non-significant test says "too few runs to tell" instead
+    assert "Too few runs to tell" in text
+
+
+def test_epsilon_used_is_recorded_for_epsilon_based_methods_only():
+    result = migration.run(migration.MigrationConfig(workers=1, **TINY))
+    assert np.isfinite(result.epsilons[4]["AE (repaired Eq 21)"][:, -1]).all()
+    assert np.isnan(result.epsilons[4]["UCB1 (c = 1)"]).all()
+    assert (result.epsilons[4]["AE ablation: epsilon = 0 (greedy)"][:, -1] == 0).all()
 
 
 def test_job_seeds_depend_on_the_key_only():

@@ -1,0 +1,50 @@
+import math
+
+import numpy as np
+import pytest
+
+from aemadm_arena.experiments._stats import Comparison, censor, compare_paired, compare_unpaired, holm
+
+
+def test_mann_whitney_hand_example_and_the_median_difference():
+    c = compare_unpaired([1, 2, 3], [4, 5, 6], censor_at=100, labels=("A", "B"))
+    assert c.p == pytest.approx(0.1)  # exact: 2 of the 20 orderings are this extreme
+    assert c.difference == -3.0 and c.low <= -3.0 <= c.high
+
+
+def test_wilcoxon_hand_example():
+    c = compare_paired(np.arange(10) + 1.0, np.zeros(10), censor_at=100, labels=("A", "B"))
+    assert c.p == pytest.approx(2 / 1024)
+    assert c.difference == 5.5
+
+
+def test_never_converged_runs_are_censored_at_the_budget_not_dropped():
+    np.testing.assert_array_equal(censor([1.0, math.inf], at=50), [1.0, 50.0])
+    fast = compare_unpaired([1, 2, 3, 4, 5, 6], [math.inf] * 6, censor_at=1000, labels=("A", "B"))
+    assert fast.p < 0.01 and fast.difference < 0
+    both_never = compare_paired([math.inf] * 4, [math.inf] * 4, censor_at=1000, labels=("A", "B"))
+    assert both_never.p == 1.0 and both_never.difference == 0.0
+
+
+def test_clustered_pairs_are_tested_per_cluster():
+    a = np.array([5.0, 6.0, 7.0, 5.0, 6.0, 7.0])
+    c = compare_paired(a, np.zeros(6), censor_at=100, labels=("A", "B"), clusters=[0, 0, 0, 1, 1, 1])
+    assert c.n == 2  # two trainings, not six runs
+    assert c.p == pytest.approx(0.5)  # exact signed-rank with two positive units
+    with pytest.raises(ValueError, match="one id per pair"):
+        compare_paired(a, np.zeros(6), censor_at=100, labels=("A", "B"), clusters=[0, 1])
+
+
+def test_holm_step_down_hand_example():
+    cs = [Comparison("a", "b", "t", 5, 0.0, 0.0, 0.0, p) for p in (0.01, 0.04, 0.03)]
+    assert [c.p_holm for c in holm(cs)] == pytest.approx([0.03, 0.06, 0.06])
+
+
+def test_verdict_sentences():
+    faster = Comparison("AE", "UCB", "Mann-Whitney U", 30, -12.0, -20.0, -3.0, 0.001, 0.004)
+    assert faster.verdict(unit="steps").startswith("AE is FASTER than UCB (Mann-Whitney U, p = 0.001")
+    slower = Comparison("AE", "UCB", "Mann-Whitney U", 30, 12.0, 3.0, 20.0, 0.001, 0.004)
+    assert "SLOWER" in slower.verdict(unit="steps")
+    unclear = Comparison("AE", "UCB", "Mann-Whitney U", 5, -12.0, -30.0, 3.0, 0.01, 0.2)
+    assert "no difference shown" in unclear.verdict(unit="steps")
+    assert "too few runs to tell" in unclear.verdict(unit="steps", quick=True)
