@@ -11,8 +11,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	touch $@
 
+DEMO_DB ?= results/demo.sqlite
+
+# A quick tournament: AE-MADM, AE and MADM against the paper's epsilon-greedy, epsilon-decreasing and
+# softmax robots, 1 v 1, 10 rounds a match, 2 seeds; resumable (rerun it and nothing is replayed).
 demo: $(STAMP)
-	$(BIN)/aemadm-arena reproduce migration --quick
+	$(BIN)/aemadm-arena tournament --entrants ae-madm,ae,madm \
+		--opponents epsilon-greedy,epsilon-decreasing,softmax --rounds 10 --seeds 2 --workers 2 --db $(DEMO_DB)
 
 test: $(STAMP)
 	SDL_VIDEODRIVER=dummy $(BIN)/python -m pytest

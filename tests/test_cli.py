@@ -39,9 +39,9 @@ def test_watch_records_a_gif(tmp_path, capsys, monkeypatch):
     assert "blue_0" in capsys.readouterr().out
 
 
-def test_watch_refuses_other_video_formats():
-    with pytest.raises(SystemExit, match=r"must name a \.gif"):
-        main(["watch", "--out", "match.mp4"])
+def test_watch_refuses_other_video_formats(capsys):
+    assert main(["watch", "--out", "match.mp4"]) == 2
+    assert "--out must name a .gif file" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(
@@ -63,3 +63,63 @@ def test_bad_arguments_exit_2_with_a_message(argv, message, capsys):
 def test_python_dash_m_entry_point():
     done = subprocess.run([sys.executable, "-m", "aemadm_arena", "--version"], capture_output=True, text=True)
     assert done.returncode == 0 and done.stdout.startswith("aemadm-arena ")
+
+
+BAD = [
+    (["watch", "--blue", "trackr"], "did you mean 'tracker'"),
+    (["watch", "--team-sizes", "0,1"], "each team size must be 1 to 8"),
+    (["watch", "--seed", "-1"], "expected an integer >= 0"),
+    (["reproduce", "wmr", "--workers", "0"], "expected a positive integer"),
+    (["tournament"], "--entrants or --entrants-file is required"),
+    (["tournament", "--entrants", "ae-madm,aee"], "unknown agent 'aee'"),
+    (["tournament", "--entrants", "ae,ae"], "used twice"),
+    (["tournament", "--entrants", "ae,madm", "--team-sizes", "1,9"], "each team size must be 1 to 8"),
+    (["tournament", "--entrants", "ae,madm", "--formation", "blob"], "expected one of line, column"),
+    (["tournament", "--entrants", "ae,madm", "--rounds", "0"], "expected a positive integer"),
+    (["tournament", "--entrants", "ae,madm", "--seeds", "0"], "expected a positive integer"),
+    (["tournament", "--entrants", "ae,madm", "--seed", "-1"], "expected an integer >= 0"),
+    (["tournament", "--entrants", "epsilon-greedy:sigma=1,ae"], "takes no parameter 'sigma'"),
+    (["tournament", "--entrants", "ae"], "round robin needs at least two entrants"),
+    (["tournament", "--entrants", "ae,madm", "--backend", "spark"], "invalid choice"),
+    (["leaderboard", "--db", "no/such.sqlite"], "does not exist"),
+    (["leaderboard", "--format", "xml"], "invalid choice"),
+    (["train", "ae"], "the following arguments are required: --out"),
+    (["train", "ae", "--out", "x.txt"], "--out must name a .npz file"),
+    (["train", "ucb", "--subtasks", "--out", "x.npz"], "--subtasks pre-trains sub-task tables for madm and ae-madm"),
+    (["train", "ae", "--team-sizes", "2,2", "--out", "x.npz"], "--team-sizes must be 1,k"),
+    (["train", "nope", "--out", "x.npz"], "unknown agent 'nope'"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), BAD, ids=[" ".join(a) for a, _ in BAD])
+def test_every_subcommand_answers_bad_arguments_in_one_line_with_status_2(argv, message, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    done = subprocess.run([sys.executable, "-m", "aemadm_arena", *argv], capture_output=True, text=True)
+    assert done.returncode == 2, done.stderr
+    assert "Traceback" not in done.stderr
+    assert message in done.stderr
+    assert done.stderr.startswith("usage:")
+    assert not (tmp_path / "results").exists() and not (tmp_path / "x.npz").exists()  # nothing written
+
+
+def test_a_db_that_is_a_directory_or_not_ours_is_refused_and_left_alone(tmp_path, capsys):
+    assert main(["tournament", "--entrants", "ae,madm", "--rounds", "1", "--db", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+    junk = tmp_path / "junk.sqlite"
+    junk.write_text("not sqlite")
+    assert main(["tournament", "--entrants", "ae,madm", "--rounds", "1", "--db", str(junk)]) == 2
+    assert "not an SQLite file" in capsys.readouterr().err and junk.read_text() == "not sqlite"
+
+
+def test_tournament_then_leaderboard_and_train(tmp_path, capsys):
+    db = str(tmp_path / "t.sqlite")
+    argv = ["tournament", "--entrants", "ae-madm,epsilon-greedy", "--rounds", "2", "--db", db]
+    assert main(argv) == 0
+    assert "2 matches played now" in capsys.readouterr().out
+    assert main(["leaderboard", "--db", db, "--format", "csv", "--plot", str(tmp_path / "plots")]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("rank,entrant,rating") and "score_ratio.png" in out
+    assert main(["train", "ae", "--rounds", "2", "--out", str(tmp_path / "ae.npz")]) == 0
+    import aemadm_arena.agents as agents
+
+    assert agents.load(tmp_path / "ae.npz").q.any()

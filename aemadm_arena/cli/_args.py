@@ -1,0 +1,91 @@
+"""Argument types and checks shared by the subcommands: each says what is allowed in one line."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from aemadm_arena.envs.tank_arena.env import FORMATIONS
+
+__all__ = [
+    "UsageError",
+    "add_arena_arguments",
+    "formation",
+    "non_negative_int",
+    "output_file",
+    "positive_int",
+    "team_sizes",
+]
+
+
+class UsageError(ValueError):
+    """A bad argument found after parsing; the CLI prints it after the usage line and exits with status 2."""
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer; got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer; got {value}")
+    return value
+
+
+def non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0; got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0; got {value}")
+    return value
+
+
+def team_sizes(text: str) -> tuple[int, int]:
+    parts = text.split(",")
+    if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+        raise argparse.ArgumentTypeError(f"expected two integers 'blue,red' such as 1,4; got {text!r}")
+    blue, red = int(parts[0]), int(parts[1])
+    if not (1 <= blue <= 8 and 1 <= red <= 8):
+        raise argparse.ArgumentTypeError(f"each team size must be 1 to 8; got {text!r}")
+    return blue, red
+
+
+def formation(text: str) -> str:
+    if text not in FORMATIONS:
+        raise argparse.ArgumentTypeError(f"expected one of {', '.join(FORMATIONS)}; got {text!r}")
+    return text
+
+
+def add_arena_arguments(
+    parser: argparse.ArgumentParser, *, obs_type: str = "paper", action_type: str = "paper"
+) -> None:
+    parser.add_argument("--team-sizes", type=team_sizes, default=(1, 1), help="blue,red, each 1-8 (default: 1,1)")
+    parser.add_argument("--formation", type=formation, default="line", help=f"{', '.join(FORMATIONS)} (default: line)")
+    parser.add_argument("--obs-type", default=obs_type, choices=["paper", "vector"])
+    parser.add_argument("--action-type", default=action_type, choices=["paper", "full"])
+    parser.add_argument(
+        "--max-cycles", type=positive_int, default=2000, help="env steps per round at most (default: 2000)"
+    )
+
+
+def output_file(path: str, flag: str, suffixes: tuple[str, ...]) -> Path:
+    """A file to write: not empty, the right suffix, not a folder, in a folder that exists or can be made."""
+    if not path:
+        raise UsageError(f"{flag} must name a file; got an empty path")
+    out = Path(path)
+    if out.suffix.lower() not in suffixes:
+        raise UsageError(f"{flag} must name a {' or '.join(suffixes)} file; got {path!r}")
+    if out.is_dir():
+        raise UsageError(f"{flag} {path!r} is a directory; give a file name")
+    parent = out.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise UsageError(f"{flag} {path!r}: {str(parent)!r} is a file, not a folder")
+    import os
+
+    if not os.access(parent, os.W_OK):
+        raise UsageError(f"{flag} {path!r}: no permission to write in {str(parent)!r}")
+    return out

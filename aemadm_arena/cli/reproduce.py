@@ -1,0 +1,30 @@
+"""``aemadm-arena reproduce``: one command per figure of the paper."""
+
+from __future__ import annotations
+
+import argparse
+
+from aemadm_arena.cli._args import positive_int
+from aemadm_arena.experiments import EXPERIMENTS
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    rep = sub.add_parser("reproduce", help="reproduce a figure of the paper")
+    rep.add_argument("experiment", choices=[*EXPERIMENTS, "all"])
+    rep.add_argument("--quick", action="store_true", help="a smoke run: few seeds, short budgets")
+    rep.add_argument("--seeds", type=positive_int, default=None, help="seeds per method (default: the experiment's)")
+    rep.add_argument("--out", default="results", help="folder for JSON, markdown and PNGs (default: results)")
+    rep.add_argument("--workers", type=positive_int, default=None, help="worker processes (default: all cores)")
+
+
+def run(args: argparse.Namespace) -> int:
+    names = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
+    for name in names:
+        paths = EXPERIMENTS[name](f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers)
+        report = next((p for p in paths if p.suffix == ".md"), None)
+        if report is not None:
+            print(report.read_text())
+        print("written:")
+        for path in paths:
+            print(f"  {path}")
+    return 0

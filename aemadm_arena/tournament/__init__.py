@@ -1,0 +1,41 @@
+"""Tournaments in the tank arena: entrants, matches, the SQLite store, backends, the leaderboard, training.
+
+```python
+from aemadm_arena.tournament import TournamentConfig, parse_entrants, run_tournament, read_store, leaderboard
+
+config = TournamentConfig(tuple(parse_entrants("ae-madm,ae,madm")), tuple(parse_entrants("epsilon-greedy")), rounds=20)
+run_tournament(config, "results/demo.sqlite", workers=2)
+board = leaderboard(*read_store("results/demo.sqlite")[::2])
+```
+"""
+
+from aemadm_arena.tournament.entrants import Entrant, EntrantError, from_toml, parse_entrants, parse_spec
+from aemadm_arena.tournament.leaderboard import leaderboard, plot, render
+from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
+from aemadm_arena.tournament.runner import BACKENDS, DEFAULT_DB, TournamentConfig, run_tournament, schedule
+from aemadm_arena.tournament.store import Store, StoreError, read_store
+from aemadm_arena.tournament.train import pretrain_until_converged, train_agent
+
+__all__ = [
+    "BACKENDS",
+    "DEFAULT_DB",
+    "ArenaConfig",
+    "Entrant",
+    "EntrantError",
+    "MatchSpec",
+    "Store",
+    "StoreError",
+    "TournamentConfig",
+    "from_toml",
+    "leaderboard",
+    "parse_entrants",
+    "parse_spec",
+    "play_match",
+    "plot",
+    "pretrain_until_converged",
+    "read_store",
+    "render",
+    "run_tournament",
+    "schedule",
+    "train_agent",
+]

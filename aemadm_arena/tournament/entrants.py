@@ -1,0 +1,230 @@
+"""Entrants: who plays, from a spec string, a TOML file or a checkpoint, and how each robot's agent is built.
+
+A spec is one of
+
+* a registry name: ``ae-madm``;
+* a name with parameters: ``epsilon-greedy:epsilon=0.1:alpha=0.2`` (values parsed as int, float, bool
+  (``true``/``false``) or else string); the parameter ``learn=false`` freezes the entrant;
+* a checkpoint written by ``agent.save``: ``runs/ae-madm.npz`` (``runs/ae-madm.npz:learn=false`` freezes it).
+
+A TOML file (``--entrants-file``) names its entrants::
+
+    [ae-madm-fast]
+    agent = "ae-madm"
+    alpha = 0.3
+
+    [trained]
+    checkpoint = "runs/ae-madm.npz"
+    learn = false
+
+An entrant's label is its spec text or its TOML table name; labels must be unique. Every robot an entrant
+drives gets its own agent, built from the entrant's initial state (the registry defaults with its
+parameters, or the checkpoint's tables and counters); copies never share a table, and each copy's
+random stream is seeded from the match seed, so a checkpoint's own stream is replaced.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import inspect
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import tomllib
+
+import aemadm_arena.agents as agents
+from aemadm_arena.qtable import CheckpointError, load_checkpoint
+
+__all__ = ["Entrant", "EntrantError", "from_toml", "parse_entrants", "parse_spec"]
+
+
+class EntrantError(ValueError):
+    """An entrant spec or file that cannot be used; the message names the input and what is allowed."""
+
+
+@dataclass(frozen=True)
+class Entrant:
+    """One contestant: a registry agent with parameters, or a checkpoint; ``learn=False`` freezes it."""
+
+    label: str
+    agent: str
+    params: tuple[tuple[str, Any], ...] = ()
+    checkpoint: str | None = None
+    learn: bool = True
+    checkpoint_bytes: bytes = field(default=b"", repr=False, compare=False)
+
+    @property
+    def checkpoint_sha256(self) -> str | None:
+        return hashlib.sha256(self.checkpoint_bytes).hexdigest() if self.checkpoint else None
+
+    def describe(self) -> dict[str, Any]:
+        """What identifies this entrant in a store's configuration (the checkpoint by its content)."""
+        return {
+            "label": self.label,
+            "agent": self.agent,
+            "params": dict(self.params),
+            "checkpoint_sha256": self.checkpoint_sha256,
+            "learn": self.learn,
+        }
+
+    def build(self, observation_space: Any, action_space: Any, *, seed: int) -> Any:
+        """A fresh agent for one robot, in this entrant's initial state, its random stream seeded by ``seed``."""
+        if self.checkpoint is None:
+            return agents.make(self.agent, observation_space, action_space, seed=seed, **dict(self.params))
+        with tempfile.TemporaryDirectory() as folder:
+            path = Path(folder) / Path(self.checkpoint).name
+            path.write_bytes(self.checkpoint_bytes)
+            agent = agents.load(path)
+        for name, space, given in (
+            ("observation_space", agent.observation_space, observation_space),  # type: ignore[attr-defined]
+            ("action_space", agent.action_space, action_space),  # type: ignore[attr-defined]
+        ):
+            if space != given:
+                raise EntrantError(f"entrant {self.label!r}: the checkpoint's {name} is {space}, the arena's {given}")
+        agent.rng = np.random.default_rng(seed)  # type: ignore[attr-defined]
+        agent.seed = seed  # type: ignore[attr-defined]
+        return agent
+
+
+def _value(text: str) -> Any:
+    lowered = text.lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def _accepted_params(name: str) -> list[str] | None:
+    """The keyword parameters the agent takes, where its factory says (None: it takes any)."""
+    try:
+        from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
+        from aemadm_arena.exploration import STRATEGIES
+
+        probe = agents.make(name, _PROBE_OBS, _PROBE_ACT, seed=0)
+    except (TypeError, ValueError):
+        return None
+    if isinstance(probe, (TabularAgent, MADMAgent)):
+        keys = set(inspect.signature(type(probe).__init__).parameters) | {"alpha", "gamma", "rule", "init_q"}
+        keys |= set(inspect.signature(STRATEGIES[probe.strategy.name].__init__).parameters)
+        keys -= {"self", "name", "observation_space", "action_space", "seed", "strategy", "n_states", "n_actions"}
+        keys -= {"td_and_strategy_params", "strategy_params"}
+        return sorted(keys)
+    params = inspect.signature(type(probe).__init__).parameters
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
+        return None
+    return sorted(k for k in params if k not in {"self", "name", "observation_space", "action_space", "seed"})
+
+
+def _probe_spaces() -> tuple[Any, Any]:
+    from gymnasium import spaces
+
+    return spaces.Discrete(320), spaces.Discrete(4)
+
+
+_PROBE_OBS, _PROBE_ACT = _probe_spaces()
+
+
+def _check_name(name: str, spec: str) -> None:
+    if name not in agents.names():
+        close = difflib.get_close_matches(name, agents.names(), n=3, cutoff=0.5)
+        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        raise EntrantError(f"entrant {spec!r}: unknown agent {name!r}{hint} (known: {', '.join(agents.names())})")
+
+
+def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: str | None, spec: str) -> Entrant:
+    learn = params.pop("learn", True)
+    if not isinstance(learn, bool):
+        raise EntrantError(f"entrant {spec!r}: learn must be true or false; got {learn!r}")
+    if checkpoint is not None:
+        if params:
+            raise EntrantError(f"entrant {spec!r}: a checkpoint takes no parameters but learn; got {sorted(params)}")
+        path = Path(checkpoint)
+        if not path.is_file():
+            raise EntrantError(f"entrant {spec!r}: checkpoint file {checkpoint!r} does not exist")
+        try:
+            _, meta = load_checkpoint(path, kind="agent")
+        except (CheckpointError, OSError) as exc:
+            raise EntrantError(f"entrant {spec!r}: {exc}") from None
+        return Entrant(label, str(meta.get("agent")), (), str(path), learn, path.read_bytes())
+    if agent is None:
+        raise EntrantError(f"entrant {spec!r}: give an agent name or a checkpoint")
+    _check_name(agent, spec)
+    accepted = _accepted_params(agent)
+    if accepted is not None:
+        unknown = sorted(set(params) - set(accepted))
+        if unknown:
+            raise EntrantError(
+                f"entrant {spec!r}: {agent!r} takes no parameter {', '.join(repr(u) for u in unknown)} "
+                f"(it takes: {', '.join(accepted) or 'none'})"
+            )
+    try:
+        agents.make(agent, _PROBE_OBS, _PROBE_ACT, seed=0, **params)  # values checked now, not in a worker
+    except (TypeError, ValueError) as exc:
+        raise EntrantError(f"entrant {spec!r}: {exc}") from None
+    return Entrant(label, agent, tuple(sorted(params.items())), None, learn)
+
+
+def parse_spec(spec: str) -> Entrant:
+    """One entrant from its spec text (a registry name with ``:key=value`` parameters, or a checkpoint)."""
+    if not isinstance(spec, str) or not spec.strip():
+        raise EntrantError(f"an entrant spec must be a non-empty string; got {spec!r}")
+    head, *rest = spec.strip().split(":")
+    params: dict[str, Any] = {}
+    for part in rest:
+        key, sep, text = part.partition("=")
+        if not sep or not key:
+            raise EntrantError(f"entrant {spec!r}: parameters are written key=value; got {part!r}")
+        params[key] = _value(text)
+    is_file = head.endswith(".npz") or "/" in head
+    return _entrant(spec.strip(), None if is_file else head, params, head if is_file else None, spec)
+
+
+def from_toml(path: str | Path) -> list[Entrant]:
+    """The named entrants of a TOML file: one table each, with ``agent`` or ``checkpoint`` and parameters."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except OSError as exc:
+        raise EntrantError(f"--entrants-file {str(path)!r}: cannot be read ({exc.strerror or exc})") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise EntrantError(f"--entrants-file {str(path)!r}: not valid TOML ({exc})") from None
+    entrants = []
+    for label, table in data.items():
+        if not isinstance(table, dict):
+            raise EntrantError(f"--entrants-file {str(path)!r}: [{label}] must be a table of agent and parameters")
+        params = dict(table)
+        agent, checkpoint = params.pop("agent", None), params.pop("checkpoint", None)
+        if checkpoint is not None:
+            checkpoint = str((path.parent / checkpoint) if not Path(checkpoint).is_absolute() else checkpoint)
+        entrants.append(_entrant(label, agent, params, checkpoint, f"{path}[{label}]"))
+    if not entrants:
+        raise EntrantError(f"--entrants-file {str(path)!r}: holds no entrants")
+    return entrants
+
+
+def parse_entrants(specs: Sequence[str] | str | None, file: str | Path | None = None) -> list[Entrant]:
+    """Entrants from comma-separated specs and/or a TOML file, in that order; labels must be unique."""
+    texts = specs.split(",") if isinstance(specs, str) else list(specs or [])
+    entrants = [parse_spec(text) for text in texts if text.strip()]
+    if file is not None:
+        entrants += from_toml(file)
+    unique_labels(entrants)
+    return entrants
+
+
+def unique_labels(entrants: Sequence[Entrant]) -> None:
+    """Raise if two entrants share a label."""
+    seen: set[str] = set()
+    for entrant in entrants:
+        if entrant.label in seen:
+            raise EntrantError(f"entrant label {entrant.label!r} is used twice; labels must be unique")
+        seen.add(entrant.label)

@@ -1,0 +1,109 @@
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+
+from aemadm_arena.tournament import (
+    ArenaConfig,
+    TournamentConfig,
+    leaderboard,
+    parse_entrants,
+    read_store,
+    render,
+    run_tournament,
+    schedule,
+)
+
+
+def config(**kw):
+    base = dict(entrants=tuple(parse_entrants("epsilon-greedy,ae,tracker")), rounds=2, seeds=1, seed=3)
+    return TournamentConfig(**(base | kw))
+
+
+def board_json(db):
+    stored, _, rounds = read_store(db)
+    return render(leaderboard(stored, rounds), "json")
+
+
+def test_round_robin_plays_every_ordered_pair_and_opponents_play_every_entrant():
+    keys = [(m.blue.label, m.red.label) for m in schedule(config(seeds=2))]
+    assert len(keys) == 3 * 2 * 2 and ("ae", "tracker") in keys and ("tracker", "ae") in keys
+    assert all(blue != red for blue, red in keys)
+    vs = config(entrants=tuple(parse_entrants("ae,madm")), opponents=tuple(parse_entrants("tracker,walls")))
+    assert sorted((m.blue.label, m.red.label) for m in schedule(vs)) == [
+        ("ae", "tracker"), ("ae", "walls"), ("madm", "tracker"), ("madm", "walls"),
+    ]  # fmt: skip
+
+
+def test_same_leaderboard_json_for_one_and_two_workers(tmp_path):
+    run_tournament(config(), tmp_path / "one.sqlite", workers=1, progress=False)
+    run_tournament(config(), tmp_path / "two.sqlite", workers=2, progress=False)
+    assert board_json(tmp_path / "one.sqlite") == board_json(tmp_path / "two.sqlite")
+
+
+def test_formations_give_every_red_robot_its_own_copy(tmp_path):
+    c = config(entrants=tuple(parse_entrants("ae-madm")), opponents=tuple(parse_entrants("epsilon-greedy")),
+               arena=ArenaConfig(team_sizes=(1, 2), formation="wedge"))  # fmt: skip
+    run_tournament(c, tmp_path / "f.sqlite", progress=False)
+    _, _, rounds = read_store(tmp_path / "f.sqlite")
+    assert {r["robot"] for r in rounds} == {"blue_0", "red_0", "red_1"}
+    assert len(rounds) == 2 * 3
+
+
+def test_a_rerun_of_a_finished_tournament_plays_nothing(tmp_path):
+    assert run_tournament(config(), tmp_path / "t.sqlite", progress=False) == (6, 6)
+    assert run_tournament(config(), tmp_path / "t.sqlite", progress=False) == (0, 6)
+
+
+def test_frozen_entrants_do_not_learn(tmp_path):
+    from aemadm_arena.tournament.match import MatchSpec, _seeds, build_policies, play_rounds
+
+    frozen, learner = parse_entrants("epsilon-greedy:learn=false,ae")
+    spec = MatchSpec((0, 1, 0), frozen, learner, ArenaConfig(), 1, 0)
+    env = spec.arena.make()
+    env_seed, seeds = _seeds(spec, 2)
+    policies, learning, names = build_policies(env, frozen, learner, seeds)
+    play_rounds(env, policies, learning, names, rounds=2, env_seed=env_seed)
+    assert not policies["blue_0"].q.any() and policies["red_0"].q.any()
+
+
+def test_killed_with_sigkill_and_rerun_it_resumes_and_equals_the_uninterrupted_run(tmp_path):
+    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "epsilon-greedy,ae,softmax,tracker",
+            "--rounds", "3", "--seed", "5"]  # fmt: skip
+    killed = tmp_path / "killed.sqlite"
+    env = os.environ | {"SDL_VIDEODRIVER": "dummy"}
+    proc = subprocess.Popen([*argv, "--db", str(killed)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    done = 0
+    while time.time() < deadline and proc.poll() is None:
+        if killed.exists():
+            try:
+                with sqlite3.connect(f"file:{killed}?mode=ro", uri=True) as con:
+                    done = con.execute("SELECT COUNT(*) FROM matches").fetchone()[0]
+            except sqlite3.Error:
+                done = 0
+            if done >= 2:
+                break
+        time.sleep(0.02)
+    if proc.poll() is not None:
+        pytest.fail("the tournament finished before it could be killed")
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    _, matches, _ = read_store(killed)
+    assert 2 <= len(matches) < 12
+    subprocess.run([*argv, "--db", str(killed)], env=env, check=True, capture_output=True)
+    whole = tmp_path / "whole.sqlite"
+    subprocess.run([*argv, "--db", str(whole)], env=env, check=True, capture_output=True)
+    assert board_json(killed) == board_json(whole)
+    assert len(read_store(killed)[1]) == 12
+
+
+def test_ray_backend_gives_the_local_leaderboard(tmp_path):
+    pytest.importorskip("ray")
+    run_tournament(config(), tmp_path / "local.sqlite", workers=2, progress=False)
+    run_tournament(config(), tmp_path / "ray.sqlite", workers=2, backend="ray", progress=False)
+    assert board_json(tmp_path / "local.sqlite") == board_json(tmp_path / "ray.sqlite")
