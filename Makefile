@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py --out docs/benchmarks/core.json
 	SDL_VIDEODRIVER=dummy $(BIN)/python benchmarks/bench_tank_arena.py --out docs/benchmarks/tank_arena.json
 	$(BIN)/python benchmarks/bench_wmr.py --out docs/benchmarks/wmr.json
+	SDL_VIDEODRIVER=dummy $(BIN)/python benchmarks/bench_tournament.py --out docs/benchmarks/tournament.json
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis

@@ -27,6 +27,7 @@ import os
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 from gymnasium import spaces
 
 from aemadm_arena.agents.base import Agent, restore_agent
@@ -44,6 +45,7 @@ __all__ = [
     "names",
     "pretrain_subtasks",
     "register",
+    "transfer",
 ]
 
 Factory = Callable[..., Agent]
@@ -95,6 +97,28 @@ def make(
 def load(path: str | os.PathLike[str]) -> Agent:
     """Read an agent saved with ``agent.save(path)``: same parameters, tables, counters and RNG state."""
     return restore_agent(path, make)  # an unregistered name fails in make(), with the close names
+
+
+def transfer(source: Agent, *, seed: int | None = None, keep_exploration: bool = True) -> Agent:
+    """Direct transfer (Eq 32): a new agent of ``source``'s kind and parameters that starts from its tables.
+
+    The state and action spaces must be the same in both tasks (the tank arena's paper observation is, for
+    any formation). Copied: the source Q-table, the sub-task tables and the reward standardizer (MADM
+    agents); with ``keep_exploration`` also the exploration strategy's state (AE's counts and epsilons,
+    schedules), else it starts afresh as in a new task. Never copied: the random stream (seeded by
+    ``seed``) and a SARSA action pending from the source task.
+    """
+    if not isinstance(source, TabularAgent | MADMAgent):
+        raise TypeError(f"transfer copies tabular agents' tables; got {type(source).__name__}")
+    target = make(source.name, source.observation_space, source.action_space, seed=seed, **source._params())
+    arrays = source._arrays()
+    if not keep_exploration:
+        fresh = target._arrays()  # type: ignore[attr-defined]
+        arrays = {k: (fresh[k] if k.startswith("strategy__") else v) for k, v in arrays.items()}
+    arrays["pending"] = np.array([-1, -1], dtype=np.int64)
+    target._restore(arrays)  # type: ignore[attr-defined]
+    target.env_id = getattr(source, "env_id", None)  # type: ignore[attr-defined]
+    return target
 
 
 def _preset(cls: Callable[..., Agent], strategy: str, **defaults: Any) -> Factory:

@@ -9,11 +9,13 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from aemadm_arena.experiments import migration, wmr
+from aemadm_arena.experiments import confrontation, migration, transfer, wmr
 
 __all__ = ["EXPERIMENTS"]
 
 EXPERIMENTS: dict[str, Callable[..., list[Path]]] = {
     "migration": migration.reproduce,
     "wmr": wmr.reproduce,
+    "confrontation": confrontation.reproduce,
+    "transfer": transfer.reproduce,
 }

@@ -103,6 +103,6 @@ def reproduce_with(
     out = Path(out_dir)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     json_path, md_path = out / f"{name}.json", out / f"{name}.md"
-    json_path.write_text(json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n")
+    json_path.write_text(json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n")  # data first
     md_path.write_text(markdown(result, command) + "\n")
     return [json_path, md_path, *plot(result, out / "figures")]

@@ -69,11 +69,13 @@ class Comparison:
     def a_is_lower(self) -> bool:
         return self.difference < 0 or (self.difference == 0 and self.low + self.high < 0)
 
-    def evidence(self, unit: str) -> str:
+    def evidence(self, unit: str, digits: int = 1) -> str:
         p_text = f"p = {self.p:.3g}" + ("" if self.p_holm is None else f", Holm-adjusted {self.p_holm:.3g}")
+        d = f"+.{digits}f"
+        unit = f" {unit}" if unit else ""
         return (
-            f"{self.test}, {p_text}; difference {self.difference:+.1f} {unit} [95% CI {self.low:+.1f}, "
-            f"{self.high:+.1f}], n = {self.n}"
+            f"{self.test}, {p_text}; difference {self.difference:{d}}{unit} [95% CI {self.low:{d}}, "
+            f"{self.high:{d}}], n = {self.n}"
         )
 
     def outcome(self, *, quick: bool = False, lower: str = "faster", higher: str = "slower") -> str:
@@ -81,6 +83,10 @@ class Comparison:
         if not self.significant:
             return "too few runs to tell" if quick else "no difference shown"
         return f"{lower if self.a_is_lower else higher} than {self.b}"
+
+    def better(self, higher_is_better: bool) -> bool:
+        """Whether ``a`` is significantly better than ``b``."""
+        return self.significant and (self.a_is_lower != higher_is_better)
 
     def verdict(self, *, unit: str, quick: bool = False) -> str:
         """One sentence: which is faster, by how much, and on what evidence (or that nothing is shown)."""
@@ -159,28 +165,45 @@ def holm(comparisons: Sequence[Comparison]) -> list[Comparison]:
     return [replace(c, p_holm=adjusted[i]) for i, c in enumerate(comparisons)]
 
 
-def claim(text: str, comparison: Comparison, *, unit: str, quick: bool = False) -> str:
-    """A paper's claim "``a`` is faster than ``b``" judged by ``comparison``: reproduced, contradicted or not shown."""
+def claim(
+    text: str,
+    comparison: Comparison,
+    *,
+    unit: str,
+    quick: bool = False,
+    higher_is_better: bool = False,
+    digits: int = 1,
+) -> str:
+    """A paper's claim "``a`` is better than ``b``" judged by ``comparison``: reproduced, contradicted or not shown."""
     if not comparison.significant:
         head = "Too few runs to tell" if quick else "Not reproduced (no difference shown)"
-    elif comparison.a_is_lower:
+    elif comparison.better(higher_is_better):
         head = "Reproduced"
     else:
         head = "Contradicted (the opposite holds)"
-    return f"**{head}:** {text} ({comparison.evidence(unit)})."
+    return f"**{head}:** {text} ({comparison.evidence(unit, digits)})."
 
 
-def table(comparisons: Sequence[Comparison], *, unit: str, quick: bool = False) -> list[str]:
+def table(
+    comparisons: Sequence[Comparison],
+    *,
+    unit: str,
+    quick: bool = False,
+    lower: str = "faster",
+    higher: str = "slower",
+    digits: int = 1,
+) -> list[str]:
     """Markdown rows: each comparison's difference, CI, p-values and outcome."""
     rows = [
         f"| comparison | difference ({unit}) [95% CI] | test | n | p | Holm p | outcome |",
         "|---|---|---|---|---|---|---|",
     ]
+    d = f"+.{digits}f"
     for c in comparisons:
         holm_p = "-" if c.p_holm is None else f"{c.p_holm:.3g}"
         rows.append(
-            f"| {c.a} vs {c.b} | {c.difference:+.1f} [{c.low:+.1f}, {c.high:+.1f}] | {c.test} | {c.n} | "
-            f"{c.p:.3g} | {holm_p} | {c.outcome(quick=quick)} |"
+            f"| {c.a} vs {c.b} | {c.difference:{d}} [{c.low:{d}}, {c.high:{d}}] | {c.test} | {c.n} | "
+            f"{c.p:.3g} | {holm_p} | {c.outcome(quick=quick, lower=lower, higher=higher)} |"
         )
     return rows
 

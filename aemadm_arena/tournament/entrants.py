@@ -62,6 +62,15 @@ class Entrant:
     def checkpoint_sha256(self) -> str | None:
         return hashlib.sha256(self.checkpoint_bytes).hexdigest() if self.checkpoint else None
 
+    @classmethod
+    def from_agent(cls, label: str, agent: Any, *, learn: bool = True) -> Entrant:
+        """An entrant whose initial state is ``agent``'s current state (its checkpoint, held in memory)."""
+        with tempfile.TemporaryDirectory() as folder:
+            path = Path(folder) / f"{agent.name}.npz"
+            agent.save(path)
+            data = path.read_bytes()
+        return cls(label, agent.name, (), f"{agent.name}.npz", learn, data)
+
     def describe(self) -> dict[str, Any]:
         """What identifies this entrant in a store's configuration (the checkpoint by its content)."""
         return {

@@ -177,3 +177,32 @@ def test_a_constant_cost_stays_a_cost_with_the_scale_form_and_vanishes_with_the_
         zscore.learn(0, 0, 0.0, 1, False, info)
     assert scale.q[0, 0] == -1.0
     assert zscore.q[0, 0] == 0.0
+
+
+# -- direct transfer (Eq 32) -------------------------------------------------------------------------
+def test_transfer_copies_the_tables_and_optionally_the_exploration_state():
+    info = {"reward_components": {"attack": 1.0, "evade": -3.0}}
+    source = agents.make("ae-madm", PLAIN, ACT, seed=0, alpha=0.5, warmup=0)
+    for s in range(20):
+        source.learn(s % N_STATES, s % N_ACTIONS, 1.0, (s + 1) % N_STATES, False, info)
+    with_counts = agents.transfer(source, seed=5)
+    without = agents.transfer(source, seed=5, keep_exploration=False)
+    for target in (with_counts, without):
+        np.testing.assert_array_equal(target.q, source.q)
+        np.testing.assert_array_equal(target.subtask_q, source.subtask_q)
+        assert target is not source and target.q is not source.q
+    np.testing.assert_array_equal(with_counts.strategy.counts, source.strategy.counts)
+    assert not without.strategy.counts.any() and (without.strategy.epsilons == 1).all()
+    with pytest.raises(TypeError, match="copies tabular agents"):
+        agents.transfer(object())
+
+
+def test_an_entrant_from_an_agent_starts_where_the_agent_is():
+    from aemadm_arena.tournament import Entrant
+
+    agent = agents.make("ae", PLAIN, ACT, seed=0)
+    agent.q[2] = [1.0, 2.0, 3.0]
+    entrant = Entrant.from_agent("trained", agent, learn=False)
+    copy = entrant.build(PLAIN, ACT, seed=1)
+    np.testing.assert_array_equal(copy.q, agent.q)
+    assert entrant.learn is False and entrant.agent == "ae"

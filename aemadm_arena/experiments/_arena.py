@@ -1,0 +1,101 @@
+"""What the tank-arena reproductions share: Table 2's learners, trained robots, fights and score ratios.
+
+Decisions of the protocol the paper leaves open (each also a line of the reports):
+
+* Table 2's alpha 0.1 and gamma 0.9 for every learner; H_c = 0.025 for AE and AE-MADM; temperatures
+  0.1 / 0.01 with the repaired annealing (eta 0.9, Table 1's) for "softmax-greedy"; the epsilon-decreasing
+  schedule starts at Table 2's 0.95 and decays by 0.999 per learning step (the paper gives no rate) to 0.01;
+  MADM explores with epsilon = 0.05 (Table 2's 0.95 read as the greedy probability).
+* The sub-task tables of MADM and AE-MADM are pre-trained first (Algorithm 1, one Q-learner per sub-task)
+  against the scripted ``tracker`` bot, to the convergence criterion of :mod:`aemadm_arena.tournament.train`,
+  at most 500 episodes each; per seed.
+* The paper's "epsilon-decreasing" and "epsilon-greedy" robots are trained first, 500 rounds each against
+  ``tracker``, then frozen: they are the fixed robots the learners fight, and do not learn during a fight.
+* A fight is 500 rounds, the learner on blue learning online; every robot of a formation is its own copy
+  of the trained robot.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from aemadm_arena.tournament.entrants import Entrant
+from aemadm_arena.tournament.match import ArenaConfig, build_policies, play_rounds
+from aemadm_arena.tournament.train import pretrain_until_converged, train_agent
+
+__all__ = ["LEARNERS", "TABLE2", "Learner", "fight", "pretrain", "ratios", "session_ratios", "trained_robot"]
+
+TABLE2: dict[str, Any] = {"alpha": 0.1, "gamma": 0.9}
+H_C = 0.025
+SCRIPTED_TRAINER = Entrant("tracker", "tracker")
+MADM_KINDS = ("ae-madm", "madm")
+
+# label -> (registry name, parameters); MADM kinds get the pre-trained sub-task tables
+LEARNERS: dict[str, tuple[str, dict[str, Any]]] = {
+    "AE-MADM": ("ae-madm", {"h_c": H_C}),
+    "AE": ("ae", {"h_c": H_C}),
+    "MADM": ("madm", {"epsilon": 0.05}),
+    "softmax-greedy": ("softmax-sa", {"t_max": 0.1, "t_min": 0.01, "eta": 0.9}),
+    "epsilon-decreasing": ("epsilon-decreasing", {"epsilon": 0.95, "decay": 0.999, "min_epsilon": 0.01}),
+    "VDBE": ("vdbe", {"sigma": 1.0}),
+    "UCB": ("ucb", {"c": 1.0}),
+    "AE-MADM ablation: epsilon = 0": ("madm", {"epsilon": 0.0}),
+}
+Learner = tuple[str, dict[str, Any]]
+
+
+def learner_entrant(label: str, tables: dict[str, np.ndarray] | None) -> Entrant:
+    """The learner ``label`` of :data:`LEARNERS` as an entrant, MADM kinds with the sub-task ``tables``."""
+    name, params = LEARNERS[label]
+    params = {**TABLE2, **params}
+    if name in MADM_KINDS:
+        assert tables is not None
+        params["subtask_tables"] = tables
+    return Entrant(label, name, tuple(sorted(params.items())))
+
+
+def pretrain(seed: int, *, max_blocks: int) -> dict[str, np.ndarray]:
+    """Algorithm 1 against ``tracker`` in the 1 v 1 paper arena: a table per sub-task."""
+    return pretrain_until_converged(ArenaConfig(), SCRIPTED_TRAINER, seed=seed, max_blocks=max_blocks).tables
+
+
+def trained_robot(label: str, name: str, params: dict[str, Any], *, rounds: int, seed: int) -> Entrant:
+    """A robot trained ``rounds`` rounds against ``tracker``, then frozen: an entrant holding its checkpoint."""
+    entrant = Entrant(label, name, tuple(sorted({**TABLE2, **params}.items())))
+    agent, _ = train_agent(entrant, SCRIPTED_TRAINER, ArenaConfig(), rounds=rounds, seed=seed)
+    return Entrant.from_agent(label, agent, learn=False)
+
+
+def fight(blue: Entrant, red: Entrant, arena: ArenaConfig, *, rounds: int, seed: int) -> tuple[list[dict], Any]:
+    """``blue`` (learning unless frozen) against ``red`` for ``rounds`` rounds: the round rows and blue_0's agent."""
+    env = arena.make()
+    state = np.random.SeedSequence(seed).generate_state(1 + len(env.possible_agents), np.uint64)
+    env_seed, *robot_seeds = (int(x >> np.uint64(1)) for x in state)
+    policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds)
+    rows = play_rounds(env, policies, learning, entrant_of, rounds=rounds, env_seed=env_seed)
+    env.close()
+    return rows, policies["blue_0"]
+
+
+def ratios(rows: list[dict], *, session: int = 10) -> dict[str, np.ndarray]:
+    """Blue's score ratio per session: Eq 28 as printed (red's team total) and per robot (red's mean robot)."""
+    rounds = max(r["round"] for r in rows) + 1
+    blue, red = np.zeros(rounds), np.zeros(rounds)
+    n_red = len({r["robot"] for r in rows if r["side"] == "red"})
+    for r in rows:
+        (blue if r["side"] == "blue" else red)[r["round"]] += r["total"]
+    return {
+        "eq28": session_ratios(blue, red, session),
+        "per_robot": session_ratios(blue, red / n_red, session),
+    }
+
+
+def session_ratios(blue: np.ndarray, red: np.ndarray, session: int) -> np.ndarray:
+    """``sum(blue) / (sum(blue) + sum(red))`` over each block of ``session`` rounds (0.5 where neither scored)."""
+    n = len(blue) // session * session or len(blue)
+    b = blue[:n].reshape(-1, min(session, n)).sum(axis=1)
+    r = red[:n].reshape(-1, min(session, n)).sum(axis=1)
+    total = b + r
+    return np.divide(b, total, out=np.full_like(b, 0.5), where=total > 0)

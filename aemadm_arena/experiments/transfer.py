@@ -1,0 +1,299 @@
+"""Figs 11-12: AE-MADM with and without direct transfer against formations of 2 and 4 robots (Section VII).
+
+Per seed: the sub-task tables are pre-trained (Algorithm 1, against ``tracker``) and an epsilon-greedy
+robot is trained (500 rounds against ``tracker``, then frozen; epsilon = 0.05, Table 2's 0.95 read as the
+greedy probability: the opposite reading makes the robot 95% random, which Fig 6's second reading already
+covers). Then:
+
+1. the source task: AE-MADM (with those sub-task tables) fights one robot for 500 rounds ("the robot
+   trained using AE-MADM will fight for 500 rounds before the beginning of the experiment");
+2. group 1: "with TF" is the source agent carried over by direct transfer (Eq 32, :func:`aemadm_arena.agents.
+   transfer`: its tables, and its exploration counts unless ``keep_exploration=False``) and fights a
+   formation of 2 robots for 500 rounds; "without TF" is a fresh AE-MADM with the same sub-task tables;
+3. group 2: the same against 4 robots, "with TF" transferred from its group-1 agent (group 1 is the
+   intermediate task), "without TF" fresh again.
+
+Both formations are wedges, every robot its own copy of the seed's trained robot. The score ratio is
+reported in both readings (DESIGN 4.9): Eq 28 as printed (red's team total: an even fight is 1 / (1 + k))
+and per robot (blue against red's mean robot: an even fight is 0.5); the verdicts use the per-robot
+reading. Comparisons are paired by seed (Wilcoxon signed-rank, bootstrap CI of the median difference),
+Holm-adjusted within each figure.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, replace
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import aemadm_arena.agents as agents
+from aemadm_arena.experiments._arena import fight, learner_entrant, pretrain, ratios, trained_robot
+from aemadm_arena.experiments._common import job_seed, reproduce_with, run_jobs
+from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
+from aemadm_arena.tournament.entrants import Entrant
+from aemadm_arena.tournament.match import ArenaConfig
+
+__all__ = ["PAPER", "TransferConfig", "reproduce", "run"]
+
+PAPER = {"1 v 2": {"with TF": 0.7, "without TF": 0.6}}
+GROUPS = {"1 v 2": ArenaConfig(team_sizes=(1, 2), formation="wedge"), "1 v 4": ArenaConfig((1, 4), "wedge")}
+ROBOT = ("epsilon-greedy robot, eps = 0.05", "epsilon-greedy", {"epsilon": 0.05})
+EARLY_ROUNDS = 220  # the paper: no gain from transfer against 4 robots in the first 220 rounds
+
+
+@dataclass(frozen=True)
+class TransferConfig:
+    seeds: int = 10
+    rounds: int = 500
+    source_rounds: int = 500
+    train_rounds: int = 500
+    pretrain_blocks: int = 25
+    keep_exploration: bool = True
+    base_seed: int = 2020
+    workers: int | None = None
+    quick: bool = False
+
+    @classmethod
+    def smoke(cls, **overrides: Any) -> TransferConfig:
+        """The ``--quick`` size: 3 seeds, 30-round fights, 20 rounds of robot and source training."""
+        config = cls(seeds=3, rounds=30, source_rounds=20, train_rounds=20, pretrain_blocks=2, quick=True)
+        return replace(config, **overrides)
+
+    def __post_init__(self) -> None:
+        for name in ("seeds", "rounds", "source_rounds", "train_rounds", "pretrain_blocks"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
+
+
+def _prepare(job: tuple[int, int], config: TransferConfig) -> Any:
+    kind, seed_index = job
+    seed = job_seed(config.base_seed, (1, kind, seed_index))
+    if kind == 0:
+        return pretrain(seed, max_blocks=config.pretrain_blocks)
+    label, name, params = ROBOT
+    return trained_robot(label, name, params, rounds=config.train_rounds, seed=seed)
+
+
+def _measure(rows: list[dict], rounds: int) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for reading, sessions in ratios(rows).items():
+        early = EARLY_ROUNDS // 10
+        out[reading] = {
+            "sessions": [float(x) for x in sessions],
+            "all": float(np.mean(sessions)),
+            "early": float(np.mean(sessions[:early])) if sessions.size > early else float(np.mean(sessions)),
+            "late": float(np.mean(sessions[early:])) if sessions.size > early else float(np.mean(sessions)),
+        }
+    out["won"] = sum(1 for r in rows if r["side"] == "blue" and r["won"]) / rounds
+    return out
+
+
+def _chain(seed_index: int, config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
+    """Source task, then group 1 and group 2 with transfer: one agent carried through."""
+    tables, robot = prepared[seed_index]["tables"], prepared[seed_index]["robot"]
+    seed = partial(job_seed, config.base_seed)
+    _, agent = fight(
+        learner_entrant("AE-MADM", tables),
+        robot,
+        ArenaConfig(),
+        rounds=config.source_rounds,
+        seed=seed((3, seed_index)),
+    )
+    out = {}
+    for g, (group, arena) in enumerate(GROUPS.items()):
+        carried = agents.transfer(agent, seed=seed((4, g, seed_index)), keep_exploration=config.keep_exploration)
+        entrant = Entrant.from_agent("AE-MADM with TF", carried)
+        rows, agent = fight(entrant, robot, arena, rounds=config.rounds, seed=seed((5, g, seed_index)))
+        out[group] = _measure(rows, config.rounds)
+    return out
+
+
+def _fresh(job: tuple[int, int], config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
+    g, seed_index = job
+    arena = list(GROUPS.values())[g]
+    entrant = learner_entrant("AE-MADM", prepared[seed_index]["tables"])
+    robot = prepared[seed_index]["robot"]
+    rows, _ = fight(entrant, robot, arena, rounds=config.rounds, seed=job_seed(config.base_seed, (6, g, seed_index)))
+    return _measure(rows, config.rounds)
+
+
+def _job(job: tuple[int, int], config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
+    kind, seed_index = job
+    if kind == 0:
+        return _chain(seed_index, config, prepared)
+    return _fresh((kind - 1, seed_index), config, prepared)
+
+
+@dataclass
+class TransferResult:
+    config: TransferConfig
+    runs: dict[str, dict[str, list[dict[str, Any]]]]  # group -> "with TF" / "without TF" -> per seed
+
+    def values(self, group: str, side: str, reading: str, what: str) -> np.ndarray:
+        return np.array([r[reading][what] for r in self.runs[group][side]], dtype=np.float64)
+
+    def comparisons(self, group: str, reading: str = "per_robot") -> list[Comparison]:
+        """With TF against without TF over all rounds, the first 220 and the rest; paired by seed, Holm."""
+        return holm(
+            [
+                compare_paired(
+                    self.values(group, "with TF", reading, what),
+                    self.values(group, "without TF", reading, what),
+                    censor_at=np.inf,
+                    labels=(f"with TF ({what})", f"without TF ({what})"),
+                    seed=self.config.base_seed,
+                )
+                for what in ("all", "early", "late")
+            ]
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "config": asdict(self.config),
+            "paper": PAPER,
+            "runs": self.runs,
+            "comparisons": {g: [c.to_dict() for c in self.comparisons(g)] for g in GROUPS},
+        }
+
+
+def run(config: TransferConfig | None = None) -> TransferResult:
+    config = config or TransferConfig()
+    first = [(k, s) for s in range(config.seeds) for k in range(2)]
+    prepared: dict[int, dict[str, Any]] = {s: {} for s in range(config.seeds)}
+    for (kind, s), out in run_jobs(partial(_prepare, config=config), first, workers=config.workers, desc="train"):
+        prepared[s]["tables" if kind == 0 else "robot"] = out
+    jobs = [(k, s) for s in range(config.seeds) for k in range(1 + len(GROUPS))]
+    fn = partial(_job, config=config, prepared=prepared)
+    runs: dict[str, dict[str, list[dict[str, Any]]]] = {g: {"with TF": [], "without TF": []} for g in GROUPS}
+    for (kind, _), out in run_jobs(fn, jobs, workers=config.workers, desc="fights"):
+        if kind == 0:
+            for group in GROUPS:
+                runs[group]["with TF"].append(out[group])
+        else:
+            runs[list(GROUPS)[kind - 1]]["without TF"].append(out)
+    return TransferResult(config, runs)
+
+
+def plot(result: TransferResult, out_dir: Path) -> list[Path]:
+    """Figs 11-12: the score ratio per session with and without transfer, both readings."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, grid = plt.subplots(2, 2, figsize=(12, 7.5), sharex=True)
+    for col, group in enumerate(GROUPS):
+        k = GROUPS[group].team_sizes[1]
+        for row, (reading, even) in enumerate((("per_robot", 0.5), ("eq28", 1 / (1 + k)))):
+            ax = grid[row, col]
+            for side, style in (("with TF", "-"), ("without TF", "--")):
+                curves = np.stack([r[reading]["sessions"] for r in result.runs[group][side]])
+                x = np.arange(1, curves.shape[1] + 1) * 10
+                q25, q50, q75 = np.percentile(curves, [25, 50, 75], axis=0)
+                (line,) = ax.plot(x, q50, style, label=f"AE-MADM {side}")
+                ax.fill_between(x, q25, q75, color=line.get_color(), alpha=0.12)
+            ax.axhline(even, color="k", lw=0.7, ls=":", label="an even fight")
+            ax.axvline(EARLY_ROUNDS, color="grey", lw=0.7, ls="-.")
+            name = "per robot" if reading == "per_robot" else "Eq 28 (red team total)"
+            ax.set(title=f"{group} (wedge): score ratio, {name}", ylabel="score ratio")
+            ax.title.set_fontsize(9)
+            ax.legend(fontsize=7)
+    for ax in grid[1]:
+        ax.set_xlabel("round")
+    fig.suptitle(f"Median and IQR over {result.config.seeds} seeds", fontsize=10)
+    fig.tight_layout()
+    path = out_dir / "transfer_score_ratio.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return [path]
+
+
+def markdown(result: TransferResult, command: str) -> str:
+    c, quick = result.config, result.config.quick
+    lines = [smoke_banner(command), ""] if quick else []
+    lines += [
+        "## Transfer learning against formations (Figs 11 and 12)",
+        "",
+        f"Made by `{command}`: {c.seeds} seeds; per seed the sub-task tables pre-trained against `tracker`, "
+        f"an epsilon-greedy robot (epsilon 0.05) trained {c.train_rounds} rounds against `tracker` and frozen, "
+        f"AE-MADM's source task {c.source_rounds} rounds against one robot; then {c.rounds} rounds against a "
+        "wedge of 2, and of 4, with transfer (Eq 32: tables"
+        + (" and exploration counts" if c.keep_exploration else " only")
+        + " carried over; the 2-robot task is the intermediate one) and without (a fresh AE-MADM with the "
+        "same sub-task tables). Score ratio: mean over sessions of 10 rounds; 'early' is the first "
+        f"{EARLY_ROUNDS} rounds, 'late' the rest. The verdicts use the per-robot reading (an even fight is "
+        "0.5); Eq 28 as printed (red's team total, an even fight is 1/(1+k)) is shown beside it. Tests: paired "
+        "by seed, Wilcoxon signed-rank, Holm-adjusted within each group.",
+        "",
+        "| group | AE-MADM | per robot: all | early | late | Eq 28: all | late | rounds won | paper (late) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for group in GROUPS:
+        for side in ("with TF", "without TF"):
+            cell = {
+                (reading, what): f"{np.median(result.values(group, side, reading, what)):.3f}"
+                for reading in ("per_robot", "eq28")
+                for what in ("all", "early", "late")
+            }
+            won = np.median([r["won"] for r in result.runs[group][side]])
+            paper = PAPER.get(group, {}).get(side, "-")
+            lines.append(
+                f"| {group} | {side} | {cell['per_robot', 'all']} | {cell['per_robot', 'early']} | "
+                f"{cell['per_robot', 'late']} | {cell['eq28', 'all']} | {cell['eq28', 'late']} | {won:.3f} | "
+                f"{paper} |"
+            )
+    for group in GROUPS:
+        tests = result.comparisons(group)
+        lines += [
+            "",
+            f"### {group}",
+            "",
+            *table(tests, unit="score ratio", quick=quick, lower="lower", higher="higher", digits=3),
+            "",
+        ]
+        all_, early, late = tests
+        lines.append(
+            "- "
+            + claim(
+                f"Against {group[-1]} robots AE-MADM scores higher with transfer",
+                all_,
+                unit="",
+                quick=quick,
+                higher_is_better=True,
+                digits=3,
+            )
+        )
+        if group == "1 v 4":
+            if early.significant:
+                what = "not reproduced: transfer already " + ("helps" if early.better(True) else "hurts")
+            else:
+                what = "too few runs to tell" if quick else "consistent with the paper (no difference shown)"
+            lines.append(
+                f"- No gain from transfer in the first {EARLY_ROUNDS} rounds against 4 robots: {what} "
+                f"({early.evidence('', 3)})."
+            )
+            lines.append(
+                "- "
+                + claim(
+                    f"After round {EARLY_ROUNDS} AE-MADM with transfer scores higher against 4 robots",
+                    late,
+                    unit="",
+                    quick=quick,
+                    higher_is_better=True,
+                    digits=3,
+                )
+            )
+    lines += ["", "![score ratios](figures/transfer_score_ratio.png)", ""]
+    return "\n".join(lines)
+
+
+def reproduce(
+    out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
+) -> list[Path]:
+    """Run the experiment and write ``transfer.json``, ``transfer.md`` and the PNG to ``out_dir``."""
+    return reproduce_with(
+        "transfer", TransferConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers
+    )

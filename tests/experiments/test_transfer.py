@@ -1,0 +1,29 @@
+import json
+
+import pytest
+
+from aemadm_arena.experiments import transfer
+
+TINY = {"seeds": 2, "rounds": 10, "source_rounds": 2, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1}
+
+
+@pytest.fixture(scope="module")
+def result():
+    return transfer.run(transfer.TransferConfig.smoke(**TINY))
+
+
+def test_both_groups_have_both_sides_per_seed_in_both_readings(result):
+    for group in transfer.GROUPS:
+        for side in ("with TF", "without TF"):
+            runs = result.runs[group][side]
+            assert len(runs) == 2
+            for r in runs:
+                assert 0 <= r["eq28"]["all"] <= r["per_robot"]["all"] <= 1  # red's team total >= its mean robot
+
+
+def test_report_json_and_plot(result, tmp_path):
+    text = transfer.markdown(result, "aemadm-arena reproduce transfer --quick")
+    assert text.startswith("> **Smoke run**") and "| 1 v 2 | with TF |" in text and "first 220 rounds" in text
+    json.dumps(result.to_json(), allow_nan=False)
+    (path,) = transfer.plot(result, tmp_path)
+    assert path.stat().st_size > 10_000
