@@ -40,7 +40,9 @@ import tomllib
 import aemadm_arena.agents as agents
 from aemadm_arena.qtable import CheckpointError, load_checkpoint
 
-__all__ = ["Entrant", "EntrantError", "from_toml", "parse_entrants", "parse_spec"]
+__all__ = ["ARENA_ENV_IDS", "Entrant", "EntrantError", "from_toml", "parse_entrants", "parse_spec"]
+
+ARENA_ENV_IDS = ("aemadm_arena/tank_arena-v0", "aemadm_arena/TankDuel-v0")
 
 
 class EntrantError(ValueError):
@@ -89,6 +91,9 @@ class Entrant:
             path = Path(folder) / Path(self.checkpoint).name
             path.write_bytes(self.checkpoint_bytes)
             agent = agents.load(path)
+        env_id = getattr(agent, "env_id", None)
+        if env_id is not None and env_id not in ARENA_ENV_IDS:
+            raise EntrantError(f"entrant {self.label!r}: the checkpoint was made for {env_id!r}, not the tank arena")
         for name, space, given in (
             ("observation_space", agent.observation_space, observation_space),  # type: ignore[attr-defined]
             ("action_space", agent.action_space, action_space),  # type: ignore[attr-defined]

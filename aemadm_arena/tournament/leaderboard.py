@@ -115,7 +115,8 @@ def leaderboard(config: dict[str, Any], rounds: list[dict[str, Any]]) -> dict[st
                 "score_ratio_per_robot": _ci(s["per_robot"]) if s["per_robot"] else None,
                 "win_rate": (sum(s["won"]) / played) if played else None,
                 "rating": ratings[label],
-                "sessions": _mean_sessions(s["sessions"]),
+                "sessions": (sessions := _mean_sessions(s["sessions"])),
+                "fluctuation": [float(x) for x in np.diff(sessions)],
             }
         )
     rows.sort(key=lambda r: (-r["rating"]["ordinal"], r["label"]))

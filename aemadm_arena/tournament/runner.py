@@ -12,6 +12,7 @@ leaderboard, are the same for any backend and worker count.
 from __future__ import annotations
 
 import os
+import signal
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
@@ -80,8 +81,21 @@ def schedule(config: TournamentConfig) -> list[MatchSpec]:
     ]
 
 
+def check_entrants(config: TournamentConfig) -> None:
+    """Build every entrant once for the arena's spaces, so a checkpoint made for another env or other
+    shapes is refused before the store is touched, not in a worker."""
+    env = config.arena.make()
+    sides = (("blue", config.entrants), ("red", config.opponents or config.entrants))
+    for side, entrants in sides:
+        agent = f"{side}_0"
+        for entrant in entrants:
+            entrant.build(env.observation_space(agent), env.action_space(agent), seed=0)
+    env.close()
+
+
 def _init_worker() -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle: it keeps what finished
 
 
 def _play_many(specs: Sequence[MatchSpec]) -> list[dict[str, Any]]:
@@ -94,14 +108,19 @@ def _local(specs: Sequence[MatchSpec], workers: int) -> Iterator[dict[str, Any]]
             yield play_match(spec)
         return
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker)
+    finished = False
     try:
         pending: set[Future[dict[str, Any]]] = {pool.submit(play_match, spec) for spec in specs}
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in sorted(done, key=lambda f: f.result()["key"]):
                 yield future.result()
+        finished = True
     finally:
-        pool.shutdown(wait=False, cancel_futures=True)
+        if not finished:  # interrupted: the matches in flight are lost anyway, so do not wait for them
+            for process in list(getattr(pool, "_processes", {}).values()):
+                process.terminate()
+        pool.shutdown(wait=finished, cancel_futures=True)
 
 
 def _ray(specs: Sequence[MatchSpec], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
@@ -155,6 +174,7 @@ def run_tournament(
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {', '.join(BACKENDS)}; got {backend!r}")
     matches = schedule(config)
+    check_entrants(config)
     with Store(db, config.describe()) as store:
         done = store.finished()
         todo = [m for m in matches if m.key_text not in done]

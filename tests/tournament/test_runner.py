@@ -107,3 +107,39 @@ def test_ray_backend_gives_the_local_leaderboard(tmp_path):
     run_tournament(config(), tmp_path / "local.sqlite", workers=2, progress=False)
     run_tournament(config(), tmp_path / "ray.sqlite", workers=2, backend="ray", progress=False)
     assert board_json(tmp_path / "local.sqlite") == board_json(tmp_path / "ray.sqlite")
+
+
+def test_a_checkpoint_for_other_spaces_is_refused_before_the_store_is_made(tmp_path):
+    from gymnasium import spaces
+
+    import aemadm_arena.agents as agents
+    from aemadm_arena.tournament import EntrantError
+
+    agents.make("ae", spaces.Discrete(31), spaces.Discrete(2), seed=0, env_id="aemadm_arena/Migration-v0").save(
+        tmp_path / "migration.npz"
+    )
+    bad = config(entrants=tuple(parse_entrants(f"ae,{tmp_path / 'migration.npz'}")))
+    with pytest.raises(EntrantError, match="made for 'aemadm_arena/Migration-v0'"):
+        run_tournament(bad, tmp_path / "t.sqlite", progress=False)
+    assert not (tmp_path / "t.sqlite").exists()
+
+
+def test_ctrl_c_keeps_the_finished_matches_and_says_how_to_resume(tmp_path):
+    db = tmp_path / "t.sqlite"
+    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "epsilon-greedy,ae,softmax,tracker",
+            "--rounds", "3", "--db", str(db)]  # fmt: skip
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as con:
+                if con.execute("SELECT COUNT(*) FROM matches").fetchone()[0] >= 1:
+                    break
+        except sqlite3.Error:
+            pass
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "rerun the same command to resume" in err
+    assert len(read_store(db)[1]) >= 1
