@@ -1,21 +1,29 @@
-# `make demo` and `make test` do all set-up themselves (a virtual environment in .venv).
+# `make demo` and `make test` do all set-up themselves (a virtual environment in .venv). The demo needs
+# only the package and its runtime dependencies; the tests add the [dev] extra (torch, SB3, Ray, linters).
 VENV ?= .venv
 BIN := $(VENV)/bin
+RUNTIME := $(VENV)/.installed
 STAMP := $(VENV)/.installed-dev
 
 .PHONY: demo test lint bench clean
 
-$(STAMP): pyproject.toml
+$(BIN)/python:
 	python3 -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+
+$(RUNTIME): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e .
 	touch $@
+
+$(STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(RUNTIME) $@
 
 DEMO_DB ?= results/demo.sqlite
 
 # A quick tournament: AE-MADM, AE and MADM against the paper's epsilon-greedy, epsilon-decreasing and
 # softmax robots, 1 v 1, 10 rounds a match, 2 seeds; resumable (rerun it and nothing is replayed).
-demo: $(STAMP)
+demo: $(RUNTIME)
 	$(BIN)/aemadm-arena tournament --entrants ae-madm,ae,madm \
 		--opponents epsilon-greedy,epsilon-decreasing,softmax --rounds 10 --seeds 2 --workers 2 --db $(DEMO_DB)
 
