@@ -123,3 +123,29 @@ def test_tournament_then_leaderboard_and_train(tmp_path, capsys):
     import aemadm_arena.agents as agents
 
     assert agents.load(tmp_path / "ae.npz").q.any()
+
+
+@pytest.mark.parametrize("out", ["", "a-file"])
+def test_reproduce_checks_its_output_folder_before_any_work(out, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a-file").write_text("x")
+    assert main(["reproduce", "wmr", "--out", out]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and ("empty path" in err or "is a file, not a folder" in err)
+
+
+def test_a_reproduction_replaces_its_folder_whole_and_a_failed_one_keeps_the_old(tmp_path, monkeypatch):
+    from aemadm_arena.experiments import migration
+
+    out = tmp_path / "m"
+    assert main(["reproduce", "migration", "--quick", "--seeds", "1", "--workers", "1", "--out", str(out)]) == 0
+    before = (out / "migration" / "migration.json").read_bytes()
+
+    def broken_plot(result, folder):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(migration, "plot", broken_plot)
+    with pytest.raises(OSError, match="disk full"):
+        migration.reproduce(out / "migration", quick=True, seeds=1, workers=1)
+    assert (out / "migration" / "migration.json").read_bytes() == before
+    assert sorted(p.name for p in out.iterdir()) == ["migration"]  # no staging folder left behind

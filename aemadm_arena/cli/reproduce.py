@@ -6,6 +6,7 @@ import argparse
 
 from aemadm_arena.cli._args import positive_int
 from aemadm_arena.experiments import EXPERIMENTS
+from aemadm_arena.experiments._common import check_output_folder
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -19,6 +20,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     names = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
+    for name in names:  # every output folder is checked before any work
+        check_output_folder(f"{args.out}/{name}" if args.out else "")
     for name in names:
         paths = EXPERIMENTS[name](f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers)
         report = next((p for p in paths if p.suffix == ".md"), None)

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
+import signal
+import tempfile
 from collections.abc import Callable, Hashable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
@@ -13,7 +16,7 @@ from typing import Any, TypeVar
 import numpy as np
 from tqdm import tqdm
 
-__all__ = ["Summary", "job_seed", "reproduce_with", "run_jobs", "summarize"]
+__all__ = ["Summary", "check_output_folder", "job_seed", "reproduce_with", "run_jobs", "summarize"]
 
 J = TypeVar("J", bound=Hashable)
 R = TypeVar("R")
@@ -26,6 +29,7 @@ def job_seed(base_seed: int, job_key: Sequence[int]) -> int:
 
 def _init_worker() -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops the run in one line
 
 
 def run_jobs(
@@ -82,6 +86,46 @@ def summarize(values: Sequence[float], *, seed: int = 0, resamples: int = 2000) 
     return Summary(float(np.median(x)), float(low), float(high), int(x.size), int(np.isfinite(x).sum()))
 
 
+def check_output_folder(out_dir: str | Path, flag: str = "--out") -> Path:
+    """``out_dir`` resolved, or a ``ValueError`` naming the flag: empty, a file, or not writable."""
+    if not str(out_dir).strip():
+        raise ValueError(f"{flag} must name a folder; got an empty path")
+    out = Path(out_dir).resolve()
+    existing = out
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ValueError(f"{flag} {str(out_dir)!r}: {str(existing)!r} is a file, not a folder")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise ValueError(f"{flag} {str(out_dir)!r}: no permission to write in {str(existing)!r}")
+    return out
+
+
+def _swap_in(staged: Path, out: Path) -> None:
+    """Put the folder ``staged`` where ``out`` is: the old results stay whole until the new ones are in place.
+
+    ``out`` is renamed aside, ``staged`` renamed to ``out``, then the old copy removed; a run killed between
+    the two renames leaves the old results complete in ``out``'s ``.previous`` sibling, which the next run
+    puts back before it starts.
+    """
+    previous = out.with_name(f".{out.name}.previous")
+    if previous.exists():
+        shutil.rmtree(previous)
+    if out.exists():
+        out.rename(previous)
+    staged.rename(out)
+    if previous.exists():
+        shutil.rmtree(previous)
+
+
+def _recover(out: Path) -> None:
+    previous = out.with_name(f".{out.name}.previous")
+    if previous.exists() and not out.exists():
+        previous.rename(out)  # a run was killed between the two renames of _swap_in
+    for stale in out.parent.glob(f".{out.name}.staging-*") if out.parent.exists() else ():
+        shutil.rmtree(stale, ignore_errors=True)  # left by a run killed while writing
+
+
 def reproduce_with(
     name: str,
     config_type: Any,
@@ -94,15 +138,25 @@ def reproduce_with(
     seeds: int | None,
     workers: int | None,
 ) -> list[Path]:
-    """What every ``reproduce`` does: build the config (``config_type.smoke()`` or the full one, with the
-    overrides), run, and write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``) to ``out_dir``."""
+    """What every ``reproduce`` does: check ``out_dir`` first, build the config (``config_type.smoke()`` or the
+    full one, with the overrides), run, write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``)
+    into a staging folder beside ``out_dir``, and swap it in only when everything is written."""
+    out = check_output_folder(out_dir)
+    _recover(out)
     config = config_type.smoke() if quick else config_type()
     overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
     result = run(replace(config, **overrides))
     command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
-    out = Path(out_dir)
-    (out / "figures").mkdir(parents=True, exist_ok=True)
-    json_path, md_path = out / f"{name}.json", out / f"{name}.md"
-    json_path.write_text(json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n")  # data first
-    md_path.write_text(markdown(result, command) + "\n")
-    return [json_path, md_path, *plot(result, out / "figures")]
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staged = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
+    try:
+        (staged / "figures").mkdir()
+        data = json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n"
+        (staged / f"{name}.json").write_text(data)
+        (staged / f"{name}.md").write_text(markdown(result, command) + "\n")
+        figures = [p.name for p in plot(result, staged / "figures")]
+        _swap_in(staged, out)
+    except BaseException:
+        shutil.rmtree(staged, ignore_errors=True)
+        raise
+    return [out / f"{name}.json", out / f"{name}.md", *(out / "figures" / f for f in figures)]
