@@ -16,10 +16,17 @@ from typing import Any, TypeVar
 import numpy as np
 from tqdm import tqdm
 
-__all__ = ["Summary", "check_output_folder", "job_seed", "reproduce_with", "run_jobs", "summarize"]
+__all__ = ["Summary", "at_least_one", "check_output_folder", "job_seed", "reproduce_with", "run_jobs", "summarize"]
 
 J = TypeVar("J", bound=Hashable)
 R = TypeVar("R")
+
+
+def at_least_one(config: Any, *names: str) -> None:
+    """Raise a ``ValueError`` naming the first of ``config``'s fields ``names`` that is below 1."""
+    for name in names:
+        if getattr(config, name) < 1:
+            raise ValueError(f"{name} must be >= 1; got {getattr(config, name)}")
 
 
 def job_seed(base_seed: int, job_key: Sequence[int]) -> int:

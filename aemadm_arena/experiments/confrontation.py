@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.experiments._arena import LEARNERS, fight, learner_entrant, pretrain, ratios, trained_robot
-from aemadm_arena.experiments._common import job_seed, reproduce_with, run_jobs
+from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 from aemadm_arena.tournament.match import ArenaConfig
 
@@ -67,9 +67,7 @@ class ConfrontationConfig:
         return replace(cls(seeds=3, rounds=30, train_rounds=20, pretrain_blocks=2, quick=True), **overrides)
 
     def __post_init__(self) -> None:
-        for name in ("seeds", "rounds", "train_rounds", "pretrain_blocks"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
+        at_least_one(self, "seeds", "rounds", "train_rounds", "pretrain_blocks")
 
 
 def _stage1(job: tuple[int, int], config: ConfrontationConfig) -> Any:

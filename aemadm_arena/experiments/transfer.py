@@ -31,7 +31,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.experiments._arena import fight, learner_entrant, pretrain, ratios, trained_robot
-from aemadm_arena.experiments._common import job_seed, reproduce_with, run_jobs
+from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig
@@ -63,9 +63,7 @@ class TransferConfig:
         return replace(config, **overrides)
 
     def __post_init__(self) -> None:
-        for name in ("seeds", "rounds", "source_rounds", "train_rounds", "pretrain_blocks"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
+        at_least_one(self, "seeds", "rounds", "source_rounds", "train_rounds", "pretrain_blocks")
 
 
 def _prepare(job: tuple[int, int], config: TransferConfig) -> Any:

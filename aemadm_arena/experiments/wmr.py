@@ -40,7 +40,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.wmr.env import DEFAULT_BETAS, WMRServoEnv
-from aemadm_arena.experiments._common import job_seed, reproduce_with, run_jobs, summarize
+from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs, summarize
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 
 __all__ = ["LEARNERS", "PAPER", "WMRConfig", "reproduce", "run"]
@@ -80,9 +80,7 @@ class WMRConfig:
         return replace(cls(seeds=3, tests_per_seed=3, train_episodes=30, quick=True), **overrides)
 
     def __post_init__(self) -> None:
-        for name in ("seeds", "tests_per_seed", "train_episodes"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
+        at_least_one(self, "seeds", "tests_per_seed", "train_episodes")
 
 
 class FixedBeta:
