@@ -18,7 +18,7 @@ while env.agents:
 | Agents | `blue_0 ... blue_{a-1}, red_0 ... red_{b-1}` for `team_sizes=(a, b)` |
 | Action shape | `Discrete(4)` (`"paper"`) or `Discrete(60)` (`"full"`) |
 | Observation shape | `Discrete(320)` (`"paper"`) or `Box(9 + 8 max(a, b))` (`"vector"`); a `Dict` with `action_mask` for `"full"` actions |
-| State shape | `Box(10 n_robots)` |
+| State shape | `Box(10 n_robots)`, bounded |
 
 ## Description
 
@@ -61,7 +61,9 @@ the angle the target's half width subtends), with power 3 under 200 px, 2 under 
 `(body * 3 + gun) * 4 + fire` with body 0 none, 1 forward, 2 backward, 3 turn clockwise, 4 turn
 anticlockwise; gun 0 hold, 1 turn clockwise 20 degrees, 2 anticlockwise; fire 0 none, 1-3 the power. The
 observation is then `{"observation": ..., "action_mask": int8[60]}` (PettingZoo's placement); firing
-actions are masked out while the gun is hot or energy is 0. `aemadm_arena.arena_spec` encodes and decodes.
+actions are masked out while the gun is hot or energy is 0. The same mask is in `infos[agent]["action_mask"]`
+and `env.action_mask(agent)` (and `action_masks()` on `TankDuel-v0`, sb3-contrib's convention), so every
+library finds it where it looks. `aemadm_arena.arena_spec` encodes and decodes.
 
 ## Observation Space
 
@@ -73,7 +75,9 @@ the body in 4 bins centred on ahead, right, behind, left; its distance in 20 bin
 energy / 100, gun heat / 3, `sin, cos` of the gun relative to the body; then for each enemy (fixed order)
 `sin, cos` of its bearing relative to the body, distance / the arena's diagonal (1000 px), `sin, cos` of its heading relative to
 ours, velocity / 8, energy / 100 and an alive flag. There are `max(a, b)` enemy slots for every agent, so
-all agents share one shape; dead and absent enemies are all zeros.
+all agents share one shape; dead and absent enemies are all zeros. Every bound is finite: energy is at
+most `(100 + 2 p_max (1 + T 0.1 / 1.6)) / 100` for a round of `T = max_cycles x action_ticks` turns (only a
+hit gives energy back, and the gun cools between shots).
 
 `state()`: for every robot `x, y, sin, cos` of heading, velocity, energy, gun heat, `sin, cos` of the
 gun, alive.
@@ -86,14 +90,19 @@ damage its team dealt to a robot it kills by bullet, 1.2 per ram it is at fault 
 
 `infos[agent]` holds `reward_components`, the paper's sub-task rewards for the step:
 `{"attack": +3 per hit on an enemy, -3 per hit taken, "evade": -3 per hit taken, "avoid_collision": -2
-per collision with an enemy}`; and `energy`, `score` (this round's total), `alive`, `disabled`, `masked_action`, and the
-step's `events` (`hits`, `hit_by`, `rams`, `rammed_by`, `deaths`, as agent names).
+per collision with an enemy}`; and `energy`, `score` (this round's total), `alive`, `disabled`, `masked_action`, the
+step's `events` (`hits`, `hit_by`, `rams`, `rammed_by`, `deaths`, as counts; as lists of agent names with
+`event_names=True`) and, for `"full"` actions, `action_mask`. Every value keeps its keys, types and shapes
+from step to step (replay buffers such as Tianshou's need that).
 
 ## Termination and Truncation
 
 An agent terminates when it dies; every agent terminates when at most one team has living robots (the
 round is over). All agents are truncated after `max_cycles` steps. Agents that are done leave
-`env.agents`; actions passed for them (or for agents that died this cycle) are ignored, as PettingZoo's
+`env.agents` (`dead_agents="remove"`, PettingZoo's convention). With `dead_agents="keep"` a dead robot stays
+in `env.agents` until the round ends, with an all-zero observation of the right shape and dtype (its mask
+allows only action 0, "do nothing"), reward 0 and `terminated` False until the round is over; its actions
+are ignored (SuperSuit's vector-env conversion needs a fixed agent set). actions passed for them (or for agents that died this cycle) are ignored, as PettingZoo's
 AEC conversion expects. An action for an unknown agent, a missing action for a live agent, an action out
 of the space or masked out raise `ValueError` naming the agent; every action is checked before any is
 applied. With `masked_actions="hold_fire"` (for learners that ignore masks, such as SB3's PPO) a masked
@@ -103,7 +112,8 @@ action is carried out without its shot and `infos[agent]["masked_action"]` is Tr
 ## Arguments
 
 `tank_arena_v0.parallel_env(team_sizes=(1, 1), formation="line", obs_type="paper", action_type="paper",
-friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=None, masked_actions="raise")`
+friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=None, masked_actions="raise",
+dead_agents="remove", event_names=False)`
 
 - `team_sizes`: `(blue, red)`, each 1 to 8; the paper uses (1, 1), (1, 2) and (1, 4).
 - `formation`: `"line"`, `"column"`, `"wedge"`, `"box"` or `"random"` (seeded jitter around the box).
@@ -114,10 +124,16 @@ friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=N
 - `rules`: a `Rules` instance, to change the game's numbers.
 - `render_mode`: `None`, `"rgb_array"` (headless) or `"human"` (a pygame window at `render_fps`).
 - `masked_actions`: `"raise"` (default) or `"hold_fire"`, what a masked `"full"` action does.
+- `dead_agents`: `"remove"` (default) or `"keep"`, whether a dead robot leaves `env.agents` at once.
+- `event_names`: `False` (default: `infos[agent]["events"]` holds counts) or `True` (lists of agent names).
 
 ## Version History
 
-- v0: initial version.
+- v0: initial version. Later, without changing any trajectory: `dead_agents`, `event_names`,
+  `action_mask(agent)`, `infos[agent]["action_mask"]`, event counts in infos, finite observation and state
+  bounds. Two rules fixes change trajectories only where a float lands exactly on an edge: a bullet whose
+  move ends on (or slides along) a robot's edge hits it, and the overdrive stop uses Robocode's `isNear`
+  (1e-5).
 """
 
 from __future__ import annotations

@@ -15,7 +15,9 @@ the tank arena's: see its docs page.
 ## Rewards
 
 ``blue_0``'s Robocode score gained in the step; ``info`` is ``blue_0``'s (``reward_components``,
-``energy``, ``score``, ``events``) plus ``opponents_score``, the red team's round score so far.
+``energy``, ``score``, ``events``, and ``action_mask`` for ``full`` actions) plus ``opponents_score``, the
+red team's round score so far. ``action_masks()`` gives the learner's mask as booleans (sb3-contrib's
+``MaskablePPO`` reads it there).
 
 ## Episode End
 
@@ -38,7 +40,7 @@ env = gym.make("aemadm_arena/TankDuel-v0", opponent="tracker", team_sizes=(1, 2)
 
 ## Version History
 
-- v0: initial version.
+- v0: initial version; ``action_masks()`` added, ``info["events"]`` holds counts (see the arena's page).
 """
 
 from __future__ import annotations
@@ -149,6 +151,10 @@ class TankDuelEnv(gym.Env[Any, Any]):
             np.sum([self.arena.world.robots[i].stats.total for i in range(1, len(self.arena.world.robots))])
         )
         return {**infos[LEARNER], "opponents_score": opponents}
+
+    def action_masks(self) -> np.ndarray:
+        """The learner's allowed actions now, as booleans (sb3-contrib's ``MaskablePPO`` convention)."""
+        return self.arena.action_mask(LEARNER).astype(bool)
 
     def render(self) -> np.ndarray | None:
         return self.arena.render()

@@ -75,6 +75,8 @@ class TankArenaEnv(ParallelEnv):
         rules: Rules = RULES,
         render_mode: str | None = None,
         masked_actions: str = "raise",
+        dead_agents: str = "remove",
+        event_names: bool = False,
     ) -> None:
         self.team_sizes = self._check_team_sizes(team_sizes)
         self.formation = choice(formation, "formation", FORMATIONS)
@@ -86,6 +88,10 @@ class TankArenaEnv(ParallelEnv):
         self.max_cycles = integer(max_cycles, "max_cycles", minimum=1)
         self.action_ticks = integer(action_ticks, "action_ticks", minimum=1)
         self.masked_actions = choice(masked_actions, "masked_actions", ("raise", "hold_fire"))
+        self.dead_agents = choice(dead_agents, "dead_agents", ("remove", "keep"))
+        if not isinstance(event_names, bool):
+            raise TypeError(f"event_names must be a bool; got {type(event_names).__name__}")
+        self.event_names = event_names
         self._masked_this_step: set[str] = set()
         if not isinstance(rules, Rules):
             raise TypeError(f"rules must be a Rules instance; got {type(rules).__name__}")
@@ -100,9 +106,10 @@ class TankArenaEnv(ParallelEnv):
         self._enemies = [[j for j, t in enumerate(self._team_of) if t != team] for team in self._team_of]
         self._diagonal = math.hypot(rules.arena_width, rules.arena_height)  # 1000 px in Robocode's arena
         self._enemy_slots = max(self.team_sizes)  # every agent's vector has as many enemy slots: one shape for all
+        self._vector_size = spec.vector_size(self._enemy_slots)
         self._observation_spaces = {a: self._build_observation_space() for a in self.possible_agents}
         self._action_spaces = {a: self._build_action_space(a) for a in self.possible_agents}
-        self.state_space = spaces.Box(-np.inf, np.inf, (10 * len(self.possible_agents),), np.float32)
+        self.state_space = self._build_state_space()
         self.np_random, _ = seeding.np_random(None)
         self.world: World | None = None
         self.cycles = 0
@@ -137,16 +144,36 @@ class TankArenaEnv(ParallelEnv):
             low = np.full(size, -1.0, dtype=np.float32)
             high = np.ones(size, dtype=np.float32)
             low[spec.OWN_FIELDS.index("energy")] = 0.0
-            high[spec.OWN_FIELDS.index("energy")] = np.inf
+            high[spec.OWN_FIELDS.index("energy")] = self._energy_bound()
             for k in range(n_enemies):
                 offset = len(spec.OWN_FIELDS) + k * len(spec.ENEMY_FIELDS)
                 for name in ("distance", "energy", "alive"):
                     low[offset + spec.ENEMY_FIELDS.index(name)] = 0.0
-                high[offset + spec.ENEMY_FIELDS.index("energy")] = np.inf
+                high[offset + spec.ENEMY_FIELDS.index("energy")] = self._energy_bound()
             base = spaces.Box(low, high, dtype=np.float32)
         if self.action_type == "paper":
             return base
         return spaces.Dict({"observation": base, "action_mask": spaces.Box(0, 1, (spec.N_FULL_ACTIONS,), np.int8)})
+
+    def _energy_bound(self) -> float:
+        """The most energy a robot can have, over its initial energy: only a hit adds energy (3p back for a
+        bullet that cost p), and the gun cools ``gun_heat(p)`` between shots, so a round of T turns adds at
+        most ``2 p_max (1 + T cooling / gun_heat(p_max))``."""
+        rules = self.rules
+        turns = self.max_cycles * self.action_ticks
+        shots = 1 + turns * rules.gun_cooling_rate / rules.gun_heat(rules.max_bullet_power)
+        return float(np.float32((rules.initial_energy + 2 * rules.max_bullet_power * shots) / rules.initial_energy))
+
+    def _build_state_space(self) -> spaces.Box:
+        """Per robot: position, heading, speed, energy, gun heat, gun heading, alive; all bounded."""
+        per_robot_low = [-1.0, -1.0, -1.0, -1.0, -1.0, 0.0, 0.0, -1.0, -1.0, 0.0]
+        per_robot_high = [1.0, 1.0, 1.0, 1.0, 1.0, self._energy_bound(), 1.0, 1.0, 1.0, 1.0]
+        n = len(self.possible_agents)
+        return spaces.Box(
+            np.array(per_robot_low * n, dtype=np.float32),
+            np.array(per_robot_high * n, dtype=np.float32),
+            dtype=np.float32,
+        )
 
     def _build_action_space(self, agent: str) -> spaces.Space[Any]:
         if self.action_type == "paper":
@@ -157,6 +184,21 @@ class TankArenaEnv(ParallelEnv):
         if self.world is None or agent not in self.agents:
             return None
         return self._mask(self.world.robots[self._index[agent]]).astype(np.int8)
+
+    def action_mask(self, agent: str) -> np.ndarray:
+        """The actions ``agent`` may take now (int8, 1 = allowed): all of them for ``paper`` actions; for
+        ``full`` ones the fire powers are masked while the gun is hot; a dead robot kept by
+        ``dead_agents="keep"`` may only do nothing (action 0)."""
+        self._check_agent(agent)
+        if self.world is None:
+            raise RuntimeError("action_mask() called before reset()")
+        robot = self.world.robots[self._index[agent]]
+        if self.action_type == "paper":
+            mask = np.ones(len(spec.PaperAction), dtype=np.int8)
+            if not robot.alive:
+                mask[1:] = 0
+            return mask
+        return self._mask(robot).astype(np.int8)
 
     def _check_agent(self, agent: str) -> None:
         if agent not in self._index:
@@ -221,12 +263,13 @@ class TankArenaEnv(ParallelEnv):
         self._count_components(events, components)
         observations, rewards, terminations, truncations, infos = {}, {}, {}, {}, {}
         truncated = self.cycles >= self.max_cycles and not world.over
+        keep = self.dead_agents == "keep"
         for agent in self.agents:
             i = self._index[agent]
             robot = world.robots[i]
             observations[agent] = self._observe(i)
             rewards[agent] = robot.stats.total - scores_before[agent]
-            terminations[agent] = world.over or not robot.alive
+            terminations[agent] = world.over or (not robot.alive and not keep)
             truncations[agent] = truncated
             infos[agent] = self._info(i, components[agent], events)
         self.agents = [a for a in self.agents if not (terminations[a] or truncations[a])]
@@ -249,6 +292,7 @@ class TankArenaEnv(ParallelEnv):
         # every action is checked before any is applied, so a bad one changes nothing; actions of agents
         # already done are ignored, as PettingZoo's AEC conversion sends them (as None)
         robots = {agent: self.world.robots[self._index[agent]] for agent in self.agents}
+        robots = {agent: robot for agent, robot in robots.items() if robot.alive}  # a kept dead robot's: ignored
         checked = {agent: self._check_action(agent, actions[agent], robot) for agent, robot in robots.items()}
         for agent, action in checked.items():
             if not robots[agent].disabled:
@@ -335,11 +379,15 @@ class TankArenaEnv(ParallelEnv):
 
     # -- observations and infos -----------------------------------------------------------------
     def _observe(self, index: int) -> Any:
-        base = self._observe_paper(index) if self.obs_type == "paper" else self._observe_vector(index)
+        assert self.world is not None
+        robot = self.world.robots[index]
+        if not robot.alive and self.dead_agents == "keep":
+            base: Any = np.int64(0) if self.obs_type == "paper" else np.zeros(self._vector_size, dtype=np.float32)
+        else:
+            base = self._observe_paper(index) if self.obs_type == "paper" else self._observe_vector(index)
         if self.action_type == "paper":
             return base
-        assert self.world is not None
-        return {"observation": base, "action_mask": self._mask(self.world.robots[index]).astype(np.int8)}
+        return {"observation": base, "action_mask": self._mask(robot).astype(np.int8)}
 
     def _observe_paper(self, index: int) -> np.int64:
         assert self.world is not None
@@ -378,7 +426,9 @@ class TankArenaEnv(ParallelEnv):
 
     def _mask(self, robot: Robot) -> np.ndarray:
         mask = np.ones(spec.N_FULL_ACTIONS, dtype=bool)
-        if robot.gun_heat > 0 or robot.energy == 0 or not robot.alive:
+        if not robot.alive and self.dead_agents == "keep":
+            mask[1:] = False  # only "do nothing" (no move, no gun turn, no shot)
+        elif robot.gun_heat > 0 or robot.energy == 0 or not robot.alive:
             mask.reshape(-1, len(spec.FIRE_POWERS))[:, 1:] = False
         return mask
 
@@ -392,14 +442,21 @@ class TankArenaEnv(ParallelEnv):
             "alive": robot.alive,
             "disabled": robot.disabled,
             "masked_action": names[index] in self._masked_this_step,
-            "events": {
-                "hits": [names[v] for s, v, _ in events.hits if s == index],
-                "hit_by": [names[s] for s, v, _ in events.hits if v == index],
-                "rams": [names[o] for a, o in events.rams if a == index],
-                "rammed_by": [names[a] for a, o in events.rams if o == index],
-                "deaths": [names[d] for d in events.deaths],
-            },
+            "events": self._events(index, events),
+            **({"action_mask": self._mask(robot).astype(np.int8)} if self.action_type == "full" else {}),
         }
+
+    def _events(self, index: int, events: TickEvents) -> dict[str, Any]:
+        """This step's events for one robot: counts (fixed structure), or the agent names with ``event_names``."""
+        names = self.possible_agents
+        named = {
+            "hits": [names[v] for s, v, _ in events.hits if s == index],
+            "hit_by": [names[s] for s, v, _ in events.hits if v == index],
+            "rams": [names[o] for a, o in events.rams if a == index],
+            "rammed_by": [names[a] for a, o in events.rams if o == index],
+            "deaths": [names[d] for d in events.deaths],
+        }
+        return named if self.event_names else {k: len(v) for k, v in named.items()}
 
     def state(self) -> np.ndarray:
         """Every robot's pose, motion, energy, gun and life, for centralized critics (``state_space``)."""

@@ -13,15 +13,22 @@ from aemadm_arena.envs import tank_arena_v0
 
 TEAM_SIZES = [(1, 1), (1, 2), (1, 4), (2, 2)]
 pytestmark = [
-    pytest.mark.filterwarnings("ignore:Agent's maximum observation space value is infinity"),  # energy is unbounded
     pytest.mark.filterwarnings("ignore:Observation space for each agent probably should be"),  # the action-mask Dict
+    pytest.mark.filterwarnings("ignore:Observation numpy array is all zeros"),  # a dead robot kept (dead_agents)
     pytest.mark.filterwarnings("ignore:Observation is not a NumPy array"),  # the action-mask Dict
 ]
 VARIANTS = [
     {"team_sizes": t, "obs_type": o, "action_type": a}
     for t, o, a in itertools.product(TEAM_SIZES, ("paper", "vector"), ("paper", "full"))
+] + [
+    {"team_sizes": t, "obs_type": o, "action_type": a, "dead_agents": "keep"}
+    for t, o, a in itertools.product([(1, 2), (2, 2)], ("paper", "vector"), ("paper", "full"))
 ]
-IDS = [f"{v['team_sizes'][0]}v{v['team_sizes'][1]}-{v['obs_type']}-{v['action_type']}" for v in VARIANTS]
+IDS = [
+    f"{v['team_sizes'][0]}v{v['team_sizes'][1]}-{v['obs_type']}-{v['action_type']}"
+    + ("-keep" if "dead_agents" in v else "")
+    for v in VARIANTS
+]
 
 
 @pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
@@ -112,8 +119,8 @@ def test_rewards_add_up_to_the_robocode_score_and_components_match_events():
             totals[agent] += rewards[agent]
             for k, v in info["reward_components"].items():
                 components[agent][k] += v
-            hits[agent] += len(info["events"]["hits"])
-            hit_by[agent] += len(info["events"]["hit_by"])
+            hits[agent] += info["events"]["hits"]
+            hit_by[agent] += info["events"]["hit_by"]
             last_info[agent] = info
     for agent in env.possible_agents:
         assert totals[agent] == pytest.approx(last_info[agent]["score"])
@@ -305,3 +312,80 @@ def test_a_bad_action_changes_nothing():
     with pytest.raises(ValueError, match="action for 'red_1'"):
         env.step({"blue_0": 0, "red_0": 2, "red_1": 9})
     assert [(r.distance_remaining, r.turn_remaining) for r in env.world.robots] == before
+
+
+def _kill(env, index):
+    robot = env.world.robots[index]
+    robot.energy, robot.alive = 0.0, False
+    env.world.space.remove(robot.body, robot.shape)
+
+
+@pytest.mark.parametrize("obs_type", ["paper", "vector"])
+@pytest.mark.parametrize("action_type", ["paper", "full"])
+def test_kept_dead_agents_stay_with_zero_observations_rewards_and_only_the_none_action(obs_type, action_type):
+    env = tank_arena_v0.parallel_env(
+        team_sizes=(1, 2), obs_type=obs_type, action_type=action_type, dead_agents="keep", max_cycles=6
+    )
+    observations, _ = env.reset(seed=0)
+    _kill(env, 2)
+    for _ in range(5):
+        actions = {a: (0 if a == "red_1" else env.action_space(a).sample()) for a in env.agents}
+        actions["red_1"] = 3  # ignored: a dead robot's action is never checked or carried out
+        observations, rewards, terminations, truncations, infos = env.step(actions)
+        assert "red_1" in env.agents and not terminations["red_1"] and rewards["red_1"] == 0.0
+        obs = observations["red_1"]
+        base = obs["observation"] if action_type == "full" else obs
+        assert np.all(np.asarray(base) == 0) and env.observation_space("red_1").contains(obs)
+        mask = env.action_mask("red_1")
+        assert mask[0] == 1 and not mask[1:].any()
+        assert infos["red_1"]["alive"] is False
+    _, _, _, truncations, _ = env.step({a: 0 for a in env.agents})  # the 6th step: the round ends for all
+    assert all(truncations.values()) and not env.agents
+
+
+def test_infos_keep_their_keys_types_and_shapes_at_every_step():
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 2), action_type="full", dead_agents="keep")
+    _, infos = env.reset(seed=1)
+
+    def shape(value):
+        if isinstance(value, dict):
+            return {k: shape(v) for k, v in value.items()}
+        return (type(value), np.shape(value))
+
+    first = {a: shape(i) for a, i in infos.items()}
+    for _ in range(400):
+        if not env.agents:
+            break
+        _, _, _, _, infos = env.step({a: env.action_space(a).sample() for a in env.agents})
+        assert {a: shape(i) for a, i in infos.items()} == {a: first[a] for a in infos}
+
+
+def test_event_names_are_an_opt_in():
+    env = tank_arena_v0.parallel_env(event_names=True)
+    _, infos = env.reset(seed=0)
+    assert infos["blue_0"]["events"]["hits"] == []
+    counts = tank_arena_v0.parallel_env()
+    _, infos = counts.reset(seed=0)
+    assert infos["blue_0"]["events"] == {"hits": 0, "hit_by": 0, "rams": 0, "rammed_by": 0, "deaths": 0}
+
+
+def test_masks_are_where_every_library_looks():
+    import gymnasium as gym
+
+    env = tank_arena_v0.parallel_env(action_type="full")
+    observations, infos = env.reset(seed=0)
+    np.testing.assert_array_equal(env.action_mask("blue_0"), observations["blue_0"]["action_mask"])
+    np.testing.assert_array_equal(infos["blue_0"]["action_mask"], observations["blue_0"]["action_mask"])
+    duel = gym.make("aemadm_arena/TankDuel-v0", action_type="full").unwrapped
+    obs, _ = duel.reset(seed=0)
+    assert duel.action_masks().dtype == bool
+    np.testing.assert_array_equal(duel.action_masks(), obs["action_mask"].astype(bool))
+
+
+@pytest.mark.parametrize("obs_type", ["vector"])
+def test_observation_and_state_bounds_are_finite(obs_type):
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 4), obs_type=obs_type)
+    assert np.isfinite(env.observation_space("blue_0").high).all()
+    assert np.isfinite(env.state_space.high).all() and np.isfinite(env.state_space.low).all()
+    env.reset(seed=0)
+    assert env.state_space.contains(env.state())
