@@ -1,0 +1,44 @@
+"""The recipes under examples/ run a few thousand steps each (or skip, saying which library is missing)."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+
+
+def load(name):
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_supersuit_parameter_shared_ppo_with_kept_dead_agents():
+    pytest.importorskip("supersuit", reason="the [interop] extra is not installed")
+    model = load("supersuit_ppo_shared").main(["--steps", "4000"])
+    assert model.num_timesteps >= 4000
+
+
+def test_maskable_ppo_on_tank_duel_reads_the_envs_masks():
+    pytest.importorskip("sb3_contrib", reason="the [interop] extra is not installed")
+    model = load("maskable_ppo_duel").main(["--steps", "2048"])
+    assert model.num_timesteps >= 2048
+
+
+def test_tianshou_fills_its_replay_buffer_from_the_arena():
+    pytest.importorskip("tianshou", reason="the [interop] extra is not installed")
+    buffer = load("tianshou_arena").main(["--steps", "3000"])
+    assert len(buffer) == 3000
+
+
+def test_rllib_ppo_on_the_parallel_env():
+    try:
+        import ray.rllib  # noqa: F401
+    except ImportError as exc:
+        pytest.skip(f"ray[rllib] is not installed here ({exc}); it pins its own gymnasium, see the README")
+    result = load("rllib_ppo_arena").main(["--iterations", "1"])
+    assert result
