@@ -5,7 +5,7 @@ from types import SimpleNamespace
 import numpy as np
 import pettingzoo
 import pytest
-from pettingzoo.test import api_test, max_cycles_test, parallel_api_test, parallel_seed_test, render_test
+from pettingzoo.test import api_test, max_cycles_test, parallel_api_test, parallel_seed_test, render_test, seed_test
 
 import aemadm_arena  # noqa: F401  (registers the ids)
 from aemadm_arena import arena_spec as spec
@@ -22,7 +22,7 @@ VARIANTS = [
     for t, o, a in itertools.product(TEAM_SIZES, ("paper", "vector"), ("paper", "full"))
 ] + [
     {"team_sizes": t, "obs_type": o, "action_type": a, "dead_agents": "keep"}
-    for t, o, a in itertools.product([(1, 2), (2, 2)], ("paper", "vector"), ("paper", "full"))
+    for t, o, a in itertools.product(TEAM_SIZES, ("paper", "vector"), ("paper", "full"))
 ]
 IDS = [
     f"{v['team_sizes'][0]}v{v['team_sizes'][1]}-{v['obs_type']}-{v['action_type']}"
@@ -44,6 +44,11 @@ def test_pettingzoo_aec_api(kwargs):
 @pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
 def test_pettingzoo_parallel_seed(kwargs):
     parallel_seed_test(partial(tank_arena_v0.parallel_env, **kwargs), num_cycles=200)
+
+
+@pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
+def test_pettingzoo_aec_seed(kwargs):
+    seed_test(partial(tank_arena_v0.env, **kwargs), num_cycles=200)
 
 
 @pytest.mark.parametrize("kwargs", VARIANTS, ids=IDS)
@@ -230,6 +235,8 @@ def test_dead_agents_leave_and_their_actions_are_ignored():
         ({"render_mode": "ansi"}, ValueError, "render_mode must be one of 'human', 'rgb_array'"),
         ({"rules": {"max_velocity": 9}}, TypeError, "rules must be a Rules instance"),
         ({"speed": 3}, TypeError, "unexpected keyword argument 'speed'"),
+        ({"dead_agents": "kept"}, ValueError, "dead_agents must be one of 'remove', 'keep'"),
+        ({"event_names": "yes"}, TypeError, "event_names must be a bool"),
     ],
 )
 def test_bad_arguments(kwargs, error, message):
