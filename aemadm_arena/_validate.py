@@ -113,3 +113,10 @@ def action_mask(mask: ArrayLike | None, n_actions: int, name: str = "action_mask
     if not array.any():
         raise ValueError(f"{name} allows no action: at least one entry must be True")
     return array
+
+
+def env_seed(seed: Any) -> int | None:
+    """A ``reset(seed=...)`` argument as a Python int (numpy integers accepted) or None; bools refused."""
+    if seed is None:
+        return None
+    return integer(seed, "seed", minimum=0)

@@ -54,9 +54,10 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium as gym
+import numpy as np
 from gymnasium import spaces
 
-from aemadm_arena._validate import choice, integer
+from aemadm_arena._validate import choice, env_seed, integer
 
 __all__ = ["GOAL_REWARD", "MigrationEnv"]
 
@@ -85,7 +86,7 @@ class MigrationEnv(gym.Env[Any, Any]):
         self.path: list[int] = [1]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[int, dict[str, Any]]:
-        super().reset(seed=seed)
+        super().reset(seed=env_seed(seed))
         self.node = 1
         self.path = [1]
         return self.node, {"layer": 1}
@@ -93,7 +94,7 @@ class MigrationEnv(gym.Env[Any, Any]):
     def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
         if self.node >= self.first_leaf:
             raise RuntimeError("step() called after the episode terminated; call reset() first")
-        if not self.action_space.contains(action):
+        if isinstance(action, (bool, np.bool_)) or not self.action_space.contains(action):
             raise ValueError(f"action must be 0 (left) or 1 (right); got {action!r}")
         self.node = 2 * self.node + int(action)
         self.path.append(self.node)

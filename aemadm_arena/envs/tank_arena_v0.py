@@ -141,6 +141,7 @@ from __future__ import annotations
 from typing import Any
 
 from pettingzoo.utils import conversions, wrappers
+from pettingzoo.utils.wrappers import BaseWrapper
 
 from aemadm_arena.envs.tank_arena.env import TankArenaEnv
 
@@ -154,8 +155,19 @@ def parallel_env(**kwargs: Any) -> TankArenaEnv:
     return TankArenaEnv(**kwargs)
 
 
+class CheckedActions(BaseWrapper):
+    """Rejects an action outside the acting agent's space at once, naming the agent and the value (PettingZoo's
+    ``AssertOutOfBoundsWrapper`` raises a bare ``AssertionError``)."""
+
+    def step(self, action: Any) -> None:
+        agent = self.agent_selection
+        done = self.terminations.get(agent, False) or self.truncations.get(agent, False)
+        if not done and not self.action_space(agent).contains(action):
+            raise ValueError(f"action for {agent!r} must be in {self.action_space(agent)}; got {action!r}")
+        super().step(action)
+
+
 def env(**kwargs: Any) -> Any:
-    """The AEC form: PettingZoo's own conversion, then its bounds and order-enforcing wrappers."""
-    aec = conversions.parallel_to_aec(TankArenaEnv(**kwargs))
-    aec = wrappers.AssertOutOfBoundsWrapper(aec)
+    """The AEC form: PettingZoo's own conversion, then an action check and its order-enforcing wrapper."""
+    aec = CheckedActions(conversions.parallel_to_aec(TankArenaEnv(**kwargs)))
     return wrappers.OrderEnforcingWrapper(aec)

@@ -52,6 +52,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from aemadm_arena._validate import env_seed
 from aemadm_arena.envs.tank_arena.env import TankArenaEnv
 
 __all__ = ["TankDuelEnv"]
@@ -120,7 +121,7 @@ class TankDuelEnv(gym.Env[Any, Any]):
             self.policies[agent] = spec
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
-        super().reset(seed=seed)
+        super().reset(seed=env_seed(seed))
         arena_seed = int(self.np_random.integers(2**31 - 1))
         if seed is not None or not self.policies:
             self._build_policies(arena_seed)

@@ -18,7 +18,7 @@ VARIANTS = [
 @pytest.mark.filterwarnings("ignore::UserWarning")
 @pytest.mark.parametrize("kwargs", VARIANTS)
 def test_gymnasium_and_sb3_checkers(kwargs):
-    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+    sb3_check_env = pytest.importorskip("stable_baselines3.common.env_checker", reason="the [sb3] extra").check_env
 
     env = gym.make("aemadm_arena/TankDuel-v0", **kwargs)
     check_env(env.unwrapped)
@@ -88,14 +88,14 @@ def test_bad_arguments(kwargs, error, message):
 
 @pytest.mark.filterwarnings("ignore::UserWarning")
 def test_sb3_ppo_trains_on_both_action_types():
-    from stable_baselines3 import PPO
+    sb3 = pytest.importorskip("stable_baselines3", reason="the [sb3] extra")
 
     for kwargs, policy in (
         ({"obs_type": "vector"}, "MlpPolicy"),
         ({"obs_type": "vector", "action_type": "full", "masked_actions": "hold_fire"}, "MultiInputPolicy"),
     ):
         env = gym.make("aemadm_arena/TankDuel-v0", opponent="rammer", **kwargs)
-        model = PPO(policy, env, n_steps=128, batch_size=64, n_epochs=1, seed=0, device="cpu")
+        model = sb3.PPO(policy, env, n_steps=128, batch_size=64, n_epochs=1, seed=0, device="cpu")
         model.learn(256)
         obs, _ = env.reset(seed=0)
         action, _ = model.predict(obs, deterministic=True)

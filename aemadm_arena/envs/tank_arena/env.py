@@ -12,7 +12,7 @@ from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 
 from aemadm_arena import arena_spec as spec
-from aemadm_arena._validate import choice, integer
+from aemadm_arena._validate import choice, env_seed, integer
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules, normal_relative_angle
 from aemadm_arena.envs.tank_arena.world import Robot, TickEvents, World
 
@@ -207,7 +207,7 @@ class TankArenaEnv(ParallelEnv):
     # -- reset ----------------------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[dict, dict]:
         if seed is not None:
-            self.np_random, _ = seeding.np_random(seed)
+            self.np_random, _ = seeding.np_random(env_seed(seed))
         poses = self._start_poses()
         self.world = World(self.rules, self._team_of, poses, self.np_random, friendly_fire=self.friendly_fire)
         self.agents = list(self.possible_agents)
@@ -231,8 +231,19 @@ class TankArenaEnv(ParallelEnv):
             third = rules.arena_width / 3
             lo_x = (margin if team == 0 else 2 * third) + span_x
             hi_x = (third if team == 0 else rules.arena_width - margin) - span_x
+            if lo_x > hi_x:  # too deep for its third (a column of 6 or more): its half, closer spaced if need be
+                half = rules.arena_width / 2
+                room = half - margin - rules.robot_size / 2
+                offsets = [(dx * min(1.0, room / (2 * span_x)), dy) for dx, dy in offsets]
+                span_x = min(span_x, room / 2)
+                lo_x = (margin if team == 0 else half + rules.robot_size / 2) + span_x
+                hi_x = lo_x + max(0.0, room - 2 * span_x)
             cx = rng.uniform(lo_x, max(lo_x, hi_x))
-            cy = rng.uniform(margin + span_y, rules.arena_height - margin - span_y)
+            lo_y, hi_y = margin + span_y, rules.arena_height - margin - span_y
+            if lo_y > hi_y:  # a lopsided formation (a wedge of 8) fits only by its exact extent
+                lo_y = margin - min(dy for _, dy in offsets)
+                hi_y = rules.arena_height - margin - max(dy for _, dy in offsets)
+            cy = rng.uniform(lo_y, hi_y)
             facing = math.pi / 2 if team == 0 else 3 * math.pi / 2
             mirror = 1.0 if team == 0 else -1.0
             for dx, dy in offsets:

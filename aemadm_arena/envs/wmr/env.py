@@ -78,7 +78,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from aemadm_arena._validate import as_float_array, choice, in_range, integer, positive
+from aemadm_arena._validate import as_float_array, choice, env_seed, in_range, integer, positive
 from aemadm_arena.envs.wmr.model import Camera, Geometry, depth_from_size, ibvs_command, interaction_matrix, project
 from aemadm_arena.envs.wmr.plant import FeatureReading, NominalPlant, Perturbations, PerturbedPlant, Plant
 
@@ -152,6 +152,7 @@ class WMRServoEnv(gym.Env[Any, Any]):
         self.l_desired = interaction_matrix(normalized, depth, geometry.camera_offset)
         self.steps = 0
         self.reading: FeatureReading | None = None
+        self._done = False
         self.history: list[np.ndarray] = []
         self.poses: list[Any] = []
         self._renderer: Any = None
@@ -174,7 +175,8 @@ class WMRServoEnv(gym.Env[Any, Any]):
 
     # -- gym API ---------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
-        super().reset(seed=seed)
+        super().reset(seed=env_seed(seed))
+        self._done = False
         pose = None if options is None else options.get("pose")
         if pose is not None:
             if not hasattr(self.plant, "pose"):
@@ -197,6 +199,8 @@ class WMRServoEnv(gym.Env[Any, Any]):
     def step(self, action: int) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         if self.reading is None:
             raise RuntimeError("step() called before reset()")
+        if self._done:
+            raise RuntimeError("step() called after the episode ended (terminated or truncated); call reset() first")
         if isinstance(action, np.ndarray) and action.shape == ():
             action = action.item()
         if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or not 0 <= action < len(self.betas):
@@ -224,6 +228,7 @@ class WMRServoEnv(gym.Env[Any, Any]):
         info = self._info(components, error, v, omega, beta, converged=converged, lost=lost)
         if self.render_mode == "human":
             self.render()
+        self._done = converged or lost or truncated
         return self._observe(self.reading, lost), float(sum(components.values())), converged or lost, truncated, info
 
     # -- control ---------------------------------------------------------------------------------

@@ -182,18 +182,22 @@ def test_rgb_array_render_opens_no_window_and_none_renders_nothing(monkeypatch):
 
 
 @pytest.mark.parametrize("formation", ["line", "column", "wedge", "box", "random"])
-def test_formations_start_inside_and_apart(formation):
-    env = tank_arena_v0.parallel_env(team_sizes=(4, 4), formation=formation)
-    for seed in range(5):
-        env.reset(seed=seed)
-        robots = env.world.robots
-        for r in robots:
-            assert 18 <= r.x <= 782 and 18 <= r.y <= 582
-        for a, b in itertools.combinations(robots, 2):
-            assert max(abs(a.x - b.x), abs(a.y - b.y)) >= 36
+def test_formations_start_inside_and_apart_for_every_pair_of_team_sizes(formation):
+    for sizes in itertools.product(range(1, 9), repeat=2):
+        env = tank_arena_v0.parallel_env(team_sizes=sizes, formation=formation)
+        for seed in range(2):
+            env.reset(seed=seed)
+            robots = env.world.robots
+            for r in robots:
+                assert 18 <= r.x <= 782 and 18 <= r.y <= 582, (sizes, seed)
+            for a, b in itertools.combinations(robots, 2):
+                assert max(abs(a.x - b.x), abs(a.y - b.y)) >= 36, (sizes, seed)
+            assert all(r.x < 400 for r in robots[: sizes[0]]) and all(r.x > 400 for r in robots[sizes[0] :])
 
 
 def test_registered_with_pettingzoo():
+    if not hasattr(pettingzoo, "make"):
+        pytest.skip(f"PettingZoo {pettingzoo.__version__} has no registry (it came in 1.27)")
     env = pettingzoo.make("parallel", "aemadm_arena/tank_arena-v0", team_sizes=(1, 2))
     assert env.possible_agents == ["blue_0", "red_0", "red_1"]
     aec = pettingzoo.make("aec", "aemadm_arena/tank_arena-v0")

@@ -1,0 +1,51 @@
+"""Envs at their edges: numpy seeds, bool actions, steps after the end, bad AEC actions (one clear error each)."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import aemadm_arena  # noqa: F401
+from aemadm_arena.envs import ENV_IDS, tank_arena_v0
+
+
+@pytest.mark.parametrize("env_id", list(ENV_IDS))
+def test_every_gymnasium_env_takes_a_numpy_integer_seed(env_id):
+    a, _ = gym.make(env_id).reset(seed=np.int64(3))
+    b, _ = gym.make(env_id).reset(seed=3)
+    np.testing.assert_array_equal(np.asarray(a if not isinstance(a, dict) else a["observation"]),
+                                  np.asarray(b if not isinstance(b, dict) else b["observation"]))  # fmt: skip
+
+
+@pytest.mark.parametrize("make", [tank_arena_v0.parallel_env, tank_arena_v0.env])
+def test_the_arena_takes_a_numpy_integer_seed(make):
+    make().reset(seed=np.int64(3))
+    with pytest.raises(TypeError, match="seed must be an int"):
+        make().reset(seed=True)
+
+
+def test_migration_rejects_a_bool_action():
+    env = gym.make("aemadm_arena/Migration-v0").unwrapped
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action must be 0 \(left\) or 1 \(right\); got True"):
+        env.step(True)
+
+
+@pytest.mark.parametrize("env_id", ["aemadm_arena/WMRServo-v0", "aemadm_arena/WMRServoReal-v0"])
+def test_wmr_refuses_steps_after_its_episode_ended(env_id):
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=0)
+    done = False
+    while not done:
+        _, _, terminated, truncated, _ = env.step(4)
+        done = terminated or truncated
+    with pytest.raises(RuntimeError, match="after the episode ended"):
+        env.step(4)
+    env.reset(seed=1)
+    env.step(4)  # a reset makes it usable again
+
+
+def test_the_aec_arena_names_the_agent_and_the_value_of_a_bad_action():
+    env = tank_arena_v0.env()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action for 'blue_0' must be in Discrete\(4\); got 99"):
+        env.step(99)
