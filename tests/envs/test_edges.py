@@ -49,3 +49,30 @@ def test_the_aec_arena_names_the_agent_and_the_value_of_a_bad_action():
     env.reset(seed=0)
     with pytest.raises(ValueError, match=r"action for 'blue_0' must be in Discrete\(4\); got 99"):
         env.step(99)
+
+
+@pytest.mark.parametrize("how", ["deepcopy", "pickle"])
+def test_a_copy_keeps_the_mask_aware_sample_and_continues_exactly_like_the_original(how, monkeypatch):
+    import copy
+    import pickle
+
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    env = tank_arena_v0.parallel_env(action_type="full", obs_type="vector", render_mode="rgb_array")
+    env.reset(seed=0)
+    env.render()  # a renderer holds fonts and surfaces, which cannot be copied
+    for _ in range(10):
+        env.step({a: env.action_space(a).sample() for a in env.agents})
+    twin = copy.deepcopy(env) if how == "deepcopy" else pickle.loads(pickle.dumps(env))
+    for _ in range(200):
+        mask = twin.action_mask("blue_0")
+        assert mask[twin.action_space("blue_0").sample()]  # never a masked action
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        if not env.agents:
+            break
+        actions = {a: int(rng.integers(60)) & ~3 for a in env.agents}  # never fire: always allowed
+        first, second = env.step(actions), twin.step(actions)
+        for a in first[0]:
+            np.testing.assert_array_equal(first[0][a]["observation"], second[0][a]["observation"])
+        assert first[1] == second[1]
+    assert twin.render().shape == env.render().shape

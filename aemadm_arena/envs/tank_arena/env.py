@@ -125,6 +125,18 @@ class TankArenaEnv(ParallelEnv):
             raise ValueError(f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {tuple(team_sizes)}")
         return blue, red
 
+    # -- copies and pickles ---------------------------------------------------------------------
+    def __getstate__(self) -> dict[str, Any]:
+        """Everything but the renderer (a window or fonts) and the mask-aware action spaces (bound to this env)."""
+        state = dict(self.__dict__)
+        state["_renderer"] = None
+        state.pop("_action_spaces")
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._action_spaces = {a: self._build_action_space(a) for a in self.possible_agents}
+
     # -- spaces ---------------------------------------------------------------------------------
     def observation_space(self, agent: str) -> spaces.Space[Any]:
         self._check_agent(agent)
