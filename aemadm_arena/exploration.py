@@ -72,11 +72,23 @@ def random_action(n_actions: int, rng: np.random.Generator, mask: NDArray[np.boo
 def boltzmann_action(
     values: NDArray[np.float64], temperature: float, rng: np.random.Generator, mask: NDArray[np.bool_] | None
 ) -> int:
-    """Sample ``P(a) ~ exp(Q(a) / T)`` over the allowed actions (Eq 4), computed stably."""
-    z = values / temperature
+    """Sample ``P(a) ~ exp(Q(a) / T)`` over the allowed actions (Eq 4), computed stably.
+
+    Where ``Q / T`` overflows (a tiny temperature), the best allowed value is subtracted before dividing, so
+    the best actions get weight 1 and the rest 0 (greedy, ties at random) instead of ``inf - inf``.
+    """
+    with np.errstate(over="ignore"):
+        z = values / temperature
     if mask is not None:
         z = np.where(mask, z, -np.inf)
-    weights = np.exp(z - z.max())
+    top = z.max()
+    if np.isfinite(top):
+        weights = np.exp(z - top)
+    else:
+        allowed = values if mask is None else np.where(mask, values, -np.inf)
+        with np.errstate(invalid="ignore", over="ignore"):
+            shifted = (allowed - allowed.max()) / temperature
+        weights = np.exp(np.where(np.isnan(shifted), -np.inf, shifted))
     cumulative = np.cumsum(weights)
     return min(int(np.searchsorted(cumulative, rng.random() * cumulative[-1], side="right")), values.size - 1)
 

@@ -229,3 +229,30 @@ def test_any_strategy_picks_an_allowed_action_for_any_values_and_mask(name, valu
         action = strategy.select(t % 2, np.array(values), rng, np.array(mask))
         assert 0 <= action < len(values) and mask[action]
         strategy.observe(t % 2, action, td_error=float(values[action]), q_change=0.1 * float(values[action]))
+
+
+@given(
+    st.lists(st.floats(-1e300, 1e300), min_size=2, max_size=6),
+    st.sampled_from([1e-300, 1e-100, 1e-12]),
+    st.integers(0, 2**32 - 1),
+)
+def test_softmax_at_a_tiny_temperature_is_greedy_among_the_best(values, temperature, seed):
+    from aemadm_arena.exploration import boltzmann_action
+
+    v = np.array(values)
+    pick = boltzmann_action(v, temperature, np.random.default_rng(seed), None)
+    gaps = v.max() - v
+    assert gaps[pick] <= temperature * 50  # weight exp(-gap / T) of anything further is below 1e-21
+
+
+def test_a_mask_of_the_wrong_length_or_type_is_refused_on_every_path():
+    from gymnasium import spaces
+
+    import aemadm_arena.agents as agents
+
+    agent = agents.make("epsilon-greedy", spaces.Discrete(3), spaces.Discrete(2), seed=0, rule="sarsa")
+    agent.learn(0, 0, 0.0, 1, False)  # a pending SARSA action for state 1
+    with pytest.raises(ValueError, match=r"action_mask must have shape \(2,\)"):
+        agent.act(1, action_mask=[1, 1, 1])
+    with pytest.raises(TypeError, match="action_mask must be bool or int8"):
+        agent.act(1, action_mask=np.array([0.5, 1.0]))

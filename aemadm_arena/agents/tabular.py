@@ -10,6 +10,7 @@ from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena import madm
+from aemadm_arena._validate import action_mask as check_mask
 from aemadm_arena._validate import as_float_array, choice, integer, positive, real, restored
 from aemadm_arena.agents.base import TabularBase
 from aemadm_arena.exploration import Exploration, make_strategy
@@ -57,15 +58,11 @@ class _TDLearner(TabularBase):
     def act(self, observation: Any, action_mask: ArrayLike | None = None) -> int:
         """An action for ``observation`` (honouring ``action_mask``: 1 = allowed)."""
         state = self._state(observation)
-        action_mask = self._mask_of(observation, action_mask)
+        mask = check_mask(self._mask_of(observation, action_mask), self.n_actions)  # checked on every path
         pending, self._pending = self._pending, None
-        if (
-            pending is not None
-            and pending[0] == state
-            and (action_mask is None or bool(np.asarray(action_mask)[pending[1]]))
-        ):
+        if pending is not None and pending[0] == state and (mask is None or bool(mask[pending[1]])):
             return self._to_action(pending[1])
-        return self._to_action(self._choose(state, action_mask))
+        return self._to_action(self._choose(state, mask))
 
     def _next_mask(self, next_observation: Any, info: Mapping[str, Any] | None) -> NDArray[np.bool_] | None:
         """The actions allowed in the next state: the masked observation's, else ``info["action_mask"]``.
