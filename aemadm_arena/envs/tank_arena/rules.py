@@ -9,7 +9,7 @@ the package; the constants below that Robocode states in degrees say so in their
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 __all__ = ["RULES", "Rules", "normal_absolute_angle", "normal_relative_angle"]
 
@@ -25,6 +25,13 @@ def normal_absolute_angle(angle: float) -> float:
 def normal_relative_angle(angle: float) -> float:
     """``angle`` in [-pi, pi)."""
     return (angle + math.pi) % TWO_PI - math.pi
+
+
+_MAY_BE_ZERO = frozenset(
+    {"turn_rate_slowdown_deg", "robot_hit_damage", "robot_hit_bonus", "inactivity_zap", "survival_score",
+     "last_survivor_bonus", "bullet_kill_bonus", "ram_kill_bonus", "disabled_energy", "initial_gun_heat",
+     "inactivity_energy"}
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -56,6 +63,25 @@ class Rules:
     bullet_kill_bonus: float = 0.2  # of the damage dealt to the victim
     ram_kill_bonus: float = 0.3
     disabled_energy: float = 0.01  # energy below this is 0 (disabled)
+
+    def __post_init__(self) -> None:
+        """Every number finite, sizes, speeds, powers and energies positive, and robots that fit the arena."""
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"Rules.{f.name} must be a finite number; got {value!r}")
+            if value < 0 or (value == 0 and f.name not in _MAY_BE_ZERO):
+                allowed = ">= 0" if f.name in _MAY_BE_ZERO else "> 0"
+                raise ValueError(f"Rules.{f.name} must be {allowed}; got {value!r}")
+        if self.min_bullet_power > self.max_bullet_power:
+            raise ValueError(
+                f"Rules.min_bullet_power ({self.min_bullet_power}) must be <= max_bullet_power ({self.max_bullet_power})"
+            )
+        if 4 * self.robot_size > min(self.arena_width, self.arena_height):
+            raise ValueError(
+                f"Rules.robot_size ({self.robot_size}) must be at most a quarter of the arena's smaller side "
+                f"({min(self.arena_width, self.arena_height)}): robots start two robot sizes from the walls"
+            )
 
     # -- derived numbers ---------------------------------------------------------------------------
     @property

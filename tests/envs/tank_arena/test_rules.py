@@ -56,3 +56,23 @@ def test_rules_are_frozen():
     with pytest.raises(AttributeError):
         RULES.max_velocity = 10.0  # type: ignore[misc]
     assert Rules(max_velocity=4.0).new_velocity(4.0, math.inf) == 4.0
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"max_velocity": 0.0}, r"Rules.max_velocity must be > 0"),
+        ({"arena_width": float("inf")}, r"Rules.arena_width must be a finite number"),
+        ({"initial_energy": -1.0}, r"Rules.initial_energy must be > 0"),
+        ({"bullet_kill_bonus": -0.2}, r"Rules.bullet_kill_bonus must be >= 0"),
+        ({"max_bullet_power": float("nan")}, r"Rules.max_bullet_power must be a finite number"),
+        ({"min_bullet_power": 4.0}, r"min_bullet_power \(4.0\) must be <= max_bullet_power"),
+        ({"robot_size": 200.0}, r"robot_size \(200.0\) must be at most a quarter"),
+        ({"inactivity_time": True}, r"Rules.inactivity_time must be a finite number"),
+    ],
+)
+def test_rules_that_cannot_make_a_game_are_refused(changes, message):
+    import dataclasses
+
+    with pytest.raises(ValueError, match=message):
+        dataclasses.replace(RULES, **changes)
