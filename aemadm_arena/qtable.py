@@ -97,35 +97,69 @@ def save_checkpoint(path: str | os.PathLike[str], arrays: Mapping[str, ArrayLike
         os.close(dir_fd)
 
 
+_MAX_METADATA_BYTES = 1 << 20
+_NPY_HEADER_SLACK = 1 << 12  # an .npy member is its header (at most a few hundred bytes) plus the data
+
+
 def load_checkpoint(
     path: str | os.PathLike[str], *, kind: str | None = None
 ) -> tuple[dict[str, NDArray[Any]], dict[str, Any]]:
     """Read a checkpoint written by :func:`save_checkpoint`; returns ``(arrays, metadata)``.
 
-    ``kind``, when given, must match the metadata's ``kind``.
+    ``kind``, when given, must match the metadata's ``kind``. The archive is checked before anything large
+    is read: it must be a zip holding ``__metadata__``, whose declared shapes and dtypes must match the
+    members' sizes; any malformed or tampered file raises :class:`CheckpointError` naming it.
     """
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"checkpoint {str(path)!r} does not exist")
+    if not zipfile.is_zipfile(path):
+        raise CheckpointError(f"{path}: not an .npz archive (not a zip file, or truncated); not a checkpoint")
     try:
-        with np.load(path, allow_pickle=False) as npz:
+        with zipfile.ZipFile(path) as archive, np.load(path, allow_pickle=False) as npz:
             names = list(npz.files)
             if _METADATA_KEY not in names:
                 raise CheckpointError(f"{path}: not an aemadm-arena checkpoint (no {_METADATA_KEY} entry)")
-            arrays = {name: npz[name] for name in names}
+            if archive.getinfo(f"{_METADATA_KEY}.npy").file_size > _MAX_METADATA_BYTES:
+                raise CheckpointError(f"{path}: the metadata entry is larger than {_MAX_METADATA_BYTES} bytes")
+            metadata = _decode_metadata(path, npz[_METADATA_KEY])
+            _check_declared_sizes(path, archive, metadata, [n for n in names if n != _METADATA_KEY])
+            arrays = {name: npz[name] for name in names if name != _METADATA_KEY}
     except CheckpointError:
         raise
     except ValueError as exc:
         if "pickle" in str(exc):
             raise CheckpointError(f"{path}: holds pickled objects; refusing to load them") from None
         raise CheckpointError(f"{path}: unreadable array data ({exc})") from None
-    except (zipfile.BadZipFile, OSError, EOFError, KeyError) as exc:
+    except Exception as exc:  # a corrupted archive can fail in zlib, zipfile or numpy in many ways
         raise CheckpointError(f"{path}: truncated or corrupted ({type(exc).__name__}: {exc})") from None
-    metadata = _decode_metadata(path, arrays.pop(_METADATA_KEY))
     _check_shapes(path, arrays, metadata)
     if kind is not None and metadata.get("kind") != kind:
         raise CheckpointError(f"{path}: holds a {metadata.get('kind')!r} checkpoint, expected {kind!r}")
     return arrays, metadata
+
+
+def _check_declared_sizes(path: Path, archive: zipfile.ZipFile, metadata: dict[str, Any], names: list[str]) -> None:
+    """Every member's uncompressed size must fit its declared shape and dtype, before it is decompressed."""
+    shapes = metadata.get("shapes")
+    if not isinstance(shapes, dict) or sorted(shapes) != sorted(names):
+        raise CheckpointError(f"{path}: arrays {sorted(names)} do not match the metadata's shapes table")
+    for name in names:
+        spec = shapes[name]
+        try:
+            shape = [int(n) for n in spec["shape"]]
+            itemsize = np.dtype(spec["dtype"]).itemsize
+        except (KeyError, TypeError, ValueError) as exc:
+            raise CheckpointError(f"{path}: the shape or dtype declared for {name!r} is malformed ({exc})") from None
+        if any(n < 0 for n in shape):
+            raise CheckpointError(f"{path}: array {name!r} declares a negative dimension {shape}")
+        expected = int(np.prod(shape, dtype=np.int64)) * itemsize
+        actual = archive.getinfo(f"{name}.npy").file_size
+        if not expected <= actual <= expected + _NPY_HEADER_SLACK:
+            raise CheckpointError(
+                f"{path}: array {name!r} declares {spec['dtype']} {shape} ({expected} bytes) but its member holds "
+                f"{actual} bytes"
+            )
 
 
 def _decode_metadata(path: Path, raw: NDArray[Any]) -> dict[str, Any]:

@@ -111,3 +111,44 @@ def test_missing_metadata_wrong_kind_and_bad_path(tmp_path):
         save_checkpoint(tmp_path / "ck.pkl", {"q": np.zeros(1)}, {})
     with pytest.raises(ValueError, match="not allowed"):
         save_checkpoint(path, {"__metadata__": np.zeros(1)}, {})
+
+
+def test_junk_is_not_called_pickled(tmp_path):
+    path = tmp_path / "junk.npz"
+    path.write_bytes(b"just some text, not an archive")
+    with pytest.raises(CheckpointError, match=r"junk\.npz: not an \.npz archive") as info:
+        load_checkpoint(path)
+    assert "holds pickled" not in str(info.value)
+
+
+def test_a_declared_size_that_does_not_match_the_member_is_refused_before_reading(tmp_path):
+    import json
+
+    path = tmp_path / "ck.npz"
+    save_checkpoint(path, {"q": np.zeros((4, 2))}, {"kind": "test"})
+    with np.load(path) as npz:
+        meta = json.loads(npz["__metadata__"].tobytes())
+        q = npz["q"]
+    meta["shapes"]["q"]["shape"] = [10_000_000, 8]  # 640 MB declared in a file of a few hundred bytes
+    tampered = tmp_path / "tampered.npz"
+    np.savez(tampered, q=q, __metadata__=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
+    with pytest.raises(CheckpointError, match=r"tampered\.npz: array 'q' declares <f8 \[10000000, 8\]"):
+        load_checkpoint(tampered)
+
+
+def test_byte_flipped_checkpoints_only_ever_raise_checkpoint_error(tmp_path):
+    path = tmp_path / "ck.npz"
+    save_checkpoint(path, {"q": np.random.default_rng(0).normal(size=(20, 4)), "n": np.arange(8)}, {"kind": "t"})
+    original = path.read_bytes()
+    rng = np.random.default_rng(1)
+    for trial in range(300):
+        data = bytearray(original)
+        for i in rng.integers(0, len(data), size=int(rng.integers(1, 4))):
+            data[i] ^= int(rng.integers(1, 256))
+        flipped = tmp_path / f"f{trial}.npz"
+        flipped.write_bytes(bytes(data))
+        try:
+            load_checkpoint(flipped)
+        except CheckpointError as exc:
+            assert f"f{trial}.npz" in str(exc)
+        flipped.unlink()

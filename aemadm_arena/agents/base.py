@@ -193,9 +193,22 @@ def save_agent(
     save_checkpoint(path, arrays, metadata)
 
 
+def _check_values(path: str | os.PathLike[str], arrays: dict[str, NDArray[Any]]) -> None:
+    """Values, not only shapes: finite numbers, counts >= 0, probabilities in [0, 1], scales >= 0."""
+    for key, value in arrays.items():
+        name = key.rsplit("__", 1)[-1]
+        if value.dtype.kind == "f" and not np.all(np.isfinite(value)):
+            raise CheckpointError(f"{path}: array {key!r} holds NaN or infinite values")
+        if name in ("counts", "steps", "count", "m2", "scale", "epsilon_used") and np.any(value < 0):
+            raise CheckpointError(f"{path}: array {key!r} must be >= 0")
+        if name == "epsilons" and np.any((value < 0) | (value > 1)):
+            raise CheckpointError(f"{path}: array {key!r} holds probabilities outside [0, 1]")
+
+
 def restore_agent(path: str | os.PathLike[str], factory: Any) -> Any:
     """Rebuild an agent with ``factory(name, obs_space, act_space, seed=..., **params)`` and restore its state."""
     arrays, meta = load_checkpoint(path, kind="agent")
+    _check_values(path, arrays)
     try:
         obs_space = space_from_json(meta["observation_space"])
         act_space = space_from_json(meta["action_space"])

@@ -206,3 +206,23 @@ def test_an_entrant_from_an_agent_starts_where_the_agent_is():
     copy = entrant.build(PLAIN, ACT, seed=1)
     np.testing.assert_array_equal(copy.q, agent.q)
     assert entrant.learn is False and entrant.agent == "ae"
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("q", np.nan, "holds NaN or infinite values"),
+        ("strategy__counts", -1, "must be >= 0"),
+        ("strategy__epsilons", 1.5, r"holds probabilities outside \[0, 1\]"),
+    ],
+)
+def test_checkpoint_values_are_checked_not_only_their_shapes(tmp_path, key, value, message):
+    from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
+
+    agents.make("ae", PLAIN, ACT, seed=0).save(tmp_path / "a.npz")
+    arrays, meta = load_checkpoint(tmp_path / "a.npz", kind="agent")
+    arrays[key] = arrays[key].copy()
+    arrays[key].flat[0] = value
+    save_checkpoint(tmp_path / "bad.npz", arrays, meta)
+    with pytest.raises(CheckpointError, match=rf"bad\.npz: array '{key}' {message}"):
+        agents.load(tmp_path / "bad.npz")

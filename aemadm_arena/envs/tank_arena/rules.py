@@ -74,9 +74,8 @@ class Rules:
                 allowed = ">= 0" if f.name in _MAY_BE_ZERO else "> 0"
                 raise ValueError(f"Rules.{f.name} must be {allowed}; got {value!r}")
         if self.min_bullet_power > self.max_bullet_power:
-            raise ValueError(
-                f"Rules.min_bullet_power ({self.min_bullet_power}) must be <= max_bullet_power ({self.max_bullet_power})"
-            )
+            low, high = self.min_bullet_power, self.max_bullet_power
+            raise ValueError(f"Rules.min_bullet_power ({low}) must be <= max_bullet_power ({high})")
         if 4 * self.robot_size > min(self.arena_width, self.arena_height):
             raise ValueError(
                 f"Rules.robot_size ({self.robot_size}) must be at most a quarter of the arena's smaller side "
