@@ -80,6 +80,8 @@ def save_checkpoint(path: str | os.PathLike[str], arrays: Mapping[str, ArrayLike
         raise TypeError(f"metadata must be JSON-serializable with finite numbers ({exc})") from None
     encoded = np.frombuffer(text.encode(), dtype=np.uint8)
     path.parent.mkdir(parents=True, exist_ok=True)
+    for stale in path.parent.glob(f".{path.name}.*.tmp"):  # left by a save that was killed
+        stale.unlink(missing_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as fh:

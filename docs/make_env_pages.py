@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from pathlib import Path
 
@@ -19,8 +20,17 @@ PAGES = {
 HERE = Path(__file__).parent / "envs"
 
 
+_LITERAL = re.compile(r"(?<!`)``(?!`)(.+?)(?<!`)``(?!`)")
+_ROLE = re.compile(r":(?:mod|class|func|meth|attr|data|obj|exc):`~?([^`]+)`")
+
+
+def markdown(doc: str) -> str:
+    """reST inline markup of a docstring as Markdown: ``x`` and :role:`x` become `x`."""
+    return _ROLE.sub(r"`\1`", _LITERAL.sub(r"`\1`", doc))
+
+
 def page(module: str, title: str) -> str:
-    doc = importlib.import_module(module).__doc__ or ""
+    doc = markdown(importlib.import_module(module).__doc__ or "")
     banner = f"<!-- made by docs/make_env_pages.py from {module}'s docstring; edit that instead -->"
     return f"{banner}\n# {title}\n\n{doc.strip()}\n"
 

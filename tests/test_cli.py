@@ -149,3 +149,30 @@ def test_a_reproduction_replaces_its_folder_whole_and_a_failed_one_keeps_the_old
         migration.reproduce(out / "migration", quick=True, seeds=1, workers=1)
     assert (out / "migration" / "migration.json").read_bytes() == before
     assert sorted(p.name for p in out.iterdir()) == ["migration"]  # no staging folder left behind
+
+
+def test_every_flag_of_every_subcommand_has_help_and_no_rest_markup():
+    from aemadm_arena.cli import _parser
+
+    parser, subcommands = _parser()
+    assert "``" not in parser.format_help()
+    for name, sub in subcommands.items():
+        text = sub.format_help()
+        assert "``" not in text and ":mod:" not in text, name
+        for action in sub._actions:
+            assert action.help, f"{name} {action.dest} has no help"
+
+
+def test_watch_follows_the_agents_and_says_who_won(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    import aemadm_arena.agents as agents
+    from aemadm_arena.envs import tank_arena_v0
+
+    env = tank_arena_v0.parallel_env(action_type="full")
+    agents.make("ae", env.observation_space("blue_0"), env.action_space("blue_0"), seed=0).save(tmp_path / "ae.npz")
+    assert main(["watch", "--blue", str(tmp_path / "ae.npz"), "--red", "sitting-duck", "--max-cycles", "30",
+                 "--out", str(tmp_path / "new" / "w.gif")]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert "no winner: cut off after 30 steps" in out and (tmp_path / "new" / "w.gif").exists()
+    assert main(["watch", "--blue", "ae-madm", "--red", str(tmp_path / "ae.npz"), "--out", "x.gif"]) == 2
+    assert "--blue needs --action-type paper but --red needs full" in capsys.readouterr().err

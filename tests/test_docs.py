@@ -59,3 +59,17 @@ def test_results_sections_are_the_reproductions_own_reports():
                 f"run python docs/make_results.py ({name})"
             )
             assert "Smoke run" not in body, f"docs/results/{name} holds a --quick run"
+
+
+def test_env_pages_carry_no_raw_rest_markup():
+    for path in (DOCS / "envs").glob("*.md"):
+        text = path.read_text().replace("```", "")
+        assert "``" not in text and ":mod:`" not in text and ":class:`" not in text, path.name
+
+
+def test_the_agent_page_lists_every_agent_with_its_parameters():
+    spec = importlib.util.spec_from_file_location("make_agent_page", DOCS / "make_agent_page.py")
+    maker = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(maker)
+    assert (DOCS / "agents.md").read_text() == maker.page(), "run python docs/make_agent_page.py"
+    assert "`h_c=0.02`" in maker.page() and "| `tracker` | scripted bot |" in maker.page()

@@ -152,3 +152,13 @@ def test_byte_flipped_checkpoints_only_ever_raise_checkpoint_error(tmp_path):
         except CheckpointError as exc:
             assert f"f{trial}.npz" in str(exc)
         flipped.unlink()
+
+
+def test_a_save_cleans_up_what_a_killed_save_left_and_a_failed_one_leaves_nothing(tmp_path):
+    path = tmp_path / "ck.npz"
+    (tmp_path / ".ck.npz.abc123.tmp").write_bytes(b"half a file")  # a save killed midway
+    save_checkpoint(path, {"q": np.zeros((2, 2))}, {"kind": "test"})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ck.npz"]
+    with pytest.raises(TypeError):
+        save_checkpoint(path, {"q": np.zeros((2, 2))}, {"kind": object()})  # metadata that is not JSON
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ck.npz"]

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from aemadm_arena.agents.base import Agent, restore_agent
+from aemadm_arena.agents.base import Agent, TabularBase, restore_agent
 from aemadm_arena.agents.pretrain import pretrain_subtasks
 from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
@@ -40,6 +40,7 @@ __all__ = [
     "MADMAgent",
     "ScriptedBot",
     "TabularAgent",
+    "describe",
     "load",
     "make",
     "names",
@@ -92,6 +93,19 @@ def make(
     agent = _REGISTRY[name](name, observation_space, action_space, seed=seed, **params)
     agent.env_id = env_id  # type: ignore[attr-defined]
     return agent
+
+
+def describe(name: str) -> dict[str, Any]:
+    """What ``name`` is (``learner`` or ``scripted bot``) and its parameters with their defaults.
+
+    Learned from an agent built for the tank arena's paper spaces (``Discrete(320)`` states, 4 actions).
+    """
+    if name not in _REGISTRY:
+        raise _unknown(name)
+    probe = make(name, spaces.Discrete(320), spaces.Discrete(4), seed=0)
+    if isinstance(probe, TabularBase):
+        return {"kind": "learner", "class": type(probe).__name__, "params": probe._params()}
+    return {"kind": "scripted bot", "class": type(probe).__name__, "params": {}}
 
 
 def load(path: str | os.PathLike[str]) -> Agent:

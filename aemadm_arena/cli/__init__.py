@@ -1,4 +1,6 @@
-"""The ``aemadm-arena`` command (also ``python -m aemadm_arena``): one module per subcommand.
+"""aemadm-arena: tank-arena tournaments, training and the reproductions of Hu & Xu (IEEE Access 2020).
+
+The command is also ``python -m aemadm_arena``; one module per subcommand.
 
 Every bad argument is answered with the usage line and one line naming the flag and what is allowed,
 exit status 2, no traceback; Ctrl-C with a line saying what was kept, exit status 130.
@@ -33,7 +35,7 @@ KEPT = {
 
 
 def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
-    parser = argparse.ArgumentParser(prog="aemadm-arena", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="aemadm-arena", description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--version", action="version", version=f"aemadm-arena {aemadm_arena.__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for module in COMMANDS.values():

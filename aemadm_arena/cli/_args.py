@@ -61,8 +61,18 @@ def add_arena_arguments(
 ) -> None:
     parser.add_argument("--team-sizes", type=team_sizes, default=(1, 1), help="blue,red, each 1-8 (default: 1,1)")
     parser.add_argument("--formation", type=formation, default="line", help=f"{', '.join(FORMATIONS)} (default: line)")
-    parser.add_argument("--obs-type", default=obs_type, choices=["paper", "vector"])
-    parser.add_argument("--action-type", default=action_type, choices=["paper", "full"])
+    parser.add_argument(
+        "--obs-type",
+        default=obs_type,
+        choices=["paper", "vector"],
+        help=f"paper: Discrete(320) heading/bearing/distance bins; vector: floats for deep RL (default: {obs_type})",
+    )
+    parser.add_argument(
+        "--action-type",
+        default=action_type,
+        choices=["paper", "full"],
+        help=f"paper: 4 moves, scripted gunner; full: body x gun x fire power, masked (default: {action_type})",
+    )
     parser.add_argument(
         "--max-cycles", type=positive_int, default=2000, help="env steps per round at most (default: 2000)"
     )
@@ -86,4 +96,5 @@ def output_file(path: str, flag: str, suffixes: tuple[str, ...]) -> Path:
 
     if not os.access(parent, os.W_OK):
         raise UsageError(f"{flag} {path!r}: no permission to write in {str(parent)!r}")
+    out.parent.mkdir(parents=True, exist_ok=True)  # now, not after the work
     return out

@@ -10,7 +10,12 @@ from aemadm_arena.tournament import DEFAULT_DB, leaderboard, plot, read_store, r
 def add_parser(sub: argparse._SubParsersAction) -> None:
     lb = sub.add_parser("leaderboard", help="the leaderboard of a tournament store")
     lb.add_argument("--db", default=str(DEFAULT_DB), help=f"the SQLite store (default: {DEFAULT_DB})")
-    lb.add_argument("--format", default="table", choices=["table", "json", "csv"])
+    lb.add_argument(
+        "--format",
+        default="table",
+        choices=["table", "json", "csv"],
+        help="table (rich), json (sorted, stable) or csv (default: table)",
+    )
     lb.add_argument("--plot", default=None, metavar="DIR", help="also write score-ratio and fluctuation plots here")
 
 

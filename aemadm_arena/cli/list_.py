@@ -21,9 +21,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"  {env_id}  (gymnasium: {gym.spec(env_id).entry_point})")
     for env_id in PETTINGZOO_IDS:
         print(f"  {env_id}  (pettingzoo: parallel and aec)")
-    print("agents:")
+    print("agents (name: kind, parameters with their defaults; set them as name:key=value):")
     for name in agents.names():
-        print(f"  {name}")
+        info = agents.describe(name)
+        params = ", ".join(f"{k}={v!r}" for k, v in info["params"].items()) or "no parameters"
+        print(f"  {name}: {info['kind']}; {params}")
     print("experiments:")
     for name in EXPERIMENTS:
         print(f"  {name}")

@@ -28,7 +28,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     t.add_argument("--seed", type=non_negative_int, default=0, help="the tournament seed (default: 0)")
     t.add_argument("--db", default=str(DEFAULT_DB), help=f"the SQLite store (default: {DEFAULT_DB})")
     t.add_argument("--workers", type=positive_int, default=1, help="worker processes or Ray tasks at once (default: 1)")
-    t.add_argument("--backend", default="local", choices=["local", "ray"])
+    t.add_argument(
+        "--backend", default="local", choices=["local", "ray"], help="local processes, or Ray (the [ray] extra)"
+    )
     t.add_argument("--address", default=None, help="a Ray cluster address (default: $RAY_ADDRESS, else a local Ray)")
 
 

@@ -16,7 +16,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     t.add_argument("--opponent", default="tracker", help="entrant spec for every red robot (default: tracker)")
     add_arena_arguments(t)
     t.add_argument("--rounds", type=positive_int, default=500, help="rounds of training (default: 500)")
-    t.add_argument("--seed", type=non_negative_int, default=0)
+    t.add_argument("--seed", type=non_negative_int, default=0, help="seed of the training (default: 0)")
     t.add_argument("--subtasks", action="store_true", help="madm/ae-madm: pre-train sub-task tables first (Alg. 1)")
     t.add_argument("--workers", type=positive_int, default=1, help="processes for the sub-task pre-training")
     t.add_argument("--out", required=True, help="the checkpoint to write (.npz)")

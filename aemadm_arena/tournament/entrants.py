@@ -40,7 +40,7 @@ import tomllib
 import aemadm_arena.agents as agents
 from aemadm_arena.qtable import CheckpointError, load_checkpoint
 
-__all__ = ["ARENA_ENV_IDS", "Entrant", "EntrantError", "from_toml", "parse_entrants", "parse_spec"]
+__all__ = ["ARENA_ENV_IDS", "Entrant", "EntrantError", "checkpoint_spaces", "from_toml", "parse_entrants", "parse_spec"]
 
 ARENA_ENV_IDS = ("aemadm_arena/tank_arena-v0", "aemadm_arena/TankDuel-v0")
 
@@ -103,6 +103,17 @@ class Entrant:
         agent.rng = np.random.default_rng(seed)  # type: ignore[attr-defined]
         agent.seed = seed  # type: ignore[attr-defined]
         return agent
+
+
+def checkpoint_spaces(entrant: Entrant) -> tuple[Any, Any]:
+    """The observation and action spaces a checkpoint entrant was made for."""
+    from aemadm_arena.agents.base import space_from_json
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "entrant.npz"
+        path.write_bytes(entrant.checkpoint_bytes)
+        _, meta = load_checkpoint(path, kind="agent")
+    return space_from_json(meta["observation_space"]), space_from_json(meta["action_space"])
 
 
 def _value(text: str) -> Any:

@@ -1,0 +1,36 @@
+"""Write docs/agents.md: every registered agent, its kind and its parameters with their defaults.
+
+python docs/make_agent_page.py
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import aemadm_arena.agents as agents
+
+PATH = Path(__file__).parent / "agents.md"
+
+
+def page() -> str:
+    lines = [
+        "<!-- made by docs/make_agent_page.py from the agent registry; edit the agents instead -->",
+        "# Agents",
+        "",
+        "Every name of the registry (`aemadm_arena.agents.make(name, ...)`, the CLI's entrant specs), what it is,",
+        "and its parameters with their defaults. Set a parameter as `name:key=value` in an entrant spec, or as a",
+        "keyword of `make`. Strategy parameters (epsilon, temperatures, `h_c`, ...) are documented in",
+        "`aemadm_arena.exploration`, the MADM ones in `aemadm_arena.agents.MADMAgent`.",
+        "",
+        "| name | kind | class | parameters (defaults) |",
+        "|---|---|---|---|",
+    ]
+    for name in agents.names():
+        info = agents.describe(name)
+        params = ", ".join(f"`{k}={v!r}`" for k, v in info["params"].items()) or "-"
+        lines.append(f"| `{name}` | {info['kind']} | `{info['class']}` | {params} |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    PATH.write_text(page())
