@@ -57,21 +57,24 @@ def formation(text: str) -> str:
 
 
 def add_arena_arguments(
-    parser: argparse.ArgumentParser, *, obs_type: str = "paper", action_type: str = "paper"
+    parser: argparse.ArgumentParser, *, obs_type: str | None = "paper", action_type: str | None = "paper"
 ) -> None:
+    """The arena flags; a default of None means "what the entrants need" (watch)."""
     parser.add_argument("--team-sizes", type=team_sizes, default=(1, 1), help="blue,red, each 1-8 (default: 1,1)")
     parser.add_argument("--formation", type=formation, default="line", help=f"{', '.join(FORMATIONS)} (default: line)")
     parser.add_argument(
         "--obs-type",
         default=obs_type,
         choices=["paper", "vector"],
-        help=f"paper: Discrete(320) heading/bearing/distance bins; vector: floats for deep RL (default: {obs_type})",
+        help="paper: Discrete(320) heading/bearing/distance bins; vector: floats for deep RL "
+        f"(default: {obs_type or 'what the agents need, else vector'})",
     )
     parser.add_argument(
         "--action-type",
         default=action_type,
         choices=["paper", "full"],
-        help=f"paper: 4 moves, scripted gunner; full: body x gun x fire power, masked (default: {action_type})",
+        help="paper: 4 moves, scripted gunner; full: body x gun x fire power, masked "
+        f"(default: {action_type or 'what the agents need, else full'})",
     )
     parser.add_argument(
         "--max-cycles", type=positive_int, default=2000, help="env steps per round at most (default: 2000)"
