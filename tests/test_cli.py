@@ -176,3 +176,16 @@ def test_watch_follows_the_agents_and_says_who_won(tmp_path, capsys, monkeypatch
     assert "no winner: cut off after 30 steps" in out and (tmp_path / "new" / "w.gif").exists()
     assert main(["watch", "--blue", "ae-madm", "--red", str(tmp_path / "ae.npz"), "--out", "x.gif"]) == 2
     assert "--blue needs --action-type paper but --red needs full" in capsys.readouterr().err
+
+
+def test_the_seeds_help_gives_each_experiments_own_default():
+    from aemadm_arena.cli import _parser
+    from aemadm_arena.experiments import confrontation, migration, transfer, wmr
+
+    help_text = " ".join(_parser()[1]["reproduce"].format_help().split())
+    for name, config in (("migration", migration.MigrationConfig), ("wmr", wmr.WMRConfig),
+                         ("confrontation", confrontation.ConfrontationConfig), ("transfer", transfer.TransferConfig)):  # fmt: skip
+        assert f"{name} {config().seeds}" in help_text
+    quick = ", ".join(str(c.smoke().seeds) for c in (migration.MigrationConfig, wmr.WMRConfig,
+                                                      confrontation.ConfrontationConfig, transfer.TransferConfig))  # fmt: skip
+    assert f"(--quick: {quick})" in help_text

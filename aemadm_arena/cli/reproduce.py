@@ -13,7 +13,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     rep = sub.add_parser("reproduce", help="reproduce a figure of the paper")
     rep.add_argument("experiment", choices=[*EXPERIMENTS, "all"], help="the figure(s) to reproduce, or all of them")
     rep.add_argument("--quick", action="store_true", help="a smoke run: few seeds, short budgets")
-    rep.add_argument("--seeds", type=positive_int, default=None, help="seeds per method (default: the experiment's)")
+    rep.add_argument(
+        "--seeds",
+        type=positive_int,
+        default=None,
+        help="seeds (trainings) per method; default: migration 30, wmr 20, confrontation 10, transfer 10 "
+        "(--quick: 5, 3, 3, 3)",
+    )
     rep.add_argument("--out", default="results", help="folder for JSON, markdown and PNGs (default: results)")
     rep.add_argument("--workers", type=positive_int, default=None, help="worker processes (default: all cores)")
 
