@@ -183,9 +183,12 @@ def test_the_seeds_help_gives_each_experiments_own_default():
     from aemadm_arena.experiments import confrontation, migration, transfer, wmr
 
     help_text = " ".join(_parser()[1]["reproduce"].format_help().split())
-    for name, config in (("migration", migration.MigrationConfig), ("wmr", wmr.WMRConfig),
-                         ("confrontation", confrontation.ConfrontationConfig), ("transfer", transfer.TransferConfig)):  # fmt: skip
+    configs = {
+        "migration": migration.MigrationConfig,
+        "wmr": wmr.WMRConfig,
+        "confrontation": confrontation.ConfrontationConfig,
+        "transfer": transfer.TransferConfig,
+    }
+    for name, config in configs.items():
         assert f"{name} {config().seeds}" in help_text
-    quick = ", ".join(str(c.smoke().seeds) for c in (migration.MigrationConfig, wmr.WMRConfig,
-                                                      confrontation.ConfrontationConfig, transfer.TransferConfig))  # fmt: skip
-    assert f"(--quick: {quick})" in help_text
+    assert f"(--quick: {', '.join(str(c.smoke().seeds) for c in configs.values())})" in help_text
