@@ -71,7 +71,7 @@ BAD = [
     (["watch", "--seed", "-1"], "expected an integer >= 0"),
     (["reproduce", "wmr", "--workers", "0"], "expected a positive integer"),
     (["tournament"], "--entrants or --entrants-file is required"),
-    (["tournament", "--entrants", "ae-madm,aee"], "unknown agent 'aee'"),
+    (["tournament", "--entrants", "ae-madm,aee"], "--entrants: entrant 'aee': unknown agent"),
     (["tournament", "--entrants", "ae,ae"], "used twice"),
     (["tournament", "--entrants", "ae,madm", "--team-sizes", "1,9"], "each team size must be 1 to 8"),
     (["tournament", "--entrants", "ae,madm", "--formation", "blob"], "expected one of line, column"),

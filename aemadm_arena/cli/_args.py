@@ -101,3 +101,13 @@ def output_file(path: str, flag: str, suffixes: tuple[str, ...]) -> Path:
         raise UsageError(f"{flag} {path!r}: no permission to write in {str(parent)!r}")
     out.parent.mkdir(parents=True, exist_ok=True)  # now, not after the work
     return out
+
+
+def entrants_for(flag: str, parse: Any, *args: Any) -> Any:
+    """``parse(*args)``, with an entrant error prefixed by the flag it came from."""
+    from aemadm_arena.tournament.entrants import EntrantError
+
+    try:
+        return parse(*args)
+    except EntrantError as exc:
+        raise UsageError(f"{flag}: {exc}") from None

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from aemadm_arena.cli._args import UsageError, add_arena_arguments, non_negative_int, positive_int
+from aemadm_arena.cli._args import UsageError, add_arena_arguments, entrants_for, non_negative_int, positive_int
 from aemadm_arena.tournament import (
     DEFAULT_DB,
     ArenaConfig,
@@ -37,8 +37,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def config_from(args: argparse.Namespace) -> TournamentConfig:
     if not args.entrants and not args.entrants_file:
         raise UsageError("--entrants or --entrants-file is required")
-    entrants = parse_entrants(args.entrants, args.entrants_file)
-    opponents = parse_entrants(args.opponents) if args.opponents else []
+    flag = "--entrants" if args.entrants else "--entrants-file"
+    entrants = entrants_for(flag, parse_entrants, args.entrants, args.entrants_file)
+    opponents = entrants_for("--opponents", parse_entrants, args.opponents) if args.opponents else []
     arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles)
     return TournamentConfig(tuple(entrants), tuple(opponents), arena, args.rounds, args.seeds, args.seed)
 

@@ -6,7 +6,14 @@ import argparse
 
 from tqdm import tqdm
 
-from aemadm_arena.cli._args import UsageError, add_arena_arguments, non_negative_int, output_file, positive_int
+from aemadm_arena.cli._args import (
+    UsageError,
+    add_arena_arguments,
+    entrants_for,
+    non_negative_int,
+    output_file,
+    positive_int,
+)
 from aemadm_arena.tournament import ArenaConfig, parse_spec, train_agent
 
 
@@ -26,7 +33,8 @@ def run(args: argparse.Namespace) -> int:
     out = output_file(args.out, "--out", (".npz",))
     if args.team_sizes[0] != 1:
         raise UsageError(f"--team-sizes must be 1,k for train (one learner on blue); got {args.team_sizes}")
-    entrant, opponent = parse_spec(args.agent), parse_spec(args.opponent)
+    entrant = entrants_for("AGENT", parse_spec, args.agent)
+    opponent = entrants_for("--opponent", parse_spec, args.opponent)
     if not entrant.learn:
         raise UsageError(f"{args.agent!r} is frozen (learn=false): nothing to train")
     arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles)

@@ -6,7 +6,14 @@ import argparse
 
 import aemadm_arena.agents as agents
 from aemadm_arena.arena_spec import N_FULL_ACTIONS
-from aemadm_arena.cli._args import UsageError, add_arena_arguments, non_negative_int, output_file, positive_int
+from aemadm_arena.cli._args import (
+    UsageError,
+    add_arena_arguments,
+    entrants_for,
+    non_negative_int,
+    output_file,
+    positive_int,
+)
 from aemadm_arena.tournament.entrants import Entrant, checkpoint_spaces, parse_spec
 
 
@@ -27,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.out is not None:
         output_file(args.out, "--out", (".gif",))
-    blue, red = parse_spec(args.blue), parse_spec(args.red)
+    blue, red = entrants_for("--blue", parse_spec, args.blue), entrants_for("--red", parse_spec, args.red)
     args.obs_type, args.action_type = _arena_types(args, blue, red)
     env = tank_arena_v0.parallel_env(
         team_sizes=args.team_sizes,
