@@ -79,10 +79,42 @@ def wmr(w: dict) -> str:
     )
 
 
+def tournament(t: dict) -> str:
+    lines = [
+        f"{t['tournament']['matches']} matches of {t['tournament']['rounds_per_match']} rounds (the demo's design, "
+        "all learning), each backend into a fresh store:",
+        "",
+        "| backend | wall time | rounds/s | matches/min |",
+        "|---|---|---|---|",
+    ]
+    for key in ("local_1", "local_2", "ray_2"):
+        x = t[key]
+        if "error" in x:
+            lines.append(f"| {key} | {x['error']} | - | - |")
+        else:
+            lines.append(f"| {key} | {x['wall_s']:.1f} s | {x['rounds_per_s']:.1f} | {x['matches_per_min']:.1f} |")
+    same = "the same" if t["leaderboards_equal"] else "NOT the same"
+    lines += [
+        "",
+        f"- The leaderboard JSON is {same} for every backend. Ray's wall time includes starting a local Ray.",
+        f"- `make demo`'s tournament: {t['demo_tournament_s']:.0f} s (goal < 120 s: "
+        f"{'met' if t['demo_tournament_s'] < 120 else 'NOT met'}).",
+        f"- `reproduce confrontation --quick`: {t['confrontation_quick_s']:.0f} s, `reproduce transfer --quick`: "
+        f"{t['transfer_quick_s']:.0f} s (goal < 300 s each: "
+        f"{'met' if max(t['confrontation_quick_s'], t['transfer_quick_s']) < 300 else 'NOT met'}).",
+    ]
+    return "\n".join(lines)
+
+
 def main() -> None:
     path = DOCS / "RESULTS.md"
     text = path.read_text()
-    for name, make in (("core-benchmark", core), ("tank-benchmark", tank), ("wmr-benchmark", wmr)):
+    for name, make in (
+        ("core-benchmark", core),
+        ("tank-benchmark", tank),
+        ("wmr-benchmark", wmr),
+        ("tournament-benchmark", tournament),
+    ):
         data = json.loads(
             (DOCS / "benchmarks" / f"{name.split('-')[0].replace('tank', 'tank_arena')}.json").read_text()
         )
