@@ -97,8 +97,11 @@ def restored(state: Any, key: str, like: NDArray[Any], owner: str) -> NDArray[An
     return value.astype(like.dtype, copy=True)
 
 
-def action_mask(mask: ArrayLike | None, n_actions: int, name: str = "action_mask") -> NDArray[np.bool_] | None:
-    """A boolean mask of length ``n_actions`` with at least one allowed action, or None."""
+def action_mask(
+    mask: ArrayLike | None, n_actions: int, name: str = "action_mask", *, allow_empty: bool = False
+) -> NDArray[np.bool_] | None:
+    """A boolean mask of length ``n_actions`` with at least one allowed action (unless ``allow_empty``: the
+    next state of a transition may allow none), or None."""
     if mask is None:
         return None
     array = np.asarray(mask)
@@ -110,7 +113,7 @@ def action_mask(mask: ArrayLike | None, n_actions: int, name: str = "action_mask
         if np.any((array != 0) & (array != 1)):
             raise ValueError(f"{name} entries must be 0 or 1")
         array = array.astype(bool)
-    if not array.any():
+    if not allow_empty and not array.any():
         raise ValueError(f"{name} allows no action: at least one entry must be True")
     return array
 

@@ -144,8 +144,10 @@ def load_checkpoint(
 def _check_declared_sizes(path: Path, archive: zipfile.ZipFile, metadata: dict[str, Any], names: list[str]) -> None:
     """Every member's uncompressed size must fit its declared shape and dtype, before it is decompressed."""
     shapes = metadata.get("shapes")
-    if not isinstance(shapes, dict) or sorted(shapes) != sorted(names):
-        raise CheckpointError(f"{path}: arrays {sorted(names)} do not match the metadata's shapes table")
+    if not isinstance(shapes, dict):
+        raise CheckpointError(f"{path}: metadata lacks the 'shapes' table")
+    if sorted(shapes) != sorted(names):
+        raise CheckpointError(f"{path}: arrays {sorted(names)} do not match the metadata's {sorted(shapes)}")
     for name in names:
         spec = shapes[name]
         try:
@@ -180,11 +182,7 @@ def _decode_metadata(path: Path, raw: NDArray[Any]) -> dict[str, Any]:
 
 
 def _check_shapes(path: Path, arrays: dict[str, NDArray[Any]], metadata: dict[str, Any]) -> None:
-    shapes = metadata.get("shapes")
-    if not isinstance(shapes, dict):
-        raise CheckpointError(f"{path}: metadata lacks the 'shapes' table")
-    if sorted(shapes) != sorted(arrays):
-        raise CheckpointError(f"{path}: arrays {sorted(arrays)} do not match the metadata's {sorted(shapes)}")
+    shapes = metadata["shapes"]  # its names were matched with the archive's by _check_declared_sizes
     for name, spec in shapes.items():
         a = arrays[name]
         if list(a.shape) != spec.get("shape") or a.dtype.str != spec.get("dtype"):

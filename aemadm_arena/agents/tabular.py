@@ -72,14 +72,7 @@ class _TDLearner(TabularBase):
         mask = self._mask_of(next_observation, None)
         if mask is None and info is not None:
             mask = info.get("action_mask")
-        if mask is None:
-            return None
-        array = np.asarray(mask)
-        if array.shape != (self.n_actions,):
-            raise ValueError(f"the next action_mask must have shape ({self.n_actions},); got {array.shape}")
-        if not (array.dtype == bool or np.issubdtype(array.dtype, np.integer)):
-            raise TypeError(f"the next action_mask must be bool or int8 (0/1); got dtype {array.dtype}")
-        return array.astype(bool)
+        return check_mask(mask, self.n_actions, "the next action_mask", allow_empty=True)
 
     def _td_update(
         self,
@@ -93,11 +86,11 @@ class _TDLearner(TabularBase):
     ) -> float:
         """Apply one TD update to table ``q`` in place; returns the TD error.
 
-        The bootstrap only looks at actions allowed in ``s_next``: Q-learning maxes over them (0 where none is
-        allowed, as for a terminal state); SARSA draws its next action under the next mask, and ``act`` then
-        returns exactly that action.
+        The bootstrap only looks at actions allowed in ``s_next``: Q-learning maxes over them; SARSA draws its
+        next action under the next mask, and ``act`` then returns exactly that action. (A next state that
+        allows no action arrives here as ``terminated``: see :meth:`learn`.)
         """
-        if terminated or (next_mask is not None and not next_mask.any()):
+        if terminated:
             target = reward
         elif self.rule == "sarsa":
             if self._pending is None:
@@ -133,6 +126,8 @@ class _TDLearner(TabularBase):
         s_next = self._state(next_observation, "next_observation")
         reward, terminated = self._transition(reward, terminated)
         next_mask = self._next_mask(next_observation, info)
+        if next_mask is not None and not next_mask.any():
+            terminated = True  # nothing can be done next: bootstrap 0, as for a terminal state
         self._pending = None
         source_reward = self._source_reward(reward, info, (s, a, s_next, terminated), next_mask)
         td_error = self._td_update(self.q, s, a, source_reward, s_next, terminated, next_mask)
@@ -316,7 +311,7 @@ class MADMAgent(_TDLearner):
         """Algorithm 1's Q-learning step for every sub-task table, maxing over the next state's allowed actions."""
         s, a, s_next, terminated = transition
         q = self.subtask_q
-        if terminated or (next_mask is not None and not next_mask.any()):
+        if terminated:
             bootstrap: Any = 0.0
         else:
             nxt = q[:, s_next, :] if next_mask is None else q[:, s_next, next_mask]

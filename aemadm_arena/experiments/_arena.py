@@ -22,10 +22,11 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.tournament.entrants import Entrant
-from aemadm_arena.tournament.match import ArenaConfig, build_policies, play_rounds
+from aemadm_arena.tournament.match import ArenaConfig, seed_ints
+from aemadm_arena.tournament.match import fight as play
 from aemadm_arena.tournament.train import pretrain_until_converged, train_agent
 
-__all__ = ["LEARNERS", "TABLE2", "Learner", "fight", "pretrain", "ratios", "session_ratios", "trained_robot"]
+__all__ = ["LEARNERS", "TABLE2", "Learner", "fight", "prepare", "pretrain", "ratios", "session_ratios", "trained_robot"]
 
 TABLE2: dict[str, Any] = {"alpha": 0.1, "gamma": 0.9}
 H_C = 0.025
@@ -70,13 +71,20 @@ def trained_robot(label: str, name: str, params: dict[str, Any], *, rounds: int,
 
 def fight(blue: Entrant, red: Entrant, arena: ArenaConfig, *, rounds: int, seed: int) -> tuple[list[dict], Any]:
     """``blue`` (learning unless frozen) against ``red`` for ``rounds`` rounds: the round rows and blue_0's agent."""
-    env = arena.make()
-    state = np.random.SeedSequence(seed).generate_state(1 + len(env.possible_agents), np.uint64)
-    env_seed, *robot_seeds = (int(x >> np.uint64(1)) for x in state)
-    policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds)
-    rows = play_rounds(env, policies, learning, entrant_of, rounds=rounds, env_seed=env_seed)
-    env.close()
+    env_seed, *robot_seeds = seed_ints(np.random.SeedSequence(seed), 1 + sum(arena.team_sizes))
+    rows, policies = play(blue, red, arena, rounds=rounds, env_seed=env_seed, robot_seeds=robot_seeds)
     return rows, policies["blue_0"]
+
+
+def prepare(
+    kind: int, robots: list[tuple[str, str, dict[str, Any]]], *, seed: int, pretrain_blocks: int, train_rounds: int
+) -> Any:
+    """A reproduction's first stage for one seed: kind 0 pre-trains the sub-task tables, kind k >= 1 trains
+    ``robots[k - 1]`` (label, registry name, parameters) and freezes it."""
+    if kind == 0:
+        return pretrain(seed, max_blocks=pretrain_blocks)
+    label, name, params = robots[kind - 1]
+    return trained_robot(label, name, params, rounds=train_rounds, seed=seed)
 
 
 def ratios(rows: list[dict], *, session: int = 10) -> dict[str, np.ndarray]:

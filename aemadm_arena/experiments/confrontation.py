@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from aemadm_arena.experiments._arena import LEARNERS, fight, learner_entrant, pretrain, ratios, trained_robot
+from aemadm_arena.experiments._arena import LEARNERS, fight, learner_entrant, prepare, ratios
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 from aemadm_arena.tournament.match import ArenaConfig
@@ -72,12 +72,9 @@ class ConfrontationConfig:
 
 def _stage1(job: tuple[int, int], config: ConfrontationConfig) -> Any:
     kind, seed_index = job
+    robots = [(label, name, params) for label, (name, params) in ROBOTS.items()]
     seed = job_seed(config.base_seed, (1, kind, seed_index))
-    if kind == 0:
-        return pretrain(seed, max_blocks=config.pretrain_blocks)
-    label = STAGE1[kind]
-    name, params = ROBOTS[label]
-    return trained_robot(label, name, params, rounds=config.train_rounds, seed=seed)
+    return prepare(kind, robots, seed=seed, pretrain_blocks=config.pretrain_blocks, train_rounds=config.train_rounds)
 
 
 def _stage2(job: tuple[int, int], config: ConfrontationConfig, prepared: dict[int, dict[str, Any]]) -> dict:

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 import aemadm_arena.agents as agents
-from aemadm_arena.experiments._arena import fight, learner_entrant, pretrain, ratios, trained_robot
+from aemadm_arena.experiments._arena import fight, learner_entrant, prepare, ratios
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 from aemadm_arena.tournament.entrants import Entrant
@@ -69,10 +69,7 @@ class TransferConfig:
 def _prepare(job: tuple[int, int], config: TransferConfig) -> Any:
     kind, seed_index = job
     seed = job_seed(config.base_seed, (1, kind, seed_index))
-    if kind == 0:
-        return pretrain(seed, max_blocks=config.pretrain_blocks)
-    label, name, params = ROBOT
-    return trained_robot(label, name, params, rounds=config.train_rounds, seed=seed)
+    return prepare(kind, [ROBOT], seed=seed, pretrain_blocks=config.pretrain_blocks, train_rounds=config.train_rounds)
 
 
 def _measure(rows: list[dict], rounds: int) -> dict[str, Any]:

@@ -20,7 +20,16 @@ import numpy as np
 from aemadm_arena.envs import tank_arena_v0
 from aemadm_arena.tournament.entrants import Entrant
 
-__all__ = ["SCORE_FIELDS", "ArenaConfig", "MatchSpec", "build_policies", "play_match", "play_rounds"]
+__all__ = [
+    "SCORE_FIELDS",
+    "ArenaConfig",
+    "MatchSpec",
+    "build_policies",
+    "fight",
+    "play_match",
+    "play_rounds",
+    "seed_ints",
+]
 
 SCORE_FIELDS = ("survival", "last_survivor", "bullet_damage", "bullet_kill", "ram_damage", "ram_kill")
 
@@ -64,10 +73,9 @@ class MatchSpec:
         return "-".join(f"{k:03d}" for k in self.key)
 
 
-def _seeds(spec: MatchSpec, n_robots: int) -> tuple[int, list[int]]:
-    state = np.random.SeedSequence(spec.tournament_seed, spawn_key=spec.key).generate_state(1 + n_robots, np.uint64)
-    seeds = [int(x >> np.uint64(1)) for x in state]
-    return seeds[0], seeds[1:]
+def seed_ints(seeds: np.random.SeedSequence, n: int) -> list[int]:
+    """``n`` non-negative 63-bit ints drawn from ``seeds``: the arena's seed and one per robot."""
+    return [int(x >> np.uint64(1)) for x in seeds.generate_state(n, np.uint64)]
 
 
 def build_policies(
@@ -111,14 +119,30 @@ def play_rounds(
     return rows
 
 
+def fight(
+    blue: Entrant,
+    red: Entrant,
+    arena: ArenaConfig,
+    *,
+    rounds: int,
+    env_seed: int,
+    robot_seeds: list[int],
+    on_round: Any = None,
+) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent."""
+    env = arena.make()
+    policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds)
+    rows = play_rounds(env, policies, learning, entrant_of, rounds=rounds, env_seed=env_seed, on_round=on_round)
+    env.close()
+    return rows, policies
+
+
 def play_match(spec: MatchSpec) -> dict[str, Any]:
     """Play the match; returns ``{"key", "rows", "wall_s"}`` with one row per round and robot."""
     start = time.perf_counter()
-    env = spec.arena.make()
-    env_seed, robot_seeds = _seeds(spec, len(env.possible_agents))
-    policies, learning, entrant_of = build_policies(env, spec.blue, spec.red, robot_seeds)
-    rows = play_rounds(env, policies, learning, entrant_of, rounds=spec.rounds, env_seed=env_seed)
-    env.close()
+    seeds = np.random.SeedSequence(spec.tournament_seed, spawn_key=spec.key)
+    env_seed, *robot_seeds = seed_ints(seeds, 1 + sum(spec.arena.team_sizes))
+    rows, _ = fight(spec.blue, spec.red, spec.arena, rounds=spec.rounds, env_seed=env_seed, robot_seeds=robot_seeds)
     return {"key": spec.key_text, "rows": rows, "wall_s": time.perf_counter() - start}
 
 

@@ -26,7 +26,7 @@ import aemadm_arena.agents as agents
 from aemadm_arena._validate import integer
 from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.tournament.entrants import Entrant, EntrantError
-from aemadm_arena.tournament.match import ArenaConfig, build_policies, play_rounds
+from aemadm_arena.tournament.match import ArenaConfig, fight, seed_ints
 
 __all__ = ["SUBTASKS", "Pretrained", "pretrain_until_converged", "train_agent"]
 
@@ -135,15 +135,13 @@ def train_agent(
         )
     if subtasks and entrant.checkpoint is not None:
         raise EntrantError("--subtasks builds a new agent; it cannot start from a checkpoint")
-    env = arena.make()
-    state = np.random.SeedSequence(seed).generate_state(2 + len(env.possible_agents), np.uint64)
-    env_seed, pretrain_seed, *robot_seeds = (int(x >> np.uint64(1)) for x in state)
+    env_seed, pretrain_seed, *robot_seeds = seed_ints(np.random.SeedSequence(seed), 2 + sum(arena.team_sizes))
     pretrained = None
     if subtasks:
         pretrained = pretrain_until_converged(arena, opponent, seed=pretrain_seed, workers=workers)
         params = dict(entrant.params) | {"subtask_tables": pretrained.tables}
         entrant = Entrant(entrant.label, entrant.agent, tuple(sorted(params.items(), key=lambda kv: kv[0])))
-    policies, learning, entrant_of = build_policies(env, entrant, opponent, [int(s) for s in robot_seeds])
-    play_rounds(env, policies, learning, entrant_of, rounds=rounds, env_seed=env_seed, on_round=progress)
-    env.close()
+    _, policies = fight(
+        entrant, opponent, arena, rounds=rounds, env_seed=env_seed, robot_seeds=robot_seeds, on_round=progress
+    )
     return policies["blue_0"], pretrained

@@ -60,14 +60,10 @@ def test_a_rerun_of_a_finished_tournament_plays_nothing(tmp_path):
 
 
 def test_frozen_entrants_do_not_learn(tmp_path):
-    from aemadm_arena.tournament.match import MatchSpec, _seeds, build_policies, play_rounds
+    from aemadm_arena.tournament.match import fight
 
     frozen, learner = parse_entrants("epsilon-greedy:learn=false,ae")
-    spec = MatchSpec((0, 1, 0), frozen, learner, ArenaConfig(), 1, 0)
-    env = spec.arena.make()
-    env_seed, seeds = _seeds(spec, 2)
-    policies, learning, names = build_policies(env, frozen, learner, seeds)
-    play_rounds(env, policies, learning, names, rounds=2, env_seed=env_seed)
+    _, policies = fight(frozen, learner, ArenaConfig(), rounds=2, env_seed=0, robot_seeds=[1, 2])
     assert not policies["blue_0"].q.any() and policies["red_0"].q.any()
 
 

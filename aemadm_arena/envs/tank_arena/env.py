@@ -107,6 +107,7 @@ class TankArenaEnv(ParallelEnv):
         self._diagonal = math.hypot(rules.arena_width, rules.arena_height)  # 1000 px in Robocode's arena
         self._enemy_slots = max(self.team_sizes)  # every agent's vector has as many enemy slots: one shape for all
         self._vector_size = spec.vector_size(self._enemy_slots)
+        self._energy_high = self._energy_bound()
         self._observation_spaces = {a: self._build_observation_space() for a in self.possible_agents}
         self._action_spaces = {a: self._build_action_space(a) for a in self.possible_agents}
         self.state_space = self._build_state_space()
@@ -156,12 +157,12 @@ class TankArenaEnv(ParallelEnv):
             low = np.full(size, -1.0, dtype=np.float32)
             high = np.ones(size, dtype=np.float32)
             low[spec.OWN_FIELDS.index("energy")] = 0.0
-            high[spec.OWN_FIELDS.index("energy")] = self._energy_bound()
+            high[spec.OWN_FIELDS.index("energy")] = self._energy_high
             for k in range(n_enemies):
                 offset = len(spec.OWN_FIELDS) + k * len(spec.ENEMY_FIELDS)
                 for name in ("distance", "energy", "alive"):
                     low[offset + spec.ENEMY_FIELDS.index(name)] = 0.0
-                high[offset + spec.ENEMY_FIELDS.index("energy")] = self._energy_bound()
+                high[offset + spec.ENEMY_FIELDS.index("energy")] = self._energy_high
             base = spaces.Box(low, high, dtype=np.float32)
         if self.action_type == "paper":
             return base
@@ -179,7 +180,7 @@ class TankArenaEnv(ParallelEnv):
     def _build_state_space(self) -> spaces.Box:
         """Per robot: position, heading, speed, energy, gun heat, gun heading, alive; all bounded."""
         per_robot_low = [-1.0, -1.0, -1.0, -1.0, -1.0, 0.0, 0.0, -1.0, -1.0, 0.0]
-        per_robot_high = [1.0, 1.0, 1.0, 1.0, 1.0, self._energy_bound(), 1.0, 1.0, 1.0, 1.0]
+        per_robot_high = [1.0, 1.0, 1.0, 1.0, 1.0, self._energy_high, 1.0, 1.0, 1.0, 1.0]
         n = len(self.possible_agents)
         return spaces.Box(
             np.array(per_robot_low * n, dtype=np.float32),
