@@ -1,3 +1,4 @@
+import json
 import subprocess
 import sys
 
@@ -40,8 +41,18 @@ def test_watch_records_a_gif(tmp_path, capsys, monkeypatch):
 
 
 def test_watch_refuses_other_video_formats(capsys):
-    assert main(["watch", "--out", "match.mp4"]) == 2
-    assert "--out must name a .gif file" in capsys.readouterr().err
+    assert main(["watch", "--out", "match.avi"]) == 2
+    assert "--out must name a .gif or .mp4 file" in capsys.readouterr().err
+
+
+def test_watch_records_an_mp4(tmp_path, monkeypatch):
+    imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    out = tmp_path / "match.mp4"
+    assert main(["watch", "--max-cycles", "40", "--every", "4", "--out", str(out)]) == 0
+    frames = imageio_ffmpeg.read_frames(str(out))
+    meta = next(frames)
+    assert meta["size"] == (800, 628) and sum(1 for _ in frames) == 11  # the start and every 4th of 40 steps
 
 
 @pytest.mark.parametrize(
@@ -174,13 +185,15 @@ def test_watch_follows_the_agents_and_says_who_won(tmp_path, capsys, monkeypatch
                  "--out", str(tmp_path / "new" / "w.gif")]) == 0  # fmt: skip
     out = capsys.readouterr().out
     assert "no winner: cut off after 30 steps" in out and (tmp_path / "new" / "w.gif").exists()
-    assert main(["watch", "--blue", "ae-madm", "--red", str(tmp_path / "ae.npz"), "--out", "x.gif"]) == 2
-    assert "--blue needs --action-type paper but --red needs full" in capsys.readouterr().err
+    assert main(["watch", "--blue", "ae-madm", "--red", str(tmp_path / "ae.npz"), "--max-cycles", "5",
+                 "--out", str(tmp_path / "mixed.gif")]) == 0  # fmt: skip
+    assert main(["watch", "--blue", str(tmp_path / "ae.npz"), "--action-type", "paper", "--out", "x.gif"]) == 2
+    assert "--blue needs --action-type full; got --action-type paper" in capsys.readouterr().err
 
 
 def test_the_seeds_help_gives_each_experiments_own_default():
     from aemadm_arena.cli import _parser
-    from aemadm_arena.experiments import confrontation, migration, transfer, wmr
+    from aemadm_arena.experiments import baselines, confrontation, migration, transfer, wmr
 
     help_text = " ".join(_parser()[1]["reproduce"].format_help().split())
     configs = {
@@ -188,7 +201,63 @@ def test_the_seeds_help_gives_each_experiments_own_default():
         "wmr": wmr.WMRConfig,
         "confrontation": confrontation.ConfrontationConfig,
         "transfer": transfer.TransferConfig,
+        "baselines": baselines.BaselinesConfig,
     }
     for name, config in configs.items():
         assert f"{name} {config().seeds}" in help_text
     assert f"(--quick: {', '.join(str(c.smoke().seeds) for c in configs.values())})" in help_text
+
+
+def test_train_a_deep_policy_load_it_and_rank_it_in_a_tournament(tmp_path, capsys):
+    pytest.importorskip("stable_baselines3")
+    import aemadm_arena.agents as agents
+
+    out = tmp_path / "ppo.npz"
+    argv = ["train", "ppo:n_steps=512:net_arch=32x32", "--steps", "2048", "--opponent", "epsilon-decreasing",
+            "--env", "aemadm_arena/TankDuel-v0:obs_type=vector:max_cycles=300", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "evaluation at 2048 steps" in printed and str(out) in printed
+    policy = agents.load(out)
+    assert policy.name == "ppo" and policy.net_arch == [32, 32] and policy.hyperparameters["n_steps"] == 512
+    db = tmp_path / "t.sqlite"
+    argv = ["tournament", "--entrants", f"{out},ae-madm,tracker", "--rounds", "2", "--max-cycles", "300",
+            "--db", str(db)]  # fmt: skip
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main(["leaderboard", "--db", str(db), "--format", "json"]) == 0
+    board = json.loads(capsys.readouterr().out)
+    assert {row["label"] for row in board["entrants"]} == {str(out), "ae-madm", "tracker"}
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["train", "dqn", "--env", "Pendulum-v1"], "dqn needs a Discrete action space"),
+        (["train", "maskable-ppo", "--env", "aemadm_arena/Migration-v0"], "needs an env with action_masks"),
+        (["train", "ppo", "--rounds", "5"], "--rounds is for tabular agents"),
+        (["train", "ae", "--steps", "5"], "--steps is for ppo, dqn and maskable-ppo"),
+        (["train", "ppo", "--team-sizes", "2,1"], "--team-sizes must be 1,k"),
+        (["train", "ppo2"], "unknown agent 'ppo2'"),
+    ],
+)
+def test_train_refuses_what_a_deep_agent_cannot_take(tmp_path, capsys, argv, message):
+    pytest.importorskip("stable_baselines3")
+    out = tmp_path / "x.npz"
+    assert main([*argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()[-1]) > 0 and not out.exists()
+
+
+def test_a_policy_for_other_spaces_is_one_line(tmp_path, capsys):
+    pytest.importorskip("stable_baselines3")
+    import aemadm_arena.agents as agents
+    from aemadm_arena.envs import tank_arena_v0
+
+    env = tank_arena_v0.parallel_env(obs_type="vector")  # 1 v 1: one enemy slot
+    agents.make("ppo", env.observation_space("blue_0"), env.action_space("blue_0"), seed=0).save(tmp_path / "p.npz")
+    argv = ["tournament", "--entrants", f"{tmp_path / 'p.npz'},tracker", "--team-sizes", "1,4", "--db",
+            str(tmp_path / "t.sqlite")]  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert "observation_space" in err[-1] and not (tmp_path / "t.sqlite").exists()

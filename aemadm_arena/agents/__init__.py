@@ -17,7 +17,13 @@ spinner              scripted tank bot, drives in circles
 walls                scripted tank bot, drives along the walls
 tracker              scripted tank bot, follows the nearest enemy at 100-150 px
 rammer               scripted tank bot, rams the nearest enemy
+ppo                  :class:`DeepAgent`, a Stable-Baselines3 PPO policy (frozen; the ``[sb3]`` extra)
+dqn                  :class:`DeepAgent`, a Stable-Baselines3 DQN Q-network (frozen)
+maskable-ppo         :class:`DeepAgent`, an sb3-contrib MaskablePPO policy (frozen)
 ==================== ============================================================================
+
+A deep name built with :func:`make` is an untrained network (a random-policy baseline); a trained one comes
+from ``aemadm-arena train ppo ...`` as a checkpoint, or from a trusted SB3 zip with :func:`import_sb3`.
 """
 
 from __future__ import annotations
@@ -31,16 +37,19 @@ import numpy as np
 from gymnasium import spaces
 
 from aemadm_arena.agents.base import Agent, TabularBase, restore_agent
+from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, import_sb3
 from aemadm_arena.agents.pretrain import pretrain_subtasks
 from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
 
 __all__ = [
     "Agent",
+    "DeepAgent",
     "MADMAgent",
     "ScriptedBot",
     "TabularAgent",
     "describe",
+    "import_sb3",
     "load",
     "make",
     "names",
@@ -96,12 +105,22 @@ def make(
 
 
 def describe(name: str) -> dict[str, Any]:
-    """What ``name`` is (``learner`` or ``scripted bot``) and its parameters with their defaults.
+    """What ``name`` is (``learner``, ``scripted bot`` or ``deep policy``) and its parameters with their defaults.
 
-    Learned from an agent built for the tank arena's paper spaces (``Discrete(320)`` states, 4 actions).
+    Learned from an agent built for the tank arena's paper spaces (``Discrete(320)`` states, 4 actions);
+    a deep policy's from its signature (no network is built, so this needs no torch).
     """
     if name not in _REGISTRY:
         raise _unknown(name)
+    if name in ALGORITHMS and _REGISTRY[name] is _deep:
+        import inspect
+
+        signature = inspect.signature(DeepAgent.__init__).parameters
+        params = {k: p.default for k, p in signature.items() if p.kind is inspect.Parameter.KEYWORD_ONLY}
+        params.pop("seed")
+        params["net_arch"] = list(params["net_arch"])
+        params["activation"] = "relu" if name == "dqn" else "tanh"
+        return {"kind": "deep policy (frozen)", "class": "DeepAgent", "params": params}
     probe = make(name, spaces.Discrete(320), spaces.Discrete(4), seed=0)
     if isinstance(probe, TabularBase):
         return {"kind": "learner", "class": type(probe).__name__, "params": probe._params()}
@@ -144,6 +163,10 @@ def _preset(cls: Callable[..., Agent], strategy: str, **defaults: Any) -> Factor
     return factory
 
 
+def _deep(name: str, observation_space: Any, action_space: Any, *, seed: int | None = None, **params: Any) -> Agent:
+    return DeepAgent(name, observation_space, action_space, seed=seed, **params)
+
+
 register("ae-madm", _preset(MADMAgent, "ae"))
 register("ae", _preset(TabularAgent, "ae"))
 register("madm", _preset(MADMAgent, "epsilon-greedy"))
@@ -151,3 +174,5 @@ for _strategy in ("epsilon-greedy", "epsilon-decreasing", "softmax", "softmax-sa
     register(_strategy, _preset(TabularAgent, _strategy))
 for _bot, _cls in BOTS.items():
     register(_bot, _cls)
+for _algorithm in ALGORITHMS:
+    register(_algorithm, _deep)

@@ -177,9 +177,15 @@ class TabularBase:
 
 
 def save_agent(
-    path: str | os.PathLike[str], agent: Any, params: dict[str, Any], arrays: dict[str, NDArray[Any]]
+    path: str | os.PathLike[str],
+    agent: Any,
+    params: dict[str, Any],
+    arrays: dict[str, NDArray[Any]],
+    *,
+    extra: dict[str, Any] | None = None,
 ) -> None:
-    """The checkpoint of any registry agent: name, parameters, seed, spaces, Generator state and arrays."""
+    """The checkpoint of any registry agent: name, parameters, seed, spaces, Generator state and arrays
+    (``extra``: more JSON metadata, for people reading the file; never read back)."""
     metadata = {
         "kind": "agent",
         "agent": agent.name,
@@ -189,6 +195,7 @@ def save_agent(
         "observation_space": space_to_json(agent.observation_space),
         "action_space": space_to_json(agent.action_space),
         "rng_state": agent.rng.bit_generator.state,
+        **(extra or {}),
     }
     save_checkpoint(path, arrays, metadata)
 

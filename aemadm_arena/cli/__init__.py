@@ -60,6 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         TypeError,
         CheckpointError,
         OSError,
+        ImportError,  # an optional extra that is not installed
         sqlite3.DatabaseError,
     ) as exc:  # bad input, found after parsing
         command.print_usage(sys.stderr)

@@ -17,8 +17,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--seeds",
         type=positive_int,
         default=None,
-        help="seeds (trainings) per method; default: migration 30, wmr 20, confrontation 10, transfer 10 "
-        "(--quick: 5, 3, 3, 3)",
+        help="seeds (trainings) per method; default: migration 30, wmr 20, confrontation 10, transfer 10, "
+        "baselines 3 (--quick: 5, 3, 3, 3, 1); baselines needs the [sb3] extra",
     )
     rep.add_argument("--out", default="results", help="folder for JSON, markdown and PNGs (default: results)")
     rep.add_argument("--workers", type=positive_int, default=None, help="worker processes (default: all cores)")

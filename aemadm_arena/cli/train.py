@@ -1,8 +1,9 @@
-"""``aemadm-arena train``: train one learner in the arena and save its checkpoint."""
+"""``aemadm-arena train``: train one learner (tabular in the arena by rounds, deep by env steps) and save it."""
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Mapping
 
 from tqdm import tqdm
 
@@ -16,21 +17,56 @@ from aemadm_arena.cli._args import (
 )
 from aemadm_arena.tournament import ArenaConfig, parse_spec, train_agent
 
+DEEP = ("ppo", "dqn", "maskable-ppo")
+ARENA_DEFAULTS = {"team_sizes": (1, 1), "formation": "line", "obs_type": "paper", "action_type": "paper"}
+TABULAR_ONLY = {"rounds": 500, "subtasks": False, "workers": 1, "max_cycles": 2000, **ARENA_DEFAULTS}
+DEEP_ONLY = {"env": None, "steps": None}
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    t = sub.add_parser("train", help="train a learner in the tank arena and save its checkpoint")
-    t.add_argument("agent", help="an entrant spec: name, name:key=value..., or a checkpoint to train further")
+    t = sub.add_parser(
+        "train", help="train a learner (tabular in the tank arena, or ppo/dqn/maskable-ppo) and save its checkpoint"
+    )
+    t.add_argument(
+        "agent",
+        help="an entrant spec: name, name:key=value..., or a checkpoint to train further; ppo, dqn and "
+        "maskable-ppo (the [sb3] extra) take SB3 hyperparameters and net_arch=64x64",
+    )
     t.add_argument("--opponent", default="tracker", help="entrant spec for every red robot (default: tracker)")
+    t.add_argument(
+        "--env",
+        default=None,
+        help="deep agents: a Gymnasium id with key=value kwargs "
+        "(default: aemadm_arena/TankDuel-v0:obs_type=vector; aemadm_arena/tank_arena-v0 is self-play)",
+    )
+    t.add_argument(
+        "--steps", type=positive_int, default=None, help="deep agents: env steps of training (default: 20000)"
+    )
     add_arena_arguments(t)
-    t.add_argument("--rounds", type=positive_int, default=500, help="rounds of training (default: 500)")
+    t.set_defaults(**dict.fromkeys(ARENA_DEFAULTS), max_cycles=None)  # None: not given (checked per kind)
+    t.add_argument("--rounds", type=positive_int, default=None, help="tabular: rounds of training (default: 500)")
     t.add_argument("--seed", type=non_negative_int, default=0, help="seed of the training (default: 0)")
-    t.add_argument("--subtasks", action="store_true", help="madm/ae-madm: pre-train sub-task tables first (Alg. 1)")
-    t.add_argument("--workers", type=positive_int, default=1, help="processes for the sub-task pre-training")
+    t.add_argument(
+        "--subtasks", action="store_true", default=None, help="madm/ae-madm: pre-train sub-task tables first (Alg. 1)"
+    )
+    t.add_argument("--workers", type=positive_int, default=None, help="processes for the sub-task pre-training")
     t.add_argument("--out", required=True, help="the checkpoint to write (.npz)")
+
+
+def _given(args: argparse.Namespace, names: Mapping[str, object]) -> list[str]:
+    return ["--" + k.replace("_", "-") for k in names if getattr(args, k) is not None]
 
 
 def run(args: argparse.Namespace) -> int:
     out = output_file(args.out, "--out", (".npz",))
+    if args.agent.split(":")[0] in DEEP:
+        return _run_deep(args, out)
+    wrong = _given(args, DEEP_ONLY)
+    if wrong:
+        raise UsageError(f"{wrong[0]} is for ppo, dqn and maskable-ppo; {args.agent!r} trains by --rounds in the arena")
+    for key, default in TABULAR_ONLY.items():
+        if getattr(args, key) is None:
+            setattr(args, key, default)
     if args.team_sizes[0] != 1:
         raise UsageError(f"--team-sizes must be 1,k for train (one learner on blue); got {args.team_sizes}")
     entrant = entrants_for("AGENT", parse_spec, args.agent)
@@ -54,5 +90,44 @@ def run(args: argparse.Namespace) -> int:
             state = "converged" if pretrained.converged[name] else "NOT converged"
             print(f"sub-task {name}: {pretrained.episodes[name]} episodes, {state}")
     agent.save(out)
+    print(out)
+    return 0
+
+
+def _run_deep(args: argparse.Namespace, out: object) -> int:
+    from aemadm_arena.tournament.deep_train import DeepTrainConfig, train_deep
+    from aemadm_arena.tournament.entrants import _value as value_of
+
+    wrong = [flag for flag in _given(args, TABULAR_ONLY) if flag != "--team-sizes"]
+    if wrong:
+        raise UsageError(f"{wrong[0]} is for tabular agents; give a deep agent's env kwargs in --env (ID:key=value)")
+    if (
+        args.team_sizes is not None
+        and args.team_sizes[0] != 1
+        and not (args.env or "").startswith("aemadm_arena/tank_arena-v0")
+    ):
+        raise UsageError(f"--team-sizes must be 1,k for TankDuel (one learner on blue); got {args.team_sizes}")
+    algorithm, *parts = args.agent.split(":")
+    params = {}
+    for part in parts:
+        key, sep, text = part.partition("=")
+        if not sep or not key:
+            raise UsageError(f"AGENT {args.agent!r}: parameters are written key=value; got {part!r}")
+        params[key] = value_of(text)
+    entrants_for("--opponent", parse_spec, args.opponent)
+    config = DeepTrainConfig(
+        algorithm=algorithm,
+        env=args.env or DeepTrainConfig.env,
+        opponent=args.opponent,
+        team_sizes=args.team_sizes,
+        steps=args.steps or DeepTrainConfig.steps,
+        seed=args.seed,
+        params=tuple(sorted(params.items())),
+    )
+    trained = train_deep(config)
+    for steps, mean in trained.evaluations:
+        print(f"evaluation at {steps} steps: mean return {mean:.2f}")
+    trained.agent.save(out)  # type: ignore[arg-type]
+    print(f"trained {config.algorithm} for {config.steps} steps in {trained.wall_s:.1f} s")
     print(out)
     return 0

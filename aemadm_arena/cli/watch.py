@@ -1,11 +1,13 @@
-"""``aemadm-arena watch``: play one tank-arena round and show it, or record it as a GIF."""
+"""``aemadm-arena watch``: play one tank-arena round and show it, or record it as a GIF or an mp4."""
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
+from typing import Any
 
-import aemadm_arena.agents as agents
-from aemadm_arena.arena_spec import N_FULL_ACTIONS
+import numpy as np
+
 from aemadm_arena.cli._args import (
     UsageError,
     add_arena_arguments,
@@ -14,7 +16,7 @@ from aemadm_arena.cli._args import (
     output_file,
     positive_int,
 )
-from aemadm_arena.tournament.entrants import Entrant, checkpoint_spaces, parse_spec
+from aemadm_arena.tournament.entrants import Entrant, parse_spec
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -23,8 +25,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     watch.add_argument("--red", default="rammer", help="entrant spec for every red robot (default: rammer)")
     add_arena_arguments(watch, obs_type=None, action_type=None)  # default: what the entrants need
     watch.add_argument("--seed", type=non_negative_int, default=0, help="seed of the round and the robots (default: 0)")
-    watch.add_argument("--out", default=None, help="write an animated GIF here instead of opening a window")
-    watch.add_argument("--every", type=positive_int, default=2, help="keep every Nth frame in the GIF (default: 2)")
+    watch.add_argument(
+        "--out",
+        default=None,
+        help="write an animated .gif, or an .mp4 (the [video] extra), instead of opening a window",
+    )
+    watch.add_argument("--every", type=positive_int, default=2, help="keep every Nth frame in the video (default: 2)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -33,7 +39,9 @@ def run(args: argparse.Namespace) -> int:
     from aemadm_arena.envs import tank_arena_v0
 
     if args.out is not None:
-        output_file(args.out, "--out", (".gif",))
+        output_file(args.out, "--out", (".gif", ".mp4"))
+        if args.out.lower().endswith(".mp4") and importlib.util.find_spec("imageio_ffmpeg") is None:
+            raise UsageError(f"--out {args.out!r}: an mp4 needs imageio-ffmpeg: pip install 'aemadm-arena[video]'")
     blue, red = entrants_for("--blue", parse_spec, args.blue), entrants_for("--red", parse_spec, args.red)
     args.obs_type, args.action_type = _arena_types(args, blue, red)
     env = tank_arena_v0.parallel_env(
@@ -69,46 +77,51 @@ def run(args: argparse.Namespace) -> int:
         result = f"no winner: cut off after {env.cycles} steps with {', '.join(alive) or 'nobody'} alive"
     print(f"round over after {env.cycles} steps: {result}; scores: {scores}")
     if args.out:
-        from PIL import Image
-
-        images = [Image.fromarray(frame) for frame in frames if frame is not None]
-        duration = round(1000 * args.every / env.metadata["render_fps"])
-        images[0].save(args.out, save_all=True, append_images=images[1:], duration=duration, loop=0)
+        _write_video(args.out, [f for f in frames if f is not None], env.metadata["render_fps"] / args.every)
         print(args.out)
     env.close()
     return 0
 
 
-def _needs(entrant: Entrant) -> tuple[str | None, str | None]:
-    """The (obs_type, action_type) an entrant can play with; None where any will do."""
-    from gymnasium import spaces
-
-    if entrant.checkpoint is not None:
-        obs, act = checkpoint_spaces(entrant)
-        inner = obs["observation"] if isinstance(obs, spaces.Dict) else obs
-        obs_type = "paper" if isinstance(inner, spaces.Discrete) else "vector"
-        return obs_type, "full" if int(act.n) == N_FULL_ACTIONS else "paper"
-    if agents.describe(entrant.agent)["kind"] == "learner":
-        return "paper", "paper"  # tabular: Discrete states
-    return None, None
-
-
-def _arena_types(args: argparse.Namespace, blue: Entrant, red: Entrant) -> tuple[str, str]:
-    """--obs-type / --action-type as given, else what both entrants can play with (vector/full for bots)."""
+def _arena_types(args: argparse.Namespace, blue: Entrant, red: Entrant) -> tuple[Any, Any]:
+    """--obs-type / --action-type as given (every entrant with its own needs must agree), else each side's
+    needs (vector/full for bots): one type, or a (blue, red) pair where the sides differ."""
     chosen = []
     for flag, given, index, fallback in (
         ("--obs-type", args.obs_type, 0, "vector"),
         ("--action-type", args.action_type, 1, "full"),
     ):
-        needs = {side: _needs(e)[index] for side, e in (("--blue", blue), ("--red", red))}
-        wanted = {v for v in needs.values() if v is not None}
+        needs = {side: e.needs()[index] for side, e in (("--blue", blue), ("--red", red))}
         if given is not None:
             clash = [side for side, v in needs.items() if v is not None and v != given]
             if clash:
                 raise UsageError(f"{clash[0]} needs {flag} {needs[clash[0]]}; got {flag} {given}")
-            chosen.append(given)
-        elif len(wanted) > 1:
-            raise UsageError(f"--blue needs {flag} {needs['--blue']} but --red needs {needs['--red']}")
-        else:
-            chosen.append(wanted.pop() if wanted else fallback)
+        pair = tuple(given or need or fallback for need in needs.values())
+        chosen.append(pair[0] if pair[0] == pair[1] else pair)
     return chosen[0], chosen[1]
+
+
+def _write_video(path: str, frames: list[Any], fps: float) -> None:
+    """An animated GIF (Pillow) or an H.264 mp4 (imageio-ffmpeg, the ``[video]`` extra)."""
+    if path.lower().endswith(".gif"):
+        from PIL import Image
+
+        images = [Image.fromarray(frame) for frame in frames]
+        images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
+        return
+    import imageio_ffmpeg
+
+    height, width = frames[0].shape[:2]
+    writer = imageio_ffmpeg.write_frames(
+        path,
+        (width, height),
+        fps=fps,
+        codec="libx264",
+        pix_fmt_out="yuv420p",
+        macro_block_size=1,
+        ffmpeg_log_level="error",
+    )
+    writer.send(None)
+    for frame in frames:
+        writer.send(np.ascontiguousarray(frame))
+    writer.close()

@@ -117,7 +117,9 @@ dead_agents="remove", event_names=False)`
 
 - `team_sizes`: `(blue, red)`, each 1 to 8; the paper uses (1, 1), (1, 2) and (1, 4).
 - `formation`: `"line"`, `"column"`, `"wedge"`, `"box"` or `"random"` (seeded jitter around the box).
-- `obs_type`, `action_type`: see above.
+- `obs_type`, `action_type`: see above; one type for both teams, or a `(blue, red)` pair such as
+  `obs_type=("vector", "paper")` so a deep policy (blue) meets a tabular one (red). The scripted gunner
+  serves the robots with `"paper"` actions only.
 - `friendly_fire`: whether teammates' bullets and rams hurt each other.
 - `max_cycles`: env steps before truncation (>= 1).
 - `action_ticks`: Robocode turns per env step (>= 1).
@@ -131,7 +133,7 @@ dead_agents="remove", event_names=False)`
 
 - v0: initial version. Later, without changing any trajectory: `dead_agents`, `event_names`,
   `action_mask(agent)`, `infos[agent]["action_mask"]`, event counts in infos, finite observation and state
-  bounds. Two rules fixes change trajectories only where a float lands exactly on an edge: a bullet whose
+  bounds, a `(blue, red)` pair of observation or action types. Two rules fixes change trajectories only where a float lands exactly on an edge: a bullet whose
   move ends on (or slides along) a robot's edge hits it, and the overdrive stop uses Robocode's `isNear`
   (1e-5).
 """

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from aemadm_arena.experiments import confrontation, migration, transfer, wmr
+from aemadm_arena.experiments import baselines, confrontation, migration, transfer, wmr
 
 __all__ = ["EXPERIMENTS"]
 
@@ -18,4 +18,5 @@ EXPERIMENTS: dict[str, Callable[..., list[Path]]] = {
     "wmr": wmr.reproduce,
     "confrontation": confrontation.reproduce,
     "transfer": transfer.reproduce,
+    "baselines": baselines.reproduce,
 }

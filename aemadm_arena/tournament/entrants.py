@@ -7,6 +7,8 @@ A spec is one of
   (``true``/``false``) or else string); the parameter ``learn=false`` freezes the entrant;
 * a checkpoint written by ``agent.save``: ``runs/ae-madm.npz`` (``runs/ae-madm.npz:learn=false`` freezes it).
 
+Deep policies (``ppo``, ``dqn``, ``maskable-ppo`` and their checkpoints) are always frozen (``learn=false``).
+
 A TOML file (``--entrants-file``) names its entrants::
 
     [ae-madm-fast]
@@ -83,6 +85,25 @@ class Entrant:
             "learn": self.learn,
         }
 
+    def needs(self) -> tuple[str | None, str | None]:
+        """The arena's ``(obs_type, action_type)`` this entrant plays with; None where any will do.
+
+        A checkpoint plays with the spaces it was made for; a tabular learner needs ``paper`` observations
+        and actions (Discrete states); scripted bots and untrained deep policies take any.
+        """
+        from gymnasium import spaces
+
+        from aemadm_arena.arena_spec import N_FULL_ACTIONS
+
+        if self.checkpoint is not None:
+            obs, act = checkpoint_spaces(self)
+            inner = obs["observation"] if isinstance(obs, spaces.Dict) else obs
+            obs_type = "paper" if isinstance(inner, spaces.Discrete) else "vector"
+            return obs_type, "full" if int(getattr(act, "n", 0)) == N_FULL_ACTIONS else "paper"
+        if agents.describe(self.agent)["kind"] == "learner":
+            return "paper", "paper"
+        return None, None
+
     def build(self, observation_space: Any, action_space: Any, *, seed: int) -> Any:
         """A fresh agent for one robot, in this entrant's initial state, its random stream seeded by ``seed``."""
         if self.checkpoint is None:
@@ -135,7 +156,7 @@ def _accepted_params(name: str) -> list[str] | None:
         from aemadm_arena.exploration import STRATEGIES
 
         probe = agents.make(name, _PROBE_OBS, _PROBE_ACT, seed=0)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, ImportError):
         return None
     if isinstance(probe, (TabularAgent, MADMAgent)):
         keys = set(inspect.signature(type(probe).__init__).parameters) | {"alpha", "gamma", "rule", "init_q"}
@@ -165,12 +186,21 @@ def _check_name(name: str, spec: str) -> None:
         raise EntrantError(f"entrant {spec!r}: unknown agent {name!r}{hint} (known: {', '.join(agents.names())})")
 
 
-def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: str | None, spec: str) -> Entrant:
-    learn = params.pop("learn", True)
+def _learn(params: dict[str, Any], agent: str, spec: str) -> bool:
+    """``learn`` from the parameters: true by default, false (and only false) for the frozen deep policies."""
+    from aemadm_arena.agents.deep import ALGORITHMS
+
+    learn = params.pop("learn", agent not in ALGORITHMS)
     if not isinstance(learn, bool):
         raise EntrantError(f"entrant {spec!r}: learn must be true or false; got {learn!r}")
+    if learn and agent in ALGORITHMS:
+        raise EntrantError(f"entrant {spec!r}: {agent} policies are frozen during matches; learn=true is not possible")
+    return learn
+
+
+def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: str | None, spec: str) -> Entrant:
     if checkpoint is not None:
-        if params:
+        if set(params) - {"learn"}:
             raise EntrantError(f"entrant {spec!r}: a checkpoint takes no parameters but learn; got {sorted(params)}")
         path = Path(checkpoint)
         if not path.is_file():
@@ -179,10 +209,12 @@ def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: 
             _, meta = load_checkpoint(path, kind="agent")
         except (CheckpointError, OSError) as exc:
             raise EntrantError(f"entrant {spec!r}: {exc}") from None
-        return Entrant(label, str(meta.get("agent")), (), str(path), learn, path.read_bytes())
+        name = str(meta.get("agent"))
+        return Entrant(label, name, (), str(path), _learn(params, name, spec), path.read_bytes())
     if agent is None:
         raise EntrantError(f"entrant {spec!r}: give an agent name or a checkpoint")
     _check_name(agent, spec)
+    learn = _learn(params, agent, spec)
     accepted = _accepted_params(agent)
     if accepted is not None:
         unknown = sorted(set(params) - set(accepted))
@@ -193,7 +225,7 @@ def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: 
             )
     try:
         agents.make(agent, _PROBE_OBS, _PROBE_ACT, seed=0, **params)  # values checked now, not in a worker
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, ImportError) as exc:
         raise EntrantError(f"entrant {spec!r}: {exc}") from None
     return Entrant(label, agent, tuple(sorted(params.items())), None, learn)
 

@@ -44,14 +44,26 @@ class ArenaConfig:
     action_type: str = "paper"
     max_cycles: int = 2000
 
-    def make(self) -> Any:
+    def make(self, blue: Entrant | None = None, red: Entrant | None = None) -> Any:
+        """The arena; a side whose entrant needs other observation or action types gets them (a checkpoint
+        plays with the spaces it was made for, a tabular learner with ``paper`` ones)."""
+        obs_type, action_type = self.types(blue, red)
         return tank_arena_v0.parallel_env(
             team_sizes=self.team_sizes,
             formation=self.formation,
-            obs_type=self.obs_type,
-            action_type=self.action_type,
+            obs_type=obs_type,
+            action_type=action_type,
             max_cycles=self.max_cycles,
         )
+
+    def types(self, blue: Entrant | None, red: Entrant | None) -> tuple[Any, Any]:
+        """``(obs_type, action_type)`` for the env: one type, or a ``(blue, red)`` pair where the sides differ."""
+        needs = [e.needs() if e is not None else (None, None) for e in (blue, red)]
+        chosen = []
+        for k, default in enumerate((self.obs_type, self.action_type)):
+            pair = tuple(need[k] or default for need in needs)
+            chosen.append(pair[0] if pair[0] == pair[1] else pair)
+        return chosen[0], chosen[1]
 
     def to_dict(self) -> dict[str, Any]:
         return {**asdict(self), "team_sizes": list(self.team_sizes)}
@@ -130,7 +142,7 @@ def fight(
     on_round: Any = None,
 ) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent."""
-    env = arena.make()
+    env = arena.make(blue, red)
     policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds)
     rows = play_rounds(env, policies, learning, entrant_of, rounds=rounds, env_seed=env_seed, on_round=on_round)
     env.close()

@@ -84,13 +84,13 @@ def schedule(config: TournamentConfig) -> list[MatchSpec]:
 def check_entrants(config: TournamentConfig) -> None:
     """Build every entrant once for the arena's spaces, so a checkpoint made for another env or other
     shapes is refused before the store is touched, not in a worker."""
-    env = config.arena.make()
     sides = (("blue", config.entrants), ("red", config.opponents or config.entrants))
     for side, entrants in sides:
         agent = f"{side}_0"
         for entrant in entrants:
+            env = config.arena.make(**{side: entrant})
             entrant.build(env.observation_space(agent), env.action_space(agent), seed=0)
-    env.close()
+            env.close()
 
 
 def _init_worker() -> None:

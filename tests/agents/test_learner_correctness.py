@@ -5,12 +5,13 @@ import pytest
 from gymnasium import spaces
 
 import aemadm_arena.agents as agents
+from aemadm_arena.agents.deep import ALGORITHMS
 from aemadm_arena.agents.scripted import BOTS
 
 N_STATES, N_ACTIONS = 4, 3
 MASKED = spaces.Dict({"observation": spaces.Discrete(N_STATES), "action_mask": spaces.MultiBinary(N_ACTIONS)})
 PLAIN, ACT = spaces.Discrete(N_STATES), spaces.Discrete(N_ACTIONS)
-LEARNERS = [name for name in agents.names() if name not in BOTS]
+LEARNERS = [name for name in agents.names() if name not in BOTS and name not in ALGORITHMS]  # tabular
 
 
 def obs(state, mask):

@@ -48,6 +48,20 @@ class MaskedDiscrete(spaces.Discrete):
         return (spaces.Discrete, (int(self.n),))
 
 
+def _per_team(value: str | Sequence[str], name: str, allowed: Sequence[str]) -> str | tuple[str, str]:
+    """One type for both teams, or a ``(blue, red)`` pair of them."""
+    if isinstance(value, str):
+        return choice(value, name, allowed)
+    if not isinstance(value, Sequence) or len(value) != 2:
+        raise ValueError(f"{name} must be one of {', '.join(allowed)} or a (blue, red) pair of them; got {value!r}")
+    blue, red = (choice(v, name, allowed) for v in value)
+    return blue if blue == red else (blue, red)
+
+
+def _team_value(value: str | tuple[str, str], team: int) -> str:
+    return value if isinstance(value, str) else value[team]
+
+
 def gunner_power(distance: float) -> float:
     """The scripted gunner's fire power by distance: 3 under 200 px, 2 under 400 px, else 1."""
     return 3.0 if distance < 200 else 2.0 if distance < 400 else 1.0
@@ -67,8 +81,8 @@ class TankArenaEnv(ParallelEnv):
         self,
         team_sizes: Sequence[int] = (1, 1),
         formation: str = "line",
-        obs_type: str = "paper",
-        action_type: str = "paper",
+        obs_type: str | Sequence[str] = "paper",
+        action_type: str | Sequence[str] = "paper",
         friendly_fire: bool = False,
         max_cycles: int = 2000,
         action_ticks: int = 1,
@@ -80,8 +94,8 @@ class TankArenaEnv(ParallelEnv):
     ) -> None:
         self.team_sizes = self._check_team_sizes(team_sizes)
         self.formation = choice(formation, "formation", FORMATIONS)
-        self.obs_type = choice(obs_type, "obs_type", OBS_TYPES)
-        self.action_type = choice(action_type, "action_type", ACTION_TYPES)
+        self.obs_type = _per_team(obs_type, "obs_type", OBS_TYPES)
+        self.action_type = _per_team(action_type, "action_type", ACTION_TYPES)
         if not isinstance(friendly_fire, bool):
             raise TypeError(f"friendly_fire must be a bool; got {type(friendly_fire).__name__}")
         self.friendly_fire = friendly_fire
@@ -103,12 +117,14 @@ class TankArenaEnv(ParallelEnv):
         self.agents: list[str] = []
         self._index = {name: i for i, name in enumerate(self.possible_agents)}
         self._team_of = [TEAMS.index(name.split("_")[0]) for name in self.possible_agents]
+        self._paper_obs = [_team_value(self.obs_type, t) == "paper" for t in self._team_of]
+        self._paper_act = [_team_value(self.action_type, t) == "paper" for t in self._team_of]
         self._enemies = [[j for j, t in enumerate(self._team_of) if t != team] for team in self._team_of]
         self._diagonal = math.hypot(rules.arena_width, rules.arena_height)  # 1000 px in Robocode's arena
         self._enemy_slots = max(self.team_sizes)  # every agent's vector has as many enemy slots: one shape for all
         self._vector_size = spec.vector_size(self._enemy_slots)
         self._energy_high = self._energy_bound()
-        self._observation_spaces = {a: self._build_observation_space() for a in self.possible_agents}
+        self._observation_spaces = {a: self._build_observation_space(self._index[a]) for a in self.possible_agents}
         self._action_spaces = {a: self._build_action_space(a) for a in self.possible_agents}
         self.state_space = self._build_state_space()
         self.np_random, _ = seeding.np_random(None)
@@ -147,9 +163,9 @@ class TankArenaEnv(ParallelEnv):
         self._check_agent(agent)
         return self._action_spaces[agent]
 
-    def _build_observation_space(self) -> spaces.Space[Any]:
-        """Every agent's observation space: one shape for all (enemy slots are padded to the larger team)."""
-        if self.obs_type == "paper":
+    def _build_observation_space(self, index: int) -> spaces.Space[Any]:
+        """An agent's observation space: one shape per type (enemy slots are padded to the larger team)."""
+        if self._paper_obs[index]:
             base: spaces.Space[Any] = spaces.Discrete(spec.N_PAPER_STATES)
         else:
             n_enemies = self._enemy_slots
@@ -164,7 +180,7 @@ class TankArenaEnv(ParallelEnv):
                     low[offset + spec.ENEMY_FIELDS.index(name)] = 0.0
                 high[offset + spec.ENEMY_FIELDS.index("energy")] = self._energy_high
             base = spaces.Box(low, high, dtype=np.float32)
-        if self.action_type == "paper":
+        if self._paper_act[index]:
             return base
         return spaces.Dict({"observation": base, "action_mask": spaces.Box(0, 1, (spec.N_FULL_ACTIONS,), np.int8)})
 
@@ -189,7 +205,7 @@ class TankArenaEnv(ParallelEnv):
         )
 
     def _build_action_space(self, agent: str) -> spaces.Space[Any]:
-        if self.action_type == "paper":
+        if self._paper_act[self._index[agent]]:
             return spaces.Discrete(len(spec.PaperAction))
         return MaskedDiscrete(spec.N_FULL_ACTIONS, lambda: self._current_mask(agent))
 
@@ -206,7 +222,7 @@ class TankArenaEnv(ParallelEnv):
         if self.world is None:
             raise RuntimeError("action_mask() called before reset()")
         robot = self.world.robots[self._index[agent]]
-        if self.action_type == "paper":
+        if self._paper_act[robot.index]:
             mask = np.ones(len(spec.PaperAction), dtype=np.int8)
             if not robot.alive:
                 mask[1:] = 0
@@ -276,8 +292,9 @@ class TankArenaEnv(ParallelEnv):
         components = {a: _empty_components() for a in self.agents}
         scores_before = {a: world.robots[self._index[a]].stats.total for a in self.agents}
         events = TickEvents()
+        gunners = any(self._paper_act)
         for _ in range(self.action_ticks):
-            if self.action_type == "paper":
+            if gunners:
                 self._run_gunners()
             tick = world.tick()
             events.add(tick)
@@ -328,7 +345,7 @@ class TankArenaEnv(ParallelEnv):
         space = cast(spaces.Discrete, self.action_space(agent))
         if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or not 0 <= action < space.n:
             raise ValueError(f"action for {agent!r} must be an int in [0, {space.n}); got {action!r}")
-        if self.action_type == "full" and not self._mask(robot)[int(action)]:
+        if not self._paper_act[robot.index] and not self._mask(robot)[int(action)]:
             if self.masked_actions == "raise":
                 raise ValueError(f"action {int(action)} for {agent!r} is masked out (the gun is hot or energy is 0)")
             self._masked_this_step.add(agent)  # "hold_fire": move and aim as asked, do not fire; infos say so
@@ -336,7 +353,7 @@ class TankArenaEnv(ParallelEnv):
         return int(action)
 
     def _command(self, robot: Robot, action: int) -> None:
-        if self.action_type == "paper":
+        if self._paper_act[robot.index]:
             body = spec.BodyAction(action + 1)
         else:
             body, gun, fire = spec.decode_full_action(action)
@@ -353,11 +370,12 @@ class TankArenaEnv(ParallelEnv):
             robot.distance_remaining, robot.turn_remaining = 0.0, -TURN_ANGLE
 
     def _run_gunners(self) -> None:
-        """The shared scripted gunner: turn towards the nearest live enemy, fire when cool and on target."""
+        """The shared scripted gunner of ``paper`` actions: turn towards the nearest live enemy, fire when
+        cool and on target."""
         assert self.world is not None
         robots = self.world.robots
         for robot in robots:
-            if not robot.alive or robot.disabled:
+            if not robot.alive or robot.disabled or not self._paper_act[robot.index]:
                 continue
             target = self._nearest_enemy(robot.index, live_only=True)
             if target is None:
@@ -406,10 +424,10 @@ class TankArenaEnv(ParallelEnv):
         assert self.world is not None
         robot = self.world.robots[index]
         if not robot.alive and self.dead_agents == "keep":
-            base: Any = np.int64(0) if self.obs_type == "paper" else np.zeros(self._vector_size, dtype=np.float32)
+            base: Any = np.int64(0) if self._paper_obs[index] else np.zeros(self._vector_size, dtype=np.float32)
         else:
-            base = self._observe_paper(index) if self.obs_type == "paper" else self._observe_vector(index)
-        if self.action_type == "paper":
+            base = self._observe_paper(index) if self._paper_obs[index] else self._observe_vector(index)
+        if self._paper_act[index]:
             return base
         return {"observation": base, "action_mask": self._mask(robot).astype(np.int8)}
 
@@ -467,7 +485,7 @@ class TankArenaEnv(ParallelEnv):
             "disabled": robot.disabled,
             "masked_action": names[index] in self._masked_this_step,
             "events": self._events(index, events),
-            **({"action_mask": self._mask(robot).astype(np.int8)} if self.action_type == "full" else {}),
+            **({} if self._paper_act[index] else {"action_mask": self._mask(robot).astype(np.int8)}),
         }
 
     def _events(self, index: int, events: TickEvents) -> dict[str, Any]:

@@ -1,0 +1,337 @@
+"""The baseline table: tabular, scripted and deep policies in one round robin (the package's own experiment).
+
+Not a figure of the paper: how AE-MADM and the strategies it is compared with stand against stronger and
+more common baselines, with the same budget of experience. Per arena (1 v 1 line, 1 v 2 and 1 v 4 wedges)
+and training seed:
+
+1. **Training.** Every learner trains ``steps`` env steps in ``TankDuel-v0`` against the scripted
+   ``tracker`` (one robot, or a formation of them): the tabular learners (Table 2's parameters, as in the
+   confrontation; MADM and AE-MADM learn their sub-task tables online from the sub-task rewards, nothing
+   pre-trained, so every learner gets the same experience) on the paper's states and moves; PPO and DQN
+   (Stable-Baselines3) on the vector observation with the paper's moves; MaskablePPO (sb3-contrib) on the
+   vector observation with the full, masked action space (body, gun and fire power). At ``checkpoints``
+   points of training the policy so far, frozen, fights ``tracker`` for ``eval_rounds`` rounds: its score
+   ratio per robot is one point of the sample-efficiency curves. Training wall-clock leaves the
+   evaluations out.
+2. **Round robin.** The trained policies of that seed, all frozen (a deep policy cannot learn in a match;
+   the tabular ones are frozen too, so the table compares what each learned with the same budget), and the
+   five scripted bots play every ordered pair for ``rounds`` rounds (a tournament of
+   :mod:`aemadm_arena.tournament`: openskill ratings, score ratios with bootstrap CIs); red is a formation
+   of copies of its entrant. A frozen tabular policy still explores as its strategy says.
+
+The table gives per entrant the median over training seeds of its rating (ordinal), score ratio per robot
+and win rate, and the training wall-clock per policy on this machine.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from dataclasses import asdict, dataclass, replace
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import aemadm_arena.agents as agents
+from aemadm_arena.envs.tank_duel import TankDuelEnv
+from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
+from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
+from aemadm_arena.experiments._stats import smoke_banner
+from aemadm_arena.tournament.entrants import Entrant
+from aemadm_arena.tournament.leaderboard import leaderboard
+from aemadm_arena.tournament.match import ArenaConfig
+from aemadm_arena.tournament.runner import TournamentConfig, run_tournament
+from aemadm_arena.tournament.store import read_store
+
+__all__ = ["ARENAS", "DEEP", "TABULAR", "BaselinesConfig", "reproduce", "run"]
+
+ARENAS = {"1 v 1": (1, "line"), "1 v 2": (2, "wedge"), "1 v 4": (4, "wedge")}
+TABULAR: dict[str, tuple[str, dict[str, Any]]] = {
+    "AE-MADM": LEARNERS["AE-MADM"],
+    "AE": LEARNERS["AE"],
+    "MADM": LEARNERS["MADM"],
+    "epsilon-greedy": ("epsilon-greedy", {"epsilon": 0.05}),
+    "epsilon-decreasing": LEARNERS["epsilon-decreasing"],
+    "softmax": ("softmax", {"temperature": 0.1}),
+    "softmax-SA": LEARNERS["softmax-greedy"],
+    "VDBE": LEARNERS["VDBE"],
+    "UCB": LEARNERS["UCB"],
+}
+# label -> (algorithm, TankDuel obs_type, action_type)
+DEEP: dict[str, tuple[str, str, str]] = {
+    "PPO": ("ppo", "vector", "paper"),
+    "DQN": ("dqn", "vector", "paper"),
+    "MaskablePPO": ("maskable-ppo", "vector", "full"),
+}
+BOTS = ("sitting-duck", "spinner", "walls", "tracker", "rammer")
+TRAINER = Entrant("tracker", "tracker")
+
+
+@dataclass(frozen=True)
+class BaselinesConfig:
+    seeds: int = 3
+    steps: int = 30_000
+    checkpoints: int = 5
+    eval_rounds: int = 5
+    rounds: int = 3
+    max_cycles: int = 1000
+    base_seed: int = 2020
+    workers: int | None = None
+    quick: bool = False
+
+    @classmethod
+    def smoke(cls, **overrides: Any) -> BaselinesConfig:
+        """The ``--quick`` size: 1 seed, 1,500 steps of training, 2 evaluations, 1-round matches, 300 cycles."""
+        config = cls(seeds=1, steps=1_500, checkpoints=2, eval_rounds=1, rounds=1, max_cycles=300, quick=True)
+        return replace(config, **overrides)
+
+    def __post_init__(self) -> None:
+        at_least_one(self, "seeds", "steps", "checkpoints", "eval_rounds", "rounds", "max_cycles")
+
+    def arena(self, name: str) -> ArenaConfig:
+        k, formation = ARENAS[name]
+        return ArenaConfig(team_sizes=(1, k), formation=formation, max_cycles=self.max_cycles)
+
+    def snapshots(self) -> list[int]:
+        return [round(self.steps * (i + 1) / self.checkpoints) for i in range(self.checkpoints)]
+
+
+def _score_ratio(policy: Entrant, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> float:
+    """The frozen policy against ``tracker``: blue's score over blue's plus red's per robot, all rounds."""
+    rows, _ = fight(policy, TRAINER, arena, rounds=config.eval_rounds, seed=seed)
+    blue = sum(r["total"] for r in rows if r["side"] == "blue")
+    red = sum(r["total"] for r in rows if r["side"] == "red") / arena.team_sizes[1]
+    return 0.5 if blue + red == 0 else blue / (blue + red)
+
+
+def _train_tabular(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> dict[str, Any]:
+    name, params = TABULAR[label]
+    env = TankDuelEnv(
+        opponent="tracker",
+        make_policy=agents.make,
+        team_sizes=arena.team_sizes,
+        formation=arena.formation,
+        max_cycles=arena.max_cycles,
+    )
+    agent = agents.make(name, env.observation_space, env.action_space, seed=seed, **{**TABLE2, **params})
+    curve, paused, steps = [], 0.0, 0
+    pending = config.snapshots()
+    start = time.perf_counter()
+    episode_seeds = iter(np.random.SeedSequence(seed).generate_state(config.steps).tolist())
+    while pending:
+        observation, _ = env.reset(seed=int(next(episode_seeds)))
+        done = False
+        while not done and pending:
+            action = agent.act(observation)
+            following, reward, terminated, truncated, info = env.step(action)
+            agent.learn(observation, action, reward, following, terminated, info)
+            observation, done, steps = following, terminated or truncated, steps + 1
+            if steps == pending[0]:
+                stop = time.perf_counter()
+                frozen = Entrant.from_agent(label, agent, learn=False)
+                curve.append((steps, _score_ratio(frozen, arena, config, job_seed(seed, (steps,)))))
+                pending.pop(0)
+                paused += time.perf_counter() - stop
+    return {"curve": curve, "wall_s": time.perf_counter() - start - paused, "policy": frozen}
+
+
+def _train_deep(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> dict[str, Any]:
+    from aemadm_arena.tournament.deep_train import DeepTrainConfig, train_deep
+
+    algorithm, obs_type, action_type = DEEP[label]
+    env = f"aemadm_arena/TankDuel-v0:obs_type={obs_type}:action_type={action_type}:max_cycles={arena.max_cycles}"
+    env += f":formation={arena.formation}"
+    curve: list[tuple[int, float]] = []
+
+    def evaluate(steps: int, agent: Any) -> None:
+        curve.append((steps, _score_ratio(Entrant.from_agent(label, agent, learn=False), arena, config,
+                                          job_seed(seed, (steps,)))))  # fmt: skip
+
+    run_config = DeepTrainConfig(
+        algorithm, env, team_sizes=arena.team_sizes, steps=config.steps, seed=seed % 2**31, eval_episodes=0
+    )
+    trained = train_deep(run_config, snapshots=config.snapshots(), on_snapshot=evaluate)
+    return {"curve": curve, "wall_s": trained.wall_s, "policy": Entrant.from_agent(label, trained.agent, learn=False)}
+
+
+def _train(job: tuple[str, str, int], config: BaselinesConfig) -> dict[str, Any]:
+    arena_name, label, seed_index = job
+    arena = config.arena(arena_name)
+    seed = job_seed(config.base_seed, (1, list(ARENAS).index(arena_name), seed_index))
+    return (_train_deep if label in DEEP else _train_tabular)(label, arena, config, seed)
+
+
+def _round_robin(job: tuple[str, int], config: BaselinesConfig, policies: dict[Any, Entrant]) -> dict[str, Any]:
+    """One tournament: the seed's trained policies and the bots, every ordered pair; its leaderboard."""
+    arena_name, seed_index = job
+    entrants = [policies[arena_name, label, seed_index] for label in [*TABULAR, *DEEP]]
+    entrants += [Entrant(bot, bot, (), None, False) for bot in BOTS]
+    tournament = TournamentConfig(
+        tuple(entrants),
+        arena=config.arena(arena_name),
+        rounds=config.rounds,
+        seed=job_seed(config.base_seed, (2, list(ARENAS).index(arena_name), seed_index)),
+    )
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory() as folder:
+        db = Path(folder) / "baselines.sqlite"
+        run_tournament(tournament, db, progress=False)
+        stored, _, rounds = read_store(db)
+    board = leaderboard(stored, rounds)
+    return {"board": board, "wall_s": time.perf_counter() - start}
+
+
+@dataclass
+class BaselinesResult:
+    config: BaselinesConfig
+    training: dict[str, dict[str, list[dict[str, Any]]]]  # arena -> label -> per seed {curve, wall_s}
+    boards: dict[str, list[dict[str, Any]]]  # arena -> per seed leaderboard
+
+    def table(self, arena: str) -> list[dict[str, Any]]:
+        """Per entrant, medians over training seeds: rating ordinal, score ratio per robot, win rate."""
+        rows = []
+        for label in [*TABULAR, *DEEP, *BOTS]:
+            entries = [next(e for e in b["entrants"] if e["label"] == label) for b in self.boards[arena]]
+            ordinal = [e["rating"]["ordinal"] for e in entries]
+            ratio = [e["score_ratio_per_robot"]["mean"] for e in entries]
+            walls = [run["wall_s"] for run in self.training[arena].get(label, [])]
+            rows.append(
+                {
+                    "label": label,
+                    "kind": "tabular" if label in TABULAR else "deep" if label in DEEP else "scripted",
+                    "rating": float(np.median(ordinal)),
+                    "score_ratio": float(np.median(ratio)),
+                    "score_ratio_range": [float(min(ratio)), float(max(ratio))],
+                    "win_rate": float(np.median([e["win_rate"] for e in entries])),
+                    "train_wall_s": float(np.median(walls)) if walls else None,
+                }
+            )
+        rows.sort(key=lambda r: -r["rating"])  # type: ignore[operator]
+        return rows
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "config": asdict(self.config),
+            "training": self.training,
+            "boards": self.boards,
+            "tables": {arena: self.table(arena) for arena in ARENAS},
+        }
+
+
+def run(config: BaselinesConfig | None = None) -> BaselinesResult:
+    config = config or BaselinesConfig()
+    jobs = [(a, label, s) for a in ARENAS for label in [*DEEP, *TABULAR] for s in range(config.seeds)]
+    training: dict[str, dict[str, list[dict[str, Any]]]] = {
+        a: {label: [] for label in [*TABULAR, *DEEP]} for a in ARENAS
+    }
+    policies: dict[Any, Entrant] = {}
+    for (arena, label, s), out in run_jobs(partial(_train, config=config), jobs, workers=config.workers, desc="train"):
+        policies[arena, label, s] = out["policy"]
+        training[arena][label].append({"seed": s, "curve": out["curve"], "wall_s": out["wall_s"]})
+    for arena in training:
+        for label in training[arena]:
+            training[arena][label].sort(key=lambda run: run["seed"])
+    boards: dict[str, list[dict[str, Any]]] = {a: [] for a in ARENAS}
+    tournaments = [(a, s) for a in ARENAS for s in range(config.seeds)]
+    fn = partial(_round_robin, config=config, policies=policies)
+    results = dict(run_jobs(fn, tournaments, workers=config.workers, desc="round robins"))
+    for arena, s in tournaments:
+        boards[arena].append({**results[arena, s]["board"], "wall_s": results[arena, s]["wall_s"]})
+    return BaselinesResult(config, training, boards)
+
+
+def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
+    """Sample-efficiency curves: score ratio per robot against tracker by env steps of training."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, grid = plt.subplots(2, len(ARENAS), figsize=(15, 8), sharex=True, sharey=True)
+    for col, arena in enumerate(ARENAS):
+        groups: tuple[list[str], list[str]] = (list(TABULAR), list(DEEP))
+        for row, group in enumerate(groups):
+            ax = grid[row, col]
+            for label in group:
+                runs = result.training[arena][label]
+                x = np.array([steps for steps, _ in runs[0]["curve"]])
+                y = np.array([[ratio for _, ratio in run["curve"]] for run in runs])
+                (line,) = ax.plot(x, np.median(y, axis=0), marker=".", label=label)
+                ax.fill_between(x, y.min(axis=0), y.max(axis=0), color=line.get_color(), alpha=0.1)
+            ax.axhline(0.5, color="k", lw=0.7, ls=":")
+            ax.set(title=f"{arena}: {'tabular' if row == 0 else 'deep'} learners against tracker")
+            ax.title.set_fontsize(9)
+            ax.legend(fontsize=7, ncol=2)
+            if col == 0:
+                ax.set_ylabel("score ratio per robot")
+            if row == 1:
+                ax.set_xlabel("env steps of training")
+    fig.suptitle(f"Median and range over {result.config.seeds} training seeds", fontsize=10)
+    fig.tight_layout()
+    path = out_dir / "baselines_sample_efficiency.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return [path]
+
+
+def markdown(result: BaselinesResult, command: str) -> str:
+    c = result.config
+    lines = [smoke_banner(command), ""] if c.quick else []
+    lines += [
+        "## Baselines: tabular, scripted and deep policies in one round robin (the package's own experiment)",
+        "",
+        f"Made by `{command}`: {c.seeds} training seed{'s' if c.seeds > 1 else ''}; every learner trained "
+        f"{c.steps:,} env steps in "
+        f"TankDuel against `tracker` (rounds of at most {c.max_cycles} steps), its frozen policy scored against "
+        f"`tracker` ({c.eval_rounds} rounds) at {c.checkpoints} points; then per seed a round robin of the "
+        f"frozen policies and the 5 scripted bots, every ordered pair, {c.rounds} rounds a match. Tabular "
+        "learners see the paper's states and moves (MADM kinds learn their sub-task tables online); PPO and "
+        "DQN the vector observation with the paper's moves (the shared gunner shoots); MaskablePPO the vector "
+        "observation with full, masked actions. Rating: openskill ordinal; score ratio per robot (an even "
+        "fight is 0.5); medians over training seeds, the score ratio's range in brackets. Training wall-clock: "
+        "seconds per policy on this machine, evaluations left out.",
+        "",
+    ]
+    for arena in ARENAS:
+        formation = ARENAS[arena][1]
+        lines += [
+            f"### {arena} ({formation})",
+            "",
+            "| rank | entrant | kind | rating | score ratio per robot | win rate | training s |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        table = result.table(arena)
+        for rank, row in enumerate(table, 1):
+            low, high = row["score_ratio_range"]
+            wall = "-" if row["train_wall_s"] is None else f"{row['train_wall_s']:.1f}"
+            lines.append(
+                f"| {rank} | {row['label']} | {row['kind']} | {row['rating']:.2f} | {row['score_ratio']:.3f} "
+                f"[{low:.3f}, {high:.3f}] | {row['win_rate']:.3f} | {wall} |"
+            )
+        lines += ["", *_verdicts(table, arena), ""]
+    lines += ["![sample efficiency](figures/baselines_sample_efficiency.png)", ""]
+    return "\n".join(lines)
+
+
+def _verdicts(table: list[dict[str, Any]], arena: str) -> list[str]:
+    """Plain sentences from the table: who leads, where AE-MADM and the best deep policy stand."""
+    rank = {row["label"]: i + 1 for i, row in enumerate(table)}
+    best = {kind: next(r for r in table if r["kind"] == kind) for kind in ("tabular", "deep", "scripted")}
+    deep_vs_tabular = "above" if rank[best["deep"]["label"]] < rank[best["tabular"]["label"]] else "below"
+    return [
+        f"- {arena}: {table[0]['label']} ({table[0]['kind']}) leads; AE-MADM ranks {rank['AE-MADM']} of "
+        f"{len(table)}; the best deep policy ({best['deep']['label']}, rank {rank[best['deep']['label']]}) is "
+        f"{deep_vs_tabular} the best tabular one ({best['tabular']['label']}, rank {rank[best['tabular']['label']]}); "
+        f"the best scripted bot is {best['scripted']['label']} (rank {rank[best['scripted']['label']]}).",
+    ]
+
+
+def reproduce(
+    out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
+) -> list[Path]:
+    """Run the experiment and write ``baselines.json``, ``baselines.md`` and the PNG to ``out_dir``."""
+    return reproduce_with(
+        "baselines", BaselinesConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers
+    )

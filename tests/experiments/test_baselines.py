@@ -1,0 +1,42 @@
+import json
+
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from aemadm_arena.experiments import baselines
+
+TINY = {"seeds": 1, "steps": 400, "checkpoints": 2, "eval_rounds": 1, "rounds": 1, "max_cycles": 60, "workers": 1}
+
+
+@pytest.fixture(scope="module")
+def result():
+    return baselines.run(baselines.BaselinesConfig.smoke(**TINY))
+
+
+def test_every_learner_has_a_curve_and_every_entrant_a_row(result):
+    for arena in baselines.ARENAS:
+        for label in [*baselines.TABULAR, *baselines.DEEP]:
+            (run,) = result.training[arena][label]
+            assert [steps for steps, _ in run["curve"]] == [200, 400]
+            assert all(0 <= ratio <= 1 for _, ratio in run["curve"]) and run["wall_s"] > 0
+        table = result.table(arena)
+        assert sorted(r["label"] for r in table) == sorted([*baselines.TABULAR, *baselines.DEEP, *baselines.BOTS])
+        n = len(table)
+        assert all(b["entrants"][0]["matches"] == 2 * (n - 1) for b in result.boards[arena])  # every ordered pair
+
+
+def test_training_is_deterministic_per_seed():
+    config = baselines.BaselinesConfig.smoke(**TINY)
+    for label in ("AE-MADM", "DQN"):
+        first, second = (baselines._train(("1 v 2", label, 0), config) for _ in range(2))
+        assert first["curve"] == second["curve"]
+        assert first["policy"].checkpoint_sha256 == second["policy"].checkpoint_sha256
+
+
+def test_report_json_and_plot(result, tmp_path):
+    text = baselines.markdown(result, "aemadm-arena reproduce baselines --quick")
+    assert text.startswith("> **Smoke run**") and "### 1 v 4 (wedge)" in text and "AE-MADM ranks" in text
+    json.dumps(result.to_json(), allow_nan=False)
+    (path,) = baselines.plot(result, tmp_path)
+    assert path.stat().st_size > 10_000

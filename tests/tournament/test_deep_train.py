@@ -1,0 +1,85 @@
+"""Deep training: every env kind, same seed same policy, bad input refused before any training."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+pytest.importorskip("supersuit")
+
+from aemadm_arena.tournament.deep_train import DeepTrainConfig, parse_env, train_deep
+
+DUEL = "aemadm_arena/TankDuel-v0:obs_type=vector:max_cycles=200"
+
+
+def _same(a, b):
+    x, y = a.agent._arrays(), b.agent._arrays()
+    return x.keys() == y.keys() and all(np.array_equal(x[k], y[k]) for k in x)
+
+
+@pytest.mark.parametrize(
+    ("algorithm", "env", "opponent"),
+    [
+        ("ppo", DUEL, "epsilon-decreasing"),  # a tabular red robot: it sees paper states, blue sees vectors
+        ("dqn", "aemadm_arena/Migration-v0", "tracker"),
+        ("maskable-ppo", DUEL + ":action_type=full", "tracker"),
+        ("ppo", "aemadm_arena/tank_arena-v0:obs_type=vector:max_cycles=200", "tracker"),  # self-play
+    ],
+)
+def test_same_seed_same_policy(algorithm, env, opponent):
+    n_steps = 64 if "tank_arena" in env else 128  # self-play: 2 robots, so 2 env steps per vector step
+    params = (("n_steps", n_steps),) if "ppo" in algorithm else (("learning_starts", 100),)
+    config = DeepTrainConfig(
+        algorithm, env, opponent=opponent, steps=640, eval_every=320, eval_episodes=1, params=params
+    )
+    first, second = train_deep(config), train_deep(config)
+    assert _same(first, second)
+    assert [steps for steps, _ in first.evaluations] == [320, 640]
+    other = train_deep(DeepTrainConfig(**{**config.__dict__, "seed": 1}))
+    assert not _same(first, other)
+
+
+def test_the_policy_fits_the_env_it_was_trained_on():
+    trained = train_deep(DeepTrainConfig("maskable-ppo", DUEL + ":action_type=full", steps=256, eval_episodes=1,
+                                         params=(("n_steps", 128),)))  # fmt: skip
+    agent = trained.agent
+    assert agent.env_id == "aemadm_arena/TankDuel-v0" and agent.masked
+    import gymnasium as gym
+
+    env = gym.make("aemadm_arena/TankDuel-v0", obs_type="vector", action_type="full", max_cycles=50)
+    observation, _ = env.reset(seed=0)
+    done = False
+    while not done:  # the env raises on a masked action: the agent never picks one
+        observation, _, terminated, truncated, _ = env.step(agent.act(observation))
+        done = terminated or truncated
+
+
+@pytest.mark.parametrize(
+    ("config", "message"),
+    [
+        (DeepTrainConfig("a2c"), "unknown deep algorithm"),
+        (DeepTrainConfig("dqn", "Pendulum-v1"), "dqn needs a Discrete action space"),
+        (DeepTrainConfig("maskable-ppo", "aemadm_arena/WMRServo-v0"), "needs an env with action_masks"),
+        (DeepTrainConfig("ppo", "aemadm_arena/TankDuel-v0:action_type=full"), "cannot honour the full action mask"),
+        (DeepTrainConfig("maskable-ppo", "aemadm_arena/tank_arena-v0"), "cannot self-play"),
+        (DeepTrainConfig("ppo", "aemadm_arena/tank_arena-v0:dead_agents=remove"), "dead_agents=keep"),
+        (DeepTrainConfig("ppo", "aemadm_arena/Migration-v0", opponent="rammer"), "take"),
+        (DeepTrainConfig("ppo", params=(("learning_rat", 0.1),)), "no hyperparameter 'learning_rat'"),
+        (DeepTrainConfig("ppo", params=(("net_arch", "64xx"),)), "widths joined by x"),
+        (DeepTrainConfig("ppo", "NoSuchEnv-v9"), "not a registered Gymnasium id"),
+        (DeepTrainConfig("ppo", "aemadm_arena/TankDuel-v0:opponent=rammer"), "--opponent"),
+    ],
+)
+def test_bad_configs_are_refused_before_training(config, message):
+    with pytest.raises(ValueError, match=message):
+        train_deep(config)
+
+
+def test_parse_env_reads_kwargs_like_entrant_specs():
+    assert parse_env("aemadm_arena/TankDuel-v0:action_type=full:max_cycles=50:friendly_fire=true") == (
+        "aemadm_arena/TankDuel-v0",
+        {"action_type": "full", "max_cycles": 50, "friendly_fire": True},
+    )
+    with pytest.raises(ValueError, match="key=value"):
+        parse_env("aemadm_arena/TankDuel-v0:full")
