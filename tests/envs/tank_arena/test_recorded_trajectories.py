@@ -1,0 +1,27 @@
+"""Same seed, same trajectory as before the speed work (issue 12): whole episodes against recorded digests."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+import trajectories  # noqa: E402
+
+RECORDED = json.loads(trajectories.PATH.read_text())
+
+
+@pytest.mark.parametrize("name", sorted(trajectories.CASES))
+def test_the_trajectory_is_the_recorded_one(name):
+    got = trajectories.run_case(name)
+    assert got["steps"] == RECORDED[name]["steps"]
+    assert got["final_scores"] == RECORDED[name]["final_scores"]
+    assert got["sha256"] == RECORDED[name]["sha256"]
+
+
+@pytest.mark.parametrize("name", sorted(trajectories.MATCHES))
+def test_a_learning_match_is_the_recorded_one(name):
+    assert trajectories.run_match(name) == RECORDED[name]
