@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from aemadm_arena import madm
 from aemadm_arena._validate import action_mask as check_mask
 from aemadm_arena._validate import as_float_array, choice, integer, positive, real, restored
+from aemadm_arena.agents import _madm_fast
 from aemadm_arena.agents.base import TabularBase
 from aemadm_arena.exploration import Exploration, make_strategy
 from aemadm_arena.rewards import RunningScale, RunningStandardizer, source_reward_paper
@@ -229,6 +230,9 @@ class MADMAgent(_TDLearner):
         self.power = integer(power, "power", minimum=1)
         madm.vowa([0.0], n=self.power)  # validates the upper bound
         self.normalize: madm.Normalize = choice(normalize, "normalize", madm.NORMALIZATIONS)  # type: ignore[assignment]
+        self.use_fast_path = True  # False: always the numpy reference path (the fast one is tested against it)
+        self._fast_for: tuple[str, ...] | None = None
+        self._fast_ok = False
         self.subtasks: tuple[str, ...] = ()
         self.subtask_q = np.zeros((0, self.n_states, self.n_actions))
         self.standardizer: RunningScale | RunningStandardizer | None = None
@@ -266,7 +270,22 @@ class MADMAgent(_TDLearner):
     def _matrix(self, state: int) -> NDArray[np.float64]:
         return np.concatenate([self.subtask_q[:, state, :], self.q[None, state, :]])
 
+    def _fast(self) -> bool:
+        """Whether the compiled kernels (:mod:`aemadm_arena.agents._madm_fast`) compute this agent's steps."""
+        if self._fast_for != self.subtasks:  # decided once per set of sub-tasks
+            self._fast_for = self.subtasks
+            self._fast_ok = (
+                self.variant == "repaired"
+                and len(self.subtasks) + 1 <= _madm_fast.MAX_ATTRIBUTES
+                and _madm_fast.available()
+            )
+        return self.use_fast_path and self._fast_ok
+
     def _values(self, state: int) -> NDArray[np.float64]:
+        if self._fast():
+            scores = _madm_fast.state_scores(self.subtask_q, self.q, state, self.power, self.normalize == "minmax")
+            if scores is not None:
+                return scores
         return madm._scores(self._matrix(state), self.variant, self.power, self.normalize)
 
     def all_scores(self) -> NDArray[np.float64]:
@@ -284,9 +303,58 @@ class MADMAgent(_TDLearner):
             raise TypeError(f"info['reward_components'] must be a mapping; got {type(components).__name__}")
         if not self.subtasks:
             self._set_subtasks(list(components))
-        if set(components) != set(self.subtasks):
+        try:
+            values = [components[k] for k in self.subtasks]
+        except KeyError:
+            values = []
+        if len(components) != len(self.subtasks) or len(values) != len(self.subtasks):
             raise ValueError(f"info['reward_components'] must have keys {list(self.subtasks)}; got {list(components)}")
-        return np.array([real(components[k], f"reward_components[{k!r}]") for k in self.subtasks])
+        for v in values:
+            if type(v) is not float or v - v != 0.0:  # not a finite float: check each, with a clear message
+                values = [real(components[k], f"reward_components[{k!r}]") for k in self.subtasks]
+                break
+        return np.array(values)
+
+    def learn(
+        self,
+        observation: Any,
+        action: Any,
+        reward: float,
+        next_observation: Any,
+        terminated: bool,
+        info: Mapping[str, Any] | None = None,
+    ) -> None:
+        """One step of Algorithm 2: every sub-task table on its reward, the source table on the standardized
+        sub-task rewards (see the class docstring); the compiled kernel where it applies, else the reference."""
+        if self.rule != "q-learning" or self.standardization == "paper" or not self._fast():
+            super().learn(observation, action, reward, next_observation, terminated, info)
+            return
+        s, a = self._state(observation), self._action(action)
+        s_next = self._state(next_observation, "next_observation")
+        reward, terminated = self._transition(reward, terminated)
+        next_mask = self._next_mask(next_observation, info)
+        if next_mask is not None and not next_mask.any():
+            terminated = True  # nothing can be done next: bootstrap 0, as for a terminal state
+        self._pending = None
+        rewards = self._components(info)
+        if rewards is None or not self._fast():  # no sub-tasks, or the first rewards made too many of them
+            source_reward = self._source_reward(reward, info, (s, a, s_next, terminated), next_mask, rewards)
+            td_error = self._td_update(self.q, s, a, source_reward, s_next, terminated, next_mask)
+        else:
+            assert self.standardizer is not None
+            td_error = _madm_fast.learn_step(
+                self.subtask_q,
+                self.q,
+                (s, a, s_next, terminated),
+                next_mask,
+                rewards,
+                self.alpha,
+                self.gamma,
+                self.learn_subtasks,
+                self.standardizer,
+                self.standardization == "running",
+            )
+        self.strategy.observe(s, a, td_error, self.alpha * td_error)
 
     def _source_reward(
         self,
@@ -294,8 +362,10 @@ class MADMAgent(_TDLearner):
         info: Mapping[str, Any] | None,
         transition: Transition,
         next_mask: NDArray[np.bool_] | None,
+        rewards: NDArray[np.float64] | None = None,
     ) -> float:
-        rewards = self._components(info)
+        if rewards is None:
+            rewards = self._components(info)
         if rewards is None:
             return reward
         if self.learn_subtasks:

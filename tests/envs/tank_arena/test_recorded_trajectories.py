@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-import trajectories  # noqa: E402
+import trajectories
 
 RECORDED = json.loads(trajectories.PATH.read_text())
 

@@ -29,7 +29,7 @@ CASES: dict[str, dict[str, Any]] = {
             "obs_type": "vector",
             "action_type": "full",
             "masked_actions": "hold_fire",
-        },  # fmt: skip
+        },
         "episodes": 3,
         "any_action": True,
     },
@@ -41,7 +41,7 @@ CASES: dict[str, dict[str, Any]] = {
             "friendly_fire": True,
             "action_ticks": 2,
             "max_cycles": 800,
-        },  # fmt: skip
+        },
         "episodes": 3,
     },
     "4v4 column paper full keep": {
@@ -52,7 +52,7 @@ CASES: dict[str, dict[str, Any]] = {
             "dead_agents": "keep",
             "event_names": True,
             "max_cycles": 600,
-        },  # fmt: skip
+        },
         "episodes": 2,
     },
 }
