@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import Any, ClassVar, cast
+from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
@@ -126,11 +126,13 @@ class TankArenaEnv(ParallelEnv):
         self._energy_high = self._energy_bound()
         self._observation_spaces = {a: self._build_observation_space(self._index[a]) for a in self.possible_agents}
         self._action_spaces = {a: self._build_action_space(a) for a in self.possible_agents}
+        self._n_actions = [int(self._action_spaces[a].n) for a in self.possible_agents]  # type: ignore[attr-defined]
         self.state_space = self._build_state_space()
         self.np_random, _ = seeding.np_random(None)
         self.world: World | None = None
         self.cycles = 0
         self.rounds = 0  # rounds started by this env (reset() starts one)
+        self._mask_cache: tuple[Any, Any] = (None, None)
         self._renderer: Any = None
 
     @staticmethod
@@ -289,31 +291,42 @@ class TankArenaEnv(ParallelEnv):
         world = self.world
         self._masked_this_step = set()
         self._apply_actions(actions)
-        components = {a: _empty_components() for a in self.agents}
-        scores_before = {a: world.robots[self._index[a]].stats.total for a in self.agents}
-        events = TickEvents()
+        index, robots, live = self._index, world.robots, self.agents
+        components = {a: {"attack": 0.0, "evade": 0.0, "avoid_collision": 0.0} for a in live}
+        scores_before = [robots[index[a]].stats.total for a in live]
         gunners = any(self._paper_act)
-        for _ in range(self.action_ticks):
+        if self.action_ticks == 1:
             if gunners:
                 self._run_gunners()
-            tick = world.tick()
-            events.add(tick)
-            if world.over:
-                break
+            events = world.tick()
+        else:
+            events = TickEvents()
+            for _ in range(self.action_ticks):
+                if gunners:
+                    self._run_gunners()
+                events.add(world.tick())
+                if world.over:
+                    break
         self.cycles += 1
-        self._count_components(events, components)
+        if events.hits or events.rams:
+            self._count_components(events, components)
         observations, rewards, terminations, truncations, infos = {}, {}, {}, {}, {}
         truncated = self.cycles >= self.max_cycles and not world.over
         keep = self.dead_agents == "keep"
-        for agent in self.agents:
-            i = self._index[agent]
-            robot = world.robots[i]
+        quiet = not (events.hits or events.rams or events.deaths)
+        over = world.over
+        still = []
+        for agent, before in zip(live, scores_before, strict=True):
+            i = index[agent]
+            robot = robots[i]
             observations[agent] = self._observe(i)
-            rewards[agent] = robot.stats.total - scores_before[agent]
-            terminations[agent] = world.over or (not robot.alive and not keep)
+            rewards[agent] = robot.stats.total - before
+            terminations[agent] = done = over or (not robot.alive and not keep)
             truncations[agent] = truncated
-            infos[agent] = self._info(i, components[agent], events)
-        self.agents = [a for a in self.agents if not (terminations[a] or truncations[a])]
+            infos[agent] = self._info(i, components[agent], events, quiet)
+            if not (done or truncated):
+                still.append(agent)
+        self.agents = still
         if self.render_mode == "human":
             self.render()
         return observations, rewards, terminations, truncations, infos
@@ -321,30 +334,38 @@ class TankArenaEnv(ParallelEnv):
     def _apply_actions(self, actions: dict[str, Any]) -> None:
         if not isinstance(actions, dict):
             raise TypeError(f"actions must be a dict agent -> action; got {type(actions).__name__}")
-        for agent in actions:
-            if agent not in self._index:
-                raise ValueError(
-                    f"action for unknown agent {agent!r}; the agents are {', '.join(self.possible_agents)}"
-                )
         missing = [a for a in self.agents if a not in actions]
-        if missing:
-            raise ValueError(f"missing actions for live agents {missing}; every agent in env.agents must act")
+        if missing or len(actions) != len(self.agents):  # else the keys are exactly the live agents
+            for agent in actions:
+                if agent not in self._index:
+                    raise ValueError(
+                        f"action for unknown agent {agent!r}; the agents are {', '.join(self.possible_agents)}"
+                    )
+            if missing:
+                raise ValueError(f"missing actions for live agents {missing}; every agent in env.agents must act")
         assert self.world is not None
         # every action is checked before any is applied, so a bad one changes nothing; actions of agents
-        # already done are ignored, as PettingZoo's AEC conversion sends them (as None)
-        robots = {agent: self.world.robots[self._index[agent]] for agent in self.agents}
-        robots = {agent: robot for agent, robot in robots.items() if robot.alive}  # a kept dead robot's: ignored
-        checked = {agent: self._check_action(agent, actions[agent], robot) for agent, robot in robots.items()}
-        for agent, action in checked.items():
-            if not robots[agent].disabled:
-                self._command(robots[agent], action)
+        # already done are ignored, as PettingZoo's AEC conversion sends them (as None), and so are a kept
+        # dead robot's
+        robots = self.world.robots
+        checked = []
+        for agent in self.agents:
+            robot = robots[self._index[agent]]
+            if robot.alive:
+                checked.append((robot, self._check_action(agent, actions[agent], robot)))
+        for robot, action in checked:
+            if not robot.disabled:
+                self._command(robot, action)
 
     def _check_action(self, agent: str, action: Any, robot: Robot) -> int:
-        if isinstance(action, np.ndarray) and action.shape == ():
-            action = action.item()
-        space = cast(spaces.Discrete, self.action_space(agent))
-        if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or not 0 <= action < space.n:
-            raise ValueError(f"action for {agent!r} must be an int in [0, {space.n}); got {action!r}")
+        n = self._n_actions[robot.index]
+        if type(action) is not int:
+            if isinstance(action, np.ndarray) and action.shape == ():
+                action = action.item()
+            if isinstance(action, bool) or not isinstance(action, (int, np.integer)):
+                raise ValueError(f"action for {agent!r} must be an int in [0, {n}); got {action!r}")
+        if not 0 <= action < n:
+            raise ValueError(f"action for {agent!r} must be an int in [0, {n}); got {action!r}")
         if not self._paper_act[robot.index] and not self._mask(robot)[int(action)]:
             if self.masked_actions == "raise":
                 raise ValueError(f"action {int(action)} for {agent!r} is masked out (the gun is hot or energy is 0)")
@@ -354,20 +375,18 @@ class TankArenaEnv(ParallelEnv):
 
     def _command(self, robot: Robot, action: int) -> None:
         if self._paper_act[robot.index]:
-            body = spec.BodyAction(action + 1)
+            body = action + 1  # the paper's moves are BodyAction 1-4
         else:
-            body, gun, fire = spec.decode_full_action(action)
+            rest, fire = divmod(action, len(spec.FIRE_POWERS))
+            body, gun = divmod(rest, len(spec.GunAction))
             rate = self.rules.gun_turn_rate
-            robot.gun_turn_remaining = {spec.GunAction.HOLD: 0.0, spec.GunAction.TURN_CW: rate}.get(gun, -rate)
+            robot.gun_turn_remaining = (
+                0.0 if gun == spec.GunAction.HOLD else rate if gun == spec.GunAction.TURN_CW else -rate
+            )
             robot.fire_request = spec.FIRE_POWERS[fire]
-        if body == spec.BodyAction.FORWARD:
-            robot.distance_remaining, robot.turn_remaining = MOVE_DISTANCE, 0.0
-        elif body == spec.BodyAction.BACKWARD:
-            robot.distance_remaining, robot.turn_remaining = -MOVE_DISTANCE, 0.0
-        elif body == spec.BodyAction.TURN_CW:
-            robot.distance_remaining, robot.turn_remaining = 0.0, TURN_ANGLE
-        elif body == spec.BodyAction.TURN_CCW:
-            robot.distance_remaining, robot.turn_remaining = 0.0, -TURN_ANGLE
+        move = _BODY_COMMANDS[body]
+        if move is not None:
+            robot.distance_remaining, robot.turn_remaining = move
 
     def _run_gunners(self) -> None:
         """The shared scripted gunner of ``paper`` actions: turn towards the nearest live enemy, fire when
@@ -429,7 +448,14 @@ class TankArenaEnv(ParallelEnv):
             base = self._observe_paper(index) if self._paper_obs[index] else self._observe_vector(index)
         if self._paper_act[index]:
             return base
-        return {"observation": base, "action_mask": self._mask(robot).astype(np.int8)}
+        return {"observation": base, "action_mask": self._int8_mask(robot)}
+
+    def _int8_mask(self, robot: Robot) -> np.ndarray:
+        """:meth:`action_mask` for ``full`` actions; built once per robot and step, each caller its own copy."""
+        key = (self.cycles, self.rounds, robot.index)
+        if self._mask_cache[0] != key:
+            self._mask_cache = (key, self._mask(robot).astype(np.int8))
+        return self._mask_cache[1].copy()
 
     def _observe_paper(self, index: int) -> np.int64:
         assert self.world is not None
@@ -474,22 +500,31 @@ class TankArenaEnv(ParallelEnv):
             mask.reshape(-1, len(spec.FIRE_POWERS))[:, 1:] = False
         return mask
 
-    def _info(self, index: int, components: dict[str, float], events: TickEvents) -> dict[str, Any]:
+    def _info(
+        self, index: int, components: dict[str, float], events: TickEvents, quiet: bool = False
+    ) -> dict[str, Any]:
+        """An agent's info; ``quiet``: nothing was hit, rammed or killed this step."""
         assert self.world is not None
         robot, names = self.world.robots[index], self.possible_agents
-        return {
+        info = {
             "reward_components": components,
             "energy": robot.energy,
             "score": robot.stats.total,
             "alive": robot.alive,
             "disabled": robot.disabled,
             "masked_action": names[index] in self._masked_this_step,
-            "events": self._events(index, events),
-            **({} if self._paper_act[index] else {"action_mask": self._mask(robot).astype(np.int8)}),
+            "events": self._events(index, events, quiet),
         }
+        if not self._paper_act[index]:
+            info["action_mask"] = self._int8_mask(robot)
+        return info
 
-    def _events(self, index: int, events: TickEvents) -> dict[str, Any]:
+    def _events(self, index: int, events: TickEvents, quiet: bool = False) -> dict[str, Any]:
         """This step's events for one robot: counts (fixed structure), or the agent names with ``event_names``."""
+        if quiet:
+            if self.event_names:
+                return {"hits": [], "hit_by": [], "rams": [], "rammed_by": [], "deaths": []}
+            return {"hits": 0, "hit_by": 0, "rams": 0, "rammed_by": 0, "deaths": 0}
         names = self.possible_agents
         named = {
             "hits": [names[v] for s, v, _ in events.hits if s == index],
@@ -540,6 +575,16 @@ class TankArenaEnv(ParallelEnv):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+
+# BodyAction -> (distance_remaining, turn_remaining) it sets (Robocode's setAhead / setTurnRight); NONE: nothing
+_BODY_COMMANDS: dict[int, tuple[float, float] | None] = {
+    spec.BodyAction.NONE: None,
+    spec.BodyAction.FORWARD: (MOVE_DISTANCE, 0.0),
+    spec.BodyAction.BACKWARD: (-MOVE_DISTANCE, 0.0),
+    spec.BodyAction.TURN_CW: (0.0, TURN_ANGLE),
+    spec.BodyAction.TURN_CCW: (0.0, -TURN_ANGLE),
+}
 
 
 def _empty_components() -> dict[str, float]:

@@ -34,6 +34,9 @@ __all__ = ["Bullet", "Robot", "Statistics", "TickEvents", "World"]
 
 _WALL_CATEGORY = 1 << 30
 NEAR_DELTA = 1e-5  # Robocode Utils.NEAR_DELTA: isNear(a, b) is |a - b| < 1e-5
+# Geometry a pymunk query could only find within this many px of a box: far from every box and wall, the
+# queries are skipped (their answer is known to be empty), which changes no result, only the time.
+_QUERY_MARGIN = 1.0
 
 
 @dataclass
@@ -204,6 +207,10 @@ class World:
             self.space.add(robot.body, robot.shape)
         all_teams = sum(1 << t for t in self.teams)
         self._bullet_mask = {t: (all_teams if friendly_fire else all_teams & ~(1 << t)) for t in self.teams}
+        self._bullet_filters = [
+            pymunk.ShapeFilter(group=r.index + 1, mask=self._bullet_mask[r.team]) for r in self.robots
+        ]
+        self._stop_distance: dict[float, float] = {}  # rules.distance_to_stop by speed: a pure function
 
     # -- energy and death (RobotPeer.updateEnergy / setEnergy / kill) --------------------------------
     def _lose_energy(self, robot: Robot, amount: float, *, counts_as_activity: bool = True) -> None:
@@ -266,27 +273,29 @@ class World:
     def _update_bullets(self, events: TickEvents) -> None:
         rules, radius = self.rules, self.rules.bullet_radius
         w, h = rules.arena_width, rules.arena_height
-        for i in self.rng.permutation(len(self.bullets)).tolist():
-            bullet = self.bullets[i]
+        bullets = self.bullets
+        reach = 2 * rules.bullet_speed(rules.min_bullet_power) + _QUERY_MARGIN  # two bullet paths' lengths
+        for i in self._order(len(bullets)):
+            bullet = bullets[i]
             if not bullet.active:
                 continue
-            bullet.last_x, bullet.last_y = bullet.x, bullet.y
-            bullet.x += bullet.speed * math.sin(bullet.heading)
-            bullet.y += bullet.speed * math.cos(bullet.heading)
-            if bullet.x - radius <= 0 or bullet.y - radius <= 0 or bullet.x + radius >= w or bullet.y + radius >= h:
+            bullet.last_x, bullet.last_y = x0, y0 = bullet.x, bullet.y
+            bullet.x = x1 = x0 + bullet.speed * math.sin(bullet.heading)
+            bullet.y = y1 = y0 + bullet.speed * math.cos(bullet.heading)
+            if x1 - radius <= 0 or y1 - radius <= 0 or x1 + radius >= w or y1 + radius >= h:
                 bullet.active = False
                 continue
             owner = bullet.owner
-            query = pymunk.ShapeFilter(group=owner.index + 1, mask=self._bullet_mask[owner.team])
-            hit = self.space.segment_query_first((bullet.last_x, bullet.last_y), (bullet.x, bullet.y), 0.0, query)
-            victim = self.robots[hit.shape.filter.group - 1] if hit is not None else self._edge_hit(bullet, query)
+            victim = self._bullet_victim(bullet) if self._near_a_robot(owner, x0, y0, x1, y1) else None
             if victim is not None:
                 self._bullet_hits(bullet, victim, events)
                 continue
-            for other in self.bullets:
+            for other in bullets:
                 if (
                     other is not bullet
                     and other.active
+                    and abs(other.x - x1) <= reach
+                    and abs(other.y - y1) <= reach
                     and other.owner is not owner
                     and _segments_intersect(bullet, other)
                 ):
@@ -294,7 +303,32 @@ class World:
                     bullet.x, bullet.y, other.x, other.y = bullet.last_x, bullet.last_y, other.last_x, other.last_y
                     events.bullet_collisions += 1
                     break
-        self.bullets = [b for b in self.bullets if b.active]
+        self.bullets = [b for b in bullets if b.active]
+
+    def _order(self, n: int) -> list[int] | range:
+        """A random order of ``n`` items; ``permutation`` draws nothing for fewer than two, so neither do we."""
+        return self.rng.permutation(n).tolist() if n > 1 else range(n)
+
+    def _near_a_robot(self, owner: Robot, x0: float, y0: float, x1: float, y1: float) -> bool:
+        """Whether the path's box comes within the query margin of any other living robot's box."""
+        reach = self.rules.robot_size / 2 + _QUERY_MARGIN
+        low_x, high_x = (x0, x1) if x0 <= x1 else (x1, x0)
+        low_y, high_y = (y0, y1) if y0 <= y1 else (y1, y0)
+        for robot in self.robots:
+            if (
+                robot.alive
+                and robot is not owner
+                and low_x - reach <= robot.x <= high_x + reach
+                and low_y - reach <= robot.y <= high_y + reach
+            ):
+                return True
+        return False
+
+    def _bullet_victim(self, bullet: Bullet) -> Robot | None:
+        """The robot the path hits: pymunk's first along it, else one whose box it only touches."""
+        query = self._bullet_filters[bullet.owner.index]
+        hit = self.space.segment_query_first((bullet.last_x, bullet.last_y), (bullet.x, bullet.y), 0.0, query)
+        return self.robots[hit.shape.filter.group - 1] if hit is not None else self._edge_hit(bullet, query)
 
     def _edge_hit(self, bullet: Bullet, query: pymunk.ShapeFilter) -> Robot | None:
         """The nearest robot whose box the path only touches (ends on or slides along an edge).
@@ -331,7 +365,7 @@ class World:
 
     def _update_robots(self, events: TickEvents) -> None:
         zap = self.rules.inactivity_zap if self.inactive_turns > self.rules.inactivity_time else 0.0
-        for i in self.rng.permutation(len(self.robots)).tolist():
+        for i in self._order(len(self.robots)):
             robot = self.robots[i]
             if robot.alive:
                 self._move(robot, events)
@@ -355,7 +389,10 @@ class World:
         self._turn_gun(robot)
         self._advance(robot)
         robot.body.position = (robot.x, robot.y)
-        self.space.reindex_shapes_for_body(robot.body)
+        self.space.reindex_shapes_for_body(robot.body)  # every move, so pymunk's index has the same history
+        if not self._may_touch(robot):
+            robot.in_collision = False  # what _hit_robots concludes when nothing is in contact
+            return
         contacts = self.space.shape_query(robot.shape)
         if any(c.shape.filter.categories == _WALL_CATEGORY for c in contacts) and self._hit_wall(robot):
             events.walls.append(robot.index)
@@ -363,6 +400,18 @@ class World:
             self.space.reindex_shapes_for_body(robot.body)
             contacts = self.space.shape_query(robot.shape)
         self._hit_robots(robot, [c.shape for c in contacts if c.shape.filter.categories != _WALL_CATEGORY], events)
+
+    def _may_touch(self, robot: Robot) -> bool:
+        """Whether the robot's box comes within the query margin of a wall or of another living robot."""
+        rules = self.rules
+        half, reach = rules.half_size + _QUERY_MARGIN, rules.robot_size + _QUERY_MARGIN
+        x, y = robot.x, robot.y
+        if x - half <= 0 or y - half <= 0 or x + half >= rules.arena_width or y + half >= rules.arena_height:
+            return True
+        for other in self.robots:
+            if other is not robot and other.alive and abs(other.x - x) <= reach and abs(other.y - y) <= reach:
+                return True
+        return False
 
     def body_turn_this_tick(self, robot: Robot) -> float:
         """How far the body (and with it the gun) will turn in the coming tick, radians."""
@@ -393,12 +442,17 @@ class World:
         """RobotPeer.updateMovement: new velocity, the over-driving flag, then the move."""
         rules = self.rules
         distance = robot.distance_remaining
-        robot.velocity = velocity = rules.new_velocity(robot.velocity, distance)
+        # new_velocity(0, 0) is 0: standing still with nothing to do, the common case, costs nothing
+        idle = distance == 0.0 and robot.velocity == 0.0
+        robot.velocity = velocity = 0.0 if idle else rules.new_velocity(robot.velocity, distance)
         if abs(velocity) < NEAR_DELTA and robot.over_driving:  # Robocode's Utils.isNear
             distance = 0.0
             robot.over_driving = False
         if distance * velocity >= 0:
-            robot.over_driving = rules.distance_to_stop(velocity) > abs(distance)
+            stop = self._stop_distance.get(velocity)
+            if stop is None:
+                stop = self._stop_distance[velocity] = rules.distance_to_stop(velocity)
+            robot.over_driving = stop > abs(distance)
         robot.distance_remaining = distance - velocity
         if velocity != 0.0:
             robot.x += velocity * math.sin(robot.heading)
@@ -462,7 +516,7 @@ class World:
 
     def _score_deaths(self, events: TickEvents) -> None:
         rules = self.rules
-        for i in self.rng.permutation(len(events.deaths)).tolist():
+        for i in self._order(len(events.deaths)):
             dead = self.robots[events.deaths[i]]
             for robot in self.robots:
                 if robot.alive and robot.team != dead.team:
