@@ -19,8 +19,11 @@ and training seed:
    :mod:`aemadm_arena.tournament`: openskill ratings, score ratios with bootstrap CIs); red is a formation
    of copies of its entrant. A frozen tabular policy still explores as its strategy says.
 
-The table gives per entrant the median over training seeds of its rating (ordinal), score ratio per robot
-and win rate, and the training wall-clock per policy on this machine.
+The table ranks the entrants by the median over training seeds of their score ratio per robot (the paper's
+measure, read per robot: an even fight is 0.5), and gives the openskill rating (ordinal), the win rate and
+the training wall-clock per policy on this machine beside it. Against a formation the formation wins nearly
+every round whoever plays, so in 1 v 2 and 1 v 4 win rates and ratings say which side an entrant was on
+more than how well it played (every entrant is on each side equally often): they are shown, not ranked by.
 """
 
 from __future__ import annotations
@@ -74,7 +77,7 @@ class BaselinesConfig:
     seeds: int = 3
     steps: int = 30_000
     checkpoints: int = 5
-    eval_rounds: int = 5
+    eval_rounds: int = 10
     rounds: int = 3
     max_cycles: int = 1000
     base_seed: int = 2020
@@ -190,7 +193,7 @@ class BaselinesResult:
     boards: dict[str, list[dict[str, Any]]]  # arena -> per seed leaderboard
 
     def table(self, arena: str) -> list[dict[str, Any]]:
-        """Per entrant, medians over training seeds: rating ordinal, score ratio per robot, win rate."""
+        """Per entrant, medians over training seeds: score ratio per robot (the ranking), rating, win rate."""
         rows = []
         for label in [*TABULAR, *DEEP, *BOTS]:
             entries = [next(e for e in b["entrants"] if e["label"] == label) for b in self.boards[arena]]
@@ -208,7 +211,7 @@ class BaselinesResult:
                     "train_wall_s": float(np.median(walls)) if walls else None,
                 }
             )
-        rows.sort(key=lambda r: -r["rating"])  # type: ignore[operator]
+        rows.sort(key=lambda r: (-r["score_ratio"], r["label"]))  # type: ignore[operator]
         return rows
 
     def to_json(self) -> dict[str, Any]:
@@ -289,9 +292,11 @@ def markdown(result: BaselinesResult, command: str) -> str:
         f"frozen policies and the 5 scripted bots, every ordered pair, {c.rounds} rounds a match. Tabular "
         "learners see the paper's states and moves (MADM kinds learn their sub-task tables online); PPO and "
         "DQN the vector observation with the paper's moves (the shared gunner shoots); MaskablePPO the vector "
-        "observation with full, masked actions. Rating: openskill ordinal; score ratio per robot (an even "
-        "fight is 0.5); medians over training seeds, the score ratio's range in brackets. Training wall-clock: "
-        "seconds per policy on this machine, evaluations left out.",
+        "observation with full, masked actions. Ranked by score ratio per robot (an even fight is 0.5; median "
+        "over training seeds, its range in brackets); rating: openskill ordinal. Against a formation the "
+        "formation wins nearly every round, whoever plays, so in 1 v 2 and 1 v 4 the win rates and ratings "
+        "mostly say which side an entrant was on: shown, not ranked by. Training wall-clock: seconds per "
+        "policy on this machine, evaluations left out.",
         "",
     ]
     for arena in ARENAS:
@@ -299,7 +304,7 @@ def markdown(result: BaselinesResult, command: str) -> str:
         lines += [
             f"### {arena} ({formation})",
             "",
-            "| rank | entrant | kind | rating | score ratio per robot | win rate | training s |",
+            "| rank | entrant | kind | score ratio per robot | rating | win rate | training s |",
             "|---|---|---|---|---|---|---|",
         ]
         table = result.table(arena)
@@ -307,8 +312,8 @@ def markdown(result: BaselinesResult, command: str) -> str:
             low, high = row["score_ratio_range"]
             wall = "-" if row["train_wall_s"] is None else f"{row['train_wall_s']:.1f}"
             lines.append(
-                f"| {rank} | {row['label']} | {row['kind']} | {row['rating']:.2f} | {row['score_ratio']:.3f} "
-                f"[{low:.3f}, {high:.3f}] | {row['win_rate']:.3f} | {wall} |"
+                f"| {rank} | {row['label']} | {row['kind']} | {row['score_ratio']:.3f} [{low:.3f}, {high:.3f}] | "
+                f"{row['rating']:.2f} | {row['win_rate']:.3f} | {wall} |"
             )
         lines += ["", *_verdicts(table, arena), ""]
     lines += ["![sample efficiency](figures/baselines_sample_efficiency.png)", ""]
@@ -319,12 +324,22 @@ def _verdicts(table: list[dict[str, Any]], arena: str) -> list[str]:
     """Plain sentences from the table: who leads, where AE-MADM and the best deep policy stand."""
     rank = {row["label"]: i + 1 for i, row in enumerate(table)}
     best = {kind: next(r for r in table if r["kind"] == kind) for kind in ("tabular", "deep", "scripted")}
-    deep_vs_tabular = "above" if rank[best["deep"]["label"]] < rank[best["tabular"]["label"]] else "below"
+    deep, tabular, bot = best["deep"]["label"], best["tabular"]["label"], best["scripted"]["label"]
+    order = "above" if rank[deep] < rank[tabular] else "below"
+    ae_madm = next(r for r in table if r["label"] == "AE-MADM")
+    low, high = ae_madm["score_ratio_range"]
+    side = (
+        "above an even fight in every training seed"
+        if low > 0.5
+        else "below an even fight in every training seed"
+        if high < 0.5
+        else "around an even fight (its range over training seeds spans 0.5)"
+    )
     return [
-        f"- {arena}: {table[0]['label']} ({table[0]['kind']}) leads; AE-MADM ranks {rank['AE-MADM']} of "
-        f"{len(table)}; the best deep policy ({best['deep']['label']}, rank {rank[best['deep']['label']]}) is "
-        f"{deep_vs_tabular} the best tabular one ({best['tabular']['label']}, rank {rank[best['tabular']['label']]}); "
-        f"the best scripted bot is {best['scripted']['label']} (rank {rank[best['scripted']['label']]}).",
+        f"- {arena}: {table[0]['label']} ({table[0]['kind']}) scores highest; AE-MADM ranks {rank['AE-MADM']} of "
+        f"{len(table)}, {side}"
+        + f"; the best deep policy ({deep}, rank {rank[deep]}) is {order} the best tabular one ({tabular}, rank "
+        f"{rank[tabular]}); the best scripted bot is {bot} (rank {rank[bot]}).",
     ]
 
 
