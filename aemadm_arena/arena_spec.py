@@ -105,10 +105,17 @@ def angle_bin(angle: float, bins: int) -> int:
     return int(((angle + width / 2) % (2 * math.pi)) // width) % bins
 
 
+_TWO_PI = 2 * math.pi
+_HEADING_WIDTH, _BEARING_WIDTH = _TWO_PI / HEADING_BINS, _TWO_PI / BEARING_BINS  # angle_bin's widths
+
+
 def encode_paper_observation(heading: float, bearing: float, distance: float) -> int:
     """The paper's state index from absolute heading, relative bearing (radians) and distance (px)."""
     d_bin = min(DISTANCE_BINS - 1, int(distance // DISTANCE_BIN_WIDTH))
-    return (angle_bin(heading, HEADING_BINS) * BEARING_BINS + angle_bin(bearing, BEARING_BINS)) * DISTANCE_BINS + d_bin
+    # angle_bin(heading, HEADING_BINS) and angle_bin(bearing, BEARING_BINS), inlined: this runs every step
+    h_bin = int(((heading + _HEADING_WIDTH / 2) % _TWO_PI) // _HEADING_WIDTH) % HEADING_BINS
+    b_bin = int(((bearing + _BEARING_WIDTH / 2) % _TWO_PI) // _BEARING_WIDTH) % BEARING_BINS
+    return (h_bin * BEARING_BINS + b_bin) * DISTANCE_BINS + d_bin
 
 
 def decode_paper_observation(index: int) -> tuple[int, int, int]:

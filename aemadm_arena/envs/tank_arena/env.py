@@ -320,10 +320,11 @@ class TankArenaEnv(ParallelEnv):
             i = index[agent]
             robot = robots[i]
             observations[agent] = self._observe(i)
-            rewards[agent] = robot.stats.total - before
+            score = robot.stats.total
+            rewards[agent] = score - before
             terminations[agent] = done = over or (not robot.alive and not keep)
             truncations[agent] = truncated
-            infos[agent] = self._info(i, components[agent], events, quiet)
+            infos[agent] = self._info(i, components[agent], events, quiet, score)
             if not (done or truncated):
                 still.append(agent)
         self.agents = still
@@ -501,15 +502,20 @@ class TankArenaEnv(ParallelEnv):
         return mask
 
     def _info(
-        self, index: int, components: dict[str, float], events: TickEvents, quiet: bool = False
+        self,
+        index: int,
+        components: dict[str, float],
+        events: TickEvents,
+        quiet: bool = False,
+        score: float | None = None,
     ) -> dict[str, Any]:
-        """An agent's info; ``quiet``: nothing was hit, rammed or killed this step."""
+        """An agent's info; ``quiet``: nothing was hit, rammed or killed this step; ``score``: its total."""
         assert self.world is not None
         robot, names = self.world.robots[index], self.possible_agents
         info = {
             "reward_components": components,
             "energy": robot.energy,
-            "score": robot.stats.total,
+            "score": robot.stats.total if score is None else score,
             "alive": robot.alive,
             "disabled": robot.disabled,
             "masked_action": names[index] in self._masked_this_step,

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pymunk
@@ -37,6 +38,7 @@ NEAR_DELTA = 1e-5  # Robocode Utils.NEAR_DELTA: isNear(a, b) is |a - b| < 1e-5
 # Geometry a pymunk query could only find within this many px of a box: far from every box and wall, the
 # queries are skipped (their answer is known to be empty), which changes no result, only the time.
 _QUERY_MARGIN = 1.0
+_set_position: Any = pymunk.Body.position.fset  # type: ignore[attr-defined]  # the setter, without pymunk's name check
 
 
 @dataclass
@@ -111,14 +113,38 @@ class Robot:
 class Bullet:
     """A bullet in flight: its last path segment is ``(last_x, last_y) -> (x, y)``."""
 
-    __slots__ = ("active", "heading", "last_x", "last_y", "owner", "power", "speed", "x", "y")
+    __slots__ = ("_heading", "_speed", "active", "dx", "dy", "last_x", "last_y", "owner", "power", "x", "y")
 
     def __init__(self, owner: Robot, power: float, rules: Rules) -> None:
-        self.owner, self.power, self.heading = owner, power, owner.gun_heading
-        self.speed = rules.bullet_speed(power)
+        self.owner, self.power = owner, power
+        self._heading, self._speed = owner.gun_heading, rules.bullet_speed(power)
+        self._set_step()
         self.x = self.last_x = owner.x
         self.y = self.last_y = owner.y
         self.active = True
+
+    def _set_step(self) -> None:
+        """The move of every turn (``dx``, ``dy``): computed once, since speed and heading stay."""
+        self.dx = self._speed * math.sin(self._heading)
+        self.dy = self._speed * math.cos(self._heading)
+
+    @property
+    def heading(self) -> float:
+        return self._heading
+
+    @heading.setter
+    def heading(self, value: float) -> None:
+        self._heading = value
+        self._set_step()
+
+    @property
+    def speed(self) -> float:
+        return self._speed
+
+    @speed.setter
+    def speed(self, value: float) -> None:
+        self._speed = value
+        self._set_step()
 
 
 @dataclass
@@ -211,6 +237,7 @@ class World:
             pymunk.ShapeFilter(group=r.index + 1, mask=self._bullet_mask[r.team]) for r in self.robots
         ]
         self._stop_distance: dict[float, float] = {}  # rules.distance_to_stop by speed: a pure function
+        self._velocities: dict[tuple[float, float], float] = {}  # rules.new_velocity, pure too
 
     # -- energy and death (RobotPeer.updateEnergy / setEnergy / kill) --------------------------------
     def _lose_energy(self, robot: Robot, amount: float, *, counts_as_activity: bool = True) -> None:
@@ -280,8 +307,8 @@ class World:
             if not bullet.active:
                 continue
             bullet.last_x, bullet.last_y = x0, y0 = bullet.x, bullet.y
-            bullet.x = x1 = x0 + bullet.speed * math.sin(bullet.heading)
-            bullet.y = y1 = y0 + bullet.speed * math.cos(bullet.heading)
+            bullet.x = x1 = x0 + bullet.dx
+            bullet.y = y1 = y0 + bullet.dy
             if x1 - radius <= 0 or y1 - radius <= 0 or x1 + radius >= w or y1 + radius >= h:
                 bullet.active = False
                 continue
@@ -292,11 +319,10 @@ class World:
                 continue
             for other in bullets:
                 if (
-                    other is not bullet
+                    other.owner is not owner  # also: other is not bullet
                     and other.active
                     and abs(other.x - x1) <= reach
                     and abs(other.y - y1) <= reach
-                    and other.owner is not owner
                     and _segments_intersect(bullet, other)
                 ):
                     bullet.active = other.active = False
@@ -306,8 +332,13 @@ class World:
         self.bullets = [b for b in bullets if b.active]
 
     def _order(self, n: int) -> list[int] | range:
-        """A random order of ``n`` items; ``permutation`` draws nothing for fewer than two, so neither do we."""
-        return self.rng.permutation(n).tolist() if n > 1 else range(n)
+        """``rng.permutation(n)`` as a list: shuffling a list makes the same draws in a third of the time,
+        and fewer than two items draw nothing."""
+        if n < 2:
+            return range(n)
+        order = list(range(n))
+        self.rng.shuffle(order)
+        return order
 
     def _near_a_robot(self, owner: Robot, x0: float, y0: float, x1: float, y1: float) -> bool:
         """Whether the path's box comes within the query margin of any other living robot's box."""
@@ -384,11 +415,12 @@ class World:
     def _move(self, robot: Robot, events: TickEvents) -> None:
         rules = self.rules
         robot.gun_heat = max(0.0, robot.gun_heat - rules.gun_cooling_rate)
-        if not robot.in_collision:
+        if not robot.in_collision and robot.turn_remaining != 0.0:
             self._turn_body(robot)
-        self._turn_gun(robot)
+        if robot.gun_turn_remaining != 0.0:
+            self._turn_gun(robot)
         self._advance(robot)
-        robot.body.position = (robot.x, robot.y)
+        _set_position(robot.body, (robot.x, robot.y))
         self.space.reindex_shapes_for_body(robot.body)  # every move, so pymunk's index has the same history
         if not self._may_touch(robot):
             robot.in_collision = False  # what _hit_robots concludes when nothing is in contact
@@ -443,8 +475,16 @@ class World:
         rules = self.rules
         distance = robot.distance_remaining
         # new_velocity(0, 0) is 0: standing still with nothing to do, the common case, costs nothing
-        idle = distance == 0.0 and robot.velocity == 0.0
-        robot.velocity = velocity = 0.0 if idle else rules.new_velocity(robot.velocity, distance)
+        if distance == 0.0 and robot.velocity == 0.0:
+            velocity = 0.0
+        else:
+            key = (robot.velocity, distance)
+            velocity = self._velocities.get(key)  # type: ignore[assignment]
+            if velocity is None:
+                if len(self._velocities) > 10_000:
+                    self._velocities.clear()
+                velocity = self._velocities[key] = rules.new_velocity(robot.velocity, distance)
+        robot.velocity = velocity
         if abs(velocity) < NEAR_DELTA and robot.over_driving:  # Robocode's Utils.isNear
             distance = 0.0
             robot.over_driving = False

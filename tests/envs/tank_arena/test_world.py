@@ -264,3 +264,19 @@ def test_an_overdrive_stop_uses_robocodes_is_near_tolerance():
     w.tick()
     assert robot.velocity == pytest.approx(3e-6)
     assert robot.distance_remaining == pytest.approx(-3e-6)  # the remaining distance was dropped, then moved
+
+
+def test_the_random_order_is_numpys_permutation_with_the_same_draws():
+    w = world((100.0, 100.0, NORTH), (300.0, 300.0, NORTH))
+    reference = np.random.default_rng(11)
+    w.rng = np.random.default_rng(11)
+    for n in [0, 1, 2, 3, 5, 2, 8, 1, 4] * 20:
+        assert list(w._order(n)) == reference.permutation(n).tolist()
+    assert w.rng.bit_generator.state == reference.bit_generator.state
+
+
+def test_a_bullets_move_follows_its_heading_and_speed():
+    w = world((100.0, 100.0, NORTH), (300.0, 300.0, NORTH))
+    bullet = Bullet(w.robots[0], 3.0, RULES)
+    bullet.heading, bullet.speed = 1.0, 12.0
+    assert (bullet.dx, bullet.dy) == (12.0 * math.sin(1.0), 12.0 * math.cos(1.0))
