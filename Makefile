@@ -41,6 +41,7 @@ bench: $(STAMP)
 	SDL_VIDEODRIVER=dummy $(BIN)/python benchmarks/bench_tank_arena.py --out docs/benchmarks/tank_arena.json
 	$(BIN)/python benchmarks/bench_wmr.py --out docs/benchmarks/wmr.json
 	SDL_VIDEODRIVER=dummy $(BIN)/python benchmarks/bench_tournament.py --out docs/benchmarks/tournament.json
+	$(BIN)/python benchmarks/bench_speed.py --out docs/benchmarks/speed.json --profile docs/benchmarks/speed_profile.txt
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis

@@ -125,6 +125,8 @@ def _run_deep(args: argparse.Namespace, out: object) -> int:
         params=tuple(sorted(params.items())),
     )
     trained = train_deep(config)
+    for note in trained.notes:
+        print(f"note: {note}")
     for steps, mean in trained.evaluations:
         print(f"evaluation at {steps} steps: mean return {mean:.2f}")
     trained.agent.save(out)  # type: ignore[arg-type]

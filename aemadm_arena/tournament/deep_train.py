@@ -123,6 +123,7 @@ class DeepTrained:
     agent: DeepAgent
     evaluations: list[tuple[int, float]]
     wall_s: float
+    notes: tuple[str, ...] = ()
 
 
 def _duel_kwargs(kwargs: dict[str, Any], opponent: Entrant, team_sizes: tuple[int, int] | None) -> dict[str, Any]:
@@ -161,7 +162,7 @@ def _check_fit(algorithm: str, env: gym.Env[Any, Any]) -> None:
     masking = base is not None and base.action_type != "paper" and base.masked_actions == "raise"
     if algorithm != "maskable-ppo" and masking:
         raise ValueError(
-            f"{algorithm} cannot honour the full action mask: use maskable-ppo, or masked_actions=hold_fire in --env"
+            f"{algorithm} cannot honour the full action mask: use maskable-ppo, or leave masked_actions to hold_fire"
         )
 
 
@@ -269,6 +270,7 @@ def train_deep(
     if config.algorithm not in ALGORITHMS:
         raise ValueError(f"unknown deep algorithm {config.algorithm!r} (known: {', '.join(ALGORITHMS)})")
     env_id, kwargs = parse_env(config.env)
+    notes = _hold_fire(config.algorithm, env_id, kwargs)
     opponent = parse_spec(config.opponent)
     agent_params, hyper = _agent_and_hyperparameters(config.algorithm, dict(config.params))
     arena_env = env_id in (TANK_DUEL, TANK_ARENA)
@@ -304,7 +306,18 @@ def train_deep(
     wall_s = time.perf_counter() - start - sum(paused)
     agent.load_weights_from(model.policy)
     train_env.close()
-    return DeepTrained(agent, evaluations, wall_s)
+    return DeepTrained(agent, evaluations, wall_s, notes)
+
+
+def _hold_fire(algorithm: str, env_id: str, kwargs: dict[str, Any]) -> tuple[str, ...]:
+    """PPO and DQN ignore masks: on the arena's full actions they train with ``masked_actions="hold_fire"``
+    (a masked shot is not fired; the env says so in ``info["masked_action"]``) unless told otherwise."""
+    full = kwargs.get("action_type", "paper") == "full"
+    if algorithm == "maskable-ppo" or env_id not in (TANK_DUEL, TANK_ARENA) or not full or "masked_actions" in kwargs:
+        return ()
+    kwargs["masked_actions"] = "hold_fire"
+    return (f"{algorithm} does not read action masks: training with masked_actions=hold_fire (a shot the mask "
+            "forbids is not fired); in matches the policy picks among the allowed actions",)  # fmt: skip
 
 
 def _self_play_sizes(kwargs: dict[str, Any], config: DeepTrainConfig) -> tuple[int, int]:

@@ -61,7 +61,10 @@ def test_the_policy_fits_the_env_it_was_trained_on():
         (DeepTrainConfig("a2c"), "unknown deep algorithm"),
         (DeepTrainConfig("dqn", "Pendulum-v1"), "dqn needs a Discrete action space"),
         (DeepTrainConfig("maskable-ppo", "aemadm_arena/WMRServo-v0"), "needs an env with action_masks"),
-        (DeepTrainConfig("ppo", "aemadm_arena/TankDuel-v0:action_type=full"), "cannot honour the full action mask"),
+        (
+            DeepTrainConfig("ppo", "aemadm_arena/TankDuel-v0:action_type=full:masked_actions=raise"),
+            "cannot honour the full action mask",
+        ),
         (DeepTrainConfig("maskable-ppo", "aemadm_arena/tank_arena-v0"), "cannot self-play"),
         (DeepTrainConfig("ppo", "aemadm_arena/tank_arena-v0:dead_agents=remove"), "dead_agents=keep"),
         (DeepTrainConfig("ppo", "aemadm_arena/Migration-v0", opponent="rammer"), "take"),
@@ -83,3 +86,11 @@ def test_parse_env_reads_kwargs_like_entrant_specs():
     )
     with pytest.raises(ValueError, match="key=value"):
         parse_env("aemadm_arena/TankDuel-v0:full")
+
+
+def test_ppo_on_full_actions_trains_with_hold_fire_and_says_so():
+    config = DeepTrainConfig("ppo", "aemadm_arena/TankDuel-v0:obs_type=vector:action_type=full:max_cycles=100",
+                             steps=256, eval_episodes=0, params=(("n_steps", 128),))  # fmt: skip
+    trained = train_deep(config)
+    assert trained.notes and "hold_fire" in trained.notes[0]
+    assert trained.agent.masked and trained.agent.action_space.n == 60
