@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from aemadm_arena.cli._args import positive_int
+from aemadm_arena.cli._args import UsageError, positive_int
 from aemadm_arena.experiments import EXPERIMENTS
 from aemadm_arena.experiments._common import check_output_folder
 
@@ -28,6 +28,12 @@ def run(args: argparse.Namespace) -> int:
     names = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
     for name in names:  # every output folder is checked before any work
         check_output_folder(f"{args.out}/{name}" if args.out else "")
+    if "baselines" in names:
+        import importlib.util
+
+        missing = [m for m in ("stable_baselines3", "sb3_contrib", "torch") if importlib.util.find_spec(m) is None]
+        if missing:
+            raise UsageError(f"reproduce baselines trains SB3 policies: install the [sb3] extra (missing {missing[0]})")
     for name in names:
         paths = EXPERIMENTS[name](f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers)
         report = next((p for p in paths if p.suffix == ".md"), None)

@@ -13,7 +13,8 @@ with the env's keyword arguments in the entrant syntax: ``aemadm_arena/TankDuel-
 The network sees the env's observation (the ``"observation"`` of a masked dict; Discrete observations from
 0); ``maskable-ppo`` reads the env's ``action_masks()``. Progress is a tqdm bar; an SB3 ``EvalCallback``
 (sb3-contrib's maskable one for MaskablePPO) scores the policy every ``eval_every`` steps on a copy of the
-env (TankDuel against ``opponent`` for self-play). Same seed, same policy on one machine.
+env (TankDuel against ``opponent`` for self-play). Training runs on one torch thread, so the same seed gives
+the same policy whatever the cores or the load (multi-threaded matrix products add up in another order).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from __future__ import annotations
 import time
 import warnings
 from collections.abc import Callable
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -291,6 +293,35 @@ def train_deep(
         train_env, eval_id, eval_kwargs = PolicyView(raw), env_id, kwargs
     agent = DeepAgent(config.algorithm, obs_space, act_space, seed=config.seed, **agent_params, hyperparameters=hyper)
     agent.env_id = env_id
+    with _one_thread():
+        return _learn(config, agent, train_env, hyper, eval_id, eval_kwargs, notes, on_snapshot, snapshots)
+
+
+@contextmanager
+def _one_thread() -> Any:
+    """Train on one torch thread: multi-threaded matrix products add up in an order that depends on the
+    thread count, so the same seed would give another policy on a machine with other cores (or load)."""
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(threads)
+
+
+def _learn(
+    config: DeepTrainConfig,
+    agent: DeepAgent,
+    train_env: Any,
+    hyper: dict[str, Any],
+    eval_id: str,
+    eval_kwargs: dict[str, Any],
+    notes: tuple[str, ...],
+    on_snapshot: Snapshot | None,
+    snapshots: list[int] | None,
+) -> DeepTrained:
     start = time.perf_counter()
     model = sb3_class(config.algorithm)(
         "MlpPolicy", train_env, seed=config.seed, device="cpu", policy_kwargs=agent.policy_kwargs(), verbose=0, **hyper

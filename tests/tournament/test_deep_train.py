@@ -94,3 +94,18 @@ def test_ppo_on_full_actions_trains_with_hold_fire_and_says_so():
     trained = train_deep(config)
     assert trained.notes and "hold_fire" in trained.notes[0]
     assert trained.agent.masked and trained.agent.action_space.n == 60
+
+
+def test_the_policy_does_not_depend_on_torchs_thread_count():
+    import torch
+
+    config = DeepTrainConfig("ppo", DUEL, steps=256, eval_episodes=0, params=(("n_steps", 128), ("batch_size", 128)))
+    before = torch.get_num_threads()
+    try:
+        torch.set_num_threads(2)
+        two = train_deep(config)
+        torch.set_num_threads(1)
+        one = train_deep(config)
+    finally:
+        torch.set_num_threads(before)
+    assert _same(one, two) and torch.get_num_threads() == before
