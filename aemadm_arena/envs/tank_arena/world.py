@@ -238,6 +238,8 @@ class World:
         ]
         self._stop_distance: dict[float, float] = {}  # rules.distance_to_stop by speed: a pure function
         self._velocities: dict[tuple[float, float], float] = {}  # rules.new_velocity, pure too
+        # two bullets can only meet within two paths' lengths (the fastest bullet is the weakest)
+        self._bullet_reach = 2 * rules.bullet_speed(rules.min_bullet_power) + _QUERY_MARGIN
 
     # -- energy and death (RobotPeer.updateEnergy / setEnergy / kill) --------------------------------
     def _lose_energy(self, robot: Robot, amount: float, *, counts_as_activity: bool = True) -> None:
@@ -298,10 +300,11 @@ class World:
             events.fired.append((robot.index, power))
 
     def _update_bullets(self, events: TickEvents) -> None:
-        rules, radius = self.rules, self.rules.bullet_radius
-        w, h = rules.arena_width, rules.arena_height
         bullets = self.bullets
-        reach = 2 * rules.bullet_speed(rules.min_bullet_power) + _QUERY_MARGIN  # two bullet paths' lengths
+        if not bullets:
+            return
+        rules, radius, reach = self.rules, self.rules.bullet_radius, self._bullet_reach
+        w, h = rules.arena_width, rules.arena_height
         for i in self._order(len(bullets)):
             bullet = bullets[i]
             if not bullet.active:
