@@ -109,11 +109,18 @@ def env_block(env: Any, seed: int, steps: int = 500) -> Callable[[], int]:
 
 
 def bench_arena(seconds: float, repeat: int) -> dict[str, Any]:
-    piston = best_rate(env_block(pistonball_v6.parallel_env(), 0, steps=100), seconds, repeat)
-    arena = {}
+    """Each env's best of ``repeat`` blocks, the blocks interleaved (pistonball, 1v1, 1v2, 1v4, pistonball,
+    ...), so a slow spell of the machine falls on all of them alike."""
+    blocks = {"pistonball": env_block(pistonball_v6.parallel_env(), 0, steps=100)}
     for sizes in ((1, 1), (1, 2), (1, 4)):
         env = tank_arena_v0.parallel_env(team_sizes=sizes, formation="wedge" if sizes[1] > 1 else "line")
-        arena[f"{sizes[0]}v{sizes[1]}"] = best_rate(env_block(env, 0), seconds, repeat)
+        blocks[f"{sizes[0]}v{sizes[1]}"] = env_block(env, 0)
+    rates: dict[str, float] = dict.fromkeys(blocks, 0.0)
+    for _ in range(repeat):
+        for name, block in blocks.items():
+            rates[name] = max(rates[name], best_rate(block, seconds, 1))
+    piston = rates.pop("pistonball")
+    arena = rates
     return {
         "pistonball_v6_agent_steps_per_s": piston,
         "tank_arena_paper_agent_steps_per_s": arena,

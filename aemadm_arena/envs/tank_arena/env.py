@@ -119,6 +119,7 @@ class TankArenaEnv(ParallelEnv):
         self._team_of = [TEAMS.index(name.split("_")[0]) for name in self.possible_agents]
         self._paper_obs = [_team_value(self.obs_type, t) == "paper" for t in self._team_of]
         self._paper_act = [_team_value(self.action_type, t) == "paper" for t in self._team_of]
+        self._any_gunner = any(self._paper_act)  # the scripted gunner serves the paper-action robots
         self._enemies = [[j for j, t in enumerate(self._team_of) if t != team] for team in self._team_of]
         self._diagonal = math.hypot(rules.arena_width, rules.arena_height)  # 1000 px in Robocode's arena
         self._enemy_slots = max(self.team_sizes)  # every agent's vector has as many enemy slots: one shape for all
@@ -294,7 +295,7 @@ class TankArenaEnv(ParallelEnv):
         index, robots, live = self._index, world.robots, self.agents
         components = {a: {"attack": 0.0, "evade": 0.0, "avoid_collision": 0.0} for a in live}
         scores_before = [robots[index[a]].stats.total for a in live]
-        gunners = any(self._paper_act)
+        gunners = self._any_gunner
         if self.action_ticks == 1:
             if gunners:
                 self._run_gunners()
@@ -393,18 +394,22 @@ class TankArenaEnv(ParallelEnv):
         """The shared scripted gunner of ``paper`` actions: turn towards the nearest live enemy, fire when
         cool and on target."""
         assert self.world is not None
-        robots = self.world.robots
+        robots, paper, world = self.world.robots, self._paper_act, self.world
         for robot in robots:
-            if not robot.alive or robot.disabled or not self._paper_act[robot.index]:
+            if not robot.alive or robot.energy == 0.0 or not paper[robot.index]:  # dead, disabled or its own gunner
                 continue
-            target = self._nearest_enemy(robot.index, live_only=True)
+            enemies = self._enemies[robot.index]
+            if len(enemies) == 1:
+                target: Robot | None = robots[enemies[0]] if robots[enemies[0]].alive else None
+            else:
+                target = self._nearest_enemy(robot.index, live_only=True)
             if target is None:
                 robot.gun_turn_remaining = 0.0
                 continue
             dx, dy = target.x - robot.x, target.y - robot.y
             distance = math.hypot(dx, dy)
             error = normal_relative_angle(math.atan2(dx, dy) - robot.gun_heading)
-            robot.gun_turn_remaining = error - self.world.body_turn_this_tick(robot)  # the body carries the gun
+            robot.gun_turn_remaining = error - world.body_turn_this_tick(robot)  # the body carries the gun
             if robot.gun_heat == 0.0 and abs(error) <= math.atan2(self.rules.half_size, max(distance, 1.0)):
                 robot.fire_request = gunner_power(distance)
 
@@ -462,8 +467,14 @@ class TankArenaEnv(ParallelEnv):
 
     def _observe_paper(self, index: int) -> np.int64:
         assert self.world is not None
-        me = self.world.robots[index]
-        target = self._nearest_enemy(index, live_only=True) or self._nearest_enemy(index, live_only=False)
+        robots = self.world.robots
+        me = robots[index]
+        enemies = self._enemies[index]
+        target: Robot | None
+        if len(enemies) == 1:  # 1 v 1, or a red robot of 1 v k: the nearest enemy is the only one, alive or not
+            target = robots[enemies[0]]
+        else:
+            target = self._nearest_enemy(index, live_only=True) or self._nearest_enemy(index, live_only=False)
         assert target is not None
         dx, dy = target.x - me.x, target.y - me.y
         bearing = math.atan2(dx, dy) - me.heading

@@ -240,6 +240,9 @@ class World:
         self._velocities: dict[tuple[float, float], float] = {}  # rules.new_velocity, pure too
         # two bullets can only meet within two paths' lengths (the fastest bullet is the weakest)
         self._bullet_reach = 2 * rules.bullet_speed(rules.min_bullet_power) + _QUERY_MARGIN
+        self._contested = False  # two teams or more alive at the last death check (none yet: check)
+        self._touch = (rules.half_size + _QUERY_MARGIN, rules.robot_size + _QUERY_MARGIN, w, h)  # _may_touch's
+        self._box_reach = rules.robot_size / 2 + _QUERY_MARGIN  # a box's half size and the margin
 
     # -- energy and death (RobotPeer.updateEnergy / setEnergy / kill) --------------------------------
     def _lose_energy(self, robot: Robot, amount: float, *, counts_as_activity: bool = True) -> None:
@@ -303,7 +306,8 @@ class World:
         bullets = self.bullets
         if not bullets:
             return
-        rules, radius, reach = self.rules, self.rules.bullet_radius, self._bullet_reach
+        rules, robots, radius = self.rules, self.robots, self.rules.bullet_radius
+        reach, box = self._bullet_reach, self._box_reach
         w, h = rules.arena_width, rules.arena_height
         for i in self._order(len(bullets)):
             bullet = bullets[i]
@@ -316,7 +320,13 @@ class World:
                 bullet.active = False
                 continue
             owner = bullet.owner
-            victim = self._bullet_victim(bullet) if self._near_a_robot(owner, x0, y0, x1, y1) else None
+            victim = None
+            low_x, high_x = (x0 - box, x1 + box) if x0 <= x1 else (x1 - box, x0 + box)
+            low_y, high_y = (y0 - box, y1 + box) if y0 <= y1 else (y1 - box, y0 + box)
+            for robot in robots:  # any other living robot's box within a px of the path's: ask pymunk
+                if robot is not owner and robot.alive and low_x <= robot.x <= high_x and low_y <= robot.y <= high_y:
+                    victim = self._bullet_victim(bullet)
+                    break
             if victim is not None:
                 self._bullet_hits(bullet, victim, events)
                 continue
@@ -342,21 +352,6 @@ class World:
         order = list(range(n))
         self.rng.shuffle(order)
         return order
-
-    def _near_a_robot(self, owner: Robot, x0: float, y0: float, x1: float, y1: float) -> bool:
-        """Whether the path's box comes within the query margin of any other living robot's box."""
-        reach = self.rules.robot_size / 2 + _QUERY_MARGIN
-        low_x, high_x = (x0, x1) if x0 <= x1 else (x1, x0)
-        low_y, high_y = (y0, y1) if y0 <= y1 else (y1, y0)
-        for robot in self.robots:
-            if (
-                robot.alive
-                and robot is not owner
-                and low_x - reach <= robot.x <= high_x + reach
-                and low_y - reach <= robot.y <= high_y + reach
-            ):
-                return True
-        return False
 
     def _bullet_victim(self, bullet: Bullet) -> Robot | None:
         """The robot the path hits: pymunk's first along it, else one whose box it only touches."""
@@ -418,10 +413,19 @@ class World:
     def _move(self, robot: Robot, events: TickEvents) -> None:
         rules = self.rules
         robot.gun_heat = max(0.0, robot.gun_heat - rules.gun_cooling_rate)
-        if not robot.in_collision and robot.turn_remaining != 0.0:
-            self._turn_body(robot)
-        if robot.gun_turn_remaining != 0.0:
-            self._turn_gun(robot)
+        remaining = robot.turn_remaining
+        if not robot.in_collision and remaining != 0.0:  # _turn_body, inlined
+            rate = rules.turn_rate(robot.velocity)
+            step = max(-rate, min(rate, remaining))
+            robot.heading = normal_absolute_angle(robot.heading + step)
+            robot.gun_heading = normal_absolute_angle(robot.gun_heading + step)  # the gun turns with the body
+            robot.turn_remaining = remaining - step
+        remaining = robot.gun_turn_remaining
+        if remaining != 0.0:  # _turn_gun, inlined
+            rate = rules.gun_turn_rate
+            step = max(-rate, min(rate, remaining))
+            robot.gun_heading = normal_absolute_angle(robot.gun_heading + step)
+            robot.gun_turn_remaining = remaining - step
         self._advance(robot)
         _set_position(robot.body, (robot.x, robot.y))
         self.space.reindex_shapes_for_body(robot.body)  # every move, so pymunk's index has the same history
@@ -438,10 +442,9 @@ class World:
 
     def _may_touch(self, robot: Robot) -> bool:
         """Whether the robot's box comes within the query margin of a wall or of another living robot."""
-        rules = self.rules
-        half, reach = rules.half_size + _QUERY_MARGIN, rules.robot_size + _QUERY_MARGIN
+        half, reach, width, height = self._touch
         x, y = robot.x, robot.y
-        if x - half <= 0 or y - half <= 0 or x + half >= rules.arena_width or y + half >= rules.arena_height:
+        if x - half <= 0 or y - half <= 0 or x + half >= width or y + half >= height:
             return True
         for other in self.robots:
             if other is not robot and other.alive and abs(other.x - x) <= reach and abs(other.y - y) <= reach:
@@ -454,24 +457,6 @@ class World:
             return 0.0
         rate = self.rules.turn_rate(robot.velocity)
         return max(-rate, min(rate, robot.turn_remaining))
-
-    def _turn_body(self, robot: Robot) -> None:
-        remaining = robot.turn_remaining
-        if remaining == 0.0:
-            return
-        step = self.body_turn_this_tick(robot)
-        robot.heading = normal_absolute_angle(robot.heading + step)
-        robot.gun_heading = normal_absolute_angle(robot.gun_heading + step)  # the gun turns with the body
-        robot.turn_remaining = remaining - step
-
-    def _turn_gun(self, robot: Robot) -> None:
-        remaining = robot.gun_turn_remaining
-        if remaining == 0.0:
-            return
-        rate = self.rules.gun_turn_rate
-        step = max(-rate, min(rate, remaining))
-        robot.gun_heading = normal_absolute_angle(robot.gun_heading + step)
-        robot.gun_turn_remaining = remaining - step
 
     def _advance(self, robot: Robot) -> None:
         """RobotPeer.updateMovement: new velocity, the over-driving flag, then the move."""
@@ -558,6 +543,8 @@ class World:
             self.space.reindex_shapes_for_body(robot.body)
 
     def _score_deaths(self, events: TickEvents) -> None:
+        if not events.deaths and self._contested:
+            return  # nobody died, and two teams or more were alive: nothing to score, the round goes on
         rules = self.rules
         for i in self._order(len(events.deaths)):
             dead = self.robots[events.deaths[i]]
@@ -565,7 +552,8 @@ class World:
                 if robot.alive and robot.team != dead.team:
                     robot.stats.survival += rules.survival_score
         alive_teams = {r.team for r in self.robots if r.alive}
-        if len(alive_teams) <= 1:
+        self._contested = len(alive_teams) > 1
+        if not self._contested:
             self.over = True
             self.winner = next(iter(alive_teams)) if alive_teams else None
             for robot in self.robots:
