@@ -349,12 +349,16 @@ class TankArenaEnv(ParallelEnv):
         # every action is checked before any is applied, so a bad one changes nothing; actions of agents
         # already done are ignored, as PettingZoo's AEC conversion sends them (as None), and so are a kept
         # dead robot's
-        robots = self.world.robots
+        robots, index, n_actions, paper = self.world.robots, self._index, self._n_actions, self._paper_act
         checked = []
         for agent in self.agents:
-            robot = robots[self._index[agent]]
+            robot = robots[index[agent]]
             if robot.alive:
-                checked.append((robot, self._check_action(agent, actions[agent], robot)))
+                action = actions[agent]
+                i = robot.index
+                if not (type(action) is int and paper[i] and 0 <= action < n_actions[i]):  # else: valid as it is
+                    action = self._check_action(agent, action, robot)
+                checked.append((robot, action))
         for robot, action in checked:
             if not robot.disabled:
                 self._command(robot, action)
@@ -532,18 +536,14 @@ class TankArenaEnv(ParallelEnv):
             "alive": robot.alive,
             "disabled": robot.disabled,
             "masked_action": names[index] in self._masked_this_step,
-            "events": self._events(index, events, quiet),
+            "events": self._events(index, events) if not quiet else _quiet_events(self.event_names),
         }
         if not self._paper_act[index]:
             info["action_mask"] = self._int8_mask(robot)
         return info
 
-    def _events(self, index: int, events: TickEvents, quiet: bool = False) -> dict[str, Any]:
+    def _events(self, index: int, events: TickEvents) -> dict[str, Any]:
         """This step's events for one robot: counts (fixed structure), or the agent names with ``event_names``."""
-        if quiet:
-            if self.event_names:
-                return {"hits": [], "hit_by": [], "rams": [], "rammed_by": [], "deaths": []}
-            return {"hits": 0, "hit_by": 0, "rams": 0, "rammed_by": 0, "deaths": 0}
         names = self.possible_agents
         named = {
             "hits": [names[v] for s, v, _ in events.hits if s == index],
@@ -604,6 +604,13 @@ _BODY_COMMANDS: dict[int, tuple[float, float] | None] = {
     spec.BodyAction.TURN_CW: (0.0, TURN_ANGLE),
     spec.BodyAction.TURN_CCW: (0.0, -TURN_ANGLE),
 }
+
+
+def _quiet_events(names: bool) -> dict[str, Any]:
+    """:meth:`TankArenaEnv._events` of a step in which nothing was hit, rammed or killed."""
+    if names:
+        return {"hits": [], "hit_by": [], "rams": [], "rammed_by": [], "deaths": []}
+    return {"hits": 0, "hit_by": 0, "rams": 0, "rammed_by": 0, "deaths": 0}
 
 
 def _empty_components() -> dict[str, float]:
