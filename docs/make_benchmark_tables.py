@@ -106,18 +106,50 @@ def tournament(t: dict) -> str:
     return "\n".join(lines)
 
 
+def speed(d: dict) -> str:
+    """Issue 12's goals: decisions beside epsilon-greedy, the arena beside pistonball, a full match."""
+    dec, arena, match, goals = d["decisions"], d["arena"], d["match"], d["goals"]
+    rates, ratios = dec["act_learn_per_s"], dec["ratio_to_epsilon_greedy"]
+    lines = ["| agent | act + learn /s | x epsilon-greedy |", "|---|---|---|"]
+    lines += [f"| {k} | {rates[k]:,.0f} | {ratios[k]:.2f} |" for k in sorted(rates)]
+    lines += ["", "| env (paper observations and actions) | agent-steps/s | x pistonball | goal |", "|---|---|---|---|"]
+    lines.append(f"| pistonball_v6 (anchor) | {arena['pistonball_v6_agent_steps_per_s']:,.0f} | 1 | |")
+    want = {"1v1": 30, "1v4": 25}
+    for key, rate in arena["tank_arena_paper_agent_steps_per_s"].items():
+        goal = f">= {want[key]}x" if key in want else ""
+        lines.append(f"| tank_arena {key} | {rate:,.0f} | {arena['ratio_to_pistonball'][key]:.1f} | {goal} |")
+    steps = match["env_steps_per_s"]
+    met = {k: "met" if v else "NOT met" for k, v in goals.items()}
+    lines += [
+        "",
+        f"- MADM (`madm`) act + learn at {ratios['madm']:.2f}x epsilon-greedy's rate (goal >= 0.5x: "
+        f"{met['madm_at_least_half_epsilon_greedy']}); AE-MADM (`ae-madm`) at {ratios['ae-madm']:.2f}x, bounded by "
+        f"its AE strategy (`ae` alone: {ratios['ae']:.2f}x).",
+        f"- The arena, 1v1: {arena['ratio_to_pistonball']['1v1']:.1f}x pistonball (goal >= 30x: "
+        f"{met['arena_1v1_at_least_30x_pistonball']}); 1v4: {arena['ratio_to_pistonball']['1v4']:.1f}x (goal >= "
+        f"25x: {met['arena_1v4_at_least_25x_pistonball']}).",
+        f"- A full match, AE-MADM against epsilon-decreasing, both learning: "
+        f"{match['ae_madm_vs_epsilon_decreasing_rounds_per_s']:.1f} rounds/s ({steps['ae_madm_vs_epsilon_decreasing']:,.0f} "
+        f"env steps/s); the same match with random actions: {match['random_actions_rounds_per_s']:.1f} rounds/s "
+        f"({steps['random_actions']:,.0f} env steps/s; random robots' rounds run longer).",
+    ]
+    return "\n".join(lines)
+
+
+SECTIONS = {
+    "core-benchmark": ("core", core),
+    "tank-benchmark": ("tank_arena", tank),
+    "wmr-benchmark": ("wmr", wmr),
+    "tournament-benchmark": ("tournament", tournament),
+    "speed-benchmark": ("speed", speed),
+}
+
+
 def main() -> None:
     path = DOCS / "RESULTS.md"
     text = path.read_text()
-    for name, make in (
-        ("core-benchmark", core),
-        ("tank-benchmark", tank),
-        ("wmr-benchmark", wmr),
-        ("tournament-benchmark", tournament),
-    ):
-        data = json.loads(
-            (DOCS / "benchmarks" / f"{name.split('-')[0].replace('tank', 'tank_arena')}.json").read_text()
-        )
+    for name, (file, make) in SECTIONS.items():
+        data = json.loads((DOCS / "benchmarks" / f"{file}.json").read_text())
         pattern = re.compile(rf"(<!-- {name} -->\n).*?(<!-- /{name} -->)", re.S)
         if not pattern.search(text):
             raise SystemExit(f"RESULTS.md has no <!-- {name} --> markers")

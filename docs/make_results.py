@@ -14,7 +14,7 @@ import re
 from pathlib import Path
 
 DOCS = Path(__file__).parent
-REPORTS = ("migration", "wmr", "confrontation", "transfer")
+REPORTS = ("migration", "wmr", "confrontation", "transfer", "baselines")
 
 
 def section(name: str) -> str | None:

@@ -42,8 +42,7 @@ def test_results_tables_match_the_benchmark_json():
     maker = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(maker)
     results = (DOCS / "RESULTS.md").read_text()
-    makers = [("core", maker.core), ("tank_arena", maker.tank), ("wmr", maker.wmr), ("tournament", maker.tournament)]
-    for name, make in makers:
+    for name, make in maker.SECTIONS.values():
         data = json.loads((DOCS / "benchmarks" / f"{name}.json").read_text())
         assert make(data) in results, f"run python docs/make_benchmark_tables.py ({name})"
 
