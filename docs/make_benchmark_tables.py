@@ -129,8 +129,9 @@ def speed(d: dict) -> str:
         f"{met['arena_1v1_at_least_30x_pistonball']}); 1v4: {arena['ratio_to_pistonball']['1v4']:.1f}x (goal >= "
         f"25x: {met['arena_1v4_at_least_25x_pistonball']}).",
         f"- A full match, AE-MADM against epsilon-decreasing, both learning: "
-        f"{match['ae_madm_vs_epsilon_decreasing_rounds_per_s']:.1f} rounds/s ({steps['ae_madm_vs_epsilon_decreasing']:,.0f} "
-        f"env steps/s); the same match with random actions: {match['random_actions_rounds_per_s']:.1f} rounds/s "
+        f"{match['ae_madm_vs_epsilon_decreasing_rounds_per_s']:.1f} rounds/s "
+        f"({steps['ae_madm_vs_epsilon_decreasing']:,.0f} env steps/s); the same match with random actions: "
+        f"{match['random_actions_rounds_per_s']:.1f} rounds/s "
         f"({steps['random_actions']:,.0f} env steps/s; random robots' rounds run longer).",
     ]
     return "\n".join(lines)
