@@ -3,11 +3,14 @@
 ``MADMAgent.act`` scores a ``(m + 1) x n_actions`` decision matrix (the arena's: 4 x 4) and ``learn`` updates
 m sub-task rows and a reward standardizer. Written with numpy, each is a few dozen ufunc calls on arrays of
 four numbers, and the per-call overhead is nearly all the time. These numba kernels do the same arithmetic,
-in the same order, on scalars: the results are the reference path's bit for bit (``tests/agents/
-test_madm_fast.py`` checks it with hypothesis over random tables, ties, masks and powers). Numpy adds up to
+in the same order, on scalars: the results are the reference path's bit for bit, except that a zero may
+come out as -0.0 in one and 0.0 in the other (numpy's min of -0.0 and 0.0 may return either; the values
+are equal, so every decision is the same). ``tests/agents/test_madm_fast.py`` checks it with hypothesis
+over random tables, ties, masks and powers. Numpy adds up to
 7 numbers from left to right (8 and more pairwise), so the kernels take at most :data:`MAX_ATTRIBUTES`
-attributes and the reference path runs beyond; it also runs for the paper's support variant, the paper's
-reward standardization and wherever a range would overflow (the kernels return False there).
+attributes and the reference path runs beyond; it also runs for the support's powers above 2, the paper's
+support variant, the paper's reward standardization and wherever a range would overflow (the kernels return
+False there).
 
 Compiled on first use (about two seconds, then cached on disk by numba).
 """
@@ -20,9 +23,12 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["MAX_ATTRIBUTES", "available", "learn_step", "state_scores"]
+__all__ = ["MAX_ATTRIBUTES", "MAX_POWER", "available", "learn_step", "state_scores"]
 
 MAX_ATTRIBUTES = 7
+# numpy's ``x ** 1`` and ``x ** 2`` are x and x * x; from 3 on it calls a pow that a compiled ``**`` need not
+# match to the last bit (hypothesis found one), so powers above 2 take the reference path
+MAX_POWER = 2
 VISIBILITY_TOL = 1e-9  # madm._REPAIRED_VISIBILITY_TOL
 _kernels: dict[str, Any] = {}
 
@@ -168,8 +174,6 @@ def _state_scores(subtask_q, q, s, power, minmax, tol, out):
                 distance = abs(u[i] - u[j])
                 if power == 2:
                     distance = distance * distance  # numpy's ``** 2`` is a square
-                elif power > 2:
-                    distance = distance ** float(power)
                 total_i += 1.0 / (1.0 + distance)
             sums[i] = total_i
         total = 0.0

@@ -276,6 +276,7 @@ class MADMAgent(_TDLearner):
             self._fast_for = self.subtasks
             self._fast_ok = (
                 self.variant == "repaired"
+                and self.power <= _madm_fast.MAX_POWER
                 and len(self.subtasks) + 1 <= _madm_fast.MAX_ATTRIBUTES
                 and _madm_fast.available()
             )

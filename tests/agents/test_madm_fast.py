@@ -28,14 +28,19 @@ VALUES = st.one_of(
 
 
 def _same_bits(a: np.ndarray, b: np.ndarray) -> bool:
-    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+    """The same numbers to the last bit, except that a zero may be -0.0 in one and 0.0 in the other (numpy's
+    min of -0.0 and 0.0 may return either; the values are equal, so every decision is the same)."""
+    if a.shape != b.shape or a.dtype != b.dtype or not np.array_equal(a, b):
+        return False
+    nonzero = a != 0
+    return a[nonzero].tobytes() == b[nonzero].tobytes()
 
 
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     m=st.integers(0, _madm_fast.MAX_ATTRIBUTES - 1),
     n_actions=st.integers(1, 6),
-    power=st.integers(1, 4),
+    power=st.integers(1, _madm_fast.MAX_POWER),
     minmax=st.booleans(),
     data=st.data(),
 )
@@ -68,7 +73,7 @@ STEP = st.tuples(
     standardization=st.sampled_from(["running", "scale"]),
     learn_subtasks=st.booleans(),
     masked=st.booleans(),
-    power=st.integers(1, 3),
+    power=st.integers(1, 3),  # 3: the fast agent takes the reference path, the same as the reference
     seed=st.integers(0, 2**31),
     steps=st.lists(STEP, min_size=1, max_size=60),
 )
@@ -103,6 +108,9 @@ def test_the_fast_path_runs_where_it_applies_and_not_elsewhere():
     paper = agents.make("madm", spaces.Discrete(4), spaces.Discrete(3), seed=0, variant="paper")
     paper.learn(0, 1, 1.0, 2, False, {"reward_components": {"a": 1.0, "b": 0.0}})
     assert not paper._fast()
+    cubic = agents.make("madm", spaces.Discrete(4), spaces.Discrete(3), seed=0, power=3)
+    cubic.learn(0, 1, 1.0, 2, False, {"reward_components": {"a": 1.0, "b": 0.0}})
+    assert not cubic._fast()  # a compiled ** 3 need not match numpy's to the last bit
     many = {f"t{i}": 0.0 for i in range(_madm_fast.MAX_ATTRIBUTES)}  # m + 1 = 8 attributes: numpy sums pairwise
     wide = agents.make("madm", spaces.Discrete(4), spaces.Discrete(3), seed=0)
     wide.learn(0, 1, 1.0, 2, False, {"reward_components": many})

@@ -122,8 +122,18 @@ def test_a_checkpoint_for_other_spaces_is_refused_before_the_store_is_made(tmp_p
 
 def test_ctrl_c_keeps_the_finished_matches_and_says_how_to_resume(tmp_path):
     db = tmp_path / "t.sqlite"
-    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "epsilon-greedy,ae,softmax,tracker",
-            "--rounds", "3", "--db", str(db)]  # fmt: skip
+    argv = [
+        sys.executable,
+        "-m",
+        "aemadm_arena",
+        "tournament",
+        "--entrants",
+        "epsilon-greedy,ae,softmax,tracker",
+        "--rounds",
+        "60",
+        "--db",
+        str(db),
+    ]  # fmt: skip  (long enough not to end first)
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
