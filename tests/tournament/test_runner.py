@@ -120,6 +120,11 @@ def test_a_checkpoint_for_other_spaces_is_refused_before_the_store_is_made(tmp_p
     assert not (tmp_path / "t.sqlite").exists()
 
 
+def _default_sigint() -> None:
+    """Ctrl-C as a terminal delivers it: a background job's shell hands its children SIGINT ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_keeps_the_finished_matches_and_says_how_to_resume(tmp_path):
     db = tmp_path / "t.sqlite"
     argv = [
@@ -133,8 +138,8 @@ def test_ctrl_c_keeps_the_finished_matches_and_says_how_to_resume(tmp_path):
         "60",
         "--db",
         str(db),
-    ]  # fmt: skip  (long enough not to end first)
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    ]  # 60 rounds a match: long enough not to end before the signal
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
         try:
