@@ -128,19 +128,22 @@ def bench_arena(seconds: float, repeat: int) -> dict[str, Any]:
     }
 
 
-def match_block(blue: Entrant, red: Entrant, rounds: int = 3) -> Callable[[], int]:
+def match_block(blue: Entrant, red: Entrant, rounds: int = 3, *, count_steps: bool = False) -> Callable[[], int]:
+    """One fresh match of ``rounds`` rounds a call (a new arena seed each time); counts its rounds, or with
+    ``count_steps`` its env steps."""
     seeds = iter(range(10**9))
 
     def block() -> int:
-        fight(blue, red, ArenaConfig(), rounds=rounds, env_seed=next(seeds), robot_seeds=[1, 2])
-        return rounds
+        rows, _ = fight(blue, red, ArenaConfig(), rounds=rounds, env_seed=next(seeds), robot_seeds=[1, 2])
+        return sum(r["length"] for r in rows if r["robot"] == "blue_0") if count_steps else rounds
 
     return block
 
 
 def bench_match(seconds: float, repeat: int) -> dict[str, Any]:
-    learning = best_rate(match_block(parse_spec("ae-madm:h_c=0.025"), parse_spec(ROBOT)), seconds, repeat)
+    ae_madm, robot = parse_spec("ae-madm:h_c=0.025"), parse_spec(ROBOT)
     random_bot = Entrant("random", "epsilon-greedy", (("epsilon", 1.0),), None, False)
+    learning = best_rate(match_block(ae_madm, robot), seconds, repeat)
     random_actions = best_rate(match_block(random_bot, random_bot), seconds, repeat)
     return {
         "ae_madm_vs_epsilon_decreasing_rounds_per_s": learning,
@@ -149,22 +152,12 @@ def bench_match(seconds: float, repeat: int) -> dict[str, Any]:
         "note": "a round's length depends on the play: random robots rarely kill each other, so their rounds "
         "run longer; compare env steps per second (below) for the per-step cost",
         "env_steps_per_s": {
-            "ae_madm_vs_epsilon_decreasing": _steps_rate(
-                parse_spec("ae-madm:h_c=0.025"), parse_spec(ROBOT), seconds, repeat
+            "ae_madm_vs_epsilon_decreasing": best_rate(
+                match_block(ae_madm, robot, 2, count_steps=True), seconds, repeat
             ),
-            "random_actions": _steps_rate(random_bot, random_bot, seconds, repeat),
+            "random_actions": best_rate(match_block(random_bot, random_bot, 2, count_steps=True), seconds, repeat),
         },
     }
-
-
-def _steps_rate(blue: Entrant, red: Entrant, seconds: float, repeat: int) -> float:
-    seeds = iter(range(10**9))
-
-    def block() -> int:
-        rows, _ = fight(blue, red, ArenaConfig(), rounds=2, env_seed=next(seeds), robot_seeds=[1, 2])
-        return sum(r["length"] for r in rows if r["robot"] == "blue_0")
-
-    return best_rate(block, seconds, repeat)
 
 
 def profile_match(path: str, top: int = 25) -> None:

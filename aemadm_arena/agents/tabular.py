@@ -103,16 +103,6 @@ class _TDLearner(TabularBase):
         q[s, a] += self.alpha * td_error
         return td_error
 
-    def _source_reward(
-        self,
-        reward: float,
-        info: Mapping[str, Any] | None,
-        transition: Transition,
-        next_mask: NDArray[np.bool_] | None,
-    ) -> float:
-        """The reward the source table learns from (the env's own, for a single-table learner)."""
-        return reward
-
     def learn(
         self,
         observation: Any,
@@ -130,9 +120,16 @@ class _TDLearner(TabularBase):
         if next_mask is not None and not next_mask.any():
             terminated = True  # nothing can be done next: bootstrap 0, as for a terminal state
         self._pending = None
-        source_reward = self._source_reward(reward, info, (s, a, s_next, terminated), next_mask)
-        td_error = self._td_update(self.q, s, a, source_reward, s_next, terminated, next_mask)
+        td_error = self._learn_step(reward, info, (s, a, s_next, terminated), next_mask)
         self.strategy.observe(s, a, td_error, self.alpha * td_error)
+
+    def _learn_step(
+        self, reward: float, info: Mapping[str, Any] | None, transition: Transition, next_mask: NDArray[np.bool_] | None
+    ) -> float:
+        """The table updates of one checked transition (the env's reward, for a single-table learner);
+        returns the source table's TD error."""
+        s, a, s_next, terminated = transition
+        return self._td_update(self.q, s, a, reward, s_next, terminated, next_mask)
 
     def mean_epsilon(self, *, reset: bool = True) -> float | None:
         """The mean probability of a random action over the ``act`` calls since the last reset.
@@ -316,59 +313,34 @@ class MADMAgent(_TDLearner):
                 break
         return np.array(values)
 
-    def learn(
-        self,
-        observation: Any,
-        action: Any,
-        reward: float,
-        next_observation: Any,
-        terminated: bool,
-        info: Mapping[str, Any] | None = None,
-    ) -> None:
-        """One step of Algorithm 2: every sub-task table on its reward, the source table on the standardized
-        sub-task rewards (see the class docstring); the compiled kernel where it applies, else the reference."""
-        if self.rule != "q-learning" or self.standardization == "paper" or not self._fast():
-            super().learn(observation, action, reward, next_observation, terminated, info)
-            return
-        s, a = self._state(observation), self._action(action)
-        s_next = self._state(next_observation, "next_observation")
-        reward, terminated = self._transition(reward, terminated)
-        next_mask = self._next_mask(next_observation, info)
-        if next_mask is not None and not next_mask.any():
-            terminated = True  # nothing can be done next: bootstrap 0, as for a terminal state
-        self._pending = None
-        rewards = self._components(info)
-        if rewards is None or not self._fast():  # no sub-tasks, or the first rewards made too many of them
-            source_reward = self._source_reward(reward, info, (s, a, s_next, terminated), next_mask, rewards)
-            td_error = self._td_update(self.q, s, a, source_reward, s_next, terminated, next_mask)
-        else:
-            assert self.standardizer is not None
-            td_error = _madm_fast.learn_step(
-                self.subtask_q,
-                self.q,
-                (s, a, s_next, terminated),
-                next_mask,
-                rewards,
-                self.alpha,
-                self.gamma,
-                self.learn_subtasks,
-                self.standardizer,
-                self.standardization == "running",
-            )
-        self.strategy.observe(s, a, td_error, self.alpha * td_error)
-
-    def _source_reward(
-        self,
-        reward: float,
-        info: Mapping[str, Any] | None,
-        transition: Transition,
-        next_mask: NDArray[np.bool_] | None,
-        rewards: NDArray[np.float64] | None = None,
+    def _learn_step(
+        self, reward: float, info: Mapping[str, Any] | None, transition: Transition, next_mask: NDArray[np.bool_] | None
     ) -> float:
-        if rewards is None:
-            rewards = self._components(info)
-        if rewards is None:
-            return reward
+        """Algorithm 2's updates: every sub-task table on its reward, the source table on the standardized
+        sub-task rewards (see the class docstring); the compiled kernel where it applies, else the reference."""
+        rewards = self._components(info)
+        if rewards is None or self.rule != "q-learning" or self.standardization == "paper" or not self._fast():
+            s, a, s_next, terminated = transition
+            source_reward = reward if rewards is None else self._subtask_reward(rewards, transition, next_mask)
+            return self._td_update(self.q, s, a, source_reward, s_next, terminated, next_mask)
+        assert self.standardizer is not None
+        return _madm_fast.learn_step(
+            self.subtask_q,
+            self.q,
+            transition,
+            next_mask,
+            rewards,
+            self.alpha,
+            self.gamma,
+            self.learn_subtasks,
+            self.standardizer,
+            self.standardization == "running",
+        )
+
+    def _subtask_reward(
+        self, rewards: NDArray[np.float64], transition: Transition, next_mask: NDArray[np.bool_] | None
+    ) -> float:
+        """The reference path: the sub-task tables learn (if they do), then the source reward of ``rewards``."""
         if self.learn_subtasks:
             self._learn_subtasks(rewards, transition, next_mask)
         if self.standardization == "paper":

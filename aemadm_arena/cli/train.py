@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _run_deep(args: argparse.Namespace, out: object) -> int:
     from aemadm_arena.tournament.deep_train import DeepTrainConfig, train_deep
-    from aemadm_arena.tournament.entrants import _value as value_of
+    from aemadm_arena.tournament.entrants import split_spec
 
     wrong = [flag for flag in _given(args, TABULAR_ONLY) if flag != "--team-sizes"]
     if wrong:
@@ -107,13 +107,7 @@ def _run_deep(args: argparse.Namespace, out: object) -> int:
         and not (args.env or "").startswith("aemadm_arena/tank_arena-v0")
     ):
         raise UsageError(f"--team-sizes must be 1,k for TankDuel (one learner on blue); got {args.team_sizes}")
-    algorithm, *parts = args.agent.split(":")
-    params = {}
-    for part in parts:
-        key, sep, text = part.partition("=")
-        if not sep or not key:
-            raise UsageError(f"AGENT {args.agent!r}: parameters are written key=value; got {part!r}")
-        params[key] = value_of(text)
+    algorithm, params = split_spec(args.agent, f"AGENT {args.agent!r}")
     entrants_for("--opponent", parse_spec, args.opponent)
     config = DeepTrainConfig(
         algorithm=algorithm,

@@ -17,6 +17,7 @@ from aemadm_arena.cli._args import (
     positive_int,
 )
 from aemadm_arena.tournament.entrants import Entrant, parse_spec
+from aemadm_arena.tournament.match import ArenaConfig
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -86,19 +87,13 @@ def run(args: argparse.Namespace) -> int:
 def _arena_types(args: argparse.Namespace, blue: Entrant, red: Entrant) -> tuple[Any, Any]:
     """--obs-type / --action-type as given (every entrant with its own needs must agree), else each side's
     needs (vector/full for bots): one type, or a (blue, red) pair where the sides differ."""
-    chosen = []
-    for flag, given, index, fallback in (
-        ("--obs-type", args.obs_type, 0, "vector"),
-        ("--action-type", args.action_type, 1, "full"),
-    ):
+    for flag, given, index in (("--obs-type", args.obs_type, 0), ("--action-type", args.action_type, 1)):
         needs = {side: e.needs()[index] for side, e in (("--blue", blue), ("--red", red))}
-        if given is not None:
-            clash = [side for side, v in needs.items() if v is not None and v != given]
-            if clash:
-                raise UsageError(f"{clash[0]} needs {flag} {needs[clash[0]]}; got {flag} {given}")
-        pair = tuple(given or need or fallback for need in needs.values())
-        chosen.append(pair[0] if pair[0] == pair[1] else pair)
-    return chosen[0], chosen[1]
+        clash = [side for side, v in needs.items() if given is not None and v is not None and v != given]
+        if clash:
+            raise UsageError(f"{clash[0]} needs {flag} {needs[clash[0]]}; got {flag} {given}")
+    arena = ArenaConfig(obs_type=args.obs_type or "vector", action_type=args.action_type or "full")
+    return arena.types(blue, red)
 
 
 def _write_video(path: str, frames: list[Any], fps: float) -> None:

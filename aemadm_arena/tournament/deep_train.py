@@ -32,7 +32,7 @@ from gymnasium import spaces
 
 from aemadm_arena.agents.base import _is_masked
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
-from aemadm_arena.tournament.entrants import Entrant, parse_spec
+from aemadm_arena.tournament.entrants import Entrant, parse_spec, split_spec
 
 __all__ = ["DEFAULT_HYPERPARAMETERS", "DeepTrainConfig", "DeepTrained", "PolicyView", "parse_env", "train_deep"]
 
@@ -53,23 +53,11 @@ DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
 _AGENT_PARAMS = ("net_arch", "activation", "deterministic")
 
 
-def _value(text: str) -> Any:
-    from aemadm_arena.tournament.entrants import _value as entrant_value
-
-    return entrant_value(text)
-
-
 def parse_env(text: str) -> tuple[str, dict[str, Any]]:
     """``"ID:key=value:..."`` -> ``(ID, kwargs)``, values read as in entrant specs (int, float, bool, text)."""
     if not isinstance(text, str) or not text.strip():
         raise ValueError(f"--env must be a Gymnasium id such as {TANK_DUEL}; got {text!r}")
-    env_id, *parts = text.strip().split(":")
-    kwargs: dict[str, Any] = {}
-    for part in parts:
-        key, sep, value = part.partition("=")
-        if not sep or not key:
-            raise ValueError(f"--env {text!r}: keyword arguments are written key=value; got {part!r}")
-        kwargs[key] = _value(value)
+    env_id, kwargs = split_spec(text.strip(), f"--env {text!r}", "keyword arguments")
     if env_id != TANK_ARENA and env_id not in gym.registry:
         import difflib
 
@@ -189,7 +177,7 @@ def _agent_and_hyperparameters(algorithm: str, params: dict[str, Any]) -> tuple[
     return agent_params, hyper
 
 
-def _self_play_env(kwargs: dict[str, Any], team_sizes: tuple[int, int] | None) -> tuple[Any, Any, Any]:
+def _self_play_env(kwargs: dict[str, Any], sizes: tuple[int, int]) -> tuple[Any, Any, Any]:
     """A SuperSuit vector env with every robot of both teams, and the agent's spaces (blue_0's)."""
     import supersuit as ss
 
@@ -197,7 +185,6 @@ def _self_play_env(kwargs: dict[str, Any], team_sizes: tuple[int, int] | None) -
 
     if kwargs.get("dead_agents", "keep") != "keep":
         raise ValueError("self-play through SuperSuit needs dead_agents=keep (a fixed set of agents)")
-    sizes = tuple(team_sizes or kwargs.pop("team_sizes", (1, 1)))
     env = tank_arena_v0.parallel_env(**{**kwargs, "team_sizes": sizes, "dead_agents": "keep"})
     for key in ("obs_type", "action_type"):
         if not isinstance(getattr(env.unwrapped, key), str):
@@ -281,9 +268,11 @@ def train_deep(
     if env_id == TANK_ARENA:
         if config.algorithm == "maskable-ppo":
             raise ValueError("maskable-ppo cannot self-play through SuperSuit (its vector env has no action_masks())")
-        train_env, obs_space, act_space = _self_play_env(dict(kwargs), config.team_sizes)
-        eval_kwargs = {k: v for k, v in kwargs.items() if k not in ("dead_agents", "team_sizes")}
-        eval_id, eval_kwargs = TANK_DUEL, _duel_kwargs(eval_kwargs, opponent, _self_play_sizes(kwargs, config))
+        sizes: tuple[int, int] = tuple(config.team_sizes or kwargs.get("team_sizes", (1, 1)))
+        others = {k: v for k, v in kwargs.items() if k != "team_sizes"}
+        train_env, obs_space, act_space = _self_play_env(others, sizes)
+        eval_kwargs = {k: v for k, v in others.items() if k != "dead_agents"}
+        eval_id, eval_kwargs = TANK_DUEL, _duel_kwargs(eval_kwargs, opponent, sizes)
     else:
         if env_id == TANK_DUEL:
             kwargs = _duel_kwargs(kwargs, opponent, config.team_sizes)
@@ -349,10 +338,6 @@ def _hold_fire(algorithm: str, env_id: str, kwargs: dict[str, Any]) -> tuple[str
     kwargs["masked_actions"] = "hold_fire"
     return (f"{algorithm} does not read action masks: training with masked_actions=hold_fire (a shot the mask "
             "forbids is not fired); in matches the policy picks among the allowed actions",)  # fmt: skip
-
-
-def _self_play_sizes(kwargs: dict[str, Any], config: DeepTrainConfig) -> tuple[int, int]:
-    return tuple(config.team_sizes or kwargs.get("team_sizes", (1, 1)))
 
 
 def _evaluation(

@@ -230,17 +230,24 @@ def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: 
     return Entrant(label, agent, tuple(sorted(params.items())), None, learn)
 
 
+def split_spec(text: str, owner: str, what: str = "parameters") -> tuple[str, dict[str, Any]]:
+    """``"head:key=value:..."`` -> ``(head, {key: value})``, values read as int, float, bool or else text;
+    ``owner`` and ``what`` name the input in the error (``entrant 'x': parameters are written key=value``)."""
+    head, *parts = text.split(":")
+    params: dict[str, Any] = {}
+    for part in parts:
+        key, sep, value = part.partition("=")
+        if not sep or not key:
+            raise EntrantError(f"{owner}: {what} are written key=value; got {part!r}")
+        params[key] = _value(value)
+    return head, params
+
+
 def parse_spec(spec: str) -> Entrant:
     """One entrant from its spec text (a registry name with ``:key=value`` parameters, or a checkpoint)."""
     if not isinstance(spec, str) or not spec.strip():
         raise EntrantError(f"an entrant spec must be a non-empty string; got {spec!r}")
-    head, *rest = spec.strip().split(":")
-    params: dict[str, Any] = {}
-    for part in rest:
-        key, sep, text = part.partition("=")
-        if not sep or not key:
-            raise EntrantError(f"entrant {spec!r}: parameters are written key=value; got {part!r}")
-        params[key] = _value(text)
+    head, params = split_spec(spec.strip(), f"entrant {spec!r}")
     is_file = head.endswith(".npz") or "/" in head
     return _entrant(spec.strip(), None if is_file else head, params, head if is_file else None, spec)
 

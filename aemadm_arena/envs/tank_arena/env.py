@@ -452,10 +452,8 @@ class TankArenaEnv(ParallelEnv):
     def _observe(self, index: int) -> Any:
         assert self.world is not None
         robot = self.world.robots[index]
-        if robot.alive:
-            base: Any = self._observe_paper(index) if self._paper_obs[index] else self._observe_vector(index)
-        elif self.dead_agents == "keep":
-            base = np.int64(0) if self._paper_obs[index] else np.zeros(self._vector_size, dtype=np.float32)
+        if not robot.alive and self.dead_agents == "keep":
+            base: Any = np.int64(0) if self._paper_obs[index] else np.zeros(self._vector_size, dtype=np.float32)
         else:
             base = self._observe_paper(index) if self._paper_obs[index] else self._observe_vector(index)
         if self._paper_act[index]:
