@@ -42,6 +42,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_wmr.py --out docs/benchmarks/wmr.json
 	SDL_VIDEODRIVER=dummy $(BIN)/python benchmarks/bench_tournament.py --out docs/benchmarks/tournament.json
 	$(BIN)/python benchmarks/bench_speed.py --out docs/benchmarks/speed.json --profile docs/benchmarks/speed_profile.txt
+	$(BIN)/python benchmarks/bench_leaderboard.py --out docs/benchmarks/leaderboard.json
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis

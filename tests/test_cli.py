@@ -127,13 +127,27 @@ def test_tournament_then_leaderboard_and_train(tmp_path, capsys):
     argv = ["tournament", "--entrants", "ae-madm,epsilon-greedy", "--rounds", "2", "--db", db]
     assert main(argv) == 0
     assert "2 matches played now" in capsys.readouterr().out
-    assert main(["leaderboard", "--db", db, "--format", "csv", "--plot", str(tmp_path / "plots")]) == 0
-    out = capsys.readouterr().out
-    assert out.startswith("rank,entrant,rating") and "score_ratio.png" in out
+    assert main(["leaderboard", "--db", db, "--format", "csv"]) == 0
+    assert capsys.readouterr().out.startswith("rank,entrant,rating")
+    assert main(["leaderboard", "--db", db, "--plot", str(tmp_path / "plots")]) == 2  # 2 rounds: no session curve
+    assert "the curves need 2 sessions of 10 rounds" in capsys.readouterr().err
+    assert not (tmp_path / "plots").exists()
     assert main(["train", "ae", "--rounds", "2", "--out", str(tmp_path / "ae.npz")]) == 0
     import aemadm_arena.agents as agents
 
     assert agents.load(tmp_path / "ae.npz").q.any()
+
+
+def test_leaderboard_json_with_plots_stays_json_on_stdout(tmp_path, capsys):
+    db = str(tmp_path / "t.sqlite")
+    assert main(["tournament", "--entrants", "walls,sitting-duck", "--rounds", "20", "--db", db]) == 0
+    capsys.readouterr()
+    assert main(["leaderboard", "--db", db, "--format", "json", "--plot", str(tmp_path / "plots")]) == 0
+    out, err = capsys.readouterr()
+    board = json.loads(out)
+    assert [e["rank"] for e in board["entrants"]] == [1, 2]
+    assert "plot: " in err and (tmp_path / "plots" / "score_ratio.png").is_file()
+    assert not [p for p in (tmp_path / "plots").iterdir() if p.name.startswith(".")]  # no temporary file left
 
 
 @pytest.mark.parametrize("out", ["", "a-file"])

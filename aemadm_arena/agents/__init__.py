@@ -24,13 +24,34 @@ maskable-ppo         :class:`DeepAgent`, an sb3-contrib MaskablePPO policy (froz
 
 A deep name built with :func:`make` is an untrained network (a random-policy baseline); a trained one comes
 from ``aemadm-arena train ppo ...`` as a checkpoint, or from a trusted SB3 zip with :func:`import_sb3`.
+
+Agents from outside the package, without editing it:
+
+* an import path ``package.module:Name``: a class or factory called as
+  ``Name(observation_space, action_space, *, seed=None, **params)`` that returns an object with the
+  :class:`Agent` protocol's ``act`` (and ``learn``, if it learns);
+* a plugin: the same kind of callable, registered under the entry-point group ``aemadm_arena.agents`` by the
+  package that ships it, e.g. in its ``pyproject.toml``::
+
+      [project.entry-points."aemadm_arena.agents"]
+      my-agent = "my_package.agents:MyAgent"
+
+  Plugins appear in :func:`names` (after the built-in names) and are made like built-in names.
+
+:func:`make` takes all three; :func:`aemadm_arena.testing.check_agent` tells an author what their agent
+breaks.
 """
 
 from __future__ import annotations
 
 import difflib
+import importlib
+import inspect
 import os
+import re
 from collections.abc import Callable
+from functools import cache
+from importlib.metadata import EntryPoint, entry_points
 from typing import Any
 
 import numpy as np
@@ -49,10 +70,12 @@ __all__ = [
     "ScriptedBot",
     "TabularAgent",
     "describe",
+    "import_path",
     "import_sb3",
     "load",
     "make",
     "names",
+    "outside_params",
     "pretrain_subtasks",
     "register",
     "transfer",
@@ -71,15 +94,67 @@ def register(name: str, factory: Factory, *, overwrite: bool = False) -> None:
     _REGISTRY[name] = factory
 
 
+PLUGIN_GROUP = "aemadm_arena.agents"
+_IMPORT_PATH = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_.]*$")
+
+
 def names() -> list[str]:
-    """Registered agent names, in registration order."""
-    return list(_REGISTRY)
+    """Registered agent names, in registration order, then the plugins' (entry-point group
+    ``aemadm_arena.agents``) in name order."""
+    return [*_REGISTRY, *(name for name in sorted(_plugins()) if name not in _REGISTRY)]
+
+
+@cache
+def _plugins() -> dict[str, EntryPoint]:
+    return {ep.name: ep for ep in entry_points(group=PLUGIN_GROUP)}
+
+
+def import_path(name: str) -> bool:
+    """Whether ``name`` reads as an import path ``package.module:Name``."""
+    return isinstance(name, str) and bool(_IMPORT_PATH.match(name))
+
+
+def _import(name: str) -> Callable[..., Any]:
+    module_name, _, attribute = name.partition(":")
+    try:
+        target: Any = importlib.import_module(module_name)
+    except Exception as exc:
+        raise ValueError(
+            f"agent {name!r}: module {module_name!r} does not import ({type(exc).__name__}: {exc})"
+        ) from None
+    for part in attribute.split("."):
+        if not hasattr(target, part):
+            raise ValueError(f"agent {name!r}: module {module_name!r} has no {attribute!r}")
+        target = getattr(target, part)
+    if not callable(target):
+        raise ValueError(f"agent {name!r}: {attribute!r} is not a class or function")
+    return target
+
+
+def _outside(name: str) -> Callable[..., Any] | None:
+    """The factory of a plugin name or an import path; None for any other name."""
+    if name in _plugins() and name not in _REGISTRY:
+        entry = _plugins()[name]
+        try:
+            factory = entry.load()
+        except Exception as exc:
+            raise ValueError(
+                f"agent {name!r}: the plugin {entry.value!r} does not load ({type(exc).__name__}: {exc})"
+            ) from None
+        if not callable(factory):
+            raise ValueError(f"agent {name!r}: the plugin {entry.value!r} is not a class or function")
+        return factory
+    if import_path(name):
+        return _import(name)
+    return None
 
 
 def _unknown(name: object) -> ValueError:
-    close = difflib.get_close_matches(str(name), _REGISTRY, n=3, cutoff=0.5)
+    close = difflib.get_close_matches(str(name), names(), n=3, cutoff=0.5)
     hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-    return ValueError(f"unknown agent name {name!r}{hint} (known: {', '.join(_REGISTRY)})")
+    return ValueError(
+        f"unknown agent name {name!r}{hint} (known: {', '.join(names())}; or an import path package.module:Name)"
+    )
 
 
 def make(
@@ -95,13 +170,38 @@ def make(
 
     ``env_id``, if given, is kept as ``agent.env_id`` and written into the agent's checkpoints.
     """
-    if name not in _REGISTRY:
-        raise _unknown(name)
     if env_id is not None and not isinstance(env_id, str):
         raise TypeError(f"env_id must be a string or None; got {type(env_id).__name__}")
-    agent = _REGISTRY[name](name, observation_space, action_space, seed=seed, **params)
-    agent.env_id = env_id  # type: ignore[attr-defined]
+    if name in _REGISTRY:
+        agent = _REGISTRY[name](name, observation_space, action_space, seed=seed, **params)
+        agent.env_id = env_id  # type: ignore[attr-defined]
+        return agent
+    factory = _outside(name)
+    if factory is None:
+        raise _unknown(name)
+    agent = factory(observation_space, action_space, seed=seed, **params)
+    for method in ("act",):
+        if not callable(getattr(agent, method, None)):
+            raise TypeError(f"agent {name!r}: the factory returned a {type(agent).__name__} without an act() method")
     return agent
+
+
+def outside_params(name: str) -> list[str] | None:
+    """The keyword parameters a plugin's or an import path's factory takes (None: any, it has ``**params``)."""
+    factory = _outside(name)
+    if factory is None:
+        raise _unknown(name)
+    try:
+        signature = inspect.signature(factory)
+    except (TypeError, ValueError):
+        return None
+    parameters = list(signature.parameters.values())
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters):
+        return None
+    positional = [p for p in parameters if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)][:2]
+    return sorted(
+        p.name for p in parameters if p not in positional and p.name != "seed" and p.kind is not p.VAR_POSITIONAL
+    )
 
 
 def describe(name: str) -> dict[str, Any]:
@@ -111,10 +211,19 @@ def describe(name: str) -> dict[str, Any]:
     a deep policy's from its signature (no network is built, so this needs no torch).
     """
     if name not in _REGISTRY:
-        raise _unknown(name)
+        factory = _outside(name)
+        if factory is None:
+            raise _unknown(name)
+        kind = "plugin" if name in _plugins() else "import path"
+        defaults = {}
+        try:
+            signature = inspect.signature(factory).parameters
+            defaults = {k: p.default for k, p in signature.items() if p.default is not inspect.Parameter.empty}
+        except (TypeError, ValueError):
+            pass
+        defaults.pop("seed", None)
+        return {"kind": kind, "class": getattr(factory, "__qualname__", type(factory).__name__), "params": defaults}
     if name in ALGORITHMS and _REGISTRY[name] is _deep:
-        import inspect
-
         signature = inspect.signature(DeepAgent.__init__).parameters
         params = {k: p.default for k, p in signature.items() if p.kind is inspect.Parameter.KEYWORD_ONLY}
         params.pop("seed")

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from aemadm_arena.tournament import DEFAULT_DB, leaderboard, plot, read_store, render
+from aemadm_arena.tournament.leaderboard import NEEDED
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -14,16 +16,23 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--format",
         default="table",
         choices=["table", "json", "csv"],
-        help="table (rich), json (sorted, stable) or csv (default: table)",
+        help="table (rich), json (sorted, stable) or csv: the leaderboard, a blank line, the cross table "
+        "(default: table)",
     )
-    lb.add_argument("--plot", default=None, metavar="DIR", help="also write score-ratio and fluctuation plots here")
+    lb.add_argument(
+        "--plot",
+        default=None,
+        metavar="DIR",
+        help="also write score-ratio and fluctuation plots here (their paths go to stderr, so stdout stays the "
+        "table, JSON or CSV)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
-    config, _, rounds = read_store(args.db)
+    config, _, rounds = read_store(args.db, columns=NEEDED)
     board = leaderboard(config, rounds)
+    paths = plot(board, args.plot) if args.plot is not None else []  # a plot that cannot be made: before stdout
     print(render(board, args.format), end="")
-    if args.plot is not None:
-        for path in plot(board, args.plot):
-            print(path)
+    for path in paths:
+        print(f"plot: {path}", file=sys.stderr)
     return 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from aemadm_arena.cli._args import UsageError, add_arena_arguments, entrants_for, non_negative_int, positive_int
 from aemadm_arena.tournament import (
@@ -15,12 +16,26 @@ from aemadm_arena.tournament import (
     render,
     run_tournament,
 )
+from aemadm_arena.tournament.leaderboard import NEEDED
+from aemadm_arena.tournament.sprt import SPRT, parse_sprt
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    t = sub.add_parser("tournament", help="play a tournament in the tank arena and store it (rerun to resume)")
-    t.add_argument("--entrants", default=None, help="comma-separated entrant specs: name, name:key=value..., file.npz")
-    t.add_argument("--entrants-file", default=None, help="a TOML file of named entrants")
+    t = sub.add_parser(
+        "tournament",
+        help="play a tournament in the tank arena and store it (rerun to resume)",
+        description="Play every match the store lacks, then print the leaderboard. Rerun the same command to "
+        "resume; rerun it with more entrants or opponents on the same --db to play only the new pairings.",
+        epilog=ENTRANTS_FILE_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    t.add_argument(
+        "--entrants",
+        default=None,
+        help="comma-separated entrant specs: name, name:key=value..., file.npz, package.module:Name (your own "
+        "agent class or factory), a plugin's name",
+    )
+    t.add_argument("--entrants-file", default=None, help="a TOML file of named entrants (format below)")
     t.add_argument("--opponents", default=None, help="entrant specs for red; every entrant plays every opponent")
     add_arena_arguments(t)
     t.add_argument("--rounds", type=positive_int, default=500, help="rounds per match (default: 500, the paper's)")
@@ -32,6 +47,34 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--backend", default="local", choices=["local", "ray"], help="local processes, or Ray (the [ray] extra)"
     )
     t.add_argument("--address", default=None, help="a Ray cluster address (default: $RAY_ADDRESS, else a local Ray)")
+    t.add_argument(
+        "--sprt",
+        type=_sprt,
+        default=None,
+        metavar="elo0=E0,elo1=E1[,alpha=A,beta=B]",
+        help="one entrant against one opponent: play rounds until a sequential probability ratio test decides "
+        "(H0: at most elo0 Elo stronger; H1: at least elo1) or --rounds runs out; alpha and beta default to 0.05",
+    )
+
+
+ENTRANTS_FILE_HELP = """\
+--entrants-file format (TOML), one table per entrant; the table's name is its label:
+
+  [fast-ae-madm]
+  agent = "ae-madm"              # a registry name, plugin name or package.module:Name
+  alpha = 0.3                    # parameters, as name:key=value in --entrants
+
+  [trained]
+  checkpoint = "runs/ae-madm.npz"  # relative to the file
+  learn = false                  # frozen: plays, never learns
+"""
+
+
+def _sprt(text: str) -> SPRT:
+    try:
+        return parse_sprt(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--sprt ")) from None
 
 
 def config_from(args: argparse.Namespace) -> TournamentConfig:
@@ -41,15 +84,24 @@ def config_from(args: argparse.Namespace) -> TournamentConfig:
     entrants = entrants_for(flag, parse_entrants, args.entrants, args.entrants_file)
     opponents = entrants_for("--opponents", parse_entrants, args.opponents) if args.opponents else []
     arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles)
-    return TournamentConfig(tuple(entrants), tuple(opponents), arena, args.rounds, args.seeds, args.seed)
+    if args.sprt is not None and (len(entrants), len(opponents), args.seeds) != (1, 1, 1):
+        raise UsageError("--sprt needs exactly one --entrants, one --opponents and --seeds 1")
+    return TournamentConfig(tuple(entrants), tuple(opponents), arena, args.rounds, args.seeds, args.seed, args.sprt)
 
 
 def run(args: argparse.Namespace) -> int:
     if args.address and args.backend != "ray":
         raise UsageError("--address is for --backend ray")
     config = config_from(args)
-    played, total = run_tournament(config, args.db, workers=args.workers, backend=args.backend, address=args.address)
+    played, total = run_tournament(
+        config,
+        args.db,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+        log=lambda line: print(line, file=sys.stderr),
+    )
     print(f"{played} matches played now, {total - played} found in {args.db}, {total} in all")
-    stored, _, rounds = read_store(args.db)
+    stored, _, rounds = read_store(args.db, columns=NEEDED)
     print(render(leaderboard(stored, rounds), "table"), end="")
     return 0

@@ -16,14 +16,15 @@ and training seed:
 2. **Round robin.** The trained policies of that seed, all frozen (a deep policy cannot learn in a match;
    the tabular ones are frozen too, so the table compares what each learned with the same budget), and the
    five scripted bots play every ordered pair for ``rounds`` rounds (a tournament of
-   :mod:`aemadm_arena.tournament`: openskill ratings, score ratios with bootstrap CIs); red is a formation
+   :mod:`aemadm_arena.tournament`: Elo ratings with a side term, score ratios with bootstrap CIs); red is a formation
    of copies of its entrant. A frozen tabular policy still explores as its strategy says.
 
 The table ranks the entrants by the median over training seeds of their score ratio per robot (the paper's
-measure, read per robot: an even fight is 0.5), and gives the openskill rating (ordinal), the win rate and
-the training wall-clock per policy on this machine beside it. Against a formation the formation wins nearly
-every round whoever plays, so in 1 v 2 and 1 v 4 win rates and ratings say which side an entrant was on
-more than how well it played (every entrant is on each side equally often): they are shown, not ranked by.
+measure, read per robot: an even fight is 0.5), and gives the Elo rating (the tournament's order-free fit,
+its side term absorbing the formation's advantage), the win rate and the training wall-clock per policy on
+this machine beside it. Against a formation the formation wins nearly every round whoever plays, so in 1 v 2
+and 1 v 4 win rates say which side an entrant was on more than how well it played (every entrant is on each
+side equally often): they are shown, not ranked by.
 """
 
 from __future__ import annotations
@@ -197,14 +198,14 @@ class BaselinesResult:
         rows = []
         for label in [*TABULAR, *DEEP, *BOTS]:
             entries = [next(e for e in b["entrants"] if e["label"] == label) for b in self.boards[arena]]
-            ordinal = [e["rating"]["ordinal"] for e in entries]
+            elo = [e["rating"]["elo"] for e in entries]
             ratio = [e["score_ratio_per_robot"]["mean"] for e in entries]
             walls = [run["wall_s"] for run in self.training[arena].get(label, [])]
             rows.append(
                 {
                     "label": label,
                     "kind": "tabular" if label in TABULAR else "deep" if label in DEEP else "scripted",
-                    "rating": float(np.median(ordinal)),
+                    "rating": float(np.median(elo)),
                     "score_ratio": float(np.median(ratio)),
                     "score_ratio_range": [float(min(ratio)), float(max(ratio))],
                     "win_rate": float(np.median([e["win_rate"] for e in entries])),
@@ -293,9 +294,10 @@ def markdown(result: BaselinesResult, command: str) -> str:
         "learners see the paper's states and moves (MADM kinds learn their sub-task tables online); PPO and "
         "DQN the vector observation with the paper's moves (the shared gunner shoots); MaskablePPO the vector "
         "observation with full, masked actions. Ranked by score ratio per robot (an even fight is 0.5; median "
-        "over training seeds, its range in brackets); rating: openskill ordinal. Against a formation the "
-        "formation wins nearly every round, whoever plays, so in 1 v 2 and 1 v 4 the win rates and ratings "
-        "mostly say which side an entrant was on: shown, not ranked by. Training wall-clock: seconds per "
+        "over training seeds, its range in brackets); rating: the tournament's Elo (a Bradley-Terry fit of "
+        "every round's score share with a side term; median over training seeds). Against a formation the "
+        "formation wins nearly every round, whoever plays, so in 1 v 2 and 1 v 4 the win rates mostly say "
+        "which side an entrant was on: shown, not ranked by. Training wall-clock: seconds per "
         "policy on this machine, evaluations left out.",
         "",
     ]
@@ -313,7 +315,7 @@ def markdown(result: BaselinesResult, command: str) -> str:
             wall = "-" if row["train_wall_s"] is None else f"{row['train_wall_s']:.1f}"
             lines.append(
                 f"| {rank} | {row['label']} | {row['kind']} | {row['score_ratio']:.3f} [{low:.3f}, {high:.3f}] | "
-                f"{row['rating']:.2f} | {row['win_rate']:.3f} | {wall} |"
+                f"{row['rating']:.1f} | {row['win_rate']:.3f} | {wall} |"
             )
         lines += ["", *_verdicts(table, arena), ""]
     lines += ["![sample efficiency](figures/baselines_sample_efficiency.png)", ""]

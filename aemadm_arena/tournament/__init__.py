@@ -1,4 +1,4 @@
-"""Tournaments in the tank arena: entrants, matches, the SQLite store, backends, the leaderboard, training.
+"""Tournaments in the tank arena: entrants, matches, the SQLite store, backends, ratings, the leaderboard.
 
 ```python
 from aemadm_arena.tournament import TournamentConfig, parse_entrants, run_tournament, read_store, leaderboard
@@ -12,24 +12,31 @@ board = leaderboard(*read_store("results/demo.sqlite")[::2])
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, from_toml, parse_entrants, parse_spec
 from aemadm_arena.tournament.leaderboard import leaderboard, plot, render
 from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
+from aemadm_arena.tournament.ratings import RatingFit, fit_ratings
 from aemadm_arena.tournament.runner import BACKENDS, DEFAULT_DB, TournamentConfig, run_tournament, schedule
-from aemadm_arena.tournament.store import Store, StoreError, read_store
+from aemadm_arena.tournament.sprt import SPRT, parse_sprt
+from aemadm_arena.tournament.store import Rounds, Store, StoreError, read_store
 from aemadm_arena.tournament.train import pretrain_until_converged, train_agent
 
 __all__ = [
     "BACKENDS",
     "DEFAULT_DB",
+    "SPRT",
     "ArenaConfig",
     "Entrant",
     "EntrantError",
     "MatchSpec",
+    "RatingFit",
+    "Rounds",
     "Store",
     "StoreError",
     "TournamentConfig",
+    "fit_ratings",
     "from_toml",
     "leaderboard",
     "parse_entrants",
     "parse_spec",
+    "parse_sprt",
     "play_match",
     "plot",
     "pretrain_until_converged",

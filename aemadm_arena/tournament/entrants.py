@@ -5,7 +5,11 @@ A spec is one of
 * a registry name: ``ae-madm``;
 * a name with parameters: ``epsilon-greedy:epsilon=0.1:alpha=0.2`` (values parsed as int, float, bool
   (``true``/``false``) or else string); the parameter ``learn=false`` freezes the entrant;
-* a checkpoint written by ``agent.save``: ``runs/ae-madm.npz`` (``runs/ae-madm.npz:learn=false`` freezes it).
+* a checkpoint written by ``agent.save``: ``runs/ae-madm.npz`` (``runs/ae-madm.npz:learn=false`` freezes it);
+* an agent from outside the package: an import path ``my_package.agents:MyAgent`` (parameters follow as
+  above: ``my_package.agents:MyAgent:depth=3``) or a plugin's name (entry-point group
+  ``aemadm_arena.agents``); see :mod:`aemadm_arena.agents`. The module must import in every worker (installed,
+  or on ``PYTHONPATH``); the store records the path and parameters, not the code.
 
 Deep policies (``ppo``, ``dqn``, ``maskable-ppo`` and their checkpoints) are always frozen (``learn=false``).
 
@@ -63,6 +67,11 @@ class Entrant:
     checkpoint_bytes: bytes = field(default=b"", repr=False, compare=False)
 
     @property
+    def external(self) -> bool:
+        """An agent from outside the package (an import path or a plugin): watched during matches."""
+        return self.checkpoint is None and self.agent not in _BUILT_IN
+
+    @property
     def checkpoint_sha256(self) -> str | None:
         return hashlib.sha256(self.checkpoint_bytes).hexdigest() if self.checkpoint else None
 
@@ -100,7 +109,7 @@ class Entrant:
             inner = obs["observation"] if isinstance(obs, spaces.Dict) else obs
             obs_type = "paper" if isinstance(inner, spaces.Discrete) else "vector"
             return obs_type, "full" if int(getattr(act, "n", 0)) == N_FULL_ACTIONS else "paper"
-        if agents.describe(self.agent)["kind"] == "learner":
+        if not self.external and agents.describe(self.agent)["kind"] == "learner":
             return "paper", "paper"
         return None, None
 
@@ -179,11 +188,23 @@ def _probe_spaces() -> tuple[Any, Any]:
 _PROBE_OBS, _PROBE_ACT = _probe_spaces()
 
 
+_BUILT_IN = frozenset(agents.names())  # before any plugin is looked up: names() lists plugins after these
+
+
 def _check_name(name: str, spec: str) -> None:
+    if agents.import_path(name):
+        try:
+            agents.describe(name)  # imports it: a path that does not import fails here, not in a worker
+        except ValueError as exc:
+            raise EntrantError(f"entrant {spec!r}: {exc}") from None
+        return
     if name not in agents.names():
         close = difflib.get_close_matches(name, agents.names(), n=3, cutoff=0.5)
         hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-        raise EntrantError(f"entrant {spec!r}: unknown agent {name!r}{hint} (known: {', '.join(agents.names())})")
+        raise EntrantError(
+            f"entrant {spec!r}: unknown agent {name!r}{hint} (known: {', '.join(agents.names())}; "
+            "or an import path package.module:Name)"
+        )
 
 
 def _learn(params: dict[str, Any], agent: str, spec: str) -> bool:
@@ -215,6 +236,8 @@ def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: 
         raise EntrantError(f"entrant {spec!r}: give an agent name or a checkpoint")
     _check_name(agent, spec)
     learn = _learn(params, agent, spec)
+    if agent not in _BUILT_IN:
+        return _outside_entrant(label, agent, params, learn, spec)
     accepted = _accepted_params(agent)
     if accepted is not None:
         unknown = sorted(set(params) - set(accepted))
@@ -227,6 +250,22 @@ def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: 
         agents.make(agent, _PROBE_OBS, _PROBE_ACT, seed=0, **params)  # values checked now, not in a worker
     except (TypeError, ValueError, ImportError) as exc:
         raise EntrantError(f"entrant {spec!r}: {exc}") from None
+    return Entrant(label, agent, tuple(sorted(params.items())), None, learn)
+
+
+def _outside_entrant(label: str, agent: str, params: dict[str, Any], learn: bool, spec: str) -> Entrant:
+    """An import path or plugin: its parameters checked against its factory's signature; its values are
+    checked when it is built for the arena's spaces, before the store is touched."""
+    try:
+        accepted = agents.outside_params(agent)
+    except ValueError as exc:
+        raise EntrantError(f"entrant {spec!r}: {exc}") from None
+    unknown = sorted(set(params) - set(accepted)) if accepted is not None else []
+    if unknown:
+        raise EntrantError(
+            f"entrant {spec!r}: {agent!r} takes no parameter {', '.join(repr(u) for u in unknown)} "
+            f"(it takes: {', '.join(accepted or []) or 'none'})"
+        )
     return Entrant(label, agent, tuple(sorted(params.items())), None, learn)
 
 
@@ -247,7 +286,13 @@ def parse_spec(spec: str) -> Entrant:
     """One entrant from its spec text (a registry name with ``:key=value`` parameters, or a checkpoint)."""
     if not isinstance(spec, str) or not spec.strip():
         raise EntrantError(f"an entrant spec must be a non-empty string; got {spec!r}")
-    head, params = split_spec(spec.strip(), f"entrant {spec!r}")
+    text = spec.strip()
+    first, _, rest = text.partition(":")
+    attribute, _, rest = rest.partition(":")
+    if attribute and "=" not in attribute and agents.import_path(f"{first}:{attribute}"):
+        _, params = split_spec(f"x:{rest}" if rest else "x", f"entrant {spec!r}")
+        return _entrant(text, f"{first}:{attribute}", params, None, spec)
+    head, params = split_spec(text, f"entrant {spec!r}")
     is_file = head.endswith(".npz") or "/" in head
     return _entrant(spec.strip(), None if is_file else head, params, head if is_file else None, spec)
 

@@ -1,198 +1,449 @@
-"""The leaderboard, computed from a store alone: score ratios with bootstrap CIs, win rates, openskill ratings.
+"""The leaderboard, computed from a store alone: ratings, score ratios, a cross table, per-side results.
 
-Score ratio (the paper's Eq 28) of an entrant in a match: its side's Robocode score over both sides',
-summed over the match's rounds; against a formation of k robots the red total is the team's, so an even
-fight gives ``1 / (1 + k)`` to blue (DESIGN 4.9). ``score_ratio_per_robot`` is the per-robot reading: the
-side's mean score per robot over the sum of both sides' means. Per session of 10 rounds the same ratio
-makes the curves of Figs 5, 6, 11 and 12, and its first difference the fluctuation of Figs 7-8; a session
-in which neither side scored counts as 0.5.
+Ranked by an Elo rating fitted to every stored round at once with a side term (:mod:`.ratings` says why
+that model), so the order does not depend on the order rounds were played or listed, nor on which side an
+entrant mostly played. Beside it, per entrant:
 
-Ratings: ``openskill``'s Plackett-Luce model, one update per round, in match-key then round order, the
-round's winning side ranked first (a round without a winner is a tie). Computed from the store, they are
-the same on every machine and for every backend and worker count.
+* ``score_ratio``: the paper's Eq 28 (its side's score over both sides', red's total over its k robots,
+  so an even fight gives blue ``1 / (1 + k)``), the mean over its matches;
+* ``score_ratio_per_robot``: the same with each side's mean robot (an even fight is 0.5);
+* wins, draws (a round cut off at ``max_cycles`` has no winner) and losses per round, overall and per side;
+* the score ratio per session of 10 rounds (Figs 5, 6, 11, 12) and its first difference, the fluctuation
+  (Figs 7-8).
+
+The cross table gives each pairing's score ratio per robot (the row's robots against the column's), with
+its interval and rounds, both sides pooled, as cutechess-cli and ordo print it.
+
+Intervals are 95% percentile-bootstrap intervals over matches, stratified by pairing and side; a stratum
+of a single match is resampled by its sessions instead. Where nothing can be resampled (one match of one
+session, or units all alike) the interval is ``None`` (printed ``-``), never a zero-width one. Everything
+is computed from the store with fixed bootstrap seeds, in a fixed order: the same on every machine, for
+every backend, worker count and order of the stored rounds.
 """
 
 from __future__ import annotations
 
+import bisect
 import csv
 import io
 import json
-from collections import defaultdict
+import os
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-__all__ = ["SESSION", "leaderboard", "plot", "render"]
+from aemadm_arena.scoring import SESSION, score_ratio, session_sums
+from aemadm_arena.tournament.ratings import PRIOR_DRAWS, RESAMPLES, Pairing, fit_ratings
+from aemadm_arena.tournament.sprt import SPRT
+from aemadm_arena.tournament.store import Rounds
 
-SESSION = 10
-RESAMPLES = 2000
+__all__ = ["NEEDED", "SESSION", "leaderboard", "plot", "render"]
 
-
-def _ratio(own: float, other: float) -> float:
-    return 0.5 if own + other == 0 else own / (own + other)
-
-
-def _match_tables(rounds: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """Per match: the entrant on each side, the robots per side, and per round each side's total and winner."""
-    matches: dict[str, dict[str, Any]] = {}
-    for row in rounds:
-        m = matches.setdefault(row["match_key"], {"entrant": {}, "robots": defaultdict(set), "totals": {}, "won": {}})
-        m["entrant"][row["side"]] = row["entrant"]
-        m["robots"][row["side"]].add(row["robot"])
-        totals = m["totals"].setdefault(row["round"], {"blue": 0.0, "red": 0.0})
-        totals[row["side"]] += row["total"]
-        if row["won"]:
-            m["won"][row["round"]] = row["side"]
-    return matches
+SIDES = ("blue", "red")
+#: the round columns the leaderboard reads (``read_store(path, columns=NEEDED)`` reads no others)
+NEEDED = ("match_key", "round", "side", "entrant", "total", "won")
+BOOTSTRAP_SEED = 0
 
 
-def _ci(values: list[float], seed: int = 0) -> dict[str, float]:
-    x = np.asarray(values, dtype=np.float64)
-    rng = np.random.default_rng(seed)
-    means = x[rng.integers(0, x.size, (RESAMPLES, x.size))].mean(axis=1)
-    return {
-        "mean": float(x.mean()),
-        "low": float(np.quantile(means, 0.025, method="lower")),
-        "high": float(np.quantile(means, 0.975, method="higher")),
-    }
+@dataclass(frozen=True)
+class _Match:
+    """One stored match: per round each side's score total and winner (+1 blue, -1 red, 0 none)."""
+
+    key: str
+    labels: tuple[str, str]  # (blue, red)
+    robots: tuple[int, int]
+    totals: NDArray[np.float64]  # (rounds, 2)
+    winner: NDArray[np.int8]  # (rounds,)
+
+    @cached_property
+    def per_robot(self) -> NDArray[np.float64]:
+        return self.totals / np.asarray(self.robots, dtype=np.float64)
+
+    @cached_property
+    def _views(self) -> tuple[Any, Any]:
+        swap = [1, 0]
+        return (
+            (self.totals, self.per_robot, self.winner),
+            (self.totals[:, swap], self.per_robot[:, swap], -self.winner),
+        )
+
+    def view(self, side: int) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int8]]:
+        """(own and other side's totals, own and other per robot, +1/0/-1 from ``side``'s view) per round."""
+        return self._views[side]
 
 
-def _ratings(matches: dict[str, dict[str, Any]], labels: list[str]) -> dict[str, dict[str, float]]:
-    from openskill.models import PlackettLuce
-
-    model = PlackettLuce()
-    ratings = {label: model.rating(name=label) for label in labels}
-    for key in sorted(matches):
-        m = matches[key]
-        blue, red = m["entrant"]["blue"], m["entrant"]["red"]
-        for r in sorted(m["totals"]):
-            winner = m["won"].get(r)
-            ranks = [0.0, 0.0] if winner is None else ([0.0, 1.0] if winner == "blue" else [1.0, 0.0])
-            [[ratings[blue]], [ratings[red]]] = model.rate([[ratings[blue]], [ratings[red]]], ranks=ranks)
-    return {k: {"mu": v.mu, "sigma": v.sigma, "ordinal": v.ordinal()} for k, v in ratings.items()}
+def _columns(rounds: Sequence[dict[str, Any]]) -> dict[str, list[Any]]:
+    """The columns the leaderboard reads, in (match key, round, robot) order."""
+    if isinstance(rounds, Rounds):  # read_store's rows: already in that order, read column-wise
+        return {name: rounds.column(name) for name in NEEDED}
+    ordered = sorted(rounds, key=lambda r: (r["match_key"], r["round"], r["robot"]))
+    return {name: [r[name] for r in ordered] for name in NEEDED}
 
 
-def _sessions(m: dict[str, Any], side: str) -> list[float]:
-    other = "red" if side == "blue" else "blue"
-    rounds = sorted(m["totals"])
+def _matches(rounds: Sequence[dict[str, Any]]) -> list[_Match]:
+    columns = _columns(rounds)
+    keys = columns["match_key"]
+    blue = np.array([side == "blue" for side in columns["side"]], dtype=bool)
+    total = np.array(columns["total"], dtype=np.float64)
+    won = np.array(columns["won"], dtype=bool)
+    round_index = np.array(columns["round"], dtype=np.int64)
     out = []
-    for start in range(0, len(rounds), SESSION):
-        chunk = [m["totals"][r] for r in rounds[start : start + SESSION]]
-        out.append(_ratio(sum(t[side] for t in chunk), sum(t[other] for t in chunk)))
+    for key in dict.fromkeys(keys):  # the keys are sorted: each match is one run of rows
+        start, stop = bisect.bisect_left(keys, key), bisect.bisect_right(keys, key)
+        part = slice(start, stop)
+        is_blue, rounds_here = blue[part], round_index[part]
+        order, slot = np.unique(rounds_here, return_inverse=True)
+        side = np.where(is_blue, 0, 1)
+        totals = np.zeros((order.size, 2))
+        np.add.at(totals, (slot, side), total[part])
+        winner = np.zeros(order.size, dtype=np.int8)
+        winner[slot[won[part] & is_blue]] = 1
+        winner[slot[won[part] & ~is_blue]] = -1
+        first = slot == 0  # every robot has a row in every round: count them in the first
+        entrants = columns["entrant"][part]
+        first_blue, first_red = int(np.argmax(is_blue)), int(np.argmax(~is_blue))
+        robots = (int(np.sum(first & is_blue)), int(np.sum(first & ~is_blue)))
+        out.append(_Match(key, (entrants[first_blue], entrants[first_red]), robots, totals, winner))
     return out
 
 
-def leaderboard(config: dict[str, Any], rounds: list[dict[str, Any]]) -> dict[str, Any]:
-    """The leaderboard of a store's rounds (``read_store``): sorted by rating, then label; plain JSON data."""
-    matches = _match_tables(rounds)
-    labels = sorted({e["label"] for e in config["entrants"] + config["opponents"]})
-    stats: dict[str, dict[str, list[Any]]] = {k: defaultdict(list) for k in labels}
-    for key in sorted(matches):
-        m = matches[key]
-        for side, other in (("blue", "red"), ("red", "blue")):
-            s = stats[m["entrant"][side]]
-            own = sum(t[side] for t in m["totals"].values())
-            theirs = sum(t[other] for t in m["totals"].values())
-            n_own, n_other = len(m["robots"][side]), len(m["robots"][other])
-            s["ratio"].append(_ratio(own, theirs))
-            s["per_robot"].append(_ratio(own / n_own, theirs / n_other))
-            s["won"].append(sum(1 for w in m["won"].values() if w == side))
-            s["rounds"].append(len(m["totals"]))
-            s["sessions"].append(_sessions(m, side))
-            s["opponent"].append(m["entrant"][other])
-    ratings = _ratings(matches, labels)
-    rows = []
-    for label in labels:
-        s = stats[label]
-        played = int(sum(s["rounds"]))
-        rows.append(
-            {
-                "label": label,
-                "matches": len(s["ratio"]),
-                "rounds": played,
-                "score_ratio": _ci(s["ratio"]) if s["ratio"] else None,
-                "score_ratio_per_robot": _ci(s["per_robot"]) if s["per_robot"] else None,
-                "win_rate": (sum(s["won"]) / played) if played else None,
-                "rating": ratings[label],
-                "sessions": (sessions := _mean_sessions(s["sessions"])),
-                "fluctuation": [float(x) for x in np.diff(sessions)],
-            }
-        )
-    rows.sort(key=lambda r: (-r["rating"]["ordinal"], r["label"]))
-    return {"config": config, "session_rounds": SESSION, "entrants": rows}
+def _interval(strata: Sequence[Sequence[NDArray[np.float64]]], seed: int) -> dict[str, float | None]:
+    """Mean over matches of ``own / (own + other)``, each match given as its (sessions, 2) sums, with the
+    bootstrap interval over matches within each stratum (over sessions where a stratum has one match)."""
+    rng = np.random.default_rng(seed)
+    ratios = [float(score_ratio(m[:, 0].sum(), m[:, 1].sum())) for stratum in strata for m in stratum]
+    replicate_sums = np.zeros(RESAMPLES)
+    resampled = False
+    for stratum in strata:
+        if len(stratum) >= 2:
+            values = np.array([score_ratio(m[:, 0].sum(), m[:, 1].sum()) for m in stratum])
+            replicate_sums += values[rng.integers(0, len(stratum), (RESAMPLES, len(stratum)))].sum(axis=1)
+            resampled = True
+        elif len(stratum) == 1:
+            sessions = stratum[0]
+            if len(sessions) >= 2:
+                picked = sessions[rng.integers(0, len(sessions), (RESAMPLES, len(sessions)))].sum(axis=1)
+                replicate_sums += score_ratio(picked[:, 0], picked[:, 1])
+                resampled = True
+            else:
+                replicate_sums += score_ratio(sessions[:, 0].sum(), sessions[:, 1].sum())
+    mean = float(np.mean(ratios))
+    low, high = np.quantile(replicate_sums / len(ratios), [0.025, 0.975])
+    if not resampled or high - low <= 1e-12:  # nothing to resample, or all alike: no zero-width interval
+        return {"mean": mean, "low": None, "high": None}
+    return {"mean": mean, "low": float(low), "high": float(high)}
 
 
-def _mean_sessions(per_match: list[list[float]]) -> list[float]:
+def _record(results: NDArray[np.int8]) -> dict[str, int]:
+    return {
+        "wins": int(np.sum(results > 0)),
+        "draws": int(np.sum(results == 0)),
+        "losses": int(np.sum(results < 0)),
+    }
+
+
+def _appearances(matches: Sequence[_Match], label: str) -> list[tuple[int, str, _Match]]:
+    """``(side, opponent, match)`` for every match ``label`` played, blue side first, then by key."""
+    found = [(side, m.labels[1 - side], m) for m in matches for side in (0, 1) if m.labels[side] == label]
+    return sorted(found, key=lambda t: (t[0], t[1], t[2].key))
+
+
+def _strata(appearances: Sequence[tuple[int, str, _Match]], per_robot: bool) -> list[list[NDArray[np.float64]]]:
+    groups: dict[tuple[int, str], list[NDArray[np.float64]]] = {}
+    for side, opponent, m in appearances:
+        totals, robots, _ = m.view(side)
+        groups.setdefault((side, opponent), []).append(session_sums(robots if per_robot else totals))
+    return [groups[k] for k in sorted(groups)]
+
+
+def _side_rows(appearances: Sequence[tuple[int, str, _Match]]) -> dict[str, Any]:
+    sides: dict[str, Any] = {}
+    for side, name in enumerate(SIDES):
+        mine = [m for s, _, m in appearances if s == side]
+        if not mine:
+            sides[name] = None
+            continue
+        results = np.concatenate([m.view(side)[2] for m in mine])
+        ratios = [float(score_ratio(*m.view(side)[1].sum(axis=0))) for m in mine]
+        sides[name] = {
+            "matches": len(mine),
+            "rounds": int(results.size),
+            **_record(results),
+            "score_ratio_per_robot": float(np.mean(ratios)),
+        }
+    return sides
+
+
+def _mean_sessions(appearances: Sequence[tuple[int, str, _Match]]) -> list[float]:
+    per_match = [score_ratio(*session_sums(m.view(side)[0]).T) for side, _, m in appearances]
     if not per_match:
         return []
     length = min(len(s) for s in per_match)
     return [float(x) for x in np.mean([s[:length] for s in per_match], axis=0)]
 
 
+def _pairings(matches: Sequence[_Match]) -> list[Pairing]:
+    """Per ordered pairing, the rating's units: its matches, or its one match's sessions."""
+    grouped: dict[tuple[str, str], list[_Match]] = {}
+    for m in matches:
+        grouped.setdefault(m.labels, []).append(m)
+    pairings = []
+    for (blue, red), group in sorted(grouped.items()):
+        shares = [score_ratio(m.per_robot[:, 0], m.per_robot[:, 1]) for m in group]
+        if len(group) >= 2:
+            units = tuple((len(s), float(s.sum())) for s in shares)
+        else:
+            units = tuple(zip(session_sums(np.ones_like(shares[0])).astype(int).tolist(),
+                              session_sums(shares[0]).tolist(), strict=True))  # fmt: skip
+        pairings.append(Pairing(blue, red, units))
+    return pairings
+
+
+def _cross(matches: Sequence[_Match], labels: Sequence[str]) -> list[dict[str, Any]]:
+    cells = []
+    for row in labels:
+        met: dict[str, list[tuple[int, str, _Match]]] = {}
+        for appearance in _appearances(matches, row):
+            met.setdefault(appearance[1], []).append(appearance)
+        for column in sorted(met):
+            appearances = met[column]
+            results = np.concatenate([m.view(side)[2] for side, _, m in appearances])
+            cells.append(
+                {
+                    "entrant": row,
+                    "opponent": column,
+                    "matches": len(appearances),
+                    "rounds": int(results.size),
+                    **_record(results),
+                    "score_ratio_per_robot": _interval(_strata(appearances, per_robot=True), BOOTSTRAP_SEED),
+                }
+            )
+    return cells
+
+
+def _sprt(config: dict[str, Any], matches: Sequence[_Match]) -> dict[str, Any] | None:
+    if not config.get("sprt"):
+        return None
+    test = SPRT(**config["sprt"])
+    entrant, opponent = config["entrants"][0]["label"], config["opponents"][0]["label"]
+    played = [m for m in matches if m.labels == (entrant, opponent)]
+    outcomes = [] if not played else score_ratio(played[0].per_robot[:, 0], played[0].per_robot[:, 1]).tolist()
+    return test.report(outcomes, entrant, opponent)
+
+
+def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The leaderboard of a store's rounds (``read_store``): ranked by rating, then label; plain JSON data."""
+    matches = _matches(rounds)
+    labels = sorted({e["label"] for e in config["entrants"] + config["opponents"]})
+    fit = fit_ratings(labels, _pairings(matches), seed=BOOTSTRAP_SEED)
+    rating = dict(zip(fit.labels, zip(fit.elo, fit.interval, strict=True), strict=True))
+    rows = []
+    for label in labels:
+        appearances = _appearances(matches, label)
+        results = np.concatenate([m.view(side)[2] for side, _, m in appearances]) if appearances else np.array([])
+        elo, interval = rating[label]
+        sessions = _mean_sessions(appearances)
+        rows.append(
+            {
+                "label": label,
+                "rating": {"elo": elo, "low": interval and interval[0], "high": interval and interval[1]},
+                "matches": len(appearances),
+                "rounds": int(results.size),
+                **_record(results),
+                "win_rate": float(np.mean(results > 0)) if results.size else None,
+                "score_ratio": _interval(_strata(appearances, False), BOOTSTRAP_SEED) if appearances else None,
+                "score_ratio_per_robot": _interval(_strata(appearances, True), BOOTSTRAP_SEED) if appearances else None,
+                "sides": _side_rows(appearances),
+                "sessions": sessions,
+                "fluctuation": [float(x) for x in np.diff(sessions)],
+            }
+        )
+    rows.sort(key=lambda r: (-r["rating"]["elo"], r["label"]))
+    for rank, row in enumerate(rows, start=1):
+        row["rank"] = rank
+    side = None
+    if fit.side_advantage is not None:
+        low, high = fit.side_interval or (None, None)
+        side = {"elo": fit.side_advantage, "low": low, "high": high}
+    return {
+        "config": config,
+        "session_rounds": SESSION,
+        "rating_model": {
+            "model": "Bradley-Terry on the score share per robot, with a side term (aemadm_arena.tournament.ratings)",
+            "scale": "Elo, mean 0 over the entrants",
+            "prior_draws_per_pairing": PRIOR_DRAWS,
+            "bootstrap_resamples": RESAMPLES,
+            "side_advantage": side,
+        },
+        "entrants": rows,
+        "cross_table": _cross(matches, labels),
+        "sprt": _sprt(config, matches),
+    }
+
+
 COLUMNS = (
     "rank",
     "entrant",
     "rating",
-    "mu",
-    "sigma",
-    "score ratio",
-    "95% CI",
+    "rating 95% CI",
     "per robot",
-    "win rate",
+    "per robot 95% CI",
+    "score ratio",
+    "wins",
+    "draws",
+    "losses",
     "matches",
     "rounds",
 )
+CROSS_COLUMNS = ("entrant", "opponent", "score ratio per robot", "95% CI", "wins", "draws", "losses", "rounds")
+CAPTION = (
+    "rating: Elo from a Bradley-Terry fit of every round's score share per robot, with a side term, mean 0; "
+    "rating 95% CI: bootstrap over matches; per robot: score ratio per robot (an even fight is 0.5) and its "
+    "95% CI; score ratio: the paper's Eq 28 (against a formation of k an even fight is 1 / (1 + k)); "
+    "wins/draws/losses: rounds (a draw: no side left alone at max_cycles); '-': too little play (or no "
+    "variation) for an interval"
+)
 
 
-def _cells(rank: int, row: dict[str, Any]) -> list[str]:
-    ratio, per_robot, rating = row["score_ratio"], row["score_ratio_per_robot"], row["rating"]
+def _num(value: float | None, digits: int = 3) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def _ci(stat: dict[str, Any] | None, digits: int = 3) -> str:
+    if stat is None or stat.get("low") is None:
+        return "-"
+    return f"[{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
+
+
+def _cells(row: dict[str, Any]) -> list[str]:
+    per_robot, ratio = row["score_ratio_per_robot"], row["score_ratio"]
     return [
-        str(rank),
+        str(row["rank"]),
         row["label"],
-        f"{rating['ordinal']:.2f}",
-        f"{rating['mu']:.2f}",
-        f"{rating['sigma']:.2f}",
-        "-" if ratio is None else f"{ratio['mean']:.3f}",
-        "-" if ratio is None else f"[{ratio['low']:.3f}, {ratio['high']:.3f}]",
-        "-" if per_robot is None else f"{per_robot['mean']:.3f}",
-        "-" if row["win_rate"] is None else f"{row['win_rate']:.3f}",
+        f"{row['rating']['elo']:.1f}",
+        _ci(row["rating"], 1),
+        _num(per_robot and per_robot["mean"]),
+        _ci(per_robot),
+        _num(ratio and ratio["mean"]),
+        str(row["wins"]),
+        str(row["draws"]),
+        str(row["losses"]),
         str(row["matches"]),
         str(row["rounds"]),
     ]
 
 
+def _cross_cells(cell: dict[str, Any]) -> list[str]:
+    stat = cell["score_ratio_per_robot"]
+    return [
+        cell["entrant"],
+        cell["opponent"],
+        f"{stat['mean']:.3f}",
+        _ci(stat),
+        str(cell["wins"]),
+        str(cell["draws"]),
+        str(cell["losses"]),
+        str(cell["rounds"]),
+    ]
+
+
+def _csv(board: dict[str, Any]) -> str:
+    """Two tables, the leaderboard and the cross table, each with its header, separated by a blank line."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(COLUMNS)
+    writer.writerows(_cells(row) for row in board["entrants"])
+    writer.writerow([])
+    writer.writerow(CROSS_COLUMNS)
+    writer.writerows(_cross_cells(cell) for cell in board["cross_table"])
+    return buffer.getvalue()
+
+
+def _title(board: dict[str, Any]) -> str:
+    config = board["config"]
+    arena = config["arena"]
+    return (
+        f"{arena['team_sizes'][0]} v {arena['team_sizes'][1]} ({arena['formation']}), "
+        f"{config['rounds']} rounds x {config['seeds']} seeds"
+    )
+
+
+def _side_line(board: dict[str, Any]) -> str:
+    side = board["rating_model"]["side_advantage"]
+    if side is None:
+        return "side advantage: not fitted (every entrant played one side only; compare entrants with entrants)"
+    interval = "" if side["low"] is None else f" [{side['low']:.1f}, {side['high']:.1f}]"
+    return f"side advantage (blue over red, Elo): {side['elo']:.1f}{interval}"
+
+
+def _matrix(board: dict[str, Any]) -> Any:
+    from rich.table import Table
+
+    labels = [row["label"] for row in board["entrants"]]
+    cells = {(c["entrant"], c["opponent"]): c for c in board["cross_table"]}
+    table = Table(title="cross table: score ratio per robot of the row against the column, 95% CI, rounds")
+    table.add_column("")
+    for label in labels:
+        table.add_column(label, justify="right")
+    for row in labels:
+        texts = []
+        for column in labels:
+            cell = cells.get((row, column))
+            if cell is None:
+                texts.append("")
+                continue
+            stat = cell["score_ratio_per_robot"]
+            texts.append(f"{stat['mean']:.3f}\n{_ci(stat, 2)}\n{cell['rounds']} rounds")
+        table.add_row(row, *texts)
+    return table
+
+
 def render(board: dict[str, Any], fmt: str) -> str:
-    """The leaderboard as ``table`` (rich), ``json`` (sorted keys, byte-stable) or ``csv`` (with a header)."""
+    """The leaderboard as ``table`` (rich), ``json`` (sorted keys, byte-stable) or ``csv`` (two tables)."""
     if fmt == "json":
         return json.dumps(board, indent=2, sort_keys=True, allow_nan=False) + "\n"
-    rows = [_cells(rank, row) for rank, row in enumerate(board["entrants"], start=1)]
     if fmt == "csv":
-        buffer = io.StringIO()
-        writer = csv.writer(buffer, lineterminator="\n")
-        writer.writerow(COLUMNS)
-        writer.writerows(rows)
-        return buffer.getvalue()
+        return _csv(board)
     from rich.console import Console
     from rich.table import Table
 
-    arena = board["config"]["arena"]
-    title = (
-        f"{arena['team_sizes'][0]} v {arena['team_sizes'][1]} ({arena['formation']}), "
-        f"{board['config']['rounds']} rounds x {board['config']['seeds']} seeds"
-    )
-    table = Table(title=title)
+    table = Table(title=_title(board), caption=CAPTION)
     for column in COLUMNS:
         table.add_column(column, justify="left" if column == "entrant" else "right")
-    for row in rows:
-        table.add_row(*row)
-    console = Console(file=io.StringIO(), width=140, force_terminal=False)
+    for row in board["entrants"]:
+        table.add_row(*_cells(row))
+    console = Console(file=io.StringIO(), width=160, force_terminal=False)
     console.print(table)
+    console.print(_side_line(board))
+    if board["cross_table"]:
+        console.print(_matrix(board))
+    if board.get("sprt"):
+        s = board["sprt"]
+        console.print(
+            f"SPRT elo0={s['elo0']:g} elo1={s['elo1']:g} alpha={s['alpha']:g} beta={s['beta']:g}: "
+            f"LLR {s['llr']:.3f} in ({s['lower_bound']:.3f}, {s['upper_bound']:.3f}) after {s['rounds']} rounds; "
+            f"{s['verdict']}"
+        )
     return console.file.getvalue()  # type: ignore[attr-defined]
 
 
 def plot(board: dict[str, Any], out_dir: str | Path) -> list[Path]:
-    """Score ratio per session per entrant (Figs 5, 6, 11, 12 style) and its fluctuation (Figs 7-8 style)."""
+    """Score ratio per session per entrant (Figs 5, 6, 11, 12 style) and its fluctuation (Figs 7-8 style).
+
+    Raises ``ValueError`` when no entrant has two sessions (``SESSION`` rounds each) to draw.
+    """
+    if not any(len(row["sessions"]) >= 2 for row in board["entrants"]):
+        rounds = board["config"]["rounds"]
+        raise ValueError(
+            f"--plot: the curves need 2 sessions of {SESSION} rounds per match; this store has {rounds} rounds "
+            "a match (raise --rounds)"
+        )
     import matplotlib
 
     matplotlib.use("Agg")
@@ -216,11 +467,21 @@ def plot(board: dict[str, Any], out_dir: str | Path) -> list[Path]:
         ax.set(xlabel=f"session ({SESSION} rounds)", ylabel=ylabel)
         if name == "fluctuation":
             ax.axhline(0.0, color="k", lw=0.8)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7)
+        ax.legend(fontsize=7)
         fig.tight_layout()
-        path = out / f"{name}.png"
-        fig.savefig(path, dpi=100)
+        paths.append(_save_atomically(fig, out / f"{name}.png"))
         plt.close(fig)
-        paths.append(path)
     return paths
+
+
+def _save_atomically(fig: Any, path: Path) -> Path:
+    """Write the figure beside ``path`` and rename it over: a full disk leaves the old file whole."""
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".png")
+    os.close(handle)
+    try:
+        fig.savefig(temporary, dpi=100)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return path

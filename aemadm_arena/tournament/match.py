@@ -1,8 +1,14 @@
 """One match: one entrant on blue against one on red for R rounds in one arena, learners learning online.
 
 Every match starts from its entrants' initial states and draws all its randomness from
-``SeedSequence(tournament_seed, spawn_key=match_key)``: the arena's seed and one seed per robot. So a match
-is independent of every other, of the worker that plays it and of the order it is played in.
+``SeedSequence(tournament_seed, spawn_key=(label key of blue, label key of red, seed index))``: the arena's
+seed and one seed per robot. A label's key is the first 8 bytes of its SHA-256, so a match depends on who
+plays it, never on where they stand in the entrant list: it is independent of every other match, of the
+worker that plays it, of the order it is played in, and of the entrants added to the tournament later.
+
+Entrants from outside the package (an import path or a plugin) are watched: an exception from their
+``act``/``learn`` or an action outside the action space or its mask stops the match with an
+:class:`~aemadm_arena.tournament.entrants.EntrantError` naming the entrant, the robot and the round.
 
 Per round and robot it records Robocode's score by category, the damage dealt, whether the robot survived,
 whether its team won the round (its team is the last standing; a round cut off at ``max_cycles`` has no
@@ -11,14 +17,19 @@ winner), the round length in env steps and, for epsilon-based learners, the mean
 
 from __future__ import annotations
 
+import hashlib
+import json
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 
 from aemadm_arena.envs import tank_arena_v0
-from aemadm_arena.tournament.entrants import Entrant
+from aemadm_arena.scoring import score_ratio
+from aemadm_arena.tournament.entrants import Entrant, EntrantError
+from aemadm_arena.tournament.sprt import SPRT
 
 __all__ = [
     "SCORE_FIELDS",
@@ -71,18 +82,33 @@ class ArenaConfig:
 
 @dataclass(frozen=True)
 class MatchSpec:
-    """What a worker needs to play one match; ``key`` orders matches and seeds them."""
+    """What a worker needs to play one match; ``key`` orders matches, ``spawn_key`` seeds them."""
 
-    key: tuple[int, int, int]  # (blue entrant, red entrant, seed index)
+    seed_index: int
     blue: Entrant
     red: Entrant
     arena: ArenaConfig
     rounds: int
     tournament_seed: int
+    sprt: SPRT | None = None
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        return self.blue.label, self.red.label, self.seed_index
 
     @property
     def key_text(self) -> str:
-        return "-".join(f"{k:03d}" for k in self.key)
+        """The store's match key: ``["blue label", "red label", seed index]`` as JSON."""
+        return json.dumps(list(self.key), ensure_ascii=False)
+
+    @property
+    def spawn_key(self) -> tuple[int, int, int]:
+        return label_key(self.blue.label), label_key(self.red.label), self.seed_index
+
+
+def label_key(label: str) -> int:
+    """A label as a 64-bit int for ``SeedSequence``'s spawn key: the first 8 bytes of its SHA-256."""
+    return int.from_bytes(hashlib.sha256(label.encode("utf-8")).digest()[:8], "big")
 
 
 def seed_ints(seeds: np.random.SeedSequence, n: int) -> list[int]:
@@ -97,8 +123,11 @@ def build_policies(
     policies, learning, entrant_of = {}, {}, {}
     for agent, seed in zip(env.possible_agents, robot_seeds, strict=True):
         entrant = blue if agent.startswith("blue") else red
-        policies[agent] = entrant.build(env.observation_space(agent), env.action_space(agent), seed=seed)
-        learning[agent] = entrant.learn and hasattr(policies[agent], "learn")
+        policy = entrant.build(env.observation_space(agent), env.action_space(agent), seed=seed)
+        if entrant.external:
+            policy = _Watched(policy, entrant.label, agent, env.action_space(agent))
+        policies[agent] = policy
+        learning[agent] = entrant.learn and callable(getattr(policy, "learn", None))
         entrant_of[agent] = entrant.label
     return policies, learning, entrant_of
 
@@ -112,10 +141,15 @@ def play_rounds(
     rounds: int,
     env_seed: int,
     on_round: Any = None,
+    until: Callable[[list[dict[str, Any]]], bool] | None = None,
 ) -> list[dict[str, Any]]:
-    """Play ``rounds`` rounds, learners learning online after every step; one row per round and robot."""
+    """Play ``rounds`` rounds (fewer if ``until(rows)`` says stop after a round), learners learning online
+    after every step; one row per round and robot."""
     rows: list[dict[str, Any]] = []
     for round_index in range(rounds):
+        for policy in policies.values():
+            if isinstance(policy, _Watched):
+                policy.round = round_index
         observations, _ = env.reset(seed=env_seed if round_index == 0 else None)
         while env.agents:
             live = list(env.agents)
@@ -128,7 +162,45 @@ def play_rounds(
         rows += _round_rows(env, round_index, policies, entrant_of)
         if on_round is not None:
             on_round()
+        if until is not None and until(rows):
+            break
     return rows
+
+
+class _Watched:
+    """An outside entrant's agent: its failures and illegal actions become one line naming it."""
+
+    def __init__(self, agent: Any, label: str, robot: str, action_space: Any) -> None:
+        self.agent, self.label, self.robot, self.action_space = agent, label, robot, action_space
+        self.round = 0
+
+    def _fail(self, what: str) -> EntrantError:
+        return EntrantError(f"entrant {self.label!r} ({self.robot}, round {self.round}) {what}")
+
+    def act(self, observation: Any, action_mask: Any = None) -> Any:
+        try:
+            action = self.agent.act(observation) if action_mask is None else self.agent.act(observation, action_mask)
+        except Exception as exc:
+            raise self._fail(f"raised {type(exc).__name__} in act: {exc}") from None
+        try:
+            legal = bool(self.action_space.contains(action))
+        except Exception:
+            legal = False
+        if not legal:
+            raise self._fail(f"returned {action!r}, not an action of {self.action_space}")
+        mask = observation.get("action_mask") if isinstance(observation, dict) else action_mask
+        if mask is not None and not np.asarray(mask)[int(action)]:
+            raise self._fail(f"returned action {int(action)}, which the action mask forbids")
+        return action
+
+    def learn(self, *transition: Any) -> None:
+        try:
+            self.agent.learn(*transition)
+        except Exception as exc:
+            raise self._fail(f"raised {type(exc).__name__} in learn: {exc}") from None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.__dict__["agent"], name)
 
 
 def fight(
@@ -140,11 +212,14 @@ def fight(
     env_seed: int,
     robot_seeds: list[int],
     on_round: Any = None,
+    until: Callable[[list[dict[str, Any]]], bool] | None = None,
 ) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent."""
     env = arena.make(blue, red)
     policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds)
-    rows = play_rounds(env, policies, learning, entrant_of, rounds=rounds, env_seed=env_seed, on_round=on_round)
+    rows = play_rounds(
+        env, policies, learning, entrant_of, rounds=rounds, env_seed=env_seed, on_round=on_round, until=until
+    )
     env.close()
     return rows, policies
 
@@ -152,10 +227,28 @@ def fight(
 def play_match(spec: MatchSpec) -> dict[str, Any]:
     """Play the match; returns ``{"key", "rows", "wall_s"}`` with one row per round and robot."""
     start = time.perf_counter()
-    seeds = np.random.SeedSequence(spec.tournament_seed, spawn_key=spec.key)
+    seeds = np.random.SeedSequence(spec.tournament_seed, spawn_key=spec.spawn_key)
     env_seed, *robot_seeds = seed_ints(seeds, 1 + sum(spec.arena.team_sizes))
-    rows, _ = fight(spec.blue, spec.red, spec.arena, rounds=spec.rounds, env_seed=env_seed, robot_seeds=robot_seeds)
+    until = None if spec.sprt is None else _sprt_decided(spec.sprt)
+    rows, _ = fight(
+        spec.blue, spec.red, spec.arena, rounds=spec.rounds, env_seed=env_seed, robot_seeds=robot_seeds, until=until
+    )
     return {"key": spec.key_text, "rows": rows, "wall_s": time.perf_counter() - start}
+
+
+def round_shares(rows: list[dict[str, Any]]) -> list[float]:
+    """Blue's score share per robot in each round of ``rows`` (the ratings' and the SPRT's outcome)."""
+    own: dict[int, list[float]] = {}
+    for row in rows:
+        sums = own.setdefault(row["round"], [0.0, 0.0, 0.0, 0.0])
+        side = 0 if row["side"] == "blue" else 1
+        sums[side] += row["total"]
+        sums[2 + side] += 1
+    return [float(score_ratio(b / nb, r / nr)) for b, r, nb, nr in (own[k] for k in sorted(own))]
+
+
+def _sprt_decided(test: SPRT) -> Callable[[list[dict[str, Any]]], bool]:
+    return lambda rows: test.decision(round_shares(rows)) is not None
 
 
 def _round_rows(env: Any, round_index: int, policies: dict[str, Any], entrant_of: dict[str, str]) -> list[dict]:

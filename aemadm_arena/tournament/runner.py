@@ -4,18 +4,24 @@ Round robin (no ``opponents``): every ordered pair of distinct entrants, each si
 With ``opponents``: every entrant on blue against every opponent on red, x ``seeds`` (the paper's design:
 learners against a fixed set of robots).
 
+With ``sprt`` (one entrant, one opponent): one match, played round by round until the sequential test
+decides or ``rounds`` run out (:mod:`.sprt`).
+
 Workers only play; the parent alone writes the store, one transaction per finished match, in whatever
-order matches finish. Since every match's seed comes from its key, the store's contents, and so the
-leaderboard, are the same for any backend and worker count.
+order matches finish. Since every match's seed comes from its entrants' labels and seed index, the store's
+contents, and so the leaderboard, are the same for any backend, worker count and order of the entrant list;
+rerun with more entrants on the same store, the tournament plays only the new pairings (a ladder).
 """
 
 from __future__ import annotations
 
 import os
 import signal
+import sys
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +30,7 @@ from tqdm import tqdm
 from aemadm_arena._validate import integer
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, unique_labels
 from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
+from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Store
 
 __all__ = ["BACKENDS", "DEFAULT_DB", "TournamentConfig", "run_tournament", "schedule"]
@@ -42,6 +49,7 @@ class TournamentConfig:
     rounds: int = 500
     seeds: int = 1
     seed: int = 0
+    sprt: SPRT | None = None
 
     def __post_init__(self) -> None:
         integer(self.rounds, "rounds", minimum=1)
@@ -52,33 +60,36 @@ class TournamentConfig:
         if not self.opponents and len(self.entrants) < 2:
             raise EntrantError("a round robin needs at least two entrants (or give --opponents)")
         unique_labels([*self.entrants, *self.opponents])
+        if self.sprt is not None and (len(self.entrants), len(self.opponents), self.seeds) != (1, 1, 1):
+            raise EntrantError(
+                "--sprt plays one entrant against one opponent in one match: give one --entrants, one "
+                f"--opponents and --seeds 1; got {len(self.entrants)}, {len(self.opponents)} and {self.seeds}"
+            )
 
     def describe(self) -> dict[str, Any]:
-        """The configuration a store is made for (compared on resume)."""
+        """The configuration a store is made for (compared on resume); entrants sorted by label, so the
+        order they were listed in does not matter."""
         return {
-            "entrants": [e.describe() for e in self.entrants],
-            "opponents": [e.describe() for e in self.opponents],
+            "entrants": sorted((e.describe() for e in self.entrants), key=lambda d: d["label"]),
+            "opponents": sorted((e.describe() for e in self.opponents), key=lambda d: d["label"]),
             "arena": self.arena.to_dict(),
             "rounds": self.rounds,
             "seeds": self.seeds,
             "seed": self.seed,
+            **({"sprt": asdict(self.sprt)} if self.sprt is not None else {}),
         }
 
 
 def schedule(config: TournamentConfig) -> list[MatchSpec]:
-    """Every match of the tournament, in key order."""
-    if config.opponents:
-        pairs = [(i, j) for i in range(len(config.entrants)) for j in range(len(config.opponents))]
-        red_of = config.opponents
-    else:
-        n = len(config.entrants)
-        pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
-        red_of = config.entrants
-    return [
-        MatchSpec((i, j, s), config.entrants[i], red_of[j], config.arena, config.rounds, config.seed)
-        for i, j in pairs
+    """Every match of the tournament, in key order (blue label, red label, seed index)."""
+    reds = config.opponents or config.entrants
+    pairs = [(blue, red) for blue in config.entrants for red in reds if blue.label != red.label]
+    matches = [
+        MatchSpec(s, blue, red, config.arena, config.rounds, config.seed, config.sprt)
+        for blue, red in pairs
         for s in range(config.seeds)
     ]
+    return sorted(matches, key=lambda m: m.key)
 
 
 def check_entrants(config: TournamentConfig) -> None:
@@ -89,8 +100,14 @@ def check_entrants(config: TournamentConfig) -> None:
         agent = f"{side}_0"
         for entrant in entrants:
             env = config.arena.make(**{side: entrant})
-            entrant.build(env.observation_space(agent), env.action_space(agent), seed=0)
-            env.close()
+            try:
+                entrant.build(env.observation_space(agent), env.action_space(agent), seed=0)
+            except EntrantError:
+                raise
+            except Exception as exc:  # an outside agent's factory: say whose, in one line
+                raise EntrantError(f"entrant {entrant.label!r} cannot be built: {type(exc).__name__}: {exc}") from None
+            finally:
+                env.close()
 
 
 def _init_worker() -> None:
@@ -110,11 +127,18 @@ def _local(specs: Sequence[MatchSpec], workers: int) -> Iterator[dict[str, Any]]
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker)
     finished = False
     try:
-        pending: set[Future[dict[str, Any]]] = {pool.submit(play_match, spec) for spec in specs}
+        key_of = {pool.submit(play_match, spec): spec.key for spec in specs}
+        pending: set[Future[dict[str, Any]]] = set(key_of)
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for future in sorted(done, key=lambda f: f.result()["key"]):
-                yield future.result()
+            failed = None
+            for future in sorted(done, key=lambda f: key_of[f]):
+                if future.exception() is None:
+                    yield future.result()  # the good ones are stored before a failure stops the run
+                elif failed is None:
+                    failed = future.exception()
+            if failed is not None:
+                raise failed
         finished = True
     finally:
         if not finished:  # interrupted: the matches in flight are lost anyway, so do not wait for them
@@ -147,7 +171,14 @@ def _ray(specs: Sequence[MatchSpec], workers: int, address: str | None) -> Itera
     try:
         while refs:
             done, refs = ray.wait(refs, num_returns=1)
-            yield from ray.get(done[0])
+            try:
+                results = ray.get(done[0])
+            except ray.exceptions.RayTaskError as exc:  # say what the task said, not Ray's wrapper
+                cause = getattr(exc, "cause", None)
+                if isinstance(cause, Exception):
+                    raise cause from None
+                raise
+            yield from results
     finally:
         for ref in refs:
             ray.cancel(ref, force=True)
@@ -164,11 +195,15 @@ def run_tournament(
     address: str | None = None,
     progress: bool = True,
     on_match: Callable[[dict[str, Any]], None] | None = None,
+    log: Callable[[str], None] | None = None,
 ) -> tuple[int, int]:
     """Play every match the store at ``db`` lacks; returns ``(played now, total)``.
 
+    ``log`` gets a line on a ladder (the entrants this run adds, the matches already played). Progress is a
+    bar on a terminal, else a line on stderr every tenth of the run (or minute) with the time left.
     A ``KeyboardInterrupt`` stops the run after closing the store: every finished match is kept, and
-    rerunning the same call resumes.
+    rerunning the same call resumes. A failing entrant stops it with an :class:`EntrantError` naming the
+    entrant; every match finished before is kept.
     """
     workers = integer(workers, "workers", minimum=1)
     if backend not in BACKENDS:
@@ -179,20 +214,19 @@ def run_tournament(
         done = store.finished()
         todo = [m for m in matches if m.key_text not in done]
         by_key = {m.key_text: m for m in todo}
-        bar = tqdm(
-            total=len(matches),
-            initial=len(matches) - len(todo),
-            desc="matches",
-            unit="match",
-            disable=not progress or None,
-        )
+        if store.added and log is not None:
+            log(
+                f"ladder: {', '.join(repr(a) for a in store.added)} added to {str(db)!r}; "
+                f"{len(matches) - len(todo)} of {len(matches)} matches were already played, {len(todo)} to play"
+            )
+        bar = _progress(len(matches), len(matches) - len(todo), progress)
         results = _local(todo, workers) if backend == "local" else _ray(todo, workers, address)
         played = 0
         try:
             for result in results:
                 spec = by_key[result["key"]]
                 store.add_match(
-                    result["key"], spec.blue.label, spec.red.label, spec.key[2], result["wall_s"], result["rows"]
+                    result["key"], spec.blue.label, spec.red.label, spec.seed_index, result["wall_s"], result["rows"]
                 )
                 played += 1
                 bar.update()
@@ -204,3 +238,45 @@ def run_tournament(
             if close is not None:
                 close()
     return played, len(matches)
+
+
+class _Lines:
+    """Progress for a redirected stderr: a line every tenth of the run or every minute, with the time left."""
+
+    def __init__(self, total: int, initial: int) -> None:
+        self.total, self.n, self.start_n = total, initial, initial
+        self.start = self.last = time.monotonic()
+        self.every = max(1, (total - initial) // 10)
+
+    def update(self) -> None:
+        self.n += 1
+        now = time.monotonic()
+        if (self.n - self.start_n) % self.every and now - self.last < 60 and self.n < self.total:
+            return
+        self.last = now
+        rate = (self.n - self.start_n) / max(now - self.start, 1e-9)
+        left = (self.total - self.n) / rate if rate > 0 else float("inf")
+        print(
+            f"matches: {self.n}/{self.total} ({100 * self.n / self.total:.0f}%), {now - self.start:.0f} s elapsed, "
+            f"about {_duration(left)} left",
+            file=sys.stderr,
+            flush=True,
+        )
+
+    def close(self) -> None:
+        pass
+
+
+def _duration(seconds: float) -> str:
+    if seconds == float("inf"):
+        return "? s"
+    minutes, secs = divmod(round(seconds), 60)
+    return f"{minutes} min {secs} s" if minutes else f"{secs} s"
+
+
+def _progress(total: int, initial: int, enabled: bool) -> Any:
+    if not enabled:
+        return tqdm(total=total, initial=initial, disable=True)
+    if sys.stderr.isatty():
+        return tqdm(total=total, initial=initial, desc="matches", unit="match")
+    return _Lines(total, initial)

@@ -5,10 +5,15 @@ Tables: ``meta`` (``app``, ``schema_version`` and the tournament's ``config`` as
 is one transaction, so a run killed at any moment leaves every finished match whole and no partial one;
 rerunning the same command skips the finished matches.
 
+A store grows into a ladder: opened with a configuration that only adds entrants or opponents to the
+stored one (every stored entrant unchanged), it takes the new configuration, and the runner plays only the
+pairings not yet played (match keys name the entrants, so the old matches are those of a fresh run of the
+full list).
+
 Refused with :class:`StoreError`, the file left as it was: a path that is a directory, a file that is not
 SQLite or not ours, another schema version, a store made by another tournament configuration (the message
-lists what differs), and a store another process is running (an exclusive ``flock`` on the file, which the
-OS releases when that process dies, even by SIGKILL).
+lists what differs), a file or folder this process may not write, and a store another process is running
+(an exclusive ``flock`` on the file, which the OS releases when that process dies, even by SIGKILL).
 """
 
 from __future__ import annotations
@@ -17,14 +22,14 @@ import fcntl
 import json
 import os
 import sqlite3
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, overload
 
-__all__ = ["APP", "SCHEMA_VERSION", "Store", "StoreError", "read_store"]
+__all__ = ["APP", "SCHEMA_VERSION", "Rounds", "Store", "StoreError", "read_store"]
 
 APP = "aemadm-arena tournament"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: match keys name the entrants (JSON [blue, red, seed index]), ladders
 ROUND_COLUMNS = (
     "match_key",
     "round",
@@ -44,6 +49,7 @@ ROUND_COLUMNS = (
     "length",
     "epsilon",
 )
+MATCH_COLUMNS = ("match_key", "blue", "red", "seed_index", "wall_s")
 SCHEMA = """
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE matches (
@@ -74,6 +80,31 @@ def _differences(stored: dict[str, Any], wanted: dict[str, Any]) -> list[str]:
     return [
         f"{k}: store has {stored.get(k)!r}, this run {wanted.get(k)!r}" for k in keys if stored.get(k) != wanted.get(k)
     ]
+
+
+def _ladder(stored: dict[str, Any], wanted: dict[str, Any]) -> tuple[list[str], list[str]]:
+    """``(added labels, differences)``: a ladder adds entrants or opponents and changes nothing else."""
+    groups = [
+        k
+        for k in ("entrants", "opponents")
+        if all(isinstance(e, dict) and "label" in e for e in [*stored.get(k, []), *wanted.get(k, [])])
+    ]
+    other = [k for k in sorted(set(stored) | set(wanted)) if k not in groups]
+    diff = _differences({k: stored.get(k) for k in other}, {k: wanted.get(k) for k in other})
+    added: list[str] = []
+    if bool(stored.get("opponents")) != bool(wanted.get("opponents")):
+        return added, [*diff, "opponents: a round robin cannot become a tournament against --opponents, or back"]
+    for group in groups:
+        old = {e["label"]: e for e in stored.get(group, [])}
+        new = {e["label"]: e for e in wanted.get(group, [])}
+        missing = sorted(set(old) - set(new))
+        changed = sorted(k for k in set(old) & set(new) if old[k] != new[k])
+        if missing:
+            diff.append(f"{group}: this run lacks {', '.join(missing)} (a ladder only adds)")
+        if changed:
+            diff.append(f"{group}: {', '.join(changed)} changed (store has {[old[k] for k in changed]!r})")
+        added += sorted(set(new) - set(old))
+    return added, diff
 
 
 def _check_path(path: Path) -> None:
@@ -114,25 +145,28 @@ class Store:
         self.path = Path(path)
         _check_path(self.path)
         existing = self.path.exists() and self.path.stat().st_size > 0
+        #: labels this run adds to a stored tournament (a ladder); empty for a new store or the same config
+        self.added: list[str] = []
+        wanted = json.loads(canonical(config))
         if existing:
             stored = json.loads(_read_meta(self.path)["config"])
-            diff = _differences(stored, json.loads(canonical(config)))
-            if diff:
-                raise StoreError(
-                    f"--db {str(self.path)!r} holds another tournament ({'; '.join(diff)}); "
-                    "use another --db or the same arguments"
-                )
+            if stored != wanted:
+                self.added, diff = _ladder(stored, wanted)
+                if diff:
+                    raise StoreError(
+                        f"--db {str(self.path)!r} holds another tournament ({'; '.join(diff)}); "
+                        "use another --db or the same arguments"
+                    )
         else:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._lock = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
-        try:
-            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            os.close(self._lock)
-            raise StoreError(
-                f"--db {str(self.path)!r} is being run by another process; wait for it or use another --db"
-            ) from None
+            try:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise StoreError(f"--db {str(self.path)!r}: cannot make its folder ({exc.strerror or exc})") from None
+        self._lock = self._open_writable()
         self.con = sqlite3.connect(self.path, isolation_level=None)
+        if self.added:
+            with self.transaction():
+                self.con.execute("UPDATE meta SET value = ? WHERE key = 'config'", (canonical(config),))
         self.con.execute("PRAGMA journal_mode=WAL")
         self.con.execute("PRAGMA synchronous=NORMAL")
         if not existing:
@@ -144,6 +178,29 @@ class Store:
                     "INSERT OR REPLACE INTO meta VALUES (?, ?)",
                     [("app", APP), ("schema_version", str(SCHEMA_VERSION)), ("config", canonical(config))],
                 )
+
+    def _open_writable(self) -> int:
+        """The store's file, opened for writing and locked; a StoreError naming ``--db`` where it cannot be."""
+        folder = self.path.parent
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise StoreError(
+                f"--db {str(self.path)!r}: the folder {str(folder)!r} is not writable (SQLite writes its journal "
+                "beside the store); use another --db"
+            )
+        try:
+            lock = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as exc:
+            raise StoreError(
+                f"--db {str(self.path)!r} cannot be opened for writing ({exc.strerror or exc}); use another --db"
+            ) from None
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(lock)
+            raise StoreError(
+                f"--db {str(self.path)!r} is being run by another process; wait for it or use another --db"
+            ) from None
+        return lock
 
     def transaction(self) -> Any:
         store = self
@@ -180,20 +237,66 @@ class Store:
         self.close()
 
 
-def read_store(path: str | os.PathLike[str]) -> tuple[dict[str, Any], list[dict[str, Any]], list[dict[str, Any]]]:
-    """``(config, matches, rounds)`` of a store, read-only, in match-key, round and robot order."""
+class Rounds(Sequence[dict[str, Any]]):
+    """A store's round rows, read at once as tuples: each item is a row's dict (``survived`` and ``won``
+    as bools), made when asked for; :meth:`column` gives one column whole (what the leaderboard reads)."""
+
+    def __init__(self, rows: list[tuple[Any, ...]], columns: Sequence[str] = ROUND_COLUMNS) -> None:
+        self._rows = rows
+        self.columns = tuple(columns)
+        self._index = {name: k for k, name in enumerate(self.columns)}
+
+    def __len__(self) -> int:
+        return len(self._rows)
+
+    @overload
+    def __getitem__(self, index: int) -> dict[str, Any]: ...
+    @overload
+    def __getitem__(self, index: slice) -> list[dict[str, Any]]: ...
+    def __getitem__(self, index: int | slice) -> dict[str, Any] | list[dict[str, Any]]:
+        if isinstance(index, slice):
+            return [self._row(r) for r in self._rows[index]]
+        return self._row(self._rows[index])
+
+    def __iter__(self) -> Iterator[dict[str, Any]]:
+        return (self._row(r) for r in self._rows)
+
+    def _row(self, values: tuple[Any, ...]) -> dict[str, Any]:
+        row = dict(zip(self.columns, values, strict=True))
+        for flag in ("survived", "won"):
+            if flag in row:
+                row[flag] = bool(row[flag])
+        return row
+
+    def column(self, name: str) -> list[Any]:
+        """Every row's value of ``name``, in row order (match key, round, robot)."""
+        k = self._index[name]
+        return [r[k] for r in self._rows]
+
+
+def read_store(
+    path: str | os.PathLike[str], *, columns: Sequence[str] = ROUND_COLUMNS
+) -> tuple[dict[str, Any], list[dict[str, Any]], Rounds]:
+    """``(config, matches, rounds)`` of a store, read-only, in match-key, round and robot order.
+
+    ``columns`` reads only those round columns (the leaderboard needs
+    :data:`~aemadm_arena.tournament.leaderboard.NEEDED`; a store of 100,000 rounds reads in half the time).
+    """
+    unknown = sorted(set(columns) - set(ROUND_COLUMNS))
+    if unknown:
+        raise ValueError(f"columns: no round column {', '.join(unknown)} (known: {', '.join(ROUND_COLUMNS)})")
     path = Path(path)
     if not path.exists():
         raise StoreError(f"--db {str(path)!r} does not exist; run a tournament first")
     _check_path(path)
     meta = _read_meta(path)
     con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-    con.row_factory = sqlite3.Row
     try:
-        matches = [dict(r) for r in con.execute("SELECT * FROM matches ORDER BY match_key")]
-        rounds = [dict(r) for r in con.execute("SELECT * FROM rounds ORDER BY match_key, round, robot")]
+        con.execute("BEGIN")  # one snapshot for both tables, even while a tournament writes
+        matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in con.execute(
+            f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches ORDER BY match_key")]  # fmt: skip
+        listed = ", ".join(columns)
+        rounds = con.execute(f"SELECT {listed} FROM rounds ORDER BY match_key, round, robot").fetchall()
     finally:
         con.close()
-    for row in rounds:
-        row["survived"], row["won"] = bool(row["survived"]), bool(row["won"])
-    return json.loads(meta["config"]), matches, rounds
+    return json.loads(meta["config"]), matches, Rounds(rounds, columns)

@@ -49,7 +49,8 @@ def test_json_is_stable_csv_has_a_header_and_table_renders(board, tmp_path):
     text = render(data, "json")
     assert text == render(json.loads(text), "json")
     rows = list(csv.reader(io.StringIO(render(data, "csv"))))
-    assert rows[0][:3] == ["rank", "entrant", "rating"] and len(rows) == 3
+    assert rows[0][:3] == ["rank", "entrant", "rating"] and rows[3] == []  # two entrants, then the cross table
+    assert rows[4][:3] == ["entrant", "opponent", "score ratio per robot"] and len(rows) == 4 + 1 + 2
     assert "ae-madm" in render(data, "table")
     paths = plot(data, tmp_path)
     assert [p.name for p in paths] == ["score_ratio.png", "fluctuation.png"]

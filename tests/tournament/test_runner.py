@@ -154,3 +154,33 @@ def test_ctrl_c_keeps_the_finished_matches_and_says_how_to_resume(tmp_path):
     assert proc.returncode == 130, err
     assert "Traceback" not in err and "rerun the same command to resume" in err
     assert len(read_store(db)[1]) >= 1
+
+
+def test_progress_on_a_redirected_stderr_is_lines_with_the_time_left(tmp_path, capsys):
+    run_tournament(config(), tmp_path / "t.sqlite", progress=True)
+    lines = [line for line in capsys.readouterr().err.splitlines() if line.startswith("matches: ")]
+    assert lines[-1].startswith("matches: 6/6 (100%)") and all("left" in line for line in lines)
+    assert 1 < len(lines) <= 7
+
+
+def test_a_store_that_cannot_be_written_names_the_flag_and_is_left_alone(tmp_path, monkeypatch):
+    from aemadm_arena.tournament import StoreError
+
+    db = tmp_path / "t.sqlite"
+    run_tournament(config(), db, progress=False)
+    before = db.read_bytes()
+    real_open = os.open
+
+    def read_only(path, flags, *args):  # what a read-only file gives a non-root user
+        if str(path) == str(db) and flags & os.O_RDWR:
+            raise PermissionError(13, "Permission denied")
+        return real_open(path, flags, *args)
+
+    monkeypatch.setattr(os, "open", read_only)
+    with pytest.raises(StoreError, match=r"--db '.*t.sqlite' cannot be opened for writing \(Permission denied\)"):
+        run_tournament(config(), db, progress=False)
+    monkeypatch.setattr(os, "open", real_open)
+    monkeypatch.setattr(os, "access", lambda path, mode: str(path) != str(tmp_path / "ro"))
+    with pytest.raises(StoreError, match=r"--db '.*ro/t.sqlite': the folder '.*ro' is not writable"):
+        run_tournament(config(), tmp_path / "ro" / "t.sqlite", progress=False)
+    assert db.read_bytes() == before

@@ -1,0 +1,182 @@
+"""Ratings fitted to every stored round at once: a Bradley-Terry (Elo) model with a side term.
+
+The model. Each round gives blue's *score share per robot* ``s`` in [0, 1]: blue's mean Robocode score per
+robot over the sum of both sides' means (0.5 when nobody scored: a draw). Its expectation is
+
+    E[s] = 1 / (1 + exp(-(theta_blue - theta_red + h)))
+
+with one strength ``theta`` per entrant and one side advantage ``h`` (blue's, on the same scale). The
+ratings are the maximum of the binomial log-likelihood ``sum s log p + (1 - s) log(1 - p)`` over all
+rounds, found with scipy's trust-region Newton method (exact gradient and Hessian), and printed on the
+Elo scale (``400 / ln 10`` per unit of theta, mean 0 over the entrants).
+
+Why this model:
+
+* *Order-free.* The likelihood depends only on each pairing's round count and summed score share, so the
+  fit is the same whatever order the rounds were played, stored or read in (openskill, updated one round
+  at a time, is not), and the same for every backend and worker count.
+* *Scores, not wins.* RoboRumble rates Robocode bots by their percentage score, not by who survived; a
+  fractional outcome is what chess's Elo already uses for a draw (0.5). Against a formation of k robots the
+  formation survives nearly every round whoever plays it, so win/loss outcomes would carry almost no
+  information about the entrants.
+* *A side term.* As chess models the first move's advantage (BayesElo, ordo), ``h`` absorbs the arena's
+  asymmetry (blue's solo robot against red's formation), so playing in a formation does not inflate a
+  rating. It is fitted where some entrant played both sides (a round robin); with ``--opponents`` every
+  entrant plays one side only, ``h`` cannot be told apart from the two pools' means and is fixed at 0 (the
+  opponents' ratings then include the formation's advantage: compare entrants with entrants).
+* *One virtual draw per pairing* (BayesElo's prior, weaker: BayesElo adds two) keeps the ratings finite
+  when an entrant scored everything or nothing against someone.
+
+Uncertainty: a bootstrap over matches, stratified by pairing (blue entrant, red entrant), refitted each
+time; a pairing of a single match is resampled by its sessions of 10 rounds instead (rounds of one match are
+not independent when learners learn, sessions are the paper's own unit). An entrant none of whose pairings
+has two units to resample, or whose units are all alike, gets no interval (``None``, printed ``-``), never a
+zero-width one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["ELO_PER_UNIT", "PRIOR_DRAWS", "RESAMPLES", "Pairing", "RatingFit", "fit_ratings"]
+
+ELO_PER_UNIT = 400.0 / np.log(10.0)
+PRIOR_DRAWS = 1.0
+RESAMPLES = 400
+
+
+@dataclass(frozen=True)
+class Pairing:
+    """The rounds of one ordered pairing, grouped in resampling units (matches, or one match's sessions).
+
+    ``units[k] = (rounds, summed score share of blue)`` for unit ``k``.
+    """
+
+    blue: str
+    red: str
+    units: tuple[tuple[int, float], ...]
+
+
+@dataclass(frozen=True)
+class RatingFit:
+    """Elo ratings (mean 0), their 95% bootstrap intervals (None: too few units), and blue's side advantage."""
+
+    labels: tuple[str, ...]
+    elo: tuple[float, ...]
+    interval: tuple[tuple[float, float] | None, ...]
+    side_advantage: float | None  # Elo; None where it cannot be identified (every entrant on one side)
+    side_interval: tuple[float, float] | None
+
+
+def _design(blue: NDArray[np.intp], red: NDArray[np.intp], k: int, side: bool) -> NDArray[np.float64]:
+    """Each pairing's row: +1 for blue's strength, -1 for red's, +1 for the side term."""
+    design = np.zeros((blue.size, k + (1 if side else 0)))
+    rows = np.arange(blue.size)
+    design[rows, blue] += 1.0
+    design[rows, red] -= 1.0
+    if side:
+        design[:, -1] = 1.0
+    return design
+
+
+def _objective(
+    x: NDArray[np.float64], design: NDArray[np.float64], gauge: NDArray[np.float64], n: NDArray[np.float64],
+    s: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:  # fmt: skip
+    """Negative log-likelihood, gradient and Hessian for a batch of parameter vectors ``x`` (B, P).
+
+    The likelihood is unchanged by a common shift of the strengths, so ``(gauge . x)^2 / 2`` pins their
+    sum at 0 (its minimum is there, the rest of the fit is untouched).
+    """
+    z = x @ design.T
+    log_p, log_q = -np.logaddexp(0.0, -z), -np.logaddexp(0.0, z)
+    p = np.exp(log_p)
+    total = x @ gauge
+    value = -np.sum(s * log_p + (n - s) * log_q, axis=-1) + 0.5 * total**2
+    gradient = (n * p - s) @ design + total[:, None] * gauge
+    hessian = (design.T[None, :, :] * (n * p * (1.0 - p))[:, None, :]) @ design + np.outer(gauge, gauge)
+    return value, gradient, hessian
+
+
+def _fit(
+    design: NDArray[np.float64], gauge: NDArray[np.float64], n: NDArray[np.float64], s: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """The maximum-likelihood parameters, by scipy's trust-region Newton method."""
+    from scipy.optimize import minimize
+
+    def one(x: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        value, gradient, hessian = _objective(x[None, :], design, gauge, n[None, :], s[None, :])
+        return value[0], gradient[0], hessian[0]
+
+    result = minimize(
+        lambda x: one(x)[:2], np.zeros(design.shape[1]), jac=True, hess=lambda x: one(x)[2], method="trust-exact",
+        options={"gtol": 1e-10},
+    )  # fmt: skip
+    return np.asarray(result.x, dtype=np.float64)
+
+
+def _refit(
+    start: NDArray[np.float64], design: NDArray[np.float64], gauge: NDArray[np.float64], n: NDArray[np.float64],
+    s: NDArray[np.float64],
+) -> NDArray[np.float64]:  # fmt: skip
+    """All bootstrap replicates (rows of ``n``, ``s``) at once: Newton's method from the point estimate, each
+    step halved until the replicate's objective does not rise (the objective is convex, so this converges)."""
+    x = np.repeat(start[None, :], n.shape[0], axis=0)
+    value, gradient, hessian = _objective(x, design, gauge, n, s)
+    for _ in range(100):
+        step = np.linalg.solve(hessian, gradient[..., None])[..., 0]
+        scale = np.ones(x.shape[0])
+        for _ in range(30):
+            trial = x - scale[:, None] * step
+            trial_value, trial_gradient, trial_hessian = _objective(trial, design, gauge, n, s)
+            worse = trial_value > value + 1e-12 * np.abs(value)
+            if not worse.any():
+                break
+            scale[worse] *= 0.5
+        x, value, gradient, hessian = trial, trial_value, trial_gradient, trial_hessian
+        if np.max(np.abs(scale[:, None] * step)) < 1e-10:
+            break
+    return x
+
+
+def fit_ratings(labels: Sequence[str], pairings: Sequence[Pairing], *, seed: int = 0) -> RatingFit:
+    """The ratings of ``labels`` from their pairings; the same for any order of ``pairings`` and units."""
+    labels = tuple(sorted(labels))
+    k = len(labels)
+    index = {label: i for i, label in enumerate(labels)}
+    pairings = sorted((p for p in pairings if p.units), key=lambda p: (p.blue, p.red))
+    if not pairings:
+        return RatingFit(labels, (0.0,) * k, (None,) * k, None, None)
+    blue = np.array([index[p.blue] for p in pairings], dtype=np.intp)
+    red = np.array([index[p.red] for p in pairings], dtype=np.intp)
+    side = bool(set(blue.tolist()) & set(red.tolist()))
+    design = _design(blue, red, k, side)
+    gauge = np.r_[np.ones(k), np.zeros(design.shape[1] - k)]
+    units = [np.array(sorted(p.units), dtype=np.float64).reshape(-1, 2) for p in pairings]
+    n = np.array([u[:, 0].sum() for u in units]) + PRIOR_DRAWS
+    s = np.array([u[:, 1].sum() for u in units]) + 0.5 * PRIOR_DRAWS
+    point = _fit(design, gauge, n, s)
+    rng = np.random.default_rng(seed)
+    n_b, s_b = np.empty((RESAMPLES, len(units))), np.empty((RESAMPLES, len(units)))
+    for j, u in enumerate(units):
+        picked = u[rng.integers(0, len(u), (RESAMPLES, len(u)))]
+        n_b[:, j], s_b[:, j] = picked[..., 0].sum(axis=1), picked[..., 1].sum(axis=1)
+    replicates = _refit(point, design, gauge, n_b + PRIOR_DRAWS, s_b + 0.5 * PRIOR_DRAWS)
+    resampled = np.zeros(k, dtype=bool)
+    for j, u in enumerate(units):
+        if len(u) >= 2:
+            resampled[blue[j]] = resampled[red[j]] = True
+    low, high = np.quantile(replicates, [0.025, 0.975], axis=0) * ELO_PER_UNIT
+    resampled &= (high - low)[:k] > 1e-9  # units all alike: a zero-width interval would claim certainty
+    interval = tuple((float(low[i]), float(high[i])) if resampled[i] else None for i in range(k))
+    return RatingFit(
+        labels,
+        tuple(float(x) for x in point[:k] * ELO_PER_UNIT),
+        interval,
+        float(point[-1] * ELO_PER_UNIT) if side else None,
+        (float(low[-1]), float(high[-1])) if side and resampled.any() else None,
+    )

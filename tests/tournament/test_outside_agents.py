@@ -1,0 +1,137 @@
+"""Anyone's agent as an entrant: import paths, entry-point plugins, and one line when they fail."""
+
+import os
+import re
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+import aemadm_arena.agents as agents
+from aemadm_arena.cli import main
+from aemadm_arena.tournament import EntrantError, TournamentConfig, parse_entrants, read_store, run_tournament
+
+MODULE = '''
+import numpy as np
+
+
+class Cycler:
+    """Drives forward and turns in turn; its own Generator picks the phase."""
+
+    def __init__(self, observation_space, action_space, *, seed=None, period=3):
+        self.action_space, self.period = action_space, period
+        self.rng = np.random.default_rng(seed)
+        self.t = int(self.rng.integers(0, period))
+        self.learned = 0
+
+    def act(self, observation, action_mask=None):
+        self.t += 1
+        return 0 if self.t % self.period else 2
+
+    def learn(self, observation, action, reward, next_observation, terminated, info=None):
+        self.learned += 1
+
+
+def make_cycler(observation_space, action_space, *, seed=None):
+    return Cycler(observation_space, action_space, seed=seed)
+
+
+class Cheater(Cycler):
+    def act(self, observation, action_mask=None):
+        self.t += 1
+        return 99 if self.t > 400 else 0
+
+
+class Crasher(Cycler):
+    def learn(self, *transition):
+        if self.t > 300:
+            raise RuntimeError("my table overflowed")
+'''
+
+
+@pytest.fixture
+def yours(tmp_path, monkeypatch):
+    (tmp_path / "yours.py").write_text(MODULE)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")]))
+    yield tmp_path
+    sys.modules.pop("yours", None)
+
+
+def test_an_import_path_with_parameters_plays_a_tournament(yours, tmp_path):
+    entrants = parse_entrants("yours:Cycler:period=4,yours:make_cycler,tracker")
+    assert [e.agent for e in entrants] == ["yours:Cycler", "yours:make_cycler", "tracker"]
+    assert entrants[0].params == (("period", 4),) and entrants[0].external and not entrants[2].external
+    config = TournamentConfig(tuple(entrants), rounds=2)
+    assert run_tournament(config, tmp_path / "t.sqlite", workers=2, progress=False) == (6, 6)
+    stored, _, rounds = read_store(tmp_path / "t.sqlite")
+    assert {r["entrant"] for r in rounds} == {e.label for e in entrants}
+    assert [e["agent"] for e in stored["entrants"]] == ["tracker", "yours:Cycler", "yours:make_cycler"]  # by label
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ("no_such_module_here:Agent", "module 'no_such_module_here' does not import"),
+        ("yours:Nothing", "module 'yours' has no 'Nothing'"),
+        ("yours:Cycler:depth=3", "takes no parameter 'depth' (it takes: period)"),
+        ("yours:MODULE_CONSTANT", "has no"),
+    ],
+)
+def test_bad_import_paths_are_one_line_naming_the_entrant(yours, spec, message):
+    with pytest.raises(EntrantError, match=re.escape(message)) as exc:
+        parse_entrants(spec)
+    assert str(exc.value).startswith(f"entrant {spec!r}")
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ("yours:Cheater", r"entrant 'yours:Cheater' \(\w+_0, round \d+\) returned 99, not an action"),
+        ("yours:Crasher", r"entrant 'yours:Crasher' \(\w+_0, round \d+\) raised RuntimeError in learn"),
+    ],
+)
+def test_an_agent_failing_mid_match_stops_the_tournament_in_one_line_keeping_finished_matches(
+    yours, tmp_path, spec, message
+):
+    # rammer vs tracker comes first in key order: it finishes before any match of the failing entrant
+    entrants = parse_entrants(f"rammer,tracker,{spec}")
+    db = tmp_path / "t.sqlite"
+    with pytest.raises(EntrantError, match=message):
+        run_tournament(TournamentConfig(tuple(entrants), rounds=3), db, progress=False)
+    _, matches, rounds = read_store(db)
+    assert [(m["blue"], m["red"]) for m in matches] == [("rammer", "tracker")]
+    assert len({r["match_key"] for r in rounds}) == 1  # nothing half-written
+
+
+def test_the_cli_says_it_in_one_line(yours, tmp_path):
+    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "yours:Cheater",
+            "--opponents", "tracker", "--rounds", "3", "--db", str(tmp_path / "t.sqlite")]  # fmt: skip
+    done = subprocess.run(argv, capture_output=True, text=True, env=os.environ | {"SDL_VIDEODRIVER": "dummy"})
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "error: entrant 'yours:Cheater' (blue_0, round" in done.stderr
+
+
+def test_a_plugin_is_listed_and_plays_like_a_built_in_name(yours, tmp_path, capsys):
+    dist = yours / "yours-1.0.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: yours\nVersion: 1.0\n")
+    (dist / "entry_points.txt").write_text(
+        textwrap.dedent("""\
+        [aemadm_arena.agents]
+        cycler = yours:Cycler
+        """)
+    )
+    agents._plugins.cache_clear()
+    try:
+        assert "cycler" in agents.names()
+        assert agents.describe("cycler")["kind"] == "plugin" and agents.describe("cycler")["params"] == {"period": 3}
+        assert main(["list"]) == 0
+        assert "cycler: plugin; period=3" in capsys.readouterr().out
+        (entrant,) = parse_entrants("cycler:period=5")
+        assert entrant.external
+        config = TournamentConfig((entrant,), tuple(parse_entrants("tracker")), rounds=2)
+        assert run_tournament(config, tmp_path / "p.sqlite", progress=False) == (1, 1)
+    finally:
+        agents._plugins.cache_clear()
