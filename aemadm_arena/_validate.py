@@ -88,13 +88,19 @@ def generator(seed: Any, name: str = "rng") -> np.random.Generator:
 
 
 def restored(state: Any, key: str, like: NDArray[Any], owner: str) -> NDArray[Any]:
-    """``state[key]`` checked against the shape of ``like`` and copied with its dtype (checkpoint restores)."""
+    """``state[key]`` checked against the shape and dtype of ``like`` and copied (checkpoint restores).
+
+    The dtype must be ``like``'s exactly: a cast would turn the string ``"nan"`` into NaN and a uint64
+    count of 2**64 - 1 into -1 after the values were checked.
+    """
     if key not in state:
         raise ValueError(f"{owner} state is missing {key!r}")
     value = np.asarray(state[key])
     if value.shape != like.shape:
         raise ValueError(f"{owner} state {key!r} must have shape {like.shape}; got {value.shape}")
-    return value.astype(like.dtype, copy=True)
+    if value.dtype != like.dtype:
+        raise ValueError(f"{owner} state {key!r} must have dtype {like.dtype}; got {value.dtype}")
+    return value.copy()
 
 
 def action_mask(

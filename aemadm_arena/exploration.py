@@ -135,9 +135,13 @@ class Exploration(ABC):
         return {}
 
     def load_state_dict(self, state: dict[str, NDArray[Any]]) -> None:
-        """Restore :meth:`state_dict`; shapes are checked."""
+        """Restore :meth:`state_dict`; shapes, dtypes and (:meth:`check_state`) values are checked."""
         for key, current in self.state_dict().items():
             setattr(self, key, restored(state, key, current, self.name))
+        self.check_state()
+
+    def check_state(self) -> None:  # noqa: B027
+        """Raise ValueError if the state cannot have come from this strategy's own updates."""
 
     def _mask(self, action_mask: ArrayLike | None) -> NDArray[np.bool_] | None:
         return None if action_mask is None else check_mask(action_mask, self.n_actions)
@@ -291,6 +295,17 @@ class SoftmaxAnnealing(Exploration):
 
     def state_dict(self) -> dict[str, NDArray[Any]]:
         return {"temperature": self.temperature}
+
+    def check_state(self) -> None:
+        """The temperature moves from ``t_max`` toward the fixed point of its recursion and never past it:
+        ``t_min`` (repaired) or ``(t_min - eta t_max) / (1 - eta)`` (paper, below 0 with the paper's numbers)."""
+        t = float(self.temperature)
+        floor = self.t_min if self.variant == "repaired" or self.eta == 1.0 else (
+            (self.t_min - self.eta * self.t_max) / (1.0 - self.eta))  # fmt: skip
+        low, high = min(floor, self.t_max), max(floor, self.t_max)
+        slack = 1e-9 * max(1.0, abs(low), abs(high))
+        if not (math.isfinite(t) and low - slack <= t <= high + slack):
+            raise ValueError(f"{self.name} state 'temperature' must be in [{low:g}, {high:g}]; got {t!r}")
 
 
 class AdaptiveExploration(_EpsilonBased):

@@ -10,7 +10,9 @@ file is ever executed.
 
 from __future__ import annotations
 
+import io
 import json
+import math
 import os
 import tempfile
 import zipfile
@@ -23,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import as_float_array
 
-__all__ = ["SCHEMA_VERSION", "CheckpointError", "QTable", "load_checkpoint", "save_checkpoint"]
+__all__ = ["MAX_ARRAY_BYTES", "SCHEMA_VERSION", "CheckpointError", "QTable", "load_checkpoint", "save_checkpoint"]
 
 SCHEMA_VERSION = 1
 _METADATA_KEY = "__metadata__"
@@ -100,25 +102,36 @@ def save_checkpoint(path: str | os.PathLike[str], arrays: Mapping[str, ArrayLike
 
 
 _MAX_METADATA_BYTES = 1 << 20
+#: the most bytes a checkpoint's arrays may declare, all together (a tabular agent of the paper holds a few
+#: KB, a deep policy a few MB): a tampered file cannot make the loader allocate more
+MAX_ARRAY_BYTES = 256 << 20
 _NPY_HEADER_SLACK = 1 << 12  # an .npy member is its header (at most a few hundred bytes) plus the data
 
 
 def load_checkpoint(
-    path: str | os.PathLike[str], *, kind: str | None = None
+    source: str | os.PathLike[str] | bytes, *, kind: str | None = None, name: str | None = None
 ) -> tuple[dict[str, NDArray[Any]], dict[str, Any]]:
-    """Read a checkpoint written by :func:`save_checkpoint`; returns ``(arrays, metadata)``.
+    """Read a checkpoint written by :func:`save_checkpoint` from a path or its bytes; ``(arrays, metadata)``.
 
-    ``kind``, when given, must match the metadata's ``kind``. The archive is checked before anything large
-    is read: it must be a zip holding ``__metadata__``, whose declared shapes and dtypes must match the
-    members' sizes; any malformed or tampered file raises :class:`CheckpointError` naming it.
+    ``kind``, when given, must match the metadata's ``kind``; ``name`` is what errors call the file (default:
+    the path; for bytes, ``"checkpoint"``). The archive is checked before anything large is read: it must be a
+    zip holding ``__metadata__``, whose declared shapes and dtypes must match the members' sizes and add up to
+    at most :data:`MAX_ARRAY_BYTES`; any malformed or tampered file raises :class:`CheckpointError` naming it.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"checkpoint {str(path)!r} does not exist")
-    if not zipfile.is_zipfile(path):
+    if isinstance(source, bytes | bytearray):
+        path = Path(name or "checkpoint")
+        data: Any = io.BytesIO(bytes(source))
+    else:
+        path = Path(name) if name is not None else Path(source)
+        if not Path(source).is_file():
+            raise FileNotFoundError(f"checkpoint {str(path)!r} does not exist")
+        data = Path(source)
+    if not zipfile.is_zipfile(data):
         raise CheckpointError(f"{path}: not an .npz archive (not a zip file, or truncated); not a checkpoint")
     try:
-        with zipfile.ZipFile(path) as archive, np.load(path, allow_pickle=False) as npz:
+        if isinstance(data, io.BytesIO):
+            data.seek(0)
+        with zipfile.ZipFile(data) as archive, np.load(_rewound(data), allow_pickle=False) as npz:
             names = list(npz.files)
             if _METADATA_KEY not in names:
                 raise CheckpointError(f"{path}: not an aemadm-arena checkpoint (no {_METADATA_KEY} entry)")
@@ -141,6 +154,11 @@ def load_checkpoint(
     return arrays, metadata
 
 
+def _rewound(data: Any) -> Any:
+    """The same bytes for a second reader: a file path as it is, an in-memory file as a fresh view."""
+    return io.BytesIO(data.getvalue()) if isinstance(data, io.BytesIO) else data
+
+
 def _check_declared_sizes(path: Path, archive: zipfile.ZipFile, metadata: dict[str, Any], names: list[str]) -> None:
     """Every member's uncompressed size must fit its declared shape and dtype, before it is decompressed."""
     shapes = metadata.get("shapes")
@@ -148,6 +166,7 @@ def _check_declared_sizes(path: Path, archive: zipfile.ZipFile, metadata: dict[s
         raise CheckpointError(f"{path}: metadata lacks the 'shapes' table")
     if sorted(shapes) != sorted(names):
         raise CheckpointError(f"{path}: arrays {sorted(names)} do not match the metadata's {sorted(shapes)}")
+    declared = 0
     for name in names:
         spec = shapes[name]
         try:
@@ -157,7 +176,13 @@ def _check_declared_sizes(path: Path, archive: zipfile.ZipFile, metadata: dict[s
             raise CheckpointError(f"{path}: the shape or dtype declared for {name!r} is malformed ({exc})") from None
         if any(n < 0 for n in shape):
             raise CheckpointError(f"{path}: array {name!r} declares a negative dimension {shape}")
-        expected = int(np.prod(shape, dtype=np.int64)) * itemsize
+        expected = math.prod(shape) * itemsize  # Python ints: no overflow on a hostile shape
+        declared += expected
+        if declared > MAX_ARRAY_BYTES:
+            raise CheckpointError(
+                f"{path}: its arrays declare more than {MAX_ARRAY_BYTES >> 20} MiB ({name!r} is {spec['dtype']} "
+                f"{shape}); refusing to load them"
+            )
         actual = archive.getinfo(f"{name}.npy").file_size
         if not expected <= actual <= expected + _NPY_HEADER_SLACK:
             raise CheckpointError(

@@ -129,10 +129,10 @@ def test_a_declared_size_that_does_not_match_the_member_is_refused_before_readin
     with np.load(path) as npz:
         meta = json.loads(npz["__metadata__"].tobytes())
         q = npz["q"]
-    meta["shapes"]["q"]["shape"] = [10_000_000, 8]  # 640 MB declared in a file of a few hundred bytes
+    meta["shapes"]["q"]["shape"] = [100_000, 8]  # 6.4 MB declared in a file of a few hundred bytes
     tampered = tmp_path / "tampered.npz"
     np.savez(tampered, q=q, __metadata__=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
-    with pytest.raises(CheckpointError, match=r"tampered\.npz: array 'q' declares <f8 \[10000000, 8\]"):
+    with pytest.raises(CheckpointError, match=r"tampered\.npz: array 'q' declares <f8 \[100000, 8\]"):
         load_checkpoint(tampered)
 
 

@@ -236,9 +236,10 @@ def describe(name: str) -> dict[str, Any]:
     return {"kind": "scripted bot", "class": type(probe).__name__, "params": {}}
 
 
-def load(path: str | os.PathLike[str]) -> Agent:
-    """Read an agent saved with ``agent.save(path)``: same parameters, tables, counters and RNG state."""
-    return restore_agent(path, make)  # an unregistered name fails in make(), with the close names
+def load(source: str | os.PathLike[str] | bytes, *, name: str | None = None) -> Agent:
+    """Read an agent saved with ``agent.save(path)``, from the path or the file's bytes: same parameters,
+    tables, counters and RNG state. ``name`` is what errors call the file (default: the path)."""
+    return restore_agent(source, make, name=name)  # an unregistered name fails in make(), with the close names
 
 
 def transfer(source: Agent, *, seed: int | None = None, keep_exploration: bool = True) -> Agent:

@@ -66,6 +66,8 @@ def space_to_json(space: spaces.Space[Any]) -> dict[str, Any]:
 
 def space_from_json(data: dict[str, Any]) -> spaces.Space[Any]:
     """The space :func:`space_to_json` described."""
+    if not isinstance(data, dict):
+        raise ValueError(f"a space is described by a JSON object; got {type(data).__name__}")
     kind = data.get("type")
     if kind == "Discrete":
         return spaces.Discrete(data["n"], start=data["start"])
@@ -212,17 +214,42 @@ def _check_values(path: str | os.PathLike[str], arrays: dict[str, NDArray[Any]])
             raise CheckpointError(f"{path}: array {key!r} holds probabilities outside [0, 1]")
 
 
-def restore_agent(path: str | os.PathLike[str], factory: Any) -> Any:
-    """Rebuild an agent with ``factory(name, obs_space, act_space, seed=..., **params)`` and restore its state."""
-    arrays, meta = load_checkpoint(path, kind="agent")
+def restore_agent(source: str | os.PathLike[str] | bytes, factory: Any, *, name: str | None = None) -> Any:
+    """Rebuild an agent with ``factory(name, obs_space, act_space, seed=..., **params)`` and restore its state
+    (from a path or a checkpoint's bytes; ``name`` is what errors call it)."""
+    arrays, meta = load_checkpoint(source, kind="agent", name=name)
+    path = name if name is not None else ("checkpoint" if isinstance(source, bytes) else os.fspath(source))
     _check_values(path, arrays)
     try:
         obs_space = space_from_json(meta["observation_space"])
         act_space = space_from_json(meta["action_space"])
+        if not isinstance(meta["params"], dict):
+            raise TypeError(f"params must be a JSON object; got {type(meta['params']).__name__}")
         agent = factory(meta["agent"], obs_space, act_space, seed=meta["seed"], **meta["params"])
         agent._restore(arrays)
-        agent.rng.bit_generator.state = meta["rng_state"]
+        agent.rng.bit_generator.state = _rng_state(meta["rng_state"], agent.rng)
         agent.env_id = meta.get("env_id")
-    except (KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise CheckpointError(f"{path}: does not describe a valid {meta.get('agent')!r} agent ({exc})") from None
     return agent
+
+
+def _rng_state(state: Any, rng: np.random.Generator) -> dict[str, Any]:
+    """A Generator state as this agent's own bit generator writes it; PCG64's state words in range, the
+    increment odd (as every seeded PCG64's is), the state not 0."""
+    kind = type(rng.bit_generator).__name__
+    if not isinstance(state, dict) or state.get("bit_generator") != kind:
+        raise ValueError(f"rng_state must be a {kind} state; got {str(state)[:80]}")
+    if kind == "PCG64":
+        words = state.get("state")
+        if not isinstance(words, dict):
+            raise ValueError("rng_state['state'] must hold 'state' and 'inc'")
+        value, inc = words.get("state"), words.get("inc")
+        for label, x in (("state", value), ("inc", inc)):
+            if isinstance(x, bool) or not isinstance(x, int) or not 0 <= x < 2**128:
+                raise ValueError(f"rng_state {label} must be an int in [0, 2**128); got {x!r}")
+        if value == 0 or inc % 2 == 0:  # type: ignore[operator]
+            raise ValueError("rng_state is not one a seeded PCG64 reaches (state 0 or an even increment)")
+        if state.get("has_uint32") not in (0, 1) or not isinstance(state.get("uinteger"), int):
+            raise ValueError("rng_state 'has_uint32' must be 0 or 1 and 'uinteger' an int")
+    return state

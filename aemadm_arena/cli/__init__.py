@@ -16,6 +16,7 @@ from collections.abc import Sequence
 import aemadm_arena
 from aemadm_arena.cli import leaderboard_, list_, reproduce, tournament, train, watch
 from aemadm_arena.qtable import CheckpointError
+from aemadm_arena.tournament.runner import WorkerError
 
 __all__ = ["main"]
 
@@ -62,6 +63,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         OSError,
         ImportError,  # an optional extra that is not installed
         sqlite3.DatabaseError,
+        WorkerError,  # a worker killed under the run: what finished is kept
     ) as exc:  # bad input, found after parsing
         command.print_usage(sys.stderr)
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__

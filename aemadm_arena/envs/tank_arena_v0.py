@@ -135,7 +135,8 @@ dead_agents="remove", event_names=False)`
   `action_mask(agent)`, `infos[agent]["action_mask"]`, event counts in infos, finite observation and state
   bounds, a `(blue, red)` pair of observation or action types. Two rules fixes change trajectories only where a float lands exactly on an edge: a bullet whose
   move ends on (or slides along) a robot's edge hits it, and the overdrive stop uses Robocode's `isNear`
-  (1e-5).
+  (1e-5). Columns of 6 or more robots (too deep for a third of the arena) start a robot's width clear
+  of the middle, where their heads touched; no other start moves.
 """
 
 from __future__ import annotations

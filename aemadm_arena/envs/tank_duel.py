@@ -129,6 +129,8 @@ class TankDuelEnv(gym.Env[Any, Any]):
         return self._observations[LEARNER], self._info(infos)
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        if not self._observations:
+            raise RuntimeError("step() called before reset(); call reset() first")
         if LEARNER not in self.arena.agents:
             raise RuntimeError("step() called after the episode ended; call reset() first")
         actions = {LEARNER: action}

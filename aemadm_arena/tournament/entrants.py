@@ -117,10 +117,7 @@ class Entrant:
         """A fresh agent for one robot, in this entrant's initial state, its random stream seeded by ``seed``."""
         if self.checkpoint is None:
             return agents.make(self.agent, observation_space, action_space, seed=seed, **dict(self.params))
-        with tempfile.TemporaryDirectory() as folder:
-            path = Path(folder) / Path(self.checkpoint).name
-            path.write_bytes(self.checkpoint_bytes)
-            agent = agents.load(path)
+        agent = agents.load(self.checkpoint_bytes, name=self.checkpoint)
         env_id = getattr(agent, "env_id", None)
         if env_id is not None and env_id not in ARENA_ENV_IDS:
             raise EntrantError(f"entrant {self.label!r}: the checkpoint was made for {env_id!r}, not the tank arena")
@@ -139,11 +136,11 @@ def checkpoint_spaces(entrant: Entrant) -> tuple[Any, Any]:
     """The observation and action spaces a checkpoint entrant was made for."""
     from aemadm_arena.agents.base import space_from_json
 
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "entrant.npz"
-        path.write_bytes(entrant.checkpoint_bytes)
-        _, meta = load_checkpoint(path, kind="agent")
-    return space_from_json(meta["observation_space"]), space_from_json(meta["action_space"])
+    _, meta = load_checkpoint(entrant.checkpoint_bytes, kind="agent", name=entrant.checkpoint)
+    try:
+        return space_from_json(meta["observation_space"]), space_from_json(meta["action_space"])
+    except (KeyError, TypeError, ValueError) as exc:
+        raise CheckpointError(f"{entrant.checkpoint}: its observation or action space is malformed ({exc})") from None
 
 
 def _value(text: str) -> Any:
@@ -306,6 +303,8 @@ def from_toml(path: str | Path) -> list[Entrant]:
         raise EntrantError(f"--entrants-file {str(path)!r}: cannot be read ({exc.strerror or exc})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise EntrantError(f"--entrants-file {str(path)!r}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise EntrantError(f"--entrants-file {str(path)!r}: nested too deeply to be an entrants file") from None
     entrants = []
     for label, table in data.items():
         if not isinstance(table, dict):

@@ -47,7 +47,7 @@ __all__ = ["NEEDED", "SESSION", "leaderboard", "plot", "render"]
 
 SIDES = ("blue", "red")
 #: the round columns the leaderboard reads (``read_store(path, columns=NEEDED)`` reads no others)
-NEEDED = ("match_key", "round", "side", "entrant", "total", "won")
+NEEDED = ("match_key", "round", "robot", "side", "entrant", "total", "won")
 BOOTSTRAP_SEED = 0
 
 
@@ -78,7 +78,7 @@ class _Match:
         return self._views[side]
 
 
-def _columns(rounds: Sequence[dict[str, Any]]) -> dict[str, list[Any]]:
+def _columns(rounds: Sequence[dict[str, Any]]) -> dict[str, Sequence[Any]]:
     """The columns the leaderboard reads, in (match key, round, robot) order."""
     if isinstance(rounds, Rounds):  # read_store's rows: already in that order, read column-wise
         return {name: rounds.column(name) for name in NEEDED}
@@ -390,7 +390,7 @@ def _matrix(board: dict[str, Any]) -> Any:
     table = Table(title="cross table: score ratio per robot of the row against the column, 95% CI, rounds")
     table.add_column("")
     for label in labels:
-        table.add_column(label, justify="right")
+        table.add_column(_plain(label), justify="right")
     for row in labels:
         texts = []
         for column in labels:
@@ -400,8 +400,16 @@ def _matrix(board: dict[str, Any]) -> Any:
                 continue
             stat = cell["score_ratio_per_robot"]
             texts.append(f"{stat['mean']:.3f}\n{_ci(stat, 2)}\n{cell['rounds']} rounds")
-        table.add_row(row, *texts)
+        table.add_row(_plain(row), *texts)
     return table
+
+
+def _plain(label: str) -> str:
+    """A label as plain text on a terminal: rich markup escaped, control characters written as escapes."""
+    from rich.markup import escape
+
+    shown = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in label)
+    return escape(shown)
 
 
 def render(board: dict[str, Any], fmt: str) -> str:
@@ -417,7 +425,9 @@ def render(board: dict[str, Any], fmt: str) -> str:
     for column in COLUMNS:
         table.add_column(column, justify="left" if column == "entrant" else "right")
     for row in board["entrants"]:
-        table.add_row(*_cells(row))
+        cells = _cells(row)
+        cells[1] = _plain(cells[1])
+        table.add_row(*cells)
     console = Console(file=io.StringIO(), width=160, force_terminal=False)
     console.print(table)
     console.print(_side_line(board))
@@ -426,9 +436,11 @@ def render(board: dict[str, Any], fmt: str) -> str:
     if board.get("sprt"):
         s = board["sprt"]
         console.print(
-            f"SPRT elo0={s['elo0']:g} elo1={s['elo1']:g} alpha={s['alpha']:g} beta={s['beta']:g}: "
-            f"LLR {s['llr']:.3f} in ({s['lower_bound']:.3f}, {s['upper_bound']:.3f}) after {s['rounds']} rounds; "
-            f"{s['verdict']}"
+            _plain(
+                f"SPRT elo0={s['elo0']:g} elo1={s['elo1']:g} alpha={s['alpha']:g} beta={s['beta']:g}: "
+                f"LLR {s['llr']:.3f} in ({s['lower_bound']:.3f}, {s['upper_bound']:.3f}) after {s['rounds']} rounds; "
+                f"{s['verdict']}"
+            )
         )
     return console.file.getvalue()  # type: ignore[attr-defined]
 

@@ -15,12 +15,14 @@ rerun with more entrants on the same store, the tournament plays only the new pa
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -33,7 +35,7 @@ from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Store
 
-__all__ = ["BACKENDS", "DEFAULT_DB", "TournamentConfig", "run_tournament", "schedule"]
+__all__ = ["BACKENDS", "DEFAULT_DB", "TournamentConfig", "WorkerError", "run_tournament", "schedule"]
 
 DEFAULT_DB = Path("results/tournament.sqlite")
 BACKENDS = ("local", "ray")
@@ -110,21 +112,51 @@ def check_entrants(config: TournamentConfig) -> None:
                 env.close()
 
 
-def _init_worker() -> None:
+class WorkerError(RuntimeError):
+    """A worker process died (killed, or out of memory); the matches finished before it are kept."""
+
+
+def _init_worker(parent: int, inherited: tuple[int, ...]) -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle: it keeps what finished
+    for fd in inherited:  # the store's lock: a worker outliving its parent must not keep the store locked
+        with contextlib.suppress(OSError):
+            os.close(fd)
+    _die_with(parent)
+
+
+def _die_with(parent: int) -> None:
+    """End this process when ``parent`` dies, even by SIGKILL (Linux: PR_SET_PDEATHSIG; elsewhere a thread
+    that polls the parent's pid)."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(1, signal.SIGKILL, 0, 0, 0) != 0:  # 1 = PR_SET_PDEATHSIG
+            raise OSError(ctypes.get_errno(), "prctl")
+    except (OSError, AttributeError):
+        import threading
+
+        def watch() -> None:
+            while os.getppid() == parent:
+                time.sleep(0.5)
+            os._exit(1)
+
+        threading.Thread(target=watch, daemon=True).start()
+    if os.getppid() != parent:  # the parent died before the request took effect
+        os._exit(1)
 
 
 def _play_many(specs: Sequence[MatchSpec]) -> list[dict[str, Any]]:
     return [play_match(spec) for spec in specs]
 
 
-def _local(specs: Sequence[MatchSpec], workers: int) -> Iterator[dict[str, Any]]:
+def _local(specs: Sequence[MatchSpec], workers: int, inherited: tuple[int, ...] = ()) -> Iterator[dict[str, Any]]:
     if workers == 1:
         for spec in specs:
             yield play_match(spec)
         return
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker, initargs=(os.getpid(), inherited))
     finished = False
     try:
         key_of = {pool.submit(play_match, spec): spec.key for spec in specs}
@@ -133,6 +165,11 @@ def _local(specs: Sequence[MatchSpec], workers: int) -> Iterator[dict[str, Any]]
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             failed = None
             for future in sorted(done, key=lambda f: key_of[f]):
+                if isinstance(future.exception(), BrokenProcessPool):
+                    raise WorkerError(
+                        "a worker process died (killed, or out of memory); every finished match is kept in the "
+                        "store: rerun the same command to resume"
+                    ) from None
                 if future.exception() is None:
                     yield future.result()  # the good ones are stored before a failure stops the run
                 elif failed is None:
@@ -165,6 +202,7 @@ def _ray(specs: Sequence[MatchSpec], workers: int, address: str | None) -> Itera
             runtime_env={"py_modules": [str(Path(aemadm_arena.__file__).parent)], "env_vars": {"OMP_NUM_THREADS": "1"}},
             num_cpus=None if address else workers,
         )
+    watchdog = _reaper(ray) if started_here and not address else None
     remote = ray.remote(_play_many)
     chunk = max(1, len(specs) // (4 * workers))  # several short matches per task: Ray's per-task overhead
     refs = [remote.remote(list(specs[i : i + chunk])) for i in range(0, len(specs), chunk)]
@@ -184,6 +222,59 @@ def _ray(specs: Sequence[MatchSpec], workers: int, address: str | None) -> Itera
             ray.cancel(ref, force=True)
         if started_here:
             ray.shutdown()
+        if watchdog is not None:
+            watchdog.kill()
+            watchdog.wait()
+
+
+_REAPER = """
+import os, signal, sys, time
+parent, pids = int(sys.argv[1]), [int(p) for p in sys.argv[2:]]
+while True:
+    try:
+        os.kill(parent, 0)
+    except ProcessLookupError:
+        break
+    if os.getppid() != parent:
+        break
+    time.sleep(0.2)
+def children(pid):
+    found = []
+    for entry in os.listdir("/proc") if os.path.isdir("/proc") else []:
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                if int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
+                    found.append(int(entry))
+        except (OSError, ValueError, IndexError):
+            pass
+    return found
+doomed = [c for p in pids for c in children(p)] + pids
+for pid in doomed:
+    try:
+        os.kill(pid, signal.SIGKILL)
+    except OSError:
+        pass
+"""
+
+
+def _reaper(ray: Any) -> Any:
+    """A small process that kills the local Ray this run started (and its workers) when the run's process
+    dies without shutting it down (SIGKILL, SIGTERM): Ray's own processes would outlive it for minutes."""
+    import subprocess
+
+    node = getattr(getattr(ray, "_private", None), "worker", None)
+    node = getattr(node, "_global_node", None)
+    processes = getattr(node, "all_processes", None) or {}
+    pids = [str(p.process.pid) for infos in processes.values() for p in infos if getattr(p, "process", None)]
+    if not pids:
+        return None
+    return subprocess.Popen(
+        [sys.executable, "-c", _REAPER, str(os.getpid()), *pids],
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,  # not in the run's process group: a Ctrl-C or kill of the group spares it
+    )
 
 
 def run_tournament(
@@ -214,13 +305,16 @@ def run_tournament(
         done = store.finished()
         todo = [m for m in matches if m.key_text not in done]
         by_key = {m.key_text: m for m in todo}
+        if store.replayed and log is not None:
+            key, what = next(iter(sorted(store.replayed.items())))
+            log(f"{len(store.replayed)} stored match(es) failed their check and are played again (match {key} {what})")
         if store.added and log is not None:
             log(
                 f"ladder: {', '.join(repr(a) for a in store.added)} added to {str(db)!r}; "
                 f"{len(matches) - len(todo)} of {len(matches)} matches were already played, {len(todo)} to play"
             )
         bar = _progress(len(matches), len(matches) - len(todo), progress)
-        results = _local(todo, workers) if backend == "local" else _ray(todo, workers, address)
+        results = _local(todo, workers, store.inherited_fds) if backend == "local" else _ray(todo, workers, address)
         played = 0
         try:
             for result in results:

@@ -1,9 +1,16 @@
 """The results store: one SQLite file (stdlib ``sqlite3``, WAL), written only by the parent process.
 
 Tables: ``meta`` (``app``, ``schema_version`` and the tournament's ``config`` as canonical JSON),
-``matches`` (one row per finished match) and ``rounds`` (one row per round and robot). Each finished match
-is one transaction, so a run killed at any moment leaves every finished match whole and no partial one;
-rerunning the same command skips the finished matches.
+``matches`` (one row per finished match, with its round count and a SHA-256 digest of what the leaderboard
+reads of its rounds) and ``rounds`` (one row per round and robot). Each finished match is one transaction,
+so a run killed at any moment leaves every finished match whole and no partial one; rerunning the same
+command skips the finished matches.
+
+Every read checks each match against its digest and the configuration (its rounds numbered 0.. in order,
+as many as the configuration says, every robot in every round) and refuses a store whose rounds were
+edited, deleted or added, with one line naming the match. The tournament command replays such matches
+instead (it says how many). A file whose creation did not finish (an SQLite file with no tables, as a full
+disk leaves) is made anew by the next run.
 
 A store grows into a ladder: opened with a configuration that only adds entrants or opponents to the
 stored one (every stored entrant unchanged), it takes the new configuration, and the runner plays only the
@@ -18,18 +25,22 @@ lists what differs), a file or folder this process may not write, and a store an
 
 from __future__ import annotations
 
+import bisect
 import fcntl
+import hashlib
 import json
 import os
 import sqlite3
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any, overload
+
+import numpy as np
 
 __all__ = ["APP", "SCHEMA_VERSION", "Rounds", "Store", "StoreError", "read_store"]
 
 APP = "aemadm-arena tournament"
-SCHEMA_VERSION = 2  # 2: match keys name the entrants (JSON [blue, red, seed index]), ladders
+SCHEMA_VERSION = 2  # 2: match keys name the entrants (JSON [blue, red, seed index]), ladders, digests
 ROUND_COLUMNS = (
     "match_key",
     "round",
@@ -49,12 +60,14 @@ ROUND_COLUMNS = (
     "length",
     "epsilon",
 )
-MATCH_COLUMNS = ("match_key", "blue", "red", "seed_index", "wall_s")
+MATCH_COLUMNS = ("match_key", "blue", "red", "seed_index", "wall_s", "rounds", "digest")
+#: the round columns a match's digest covers (what the leaderboard reads)
+DIGESTED = ("match_key", "round", "robot", "side", "entrant", "total", "won")
 SCHEMA = """
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE matches (
     match_key TEXT PRIMARY KEY, blue TEXT NOT NULL, red TEXT NOT NULL, seed_index INTEGER NOT NULL,
-    wall_s REAL NOT NULL
+    wall_s REAL NOT NULL, rounds INTEGER NOT NULL, digest TEXT NOT NULL
 );
 CREATE TABLE rounds (
     match_key TEXT NOT NULL REFERENCES matches(match_key), round INTEGER NOT NULL, robot TEXT NOT NULL,
@@ -138,13 +151,76 @@ def _read_meta(path: Path) -> dict[str, str]:
     return meta
 
 
+def match_digest(
+    rounds: Sequence[int] | np.ndarray, robots: Sequence[str], sides: Sequence[str], entrants: Sequence[str],
+    totals: Sequence[float] | np.ndarray, won: Sequence[Any] | np.ndarray,
+) -> str:  # fmt: skip
+    """SHA-256 of one match's round rows (in round, robot order): what the leaderboard reads of them."""
+    h = hashlib.sha256()
+    for texts in (robots, sides, entrants):
+        h.update("\0".join(texts).encode("utf-8") + b"\1")
+    h.update(np.asarray(rounds, dtype="<i8").tobytes())
+    h.update(np.asarray(totals, dtype="<f8").tobytes())
+    h.update(np.asarray(won, dtype=np.uint8).tobytes())
+    return h.hexdigest()
+
+
+def _problems(
+    config: dict[str, Any], matches: Sequence[dict[str, Any]], columns: Mapping[str, Sequence[Any]]
+) -> dict[str, str]:
+    """``{match key: what is wrong}`` for every match that fails its digest or the configuration."""
+    keys = columns["match_key"]
+    listed = {m["match_key"]: m for m in matches}
+    problems = {key: "has rounds but no match row" for key in dict.fromkeys(keys) if key not in listed}
+    try:
+        robots = int(sum(config["arena"]["team_sizes"]))
+        rounds, sprt = int(config["rounds"]), bool(config.get("sprt"))
+    except (KeyError, TypeError, ValueError):
+        return {"(configuration)": "the stored configuration lacks its arena's team sizes or rounds"}
+    numbers = {c: np.asarray(columns[c], dtype=dtype) for c, dtype in (("round", "<i8"), ("total", "<f8"),
+                                                                       ("won", np.uint8))}  # fmt: skip
+    for key, match in listed.items():
+        start, stop = bisect.bisect_left(keys, key), bisect.bisect_right(keys, key)
+        part = slice(start, stop)
+        n = match["rounds"]
+        if stop - start != n * robots:
+            problems[key] = f"has {stop - start} round rows, its match row says {n} rounds of {robots} robots"
+        elif n > rounds or (n < rounds and not sprt) or n < 1:
+            problems[key] = f"has {n} rounds, the configuration plays {rounds}"
+        elif not np.array_equal(numbers["round"][part], np.repeat(np.arange(n), robots)):
+            problems[key] = "has its rounds out of order or missing"
+        elif match_digest(
+            numbers["round"][part], columns["robot"][part], columns["side"][part], columns["entrant"][part],
+            numbers["total"][part], numbers["won"][part],
+        ) != match["digest"]:  # fmt: skip
+            problems[key] = "does not match its digest (its rounds were edited)"
+    return problems
+
+
+def _columns_of(rows: list[tuple[Any, ...]], names: Sequence[str]) -> dict[str, list[Any]]:
+    transposed = list(zip(*rows, strict=True)) if rows else [() for _ in names]
+    return {name: list(values) for name, values in zip(names, transposed, strict=True) if name in DIGESTED}
+
+
+def _empty_sqlite(path: Path) -> bool:
+    """An SQLite file without a single table: a store whose creation did not finish."""
+    try:
+        con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        try:
+            return con.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()[0] == 0
+        finally:
+            con.close()
+    except sqlite3.DatabaseError:
+        return False
+
+
 class Store:
     """An open store for one tournament configuration; use as a context manager."""
 
     def __init__(self, path: str | os.PathLike[str], config: dict[str, Any]) -> None:
         self.path = Path(path)
         _check_path(self.path)
-        existing = self.path.exists() and self.path.stat().st_size > 0
+        existing = self.path.exists() and self.path.stat().st_size > 0 and not _empty_sqlite(self.path)
         #: labels this run adds to a stored tournament (a ladder); empty for a new store or the same config
         self.added: list[str] = []
         wanted = json.loads(canonical(config))
@@ -164,6 +240,10 @@ class Store:
                 raise StoreError(f"--db {str(self.path)!r}: cannot make its folder ({exc.strerror or exc})") from None
         self._lock = self._open_writable()
         self.con = sqlite3.connect(self.path, isolation_level=None)
+        #: matches that failed their check on opening (edited or incomplete) and were removed to be replayed
+        self.replayed: dict[str, str] = {}
+        if existing:
+            self._drop_damaged(json.loads(canonical(config)))
         if self.added:
             with self.transaction():
                 self.con.execute("UPDATE meta SET value = ? WHERE key = 'config'", (canonical(config),))
@@ -202,6 +282,12 @@ class Store:
             ) from None
         return lock
 
+    @property
+    def inherited_fds(self) -> tuple[int, ...]:
+        """The descriptors a forked worker inherits and must close: the lock (its ``flock`` lives as long
+        as any process holds the descriptor)."""
+        return (self._lock,)
+
     def transaction(self) -> Any:
         store = self
 
@@ -217,13 +303,29 @@ class Store:
     def finished(self) -> set[str]:
         return {key for (key,) in self.con.execute("SELECT match_key FROM matches")}
 
+    def _drop_damaged(self, config: dict[str, Any]) -> None:
+        matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in self.con.execute(
+            f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches")]  # fmt: skip
+        rows = self.con.execute(f"SELECT {', '.join(DIGESTED)} FROM rounds ORDER BY match_key, round, robot").fetchall()
+        self.replayed = _problems(config, matches, _columns_of(rows, DIGESTED))
+        if self.replayed:
+            with self.transaction():
+                for key in self.replayed:
+                    self.con.execute("DELETE FROM rounds WHERE match_key = ?", (key,))
+                    self.con.execute("DELETE FROM matches WHERE match_key = ?", (key,))
+
     def add_match(self, key: str, blue: str, red: str, seed_index: int, wall_s: float, rows: Iterable[dict]) -> None:
-        """Store one finished match and all its rounds in one transaction."""
+        """Store one finished match and all its rounds, with their count and digest, in one transaction."""
+        ordered = sorted(({"match_key": key} | row for row in rows), key=lambda r: (r["round"], r["robot"]))
+        digest = match_digest(*([r[c] for r in ordered] for c in DIGESTED[1:]))
+        count = len({r["round"] for r in ordered})
         with self.transaction():
-            self.con.execute("INSERT INTO matches VALUES (?, ?, ?, ?, ?)", (key, blue, red, seed_index, wall_s))
+            self.con.execute(
+                "INSERT INTO matches VALUES (?, ?, ?, ?, ?, ?, ?)", (key, blue, red, seed_index, wall_s, count, digest)
+            )
             self.con.executemany(
                 f"INSERT INTO rounds VALUES ({', '.join('?' * len(ROUND_COLUMNS))})",
-                [tuple(({"match_key": key} | row)[c] for c in ROUND_COLUMNS) for row in rows],
+                [tuple(row[c] for c in ROUND_COLUMNS) for row in ordered],
             )
 
     def close(self) -> None:
@@ -238,16 +340,18 @@ class Store:
 
 
 class Rounds(Sequence[dict[str, Any]]):
-    """A store's round rows, read at once as tuples: each item is a row's dict (``survived`` and ``won``
-    as bools), made when asked for; :meth:`column` gives one column whole (what the leaderboard reads)."""
+    """A store's round rows, read at once and kept column by column: each item is a row's dict
+    (``survived`` and ``won`` as bools), made when asked for; :meth:`column` gives one column whole (what
+    the leaderboard reads)."""
 
     def __init__(self, rows: list[tuple[Any, ...]], columns: Sequence[str] = ROUND_COLUMNS) -> None:
-        self._rows = rows
         self.columns = tuple(columns)
-        self._index = {name: k for k, name in enumerate(self.columns)}
+        transposed = list(zip(*rows, strict=True)) if rows else [() for _ in self.columns]
+        self._columns: dict[str, Sequence[Any]] = dict(zip(self.columns, transposed, strict=True))
+        self._length = len(rows)
 
     def __len__(self) -> int:
-        return len(self._rows)
+        return self._length
 
     @overload
     def __getitem__(self, index: int) -> dict[str, Any]: ...
@@ -255,11 +359,13 @@ class Rounds(Sequence[dict[str, Any]]):
     def __getitem__(self, index: slice) -> list[dict[str, Any]]: ...
     def __getitem__(self, index: int | slice) -> dict[str, Any] | list[dict[str, Any]]:
         if isinstance(index, slice):
-            return [self._row(r) for r in self._rows[index]]
-        return self._row(self._rows[index])
+            return [self[i] for i in range(*index.indices(self._length))]
+        if not -self._length <= index < self._length:
+            raise IndexError(f"round row {index} of {self._length}")
+        return self._row(tuple(self._columns[c][index] for c in self.columns))
 
     def __iter__(self) -> Iterator[dict[str, Any]]:
-        return (self._row(r) for r in self._rows)
+        return (self._row(values) for values in zip(*(self._columns[c] for c in self.columns), strict=True))
 
     def _row(self, values: tuple[Any, ...]) -> dict[str, Any]:
         row = dict(zip(self.columns, values, strict=True))
@@ -268,10 +374,9 @@ class Rounds(Sequence[dict[str, Any]]):
                 row[flag] = bool(row[flag])
         return row
 
-    def column(self, name: str) -> list[Any]:
-        """Every row's value of ``name``, in row order (match key, round, robot)."""
-        k = self._index[name]
-        return [r[k] for r in self._rows]
+    def column(self, name: str) -> Sequence[Any]:
+        """Every row's value of ``name``, in row order (match key, round, robot), as one tuple."""
+        return self._columns[name]
 
 
 def read_store(
@@ -285,10 +390,13 @@ def read_store(
     unknown = sorted(set(columns) - set(ROUND_COLUMNS))
     if unknown:
         raise ValueError(f"columns: no round column {', '.join(unknown)} (known: {', '.join(ROUND_COLUMNS)})")
+    columns = tuple(dict.fromkeys([*columns, *(c for c in DIGESTED if c not in columns)]))  # the check reads them
     path = Path(path)
     if not path.exists():
         raise StoreError(f"--db {str(path)!r} does not exist; run a tournament first")
     _check_path(path)
+    if _empty_sqlite(path):
+        raise StoreError(f"--db {str(path)!r} holds no tournament (its creation did not finish); run one")
     meta = _read_meta(path)
     con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
     try:
@@ -299,4 +407,28 @@ def read_store(
         rounds = con.execute(f"SELECT {listed} FROM rounds ORDER BY match_key, round, robot").fetchall()
     finally:
         con.close()
-    return json.loads(meta["config"]), matches, Rounds(rounds, columns)
+    config = _config_of(path, meta)
+    table = Rounds(rounds, columns)
+    problems = _problems(config, matches, {c: table.column(c) for c in DIGESTED})
+    if problems:
+        key, what = next(iter(sorted(problems.items())))
+        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise StoreError(
+            f"--db {str(path)!r} is damaged: match {key} {what}{more}; rerun its tournament command to replay "
+            "the damaged matches"
+        )
+    return config, matches, table
+
+
+def _config_of(path: Path, meta: dict[str, str]) -> dict[str, Any]:
+    """The stored configuration, with the keys the leaderboard reads, or a StoreError naming the store."""
+    try:
+        config = json.loads(meta["config"])
+        for group in ("entrants", "opponents"):
+            if not all(isinstance(e, dict) and isinstance(e["label"], str) for e in config[group]):
+                raise TypeError(f"{group} must be a list of entrants with labels")
+        [int(n) for n in config["arena"]["team_sizes"]]
+        int(config["rounds"]), int(config["seeds"])
+    except (KeyError, TypeError, ValueError, json.JSONDecodeError) as exc:
+        raise StoreError(f"--db {str(path)!r}: its stored configuration is not a tournament's ({exc!r})") from None
+    return config

@@ -1,5 +1,7 @@
 """Envs at their edges: numpy seeds, bool actions, steps after the end, bad AEC actions (one clear error each)."""
 
+import re
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -76,3 +78,24 @@ def test_a_copy_keeps_the_mask_aware_sample_and_continues_exactly_like_the_origi
             np.testing.assert_array_equal(first[0][a]["observation"], second[0][a]["observation"])
         assert first[1] == second[1]
     assert twin.render().shape == env.render().shape
+
+
+@pytest.mark.parametrize("pose", [(1.5, 0.0), ("a", 0, 0), (float("nan"), 0.0, 0.0), (True, 0.0, 0.0), 3.0])
+def test_a_bad_wmr_pose_is_named(pose):
+    env = gym.make("aemadm_arena/WMRServo-v0")
+    with pytest.raises(
+        ValueError, match=r"options\['pose'\] must be three finite numbers .* got " + re.escape(repr(pose))
+    ):
+        env.reset(seed=0, options={"pose": pose})
+
+
+def test_a_wmr_pose_that_cannot_see_the_target_is_named():
+    env = gym.make("aemadm_arena/WMRServo-v0")
+    with pytest.raises(ValueError, match=r"pose \(1\.5, 0\.0, 3\.0\) does not see all four corners"):
+        env.reset(seed=0, options={"pose": (1.5, 0.0, 3.0)})
+
+
+def test_an_unwrapped_tank_duel_says_step_before_reset():
+    env = gym.make("aemadm_arena/TankDuel-v0").unwrapped
+    with pytest.raises(RuntimeError, match=r"step\(\) called before reset\(\)"):
+        env.step(0)

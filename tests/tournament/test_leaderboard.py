@@ -54,3 +54,43 @@ def test_json_is_stable_csv_has_a_header_and_table_renders(board, tmp_path):
     assert "ae-madm" in render(data, "table")
     paths = plot(data, tmp_path)
     assert [p.name for p in paths] == ["score_ratio.png", "fluctuation.png"]
+
+
+def test_labels_are_plain_text_markup_and_control_characters_shown_not_obeyed(tmp_path):
+    from aemadm_arena.tournament import from_toml
+
+    toml = tmp_path / "e.toml"
+    toml.write_text('["[/bold]"]\nagent = "walls"\n\n["red\\u001b[31mtext"]\nagent = "sitting-duck"\n')
+    db = tmp_path / "t.sqlite"
+    run_tournament(TournamentConfig(tuple(from_toml(toml)), rounds=1), db, progress=False)
+    table = render(leaderboard(*read_store(db)[::2]), "table")
+    assert "[/bold]" in table and "\x1b" not in table and "red\\x1b[31mtext" in table
+
+
+def test_a_toml_file_nested_too_deep_is_one_line(tmp_path):
+    from aemadm_arena.tournament import EntrantError, from_toml
+
+    toml = tmp_path / "deep.toml"
+    toml.write_text("[a]\nagent = " + "[" * 2000 + "]" * 2000 + "\n")
+    with pytest.raises(EntrantError, match="nested too deeply"):
+        from_toml(toml)
+
+
+def test_a_plot_that_fails_half_written_leaves_the_old_one_whole(tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    db = tmp_path / "t.sqlite"
+    run_tournament(TournamentConfig(tuple(parse_entrants("walls,sitting-duck")), rounds=20), db, progress=False)
+    data = leaderboard(*read_store(db)[::2])
+    old = plot(data, tmp_path / "plots")[0].read_bytes()
+
+    def full_disk(self, path, **kw):
+        with open(path, "wb") as f:
+            f.write(b"\x89PNG half")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", full_disk)
+    with pytest.raises(OSError, match="No space left"):
+        plot(data, tmp_path / "plots")
+    assert (tmp_path / "plots" / "score_ratio.png").read_bytes() == old
+    assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == ["fluctuation.png", "score_ratio.png"]

@@ -184,3 +184,95 @@ def test_a_store_that_cannot_be_written_names_the_flag_and_is_left_alone(tmp_pat
     with pytest.raises(StoreError, match=r"--db '.*ro/t.sqlite': the folder '.*ro' is not writable"):
         run_tournament(config(), tmp_path / "ro" / "t.sqlite", progress=False)
     assert db.read_bytes() == before
+
+
+def _processes_naming(text: str) -> list[int]:
+    found = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/cmdline", "rb") as f:
+                    if text.encode() in f.read():
+                        found.append(int(entry))
+            except OSError:
+                pass
+    return found
+
+
+@pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGTERM])
+def test_killing_the_parent_of_two_workers_ends_them_and_the_rerun_resumes(tmp_path, how):
+    db = tmp_path / "killed.sqlite"
+    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "epsilon-greedy,ae,softmax,tracker",
+            "--rounds", "4", "--seed", "5", "--workers", "2"]  # fmt: skip
+    proc = subprocess.Popen([*argv, "--db", str(db)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as con:
+                if con.execute("SELECT COUNT(*) FROM matches").fetchone()[0] >= 1:
+                    break
+        except sqlite3.Error:
+            pass
+        time.sleep(0.02)
+    if proc.poll() is not None:
+        pytest.fail("the tournament finished before it could be killed")
+    proc.send_signal(how)
+    proc.wait()
+    for _ in range(100):  # the workers get SIGKILL when their parent dies
+        if not _processes_naming(str(db)):
+            break
+        time.sleep(0.05)
+    assert not _processes_naming(str(db)), "orphan workers outlived their parent"
+    done = subprocess.run([*argv, "--db", str(db)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    whole = tmp_path / "whole.sqlite"
+    subprocess.run([*argv, "--db", str(whole)], check=True, capture_output=True)
+    assert board_json(db) == board_json(whole)
+
+
+def test_a_worker_killed_mid_run_is_one_line_and_the_finished_matches_are_kept(tmp_path, monkeypatch):
+    from aemadm_arena.tournament.runner import WorkerError
+
+    (tmp_path / "zkill.py").write_text(
+        "import os, signal\n"
+        "class Killer:\n"
+        "    def __init__(self, observation_space, action_space, *, seed=None):\n"
+        "        pass\n"
+        "    def act(self, observation, action_mask=None):\n"
+        "        os.kill(os.getpid(), signal.SIGKILL)\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    entrants = tuple(parse_entrants("rammer,tracker,zkill:Killer"))
+    with pytest.raises(WorkerError, match=r"a worker process died .* rerun the same command to resume"):
+        run_tournament(TournamentConfig(entrants, rounds=2), tmp_path / "t.sqlite", workers=2, progress=False)
+    _, matches, _ = read_store(tmp_path / "t.sqlite")
+    assert all("zkill:Killer" not in (m["blue"], m["red"]) for m in matches)
+
+
+def test_killing_a_ray_driver_takes_its_local_ray_with_it(tmp_path):
+    pytest.importorskip("ray")
+    db = tmp_path / "ray.sqlite"
+    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "tracker,walls,spinner",
+            "--rounds", "3", "--workers", "2", "--backend", "ray", "--db", str(db)]  # fmt: skip
+    before = set(_processes_naming("raylet"))
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 180
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as con:
+                if con.execute("SELECT COUNT(*) FROM matches").fetchone()[0] >= 1:
+                    break
+        except sqlite3.Error:
+            pass
+        time.sleep(0.05)
+    if proc.poll() is not None:
+        pytest.fail("the tournament finished before it could be killed")
+    started = set(_processes_naming("raylet")) - before
+    assert started, "no local Ray was started"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    for _ in range(100):
+        if not set(_processes_naming("raylet")) & started:
+            break
+        time.sleep(0.1)
+    assert not set(_processes_naming("raylet")) & started, "the local Ray outlived its driver"

@@ -1,23 +1,29 @@
+import json
 import sqlite3
 
 import pytest
 
 from aemadm_arena.tournament import Store, StoreError, read_store
 
-CONFIG = {"entrants": ["a", "b"], "rounds": 3}
+ENTRANT = {"agent": "walls", "checkpoint_sha256": None, "learn": True, "params": {}}
+CONFIG = {
+    "entrants": [ENTRANT | {"label": "a"}, ENTRANT | {"label": "b"}], "opponents": [],
+    "arena": {"team_sizes": [1, 1], "formation": "line"}, "rounds": 1, "seeds": 1, "seed": 0,
+}  # fmt: skip
 ROW = {
     "round": 0, "robot": "blue_0", "side": "blue", "entrant": "a", "survival": 50.0, "last_survivor": 10.0,
     "bullet_damage": 1.0, "bullet_kill": 0.0, "ram_damage": 0.0, "ram_kill": 0.0, "total": 61.0,
     "damage_dealt": 1.0, "survived": True, "won": True, "length": 10, "epsilon": None,
 }  # fmt: skip
+RED = ROW | {"robot": "red_0", "side": "red", "entrant": "b", "total": 3.0, "survived": False, "won": False}
 
 
 def test_one_match_round_trips_and_a_reopen_resumes(tmp_path):
     db = tmp_path / "t.sqlite"
     with Store(db, CONFIG) as store:
-        store.add_match("000-001-000", "a", "b", 0, 1.0, [ROW])
+        store.add_match("000-001-000", "a", "b", 0, 1.0, [ROW, RED])
     with Store(db, CONFIG) as store:
-        assert store.finished() == {"000-001-000"}
+        assert store.finished() == {"000-001-000"} and not store.replayed
     config, matches, rounds = read_store(db)
     assert config == CONFIG and matches[0]["blue"] == "a" and rounds[0]["won"] is True
 
@@ -26,7 +32,7 @@ def test_another_configuration_is_refused_naming_what_differs(tmp_path):
     db = tmp_path / "t.sqlite"
     Store(db, CONFIG).close()
     before = db.read_bytes()
-    with pytest.raises(StoreError, match="rounds: store has 3, this run 5"):
+    with pytest.raises(StoreError, match="rounds: store has 1, this run 5"):
         Store(db, {**CONFIG, "rounds": 5})
     assert db.read_bytes() == before
 
@@ -67,3 +73,74 @@ def test_another_schema_version_is_refused(tmp_path):
     con.close()
     with pytest.raises(StoreError, match="schema version 99"):
         Store(db, CONFIG)
+
+
+def _stored(tmp_path, rounds=2):
+    db = tmp_path / "t.sqlite"
+    config = {**CONFIG, "rounds": rounds}
+    with Store(db, config) as store:
+        for key in ("m1", "m2"):
+            store.add_match(key, "a", "b", 0, 1.0, [r | {"round": k} for k in range(rounds) for r in (ROW, RED)])
+    return db, config
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        ("UPDATE rounds SET total = 99 WHERE match_key = 'm1' AND robot = 'red_0'", "m1 does not match its digest"),
+        ("UPDATE rounds SET won = 0 WHERE match_key = 'm2' AND round = 1", "m2 does not match its digest"),
+        ("DELETE FROM rounds WHERE match_key = 'm1' AND round = 1", "m1 has 2 round rows, its match row says 2 rounds"),
+        ("INSERT INTO rounds SELECT 'm3', round, robot, side, entrant, survival, last_survivor, bullet_damage, "
+         "bullet_kill, ram_damage, ram_kill, total, damage_dealt, survived, won, length, epsilon FROM rounds "
+         "WHERE match_key = 'm1'", "m3 has rounds but no match row"),
+        ("UPDATE rounds SET round = 5 WHERE match_key = 'm2' AND round = 1", "m2 has its rounds out of order"),
+        ("UPDATE meta SET value = replace(value, '\"rounds\":2', '\"rounds\":3') WHERE key = 'config'",
+         "m1 has 2 rounds, the configuration plays 3"),
+    ],
+)  # fmt: skip
+def test_a_tampered_store_is_refused_in_one_line_and_its_matches_are_replayed_by_the_tournament(
+    tmp_path, edit, message
+):
+    db, _ = _stored(tmp_path)
+    con = sqlite3.connect(db)
+    con.execute(edit)
+    con.commit()
+    con.close()
+    with pytest.raises(StoreError, match=f"is damaged: match {message}"):
+        read_store(db)
+    stored = json.loads(sqlite3.connect(db).execute("SELECT value FROM meta WHERE key = 'config'").fetchone()[0])
+    with Store(db, stored) as store:  # the tournament's own open: the damaged matches go, to be replayed
+        assert store.replayed and message.split()[0] in store.replayed
+    read_store(db)  # sound again: what is left passed its checks
+
+
+def test_a_store_whose_creation_did_not_finish_is_made_anew(tmp_path):
+    db = tmp_path / "t.sqlite"
+    con = sqlite3.connect(db)  # what a creation killed before its tables leaves: an SQLite file, no tables
+    con.execute("PRAGMA journal_mode=WAL")
+    con.execute("CREATE TABLE half (x)")
+    con.execute("DROP TABLE half")
+    con.commit()
+    con.close()
+    assert db.stat().st_size >= 4096
+    with pytest.raises(StoreError, match="holds no tournament"):
+        read_store(db)
+    with Store(db, CONFIG) as store:
+        store.add_match("m", "a", "b", 0, 1.0, [ROW, RED])
+    assert len(read_store(db)[1]) == 1
+
+
+@pytest.mark.parametrize("config", ['{"entrants": 5}', '{"entrants": [], "opponents": []}', "[1, 2]", "not json"])
+def test_a_stored_configuration_that_is_not_a_tournament_is_one_line(tmp_path, config, capsys):
+    from aemadm_arena.cli import main
+
+    db, _ = _stored(tmp_path)
+    con = sqlite3.connect(db)
+    con.execute("UPDATE meta SET value = ? WHERE key = 'config'", (config,))
+    con.commit()
+    con.close()
+    with pytest.raises(StoreError, match="its stored configuration is not a tournament's"):
+        read_store(db)
+    assert main(["leaderboard", "--db", str(db)]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "stored configuration is not a tournament's" in err

@@ -263,12 +263,12 @@ class TankArenaEnv(ParallelEnv):
             third = rules.arena_width / 3
             lo_x = (margin if team == 0 else 2 * third) + span_x
             hi_x = (third if team == 0 else rules.arena_width - margin) - span_x
-            if lo_x > hi_x:  # too deep for its third (a column of 6 or more): its half, closer spaced if need be
-                half = rules.arena_width / 2
-                room = half - margin - rules.robot_size / 2
+            if lo_x > hi_x:  # too deep for its third (a column of 6 or more): its half, closer spaced if need be,
+                half = rules.arena_width / 2  # a robot's width clear of the middle, so the two heads start apart
+                room = half - margin - rules.robot_size
                 offsets = [(dx * min(1.0, room / (2 * span_x)), dy) for dx, dy in offsets]
                 span_x = min(span_x, room / 2)
-                lo_x = (margin if team == 0 else half + rules.robot_size / 2) + span_x
+                lo_x = (margin if team == 0 else half + rules.robot_size) + span_x
                 hi_x = lo_x + max(0.0, room - 2 * span_x)
             cx = rng.uniform(lo_x, max(lo_x, hi_x))
             lo_y, hi_y = margin + span_y, rules.arena_height - margin - span_y

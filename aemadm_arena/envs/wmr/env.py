@@ -181,12 +181,13 @@ class WMRServoEnv(gym.Env[Any, Any]):
         if pose is not None:
             if not hasattr(self.plant, "pose"):
                 raise ValueError("options['pose'] needs a simulated plant")
-            self.plant.reset(self.np_random, pose=tuple(pose))  # type: ignore[call-arg]
+            self.plant.reset(self.np_random, pose=_pose(pose))  # type: ignore[call-arg]
         else:
             self.plant.reset(self.np_random)
         self.reading = self.plant.read_features()
         if not self.reading.visible:
-            raise ValueError("the plant's start pose does not see all four corners of the target")
+            given = f"options['pose'] {pose!r}" if pose is not None else "the plant's start pose"
+            raise ValueError(f"{given} does not see all four corners of the target")
         self.steps = 0
         self.history = [self.reading.pixels.copy()]
         self.poses = [self.plant.pose] if hasattr(self.plant, "pose") else []
@@ -312,3 +313,14 @@ class WMRServoEnv(gym.Env[Any, Any]):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+
+def _pose(pose: Any) -> tuple[float, float, float]:
+    """``options["pose"]`` as three finite floats ``(x, y, theta)``, or a ValueError naming what was given."""
+    try:
+        values = tuple(float(v) for v in pose)
+    except (TypeError, ValueError):
+        values = ()
+    if len(values) != 3 or not all(np.isfinite(values)) or any(isinstance(v, bool) for v in pose):
+        raise ValueError(f"options['pose'] must be three finite numbers (x, y, theta) in m, m, rad; got {pose!r}")
+    return values

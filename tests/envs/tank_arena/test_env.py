@@ -191,7 +191,7 @@ def test_formations_start_inside_and_apart_for_every_pair_of_team_sizes(formatio
             for r in robots:
                 assert 18 <= r.x <= 782 and 18 <= r.y <= 582, (sizes, seed)
             for a, b in itertools.combinations(robots, 2):
-                assert max(abs(a.x - b.x), abs(a.y - b.y)) >= 36, (sizes, seed)
+                assert max(abs(a.x - b.x), abs(a.y - b.y)) > 36, (sizes, seed)  # apart: boxes do not touch
             assert all(r.x < 400 for r in robots[: sizes[0]]) and all(r.x > 400 for r in robots[sizes[0] :])
 
 
