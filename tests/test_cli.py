@@ -275,3 +275,33 @@ def test_a_policy_for_other_spaces_is_one_line(tmp_path, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert "observation_space" in err[-1] and not (tmp_path / "t.sqlite").exists()
+
+
+def test_watch_without_a_display_says_so_and_suggests_out(capsys, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["watch", "--max-cycles", "5"]) == 2
+    err = capsys.readouterr().err
+    assert "there is no display here" in err and "--out match.gif" in err
+
+
+def test_train_refuses_a_bot_that_cannot_learn(tmp_path, capsys):
+    assert main(["train", "tracker", "--out", str(tmp_path / "t.npz")]) == 2
+    assert "'tracker' is a scripted bot: it does not learn" in capsys.readouterr().err
+    assert not (tmp_path / "t.npz").exists()
+
+
+def test_a_misspelled_tank_duel_opponent_fails_in_make_with_the_close_name():
+    import gymnasium as gym
+
+    with pytest.raises(ValueError, match="did you mean 'tracker'"):
+        gym.make("aemadm_arena/TankDuel-v0", opponent="trakcer")
+
+
+def test_importing_the_package_pulls_in_no_heavy_library():
+    code = (
+        "import sys, aemadm_arena, aemadm_arena.cli; "
+        "print(sorted(m for m in ('scipy', 'matplotlib', 'torch', 'ray') if m in sys.modules))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[]"

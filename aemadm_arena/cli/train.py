@@ -73,6 +73,13 @@ def run(args: argparse.Namespace) -> int:
     opponent = entrants_for("--opponent", parse_spec, args.opponent)
     if not entrant.learn:
         raise UsageError(f"{args.agent!r} is frozen (learn=false): nothing to train")
+    if entrant.checkpoint is None and not entrant.external:
+        import aemadm_arena.agents as agents
+
+        kind = agents.describe(entrant.agent)["kind"]
+        if kind != "learner":
+            learners = [n for n in agents.names() if _is_learner(n)]
+            raise UsageError(f"AGENT {args.agent!r} is a {kind}: it does not learn (learners: {', '.join(learners)})")
     arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles)
     with tqdm(total=args.rounds, desc="train", unit="round", disable=None) as bar:
         agent, pretrained = train_agent(
@@ -127,3 +134,12 @@ def _run_deep(args: argparse.Namespace, out: object) -> int:
     print(f"trained {config.algorithm} for {config.steps} steps in {trained.wall_s:.1f} s")
     print(out)
     return 0
+
+
+def _is_learner(name: str) -> bool:
+    import aemadm_arena.agents as agents
+
+    try:
+        return bool(agents.describe(name)["kind"] == "learner")
+    except (ValueError, ImportError):
+        return False

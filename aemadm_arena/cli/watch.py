@@ -44,6 +44,11 @@ def run(args: argparse.Namespace) -> int:
         if args.out.lower().endswith(".mp4") and importlib.util.find_spec("imageio_ffmpeg") is None:
             raise UsageError(f"--out {args.out!r}: an mp4 needs imageio-ffmpeg: pip install 'aemadm-arena[video]'")
     blue, red = entrants_for("--blue", parse_spec, args.blue), entrants_for("--red", parse_spec, args.red)
+    if args.out is None and not _has_display():
+        raise UsageError(
+            "watch opens a window and there is no display here (no DISPLAY or WAYLAND_DISPLAY, or "
+            "SDL_VIDEODRIVER=dummy); write the match to a file instead: --out match.gif"
+        )
     args.obs_type, args.action_type = _arena_types(args, blue, red)
     env = tank_arena_v0.parallel_env(
         team_sizes=args.team_sizes,
@@ -120,3 +125,15 @@ def _write_video(path: str, frames: list[Any], fps: float) -> None:
     for frame in frames:
         writer.send(np.ascontiguousarray(frame))
     writer.close()
+
+
+def _has_display() -> bool:
+    """Whether a window can open: a display server to talk to (macOS and Windows always have one)."""
+    import os
+    import sys
+
+    if os.environ.get("SDL_VIDEODRIVER", "").lower() in ("dummy", "offscreen"):
+        return False
+    if sys.platform in ("darwin", "win32"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))

@@ -92,6 +92,8 @@ class TankDuelEnv(gym.Env[Any, Any]):
         self._reds = [a for a in self.arena.possible_agents if a != LEARNER]
         self._specs = self._opponent_specs(opponent)
         self.policies: dict[str, Any] = {}
+        self._build_policies(0)  # a misspelled opponent or parameter fails here, in make(), not at reset()
+        self.policies = {}
         self._observations: dict[str, Any] = {}
 
     def _opponent_specs(self, opponent: Any) -> dict[str, Any]:
