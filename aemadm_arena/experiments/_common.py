@@ -133,6 +133,27 @@ def _recover(out: Path) -> None:
         shutil.rmtree(stale, ignore_errors=True)  # left by a run killed while writing
 
 
+def _exit_on_termination() -> Callable[[], None]:
+    """Until the returned function is called, SIGTERM and SIGHUP raise SystemExit, so the staging folder is
+    removed on the way out (SIGKILL cannot be caught: the next run removes it); a no-op off the main thread."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return lambda: None
+
+    def leave(signum: int, _frame: Any) -> None:
+        raise SystemExit(128 + signum)
+
+    wanted = [s for s in (getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None)) if s is not None]
+    previous = {s: signal.signal(s, leave) for s in wanted}
+
+    def restore() -> None:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+    return restore
+
+
 def reproduce_with(
     name: str,
     config_type: Any,
@@ -156,6 +177,7 @@ def reproduce_with(
     command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
     out.parent.mkdir(parents=True, exist_ok=True)
     staged = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
+    restore = _exit_on_termination()
     try:
         (staged / "figures").mkdir()
         data = json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n"
@@ -166,4 +188,6 @@ def reproduce_with(
     except BaseException:
         shutil.rmtree(staged, ignore_errors=True)
         raise
+    finally:
+        restore()
     return [out / f"{name}.json", out / f"{name}.md", *(out / "figures" / f for f in figures)]
