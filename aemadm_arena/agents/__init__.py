@@ -71,6 +71,7 @@ __all__ = [
     "TabularAgent",
     "describe",
     "import_path",
+    "is_outside",
     "import_sb3",
     "load",
     "make",
@@ -107,6 +108,11 @@ def names() -> list[str]:
 @cache
 def _plugins() -> dict[str, EntryPoint]:
     return {ep.name: ep for ep in entry_points(group=PLUGIN_GROUP)}
+
+
+def is_outside(name: str) -> bool:
+    """Whether ``name`` is a plugin's or an import path rather than one this package registered."""
+    return name not in _REGISTRY
 
 
 def import_path(name: str) -> bool:

@@ -69,7 +69,7 @@ class Entrant:
     @property
     def external(self) -> bool:
         """An agent from outside the package (an import path or a plugin): watched during matches."""
-        return self.checkpoint is None and self.agent not in _BUILT_IN
+        return self.checkpoint is None and agents.is_outside(self.agent)
 
     @property
     def checkpoint_sha256(self) -> str | None:
@@ -185,9 +185,6 @@ def _probe_spaces() -> tuple[Any, Any]:
 _PROBE_OBS, _PROBE_ACT = _probe_spaces()
 
 
-_BUILT_IN = frozenset(agents.names())  # before any plugin is looked up: names() lists plugins after these
-
-
 def _check_name(name: str, spec: str) -> None:
     if agents.import_path(name):
         try:
@@ -233,7 +230,7 @@ def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: 
         raise EntrantError(f"entrant {spec!r}: give an agent name or a checkpoint")
     _check_name(agent, spec)
     learn = _learn(params, agent, spec)
-    if agent not in _BUILT_IN:
+    if agents.is_outside(agent):
         return _outside_entrant(label, agent, params, learn, spec)
     accepted = _accepted_params(agent)
     if accepted is not None:

@@ -130,7 +130,7 @@ def test_a_plugin_is_listed_and_plays_like_a_built_in_name(yours, tmp_path, caps
         assert main(["list"]) == 0
         assert "cycler: plugin; period=3" in capsys.readouterr().out
         (entrant,) = parse_entrants("cycler:period=5")
-        assert entrant.external
+        assert entrant.external and agents.is_outside("cycler") and not agents.is_outside("tracker")
         config = TournamentConfig((entrant,), tuple(parse_entrants("tracker")), rounds=2)
         assert run_tournament(config, tmp_path / "p.sqlite", progress=False) == (1, 1)
     finally:

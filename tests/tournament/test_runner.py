@@ -186,6 +186,20 @@ def test_a_store_that_cannot_be_written_names_the_flag_and_is_left_alone(tmp_pat
     assert db.read_bytes() == before
 
 
+def _wait_for_a_stored_match(proc: subprocess.Popen, db, seconds: float) -> None:
+    """Until the tournament ``proc`` has stored a match in ``db``; fails if it ends first."""
+    deadline = time.time() + seconds
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as con:
+                if con.execute("SELECT COUNT(*) FROM matches").fetchone()[0] >= 1:
+                    return
+        except sqlite3.Error:
+            pass
+        time.sleep(0.02)
+    pytest.fail("the tournament finished (or never stored a match) before it could be killed")
+
+
 def _processes_naming(text: str) -> list[int]:
     found = []
     for entry in os.listdir("/proc"):
@@ -205,17 +219,7 @@ def test_killing_the_parent_of_two_workers_ends_them_and_the_rerun_resumes(tmp_p
     argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "epsilon-greedy,ae,softmax,tracker",
             "--rounds", "4", "--seed", "5", "--workers", "2"]  # fmt: skip
     proc = subprocess.Popen([*argv, "--db", str(db)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while time.time() < deadline and proc.poll() is None:
-        try:
-            with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as con:
-                if con.execute("SELECT COUNT(*) FROM matches").fetchone()[0] >= 1:
-                    break
-        except sqlite3.Error:
-            pass
-        time.sleep(0.02)
-    if proc.poll() is not None:
-        pytest.fail("the tournament finished before it could be killed")
+    _wait_for_a_stored_match(proc, db, 120)
     proc.send_signal(how)
     proc.wait()
     for _ in range(100):  # the workers get SIGKILL when their parent dies
@@ -256,17 +260,7 @@ def test_killing_a_ray_driver_takes_its_local_ray_with_it(tmp_path):
             "--rounds", "3", "--workers", "2", "--backend", "ray", "--db", str(db)]  # fmt: skip
     before = set(_processes_naming("raylet"))
     proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 180
-    while time.time() < deadline and proc.poll() is None:
-        try:
-            with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as con:
-                if con.execute("SELECT COUNT(*) FROM matches").fetchone()[0] >= 1:
-                    break
-        except sqlite3.Error:
-            pass
-        time.sleep(0.05)
-    if proc.poll() is not None:
-        pytest.fail("the tournament finished before it could be killed")
+    _wait_for_a_stored_match(proc, db, 180)
     started = set(_processes_naming("raylet")) - before
     assert started, "no local Ray was started"
     proc.send_signal(signal.SIGKILL)
