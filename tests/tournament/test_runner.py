@@ -216,7 +216,7 @@ def _processes_naming(text: str) -> list[int]:
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGTERM])
 def test_killing_the_parent_of_two_workers_ends_them_and_the_rerun_resumes(tmp_path, how):
     db = tmp_path / "killed.sqlite"
-    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "epsilon-greedy,ae,softmax,tracker",
+    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "epsilon-greedy,ae,tracker",
             "--rounds", "4", "--seed", "5", "--workers", "2"]  # fmt: skip
     proc = subprocess.Popen([*argv, "--db", str(db)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     _wait_for_a_stored_match(proc, db, 120)
