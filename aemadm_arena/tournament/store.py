@@ -350,6 +350,14 @@ class Rounds(Sequence[dict[str, Any]]):
         self._columns: dict[str, Sequence[Any]] = dict(zip(self.columns, transposed, strict=True))
         self._length = len(rows)
 
+    @classmethod
+    def from_columns(cls, columns: Mapping[str, Sequence[Any]]) -> Rounds:
+        """Rows given column by column (each the same length)."""
+        table = cls([], tuple(columns))
+        table._columns = dict(columns)
+        table._length = len(next(iter(columns.values()), ()))
+        return table
+
     def __len__(self) -> int:
         return self._length
 
@@ -403,12 +411,14 @@ def read_store(
         con.execute("BEGIN")  # one snapshot for both tables, even while a tournament writes
         matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in con.execute(
             f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches ORDER BY match_key")]  # fmt: skip
-        listed = ", ".join(columns)
-        rounds = con.execute(f"SELECT {listed} FROM rounds ORDER BY match_key, round, robot").fetchall()
+        table = _read_compact(con) if set(columns) <= set(DIGESTED) else None
+        if table is None:
+            listed = ", ".join(columns)
+            rows = con.execute(f"SELECT {listed} FROM rounds ORDER BY match_key, round, robot").fetchall()
+            table = Rounds(rows, columns)
     finally:
         con.close()
     config = _config_of(path, meta)
-    table = Rounds(rounds, columns)
     problems = _problems(config, matches, {c: table.column(c) for c in DIGESTED})
     if problems:
         key, what = next(iter(sorted(problems.items())))
@@ -418,6 +428,44 @@ def read_store(
             "the damaged matches"
         )
     return config, matches, table
+
+
+def _read_compact(con: sqlite3.Connection) -> Rounds | None:
+    """The digested columns, reading per row only the numbers: a match's robots (name, side, entrant) are the
+    same in every round, so they are read once per match and repeated. None where a match's rows do not
+    have that shape (the caller then reads every row, and the checks say what is wrong)."""
+    counts = con.execute("SELECT match_key, COUNT(*) FROM rounds GROUP BY match_key ORDER BY match_key").fetchall()
+    robots: dict[str, list[tuple[str, str, str]]] = {}
+    for key, robot, side, entrant in con.execute(
+        "SELECT DISTINCT match_key, robot, side, entrant FROM rounds ORDER BY match_key, robot"
+    ):
+        robots.setdefault(key, []).append((robot, side, entrant))
+    if any(n % len(robots[key]) or len({r for r, _, _ in robots[key]}) != len(robots[key]) for key, n in counts):
+        return None
+    numbers = con.execute("SELECT round, total, won FROM rounds ORDER BY match_key, round, robot").fetchall()
+    keys: list[str] = []
+    names: list[str] = []
+    sides: list[str] = []
+    entrants: list[str] = []
+    for key, n in counts:
+        per_round = robots[key]
+        repeat = n // len(per_round)
+        keys += [key] * n
+        names += [r for r, _, _ in per_round] * repeat
+        sides += [s for _, s, _ in per_round] * repeat
+        entrants += [e for _, _, e in per_round] * repeat
+    rounds, totals, won = zip(*numbers, strict=True) if numbers else ((), (), ())
+    return Rounds.from_columns(
+        {
+            "match_key": keys,
+            "round": rounds,
+            "robot": names,
+            "side": sides,
+            "entrant": entrants,
+            "total": totals,
+            "won": won,
+        }
+    )
 
 
 def _config_of(path: Path, meta: dict[str, str]) -> dict[str, Any]:
