@@ -264,9 +264,15 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
                 "fluctuation": [float(x) for x in np.diff(sessions)],
             }
         )
-    rows.sort(key=lambda r: (-r["rating"]["elo"], r["label"]))
-    for rank, row in enumerate(rows, start=1):
-        row["rank"] = rank
+    # Against --opponents nobody plays both sides: the side term cannot be fitted, so an entrant's rating and
+    # an opponent's are not comparable. Each pool is then ranked on its own, entrants first.
+    opponents = {e["label"] for e in config["opponents"]} if fit.side_advantage is None else set()
+    for row in rows:
+        row["pool"] = "opponents" if row["label"] in opponents else "entrants"
+    rows.sort(key=lambda r: (r["pool"] == "opponents", -r["rating"]["elo"], r["label"]))
+    for pool in ("entrants", "opponents"):
+        for rank, row in enumerate((r for r in rows if r["pool"] == pool), start=1):
+            row["rank"] = rank
     side = None
     if fit.side_advantage is not None:
         low, high = fit.side_interval or (None, None)
@@ -324,7 +330,7 @@ def _ci(stat: dict[str, Any] | None, digits: int = 3) -> str:
 def _cells(row: dict[str, Any]) -> list[str]:
     per_robot, ratio = row["score_ratio_per_robot"], row["score_ratio"]
     return [
-        str(row["rank"]),
+        str(row["rank"]) if row.get("pool", "entrants") == "entrants" else f"opp. {row['rank']}",
         row["label"],
         f"{row['rating']['elo']:.1f}",
         _ci(row["rating"], 1),
@@ -377,7 +383,10 @@ def _title(board: dict[str, Any]) -> str:
 def _side_line(board: dict[str, Any]) -> str:
     side = board["rating_model"]["side_advantage"]
     if side is None:
-        return "side advantage: not fitted (every entrant played one side only; compare entrants with entrants)"
+        return (
+            "side advantage: not fitted (every entrant played one side only): entrants and opponents are ranked "
+            "apart, entrants first; compare entrants with entrants"
+        )
     interval = "" if side["low"] is None else f" [{side['low']:.1f}, {side['high']:.1f}]"
     return f"side advantage (blue over red, Elo): {side['elo']:.1f}{interval}"
 

@@ -115,3 +115,14 @@ def test_one_match_of_one_session_has_no_interval_and_prints_a_dash(tmp_path):
     header = rows[0]
     for row in rows[1:3]:
         assert row[header.index("rating 95% CI")] == "-" and row[header.index("per robot 95% CI")] == "-"
+
+
+def test_against_opponents_the_two_pools_are_ranked_apart(tmp_path):
+    db = tmp_path / "vs.sqlite"
+    config = TournamentConfig(tuple(parse_entrants("walls,sitting-duck")), tuple(parse_entrants("tracker,spinner")),
+                              rounds=3, seeds=2)  # fmt: skip
+    run_tournament(config, db, progress=False)
+    rows = board(db)["entrants"]
+    assert [(r["pool"], r["rank"]) for r in rows] == [("entrants", 1), ("entrants", 2), ("opponents", 1),
+                                                      ("opponents", 2)]  # fmt: skip
+    assert rows[0]["label"] == "walls"
