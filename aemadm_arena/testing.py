@@ -28,6 +28,8 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 import aemadm_arena.agents as agents
 from aemadm_arena.envs import tank_arena_v0
 from aemadm_arena.tournament.entrants import EntrantError
@@ -138,6 +140,4 @@ def _check_reload(agent: Any, observations: list[Any], passed: list[str]) -> lis
 
 
 def _equal(a: Any, b: Any) -> bool:
-    import numpy as np
-
     return bool(np.array_equal(np.asarray(a), np.asarray(b)))

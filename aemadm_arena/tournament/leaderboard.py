@@ -66,6 +66,12 @@ class _Match:
         return self.totals / np.asarray(self.robots, dtype=np.float64)
 
     @cached_property
+    def shares(self) -> NDArray[np.float64]:
+        """Blue's score share per robot in each round: the ratings' and the SPRT's outcome
+        (:func:`~aemadm_arena.tournament.match.round_shares` computes the same from a match's rows as it plays)."""
+        return score_ratio(self.per_robot[:, 0], self.per_robot[:, 1])
+
+    @cached_property
     def _views(self) -> tuple[Any, Any]:
         swap = [1, 0]
         return (
@@ -195,7 +201,7 @@ def _pairings(matches: Sequence[_Match]) -> list[Pairing]:
         grouped.setdefault(m.labels, []).append(m)
     pairings = []
     for (blue, red), group in sorted(grouped.items()):
-        shares = [score_ratio(m.per_robot[:, 0], m.per_robot[:, 1]) for m in group]
+        shares = [m.shares for m in group]
         if len(group) >= 2:
             units = tuple((len(s), float(s.sum())) for s in shares)
         else:
@@ -233,7 +239,7 @@ def _sprt(config: dict[str, Any], matches: Sequence[_Match]) -> dict[str, Any] |
     test = SPRT(**config["sprt"])
     entrant, opponent = config["entrants"][0]["label"], config["opponents"][0]["label"]
     played = [m for m in matches if m.labels == (entrant, opponent)]
-    outcomes = [] if not played else score_ratio(played[0].per_robot[:, 0], played[0].per_robot[:, 1]).tolist()
+    outcomes = played[0].shares.tolist() if played else []
     return test.report(outcomes, entrant, opponent)
 
 

@@ -197,11 +197,6 @@ def _problems(
     return problems
 
 
-def _columns_of(rows: list[tuple[Any, ...]], names: Sequence[str]) -> dict[str, list[Any]]:
-    transposed = list(zip(*rows, strict=True)) if rows else [() for _ in names]
-    return {name: list(values) for name, values in zip(names, transposed, strict=True) if name in DIGESTED}
-
-
 def _empty_sqlite(path: Path) -> bool:
     """An SQLite file without a single table: a store whose creation did not finish."""
     try:
@@ -307,7 +302,8 @@ class Store:
         matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in self.con.execute(
             f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches")]  # fmt: skip
         rows = self.con.execute(f"SELECT {', '.join(DIGESTED)} FROM rounds ORDER BY match_key, round, robot").fetchall()
-        self.replayed = _problems(config, matches, _columns_of(rows, DIGESTED))
+        table = Rounds(rows, DIGESTED)
+        self.replayed = _problems(config, matches, {c: table.column(c) for c in DIGESTED})
         if self.replayed:
             with self.transaction():
                 for key in self.replayed:
