@@ -185,14 +185,18 @@ def _closed_box_entry(
     return t_in
 
 
-def _segments_intersect(a: Bullet, b: Bullet) -> bool:
-    """Robocode's ``BulletPeer.intersect``: closed segments, parallel ones never intersect."""
-    dx21, dy21 = a.x - a.last_x, a.y - a.last_y
-    dx43, dy43 = b.x - b.last_x, b.y - b.last_y
+def _segments_intersect(bullet: Bullet, other: Bullet) -> bool:
+    """Robocode's ``BulletPeer.intersect(other.boundingLine)``, operand for operand: the line-line
+    parameters of both paths in [0, 1]. Parallel paths (``dn == 0``) never meet. In floating point, nearly
+    collinear paths far apart can meet (both parameters are quotients of rounding noise): Robocode's engine
+    reports those collisions, so this does too, and no distance test may skip a pair."""
+    x1, y1, x2, y2 = other.last_x, other.last_y, other.x, other.y
+    x3, y3, x4, y4 = bullet.last_x, bullet.last_y, bullet.x, bullet.y
+    dx13, dx21, dx43 = x1 - x3, x2 - x1, x4 - x3
+    dy13, dy21, dy43 = y1 - y3, y2 - y1, y4 - y3
     dn = dy43 * dx21 - dx43 * dy21
     if dn == 0:
-        return False
-    dx13, dy13 = a.last_x - b.last_x, a.last_y - b.last_y
+        return False  # Java's x / 0.0 is infinite or NaN: both comparisons fail
     ua = (dx43 * dy13 - dy43 * dx13) / dn
     ub = (dx21 * dy13 - dy21 * dx13) / dn
     return 0 <= ua <= 1 and 0 <= ub <= 1
@@ -238,8 +242,6 @@ class World:
         ]
         self._stop_distance: dict[float, float] = {}  # rules.distance_to_stop by speed: a pure function
         self._velocities: dict[tuple[float, float], float] = {}  # rules.new_velocity, pure too
-        # two bullets can only meet within two paths' lengths (the fastest bullet is the weakest)
-        self._bullet_reach = 2 * rules.bullet_speed(rules.min_bullet_power) + _QUERY_MARGIN
         self._contested = False  # two teams or more alive at the last death check (none yet: check)
         self._touch = (rules.half_size + _QUERY_MARGIN, rules.robot_size + _QUERY_MARGIN, w, h)  # _may_touch's
         self._box_reach = rules.robot_size / 2 + _QUERY_MARGIN  # a box's half size and the margin
@@ -307,7 +309,7 @@ class World:
         if not bullets:
             return
         rules, robots, radius = self.rules, self.robots, self.rules.bullet_radius
-        reach, box = self._bullet_reach, self._box_reach
+        box = self._box_reach
         w, h = rules.arena_width, rules.arena_height
         for i in self._order(len(bullets)):
             bullet = bullets[i]
@@ -334,8 +336,6 @@ class World:
                 if (
                     other.owner is not owner  # also: other is not bullet
                     and other.active
-                    and abs(other.x - x1) <= reach
-                    and abs(other.y - y1) <= reach
                     and _segments_intersect(bullet, other)
                 ):
                     bullet.active = other.active = False

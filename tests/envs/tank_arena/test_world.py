@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from aemadm_arena.envs.tank_arena.rules import RULES
-from aemadm_arena.envs.tank_arena.world import Bullet, World
+from aemadm_arena.envs.tank_arena.world import Bullet, World, _segments_intersect
 
 EAST, WEST, NORTH = math.pi / 2, 3 * math.pi / 2, 0.0
 
@@ -280,3 +280,51 @@ def test_a_bullets_move_follows_its_heading_and_speed():
     bullet = Bullet(w.robots[0], 3.0, RULES)
     bullet.heading, bullet.speed = 1.0, 12.0
     assert (bullet.dx, bullet.dy) == (12.0 * math.sin(1.0), 12.0 * math.cos(1.0))
+
+
+def _robocode_intersect(line, bounding_line):
+    """BulletPeer.intersect as Robocode's engine computes it, operand for operand (Java doubles)."""
+    (x1, y1, x2, y2), (x3, y3, x4, y4) = line, bounding_line
+    dx13, dx21, dx43 = x1 - x3, x2 - x1, x4 - x3
+    dy13, dy21, dy43 = y1 - y3, y2 - y1, y4 - y3
+    dn = dy43 * dx21 - dx43 * dy21
+    ua = (dx43 * dy13 - dy43 * dx13) / dn if dn else math.nan
+    ub = (dx21 * dy13 - dy21 * dx13) / dn if dn else math.nan
+    return 0 <= ua <= 1 and 0 <= ub <= 1
+
+
+# Two bullets flying at each other on one line, 325 px apart: in exact arithmetic their paths do not meet,
+# but both of Robocode's line parameters are quotients of rounding noise and land in [0, 1].
+FAR_COLLINEAR = (
+    (331.2098880426426, 358.8245397801351, 345.684575150183, 345.46140268068115),
+    (570.2429456436273, 138.14747116428572, 557.7520989010798, 149.6791123160988),
+)
+
+
+def _bullet_at(w, owner, path):
+    x0, y0, x1, y1 = path
+    bullet = Bullet(w.robots[owner], 1.0, RULES)
+    bullet.x, bullet.y, bullet.dx, bullet.dy = x0, y0, x1 - x0, y1 - y0
+    return bullet
+
+
+def test_nearly_collinear_bullets_far_apart_collide_as_robocodes_engine_says():
+    mine, theirs = FAR_COLLINEAR
+    assert math.hypot(theirs[0] - mine[0], theirs[1] - mine[1]) > 300
+    assert _robocode_intersect(theirs, mine) and _robocode_intersect(mine, theirs)
+    w = world((100.0, 500.0, EAST), (700.0, 500.0, WEST))
+    w.bullets = [_bullet_at(w, 0, mine), _bullet_at(w, 1, theirs)]
+    events = w.tick()
+    assert events.bullet_collisions == 1 and not w.bullets
+
+
+@given(
+    st.lists(st.floats(-1000, 1000, allow_nan=False), min_size=8, max_size=8),
+)
+def test_bullet_pair_test_is_robocodes_formula(coordinates):
+    a, b = tuple(coordinates[:4]), tuple(coordinates[4:])
+    w = world((100.0, 500.0, EAST), (700.0, 500.0, WEST))
+    first, second = _bullet_at(w, 0, a), _bullet_at(w, 1, b)
+    first.last_x, first.last_y, first.x, first.y = a
+    second.last_x, second.last_y, second.x, second.y = b
+    assert _segments_intersect(first, second) == _robocode_intersect(b, a)
