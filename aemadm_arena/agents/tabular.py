@@ -22,6 +22,8 @@ __all__ = ["MADMAgent", "TabularAgent"]
 Rule = Literal["q-learning", "sarsa"]
 RULES: tuple[Rule, ...] = ("q-learning", "sarsa")
 STANDARDIZATIONS = ("scale", "running", "paper")
+RewardSignal = Literal["env", "subtasks"]
+REWARD_SIGNALS: tuple[RewardSignal, ...] = ("env", "subtasks")
 Transition = tuple[int, int, int, bool]  # (state, action, next_state, terminated) as row indices
 
 
@@ -48,6 +50,8 @@ class _TDLearner(TabularBase):
         self.q = np.full((self.n_states, self.n_actions), self.init_q)
         self.strategy: Exploration = make_strategy(strategy, self.n_states, self.n_actions, **strategy_params)
         self._pending: tuple[int, int] | None = None  # SARSA: (s', a') chosen while learning, taken by act
+        self.subtasks: tuple[str, ...] = ()
+        self.standardizer: RunningScale | RunningStandardizer | None = None
 
     def _values(self, state: int) -> NDArray[np.float64]:
         """The values the strategy is greedy on in ``state``."""
@@ -131,6 +135,35 @@ class _TDLearner(TabularBase):
         s, a, s_next, terminated = transition
         return self._td_update(self.q, s, a, reward, s_next, terminated, next_mask)
 
+    def _components(self, info: Mapping[str, Any] | None) -> NDArray[np.float64] | None:
+        """``info["reward_components"]`` as an array in :attr:`subtasks` order (``None`` if absent and no
+        sub-tasks are known); the first mapping seen names the sub-tasks."""
+        components = None if info is None else info.get("reward_components")
+        if components is None:
+            if self.subtasks:
+                raise ValueError(f"info['reward_components'] with keys {list(self.subtasks)} is required")
+            return None
+        if not isinstance(components, Mapping):
+            raise TypeError(f"info['reward_components'] must be a mapping; got {type(components).__name__}")
+        if not self.subtasks:
+            self._set_subtasks(list(components))
+        try:
+            values = [components[k] for k in self.subtasks]
+        except KeyError:
+            values = []
+        if len(components) != len(self.subtasks) or len(values) != len(self.subtasks):
+            raise ValueError(f"info['reward_components'] must have keys {list(self.subtasks)}; got {list(components)}")
+        for v in values:
+            if type(v) is not float or v - v != 0.0:  # not a finite float: check each, with a clear message
+                values = [real(components[k], f"reward_components[{k!r}]") for k in self.subtasks]
+                break
+        return np.array(values)
+
+    def _set_subtasks(self, names: Sequence[str]) -> None:
+        """Name the sub-tasks; their rewards are standardized over time (MADM overrides: its tables too)."""
+        self.subtasks = _subtask_names(names)
+        self.standardizer = RunningStandardizer(len(self.subtasks))
+
     def mean_epsilon(self, *, reset: bool = True) -> float | None:
         """The mean probability of a random action over the ``act`` calls since the last reset.
 
@@ -170,9 +203,66 @@ class TabularAgent(_TDLearner):
     whose mask ``act`` then honours unless an explicit ``action_mask`` is given.
 
     Keyword parameters: ``alpha`` (learning rate, (0, 1]), ``gamma`` (discount, [0, 1]), ``rule``
-    (``"q-learning"`` or ``"sarsa"``), ``init_q`` (initial Q-value); the rest go to the strategy
-    (see :mod:`aemadm_arena.exploration`).
+    (``"q-learning"`` or ``"sarsa"``), ``init_q`` (initial Q-value), ``reward`` (what the table learns from:
+    ``"env"``, the env's reward, by default; or ``"subtasks"``, the sub-task rewards of
+    ``info["reward_components"]`` standardized over time and averaged, exactly the signal
+    :class:`MADMAgent`'s source table learns from, so that a single-table learner and MADM can be compared
+    on the same reward), ``subtasks`` (their names with ``reward="subtasks"``; ``None`` takes them from the
+    first ``reward_components`` seen); the rest go to the strategy (see :mod:`aemadm_arena.exploration`).
     """
+
+    def __init__(
+        self,
+        name: str,
+        observation_space: spaces.Space[Any],
+        action_space: spaces.Space[Any],
+        *,
+        seed: int | None = None,
+        strategy: str,
+        reward: RewardSignal = "env",
+        subtasks: Sequence[str] | None = None,
+        **td_and_strategy_params: Any,
+    ) -> None:
+        super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, **td_and_strategy_params)
+        self.reward: RewardSignal = choice(reward, "reward", REWARD_SIGNALS)  # type: ignore[assignment]
+        if subtasks is not None:
+            if self.reward != "subtasks":
+                raise ValueError("subtasks is a parameter of reward='subtasks'; got reward='env'")
+            self._set_subtasks(subtasks)
+
+    def _learn_step(
+        self, reward: float, info: Mapping[str, Any] | None, transition: Transition, next_mask: NDArray[np.bool_] | None
+    ) -> float:
+        if self.reward == "subtasks":
+            components = self._components(info)
+            if components is None:
+                raise ValueError("reward='subtasks' learns from info['reward_components']; the env gave none")
+            assert self.standardizer is not None
+            reward = self.standardizer(components)
+        return super()._learn_step(reward, info, transition, next_mask)
+
+    def _params(self) -> dict[str, Any]:
+        if self.reward == "env":
+            return super()._params()  # the checkpoint of a learner on the env's reward is as before
+        return {**super()._params(), "reward": self.reward, "subtasks": list(self.subtasks) or None}
+
+    def _arrays(self) -> dict[str, NDArray[Any]]:
+        arrays = super()._arrays()
+        if self.standardizer is not None:
+            arrays.update({f"standardizer__{k}": v for k, v in self.standardizer.state_dict().items()})
+        return arrays
+
+    def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
+        super()._restore(arrays)
+        if self.standardizer is not None:
+            prefix = "standardizer__"
+            self.standardizer.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})
+
+
+def _subtask_names(names: Sequence[str]) -> tuple[str, ...]:
+    if not names or not all(isinstance(x, str) and x for x in names) or len(set(names)) != len(names):
+        raise ValueError(f"subtasks must be distinct non-empty names; got {list(names)!r}")
+    return tuple(names)
 
 
 class MADMAgent(_TDLearner):
@@ -230,9 +320,7 @@ class MADMAgent(_TDLearner):
         self.use_fast_path = True  # False: always the numpy reference path (the fast one is tested against it)
         self._fast_for: tuple[str, ...] | None = None
         self._fast_ok = False
-        self.subtasks: tuple[str, ...] = ()
         self.subtask_q = np.zeros((0, self.n_states, self.n_actions))
-        self.standardizer: RunningScale | RunningStandardizer | None = None
         names = list(subtasks) if subtasks is not None else (list(subtask_tables) if subtask_tables else None)
         if names is not None:
             self._set_subtasks(names)
@@ -240,9 +328,7 @@ class MADMAgent(_TDLearner):
             self.set_subtask_table(key, table)
 
     def _set_subtasks(self, names: Sequence[str]) -> None:
-        if not names or not all(isinstance(x, str) and x for x in names) or len(set(names)) != len(names):
-            raise ValueError(f"subtasks must be distinct non-empty names; got {list(names)!r}")
-        self.subtasks = tuple(names)
+        self.subtasks = _subtask_names(names)
         self.subtask_q = np.full((len(names), self.n_states, self.n_actions), self.init_q)
         if self.standardization == "running":
             self.standardizer = RunningStandardizer(len(names), warmup=self.warmup, sigma_floor=self.sigma_floor)
@@ -290,28 +376,6 @@ class MADMAgent(_TDLearner):
         """VOWA scores of every action in every state, ``(n_states, n_actions)``, in one batched call."""
         stacked = np.concatenate([self.subtask_q, self.q[None]], axis=0).transpose(1, 0, 2)
         return madm._scores(stacked, self.variant, self.power, self.normalize)
-
-    def _components(self, info: Mapping[str, Any] | None) -> NDArray[np.float64] | None:
-        components = None if info is None else info.get("reward_components")
-        if components is None:
-            if self.subtasks:
-                raise ValueError(f"info['reward_components'] with keys {list(self.subtasks)} is required")
-            return None
-        if not isinstance(components, Mapping):
-            raise TypeError(f"info['reward_components'] must be a mapping; got {type(components).__name__}")
-        if not self.subtasks:
-            self._set_subtasks(list(components))
-        try:
-            values = [components[k] for k in self.subtasks]
-        except KeyError:
-            values = []
-        if len(components) != len(self.subtasks) or len(values) != len(self.subtasks):
-            raise ValueError(f"info['reward_components'] must have keys {list(self.subtasks)}; got {list(components)}")
-        for v in values:
-            if type(v) is not float or v - v != 0.0:  # not a finite float: check each, with a clear message
-                values = [real(components[k], f"reward_components[{k!r}]") for k in self.subtasks]
-                break
-        return np.array(values)
 
     def _learn_step(
         self, reward: float, info: Mapping[str, Any] | None, transition: Transition, next_mask: NDArray[np.bool_] | None

@@ -213,3 +213,53 @@ def test_pretrain_subtasks_is_algorithm_1_and_feeds_ae_madm():
     assert learner.subtasks == tuple(names)
     with pytest.raises(ValueError, match="must hold the sub-task 'attack'"):
         agents.pretrain_subtasks(env, ["attack"], episodes=1, seed=0)
+
+
+def _components(rng):
+    return {"attack": float(rng.normal(3, 2)), "evade": float(rng.normal(-1, 1)), "avoid_collision": 0.0}
+
+
+@pytest.mark.parametrize("name", ["ae", "epsilon-greedy", "softmax-sa", "ucb", "vdbe", "epsilon-decreasing"])
+def test_subtask_reward_is_the_signal_madms_source_table_learns_from(name):
+    single = agents.make(name, OBS, ACT, seed=0, reward="subtasks")
+    madm = agents.make("madm", OBS, ACT, seed=0)
+    rng = np.random.default_rng(1)
+    for _ in range(40):
+        s, a, s2 = (int(x) for x in rng.integers(0, [4, 2, 4]))
+        info = {"reward_components": _components(rng)}
+        single.learn(s, a, 123.0, s2, False, info)  # the env's reward is ignored
+        madm.learn(s, a, 123.0, s2, False, info)
+    np.testing.assert_array_equal(single.q, madm.q)
+    assert single.subtasks == ("attack", "evade", "avoid_collision")
+
+
+def test_subtask_reward_warms_up_then_standardizes_by_hand():
+    agent = agents.make("epsilon-greedy", OBS, ACT, seed=0, alpha=1.0, gamma=0.0, reward="subtasks")
+    for k in range(10):  # warm-up: z = 0
+        agent.learn(0, 0, 5.0, 1, False, {"reward_components": {"a": float(k), "b": 1.0}})
+    assert agent.q[0, 0] == 0.0
+    agent.learn(0, 1, 0.0, 1, False, {"reward_components": {"a": 10.0, "b": 1.0}})
+    a = np.arange(11.0)
+    z_a = (10.0 - a.mean()) / a.std()
+    assert agent.q[0, 1] == pytest.approx((z_a + 0.0) / 2)  # b is constant: 0 / sigma_floor = 0
+
+
+def test_subtask_reward_errors_and_checkpoint(tmp_path):
+    with pytest.raises(ValueError, match="reward must be one of"):
+        agents.make("ae", OBS, ACT, seed=0, reward="score")
+    with pytest.raises(ValueError, match="subtasks is a parameter of reward='subtasks'"):
+        agents.make("ae", OBS, ACT, seed=0, subtasks=["a"])
+    agent = agents.make("ae", OBS, ACT, seed=0, reward="subtasks")
+    with pytest.raises(ValueError, match="reward_components"):
+        agent.learn(0, 0, 1.0, 1, False, {})
+    rng = np.random.default_rng(2)
+    for _ in range(15):
+        agent.learn(0, 1, 0.0, 2, False, {"reward_components": _components(rng)})
+    path = tmp_path / "ae.npz"
+    agent.save(path)
+    loaded = agents.load(path)
+    assert loaded.reward == "subtasks" and loaded.subtasks == agent.subtasks
+    info = {"reward_components": _components(rng)}
+    agent.learn(1, 0, 0.0, 2, False, info)
+    loaded.learn(1, 0, 0.0, 2, False, info)
+    np.testing.assert_array_equal(agent.q, loaded.q)
