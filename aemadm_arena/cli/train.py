@@ -95,7 +95,11 @@ def run(args: argparse.Namespace) -> int:
     if pretrained is not None:
         for name in pretrained.tables:
             state = "converged" if pretrained.converged[name] else "NOT converged"
-            print(f"sub-task {name}: {pretrained.episodes[name]} episodes, {state}")
+            change = pretrained.change[name]
+            print(
+                f"sub-task {name}: {pretrained.episodes[name]} episodes, {state} (last block's largest change: "
+                f"{change:.1%} of the table's largest value)"
+            )
     agent.save(out)
     print(out)
     return 0

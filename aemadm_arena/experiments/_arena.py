@@ -10,7 +10,15 @@ Decisions of the protocol the paper leaves open (each also a line of the reports
   against the scripted ``tracker`` bot, to the convergence criterion of :mod:`aemadm_arena.tournament.train`,
   at most 500 episodes each; per seed.
 * The paper's "epsilon-decreasing" and "epsilon-greedy" robots are trained first, 500 rounds each against
-  ``tracker``, then frozen: they are the fixed robots the learners fight, and do not learn during a fight.
+  ``tracker`` on the Robocode score gained, then frozen: they are the fixed robots the learners fight, and
+  do not learn during a fight (the confrontation also runs a reading where they keep learning).
+* In the confrontation every learner learns from the sub-task rewards, standardized and averaged (MADM's
+  source-table signal; a single-table learner's ``reward="subtasks"``); the reading where single-table
+  learners learn from the score gained is reported beside it.
+* Algorithm 1's convergence criterion (:mod:`aemadm_arena.tournament.train`) is strict (no entry of a
+  table moves by more than 1% of its largest value over a block of 20 episodes); Q-learning with a
+  constant step size in a stochastic arena rarely meets it, so the reports give, per seed and sub-task,
+  whether it converged and the last block's largest change.
 * A fight is 500 rounds, the learner on blue learning online; every robot of a formation is its own copy
   of the trained robot.
 """
@@ -24,7 +32,7 @@ import numpy as np
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig, seed_ints
 from aemadm_arena.tournament.match import fight as play
-from aemadm_arena.tournament.train import pretrain_until_converged, train_agent
+from aemadm_arena.tournament.train import Pretrained, pretrain_until_converged, train_agent
 
 __all__ = ["LEARNERS", "TABLE2", "Learner", "fight", "prepare", "pretrain", "ratios", "session_ratios", "trained_robot"]
 
@@ -47,19 +55,27 @@ LEARNERS: dict[str, tuple[str, dict[str, Any]]] = {
 Learner = tuple[str, dict[str, Any]]
 
 
-def learner_entrant(label: str, tables: dict[str, np.ndarray] | None) -> Entrant:
-    """The learner ``label`` of :data:`LEARNERS` as an entrant, MADM kinds with the sub-task ``tables``."""
+def learner_entrant(label: str, tables: dict[str, np.ndarray] | None, *, reward: str = "score") -> Entrant:
+    """The learner ``label`` of :data:`LEARNERS` as an entrant, MADM kinds with the sub-task ``tables``.
+
+    ``reward`` is what a single-table learner learns from: ``"score"`` (the env's reward, the Robocode
+    score gained) or ``"subtasks"`` (the sub-task rewards standardized and averaged, as MADM's source table
+    learns); MADM kinds always learn from the sub-task rewards."""
+    if reward not in ("score", "subtasks"):
+        raise ValueError(f"reward must be 'score' or 'subtasks'; got {reward!r}")
     name, params = LEARNERS[label]
     params = {**TABLE2, **params}
     if name in MADM_KINDS:
         assert tables is not None
         params["subtask_tables"] = tables
+    elif reward == "subtasks":
+        params["reward"] = "subtasks"
     return Entrant(label, name, tuple(sorted(params.items())))
 
 
-def pretrain(seed: int, *, max_blocks: int) -> dict[str, np.ndarray]:
-    """Algorithm 1 against ``tracker`` in the 1 v 1 paper arena: a table per sub-task."""
-    return pretrain_until_converged(ArenaConfig(), SCRIPTED_TRAINER, seed=seed, max_blocks=max_blocks).tables
+def pretrain(seed: int, *, max_blocks: int) -> Pretrained:
+    """Algorithm 1 against ``tracker`` in the 1 v 1 paper arena: a table per sub-task, and the report."""
+    return pretrain_until_converged(ArenaConfig(), SCRIPTED_TRAINER, seed=seed, max_blocks=max_blocks)
 
 
 def trained_robot(label: str, name: str, params: dict[str, Any], *, rounds: int, seed: int) -> Entrant:

@@ -59,6 +59,7 @@ class Comparison:
     high: float
     p: float
     p_holm: float | None = None
+    direction: int = 0  # the test statistic's side: -1 a ranks lower, +1 higher, 0 neither
 
     @property
     def significant(self) -> bool:
@@ -67,15 +68,21 @@ class Comparison:
 
     @property
     def a_is_lower(self) -> bool:
+        """Whether ``a`` is the lower one, by the test's statistic (the signed-rank sum, or U against its
+        mean); only when the statistic sits exactly in the middle, by the median difference and its CI."""
+        if self.direction:
+            return self.direction < 0
         return self.difference < 0 or (self.difference == 0 and self.low + self.high < 0)
 
     def evidence(self, unit: str, digits: int = 1) -> str:
         p_text = f"p = {self.p:.3g}" + ("" if self.p_holm is None else f", Holm-adjusted {self.p_holm:.3g}")
         d = f"+.{digits}f"
         unit = f" {unit}" if unit else ""
+        against = self.direction and np.sign(self.difference) not in (0, self.direction)
+        note = "; the ranks and the median difference point opposite ways" if against else ""
         return (
             f"{self.test}, {p_text}; difference {self.difference:{d}}{unit} [95% CI {self.low:{d}}, "
-            f"{self.high:{d}}], n = {self.n}"
+            f"{self.high:{d}}], n = {self.n}{note}"
         )
 
     def outcome(self, *, quick: bool = False, lower: str = "faster", higher: str = "slower") -> str:
@@ -110,13 +117,17 @@ def compare_unpaired(
     x, y = censor(a, censor_at), censor(b, censor_at)
     if x.size < 1 or y.size < 1:
         raise ValueError("both samples need at least one run")
-    p = 1.0 if np.all(x == x[0]) and np.all(y == x[0]) else float(stats.mannwhitneyu(x, y).pvalue)
+    if np.all(x == x[0]) and np.all(y == x[0]):
+        p, direction = 1.0, 0
+    else:
+        test = stats.mannwhitneyu(x, y)
+        p, direction = float(test.pvalue), int(np.sign(float(test.statistic) - x.size * y.size / 2))
     rng = np.random.default_rng(seed)
     mx = np.median(x[rng.integers(0, x.size, (RESAMPLES, x.size))], axis=1)
     my = np.median(y[rng.integers(0, y.size, (RESAMPLES, y.size))], axis=1)
     low, high = _median_ci(mx - my)
     diff = float(np.median(x) - np.median(y))
-    return Comparison(labels[0], labels[1], "Mann-Whitney U", int(x.size), diff, low, high, p)
+    return Comparison(labels[0], labels[1], "Mann-Whitney U", int(x.size), diff, low, high, p, direction=direction)
 
 
 def compare_paired(
@@ -151,7 +162,15 @@ def compare_paired(
         resampled = np.array([np.median(np.concatenate([groups[i] for i in row])) for row in picks])
     p = 1.0 if np.all(units == 0) else float(stats.wilcoxon(units, zero_method="zsplit").pvalue)
     low, high = _median_ci(resampled)
-    return Comparison(labels[0], labels[1], test, int(units.size), float(np.median(d)), low, high, p)
+    diff = float(np.median(d))
+    return Comparison(labels[0], labels[1], test, int(units.size), diff, low, high, p, direction=_signed_rank(units))
+
+
+def _signed_rank(d: NDArray[np.float64]) -> int:
+    """The side of Wilcoxon's statistic: the sign of (rank sum of positive differences - of negative ones);
+    zero differences split evenly between the two, as ``zero_method="zsplit"`` does."""
+    ranks = stats.rankdata(np.abs(d))
+    return int(np.sign(ranks[d > 0].sum() - ranks[d < 0].sum()))
 
 
 def holm(comparisons: Sequence[Comparison]) -> list[Comparison]:

@@ -88,7 +88,7 @@ def _measure(rows: list[dict], rounds: int) -> dict[str, Any]:
 
 def _chain(seed_index: int, config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
     """Source task, then group 1 and group 2 with transfer: one agent carried through."""
-    tables, robot = prepared[seed_index]["tables"], prepared[seed_index]["robot"]
+    tables, robot = prepared[seed_index]["tables"].tables, prepared[seed_index]["robot"]
     seed = partial(job_seed, config.base_seed)
     _, agent = fight(
         learner_entrant("AE-MADM", tables),
@@ -109,7 +109,7 @@ def _chain(seed_index: int, config: TransferConfig, prepared: dict[int, dict[str
 def _fresh(job: tuple[int, int], config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
     g, seed_index = job
     arena = list(GROUPS.values())[g]
-    entrant = learner_entrant("AE-MADM", prepared[seed_index]["tables"])
+    entrant = learner_entrant("AE-MADM", prepared[seed_index]["tables"].tables)
     robot = prepared[seed_index]["robot"]
     rows, _ = fight(entrant, robot, arena, rounds=config.rounds, seed=job_seed(config.base_seed, (6, g, seed_index)))
     return _measure(rows, config.rounds)
@@ -126,12 +126,20 @@ def _job(job: tuple[int, int], config: TransferConfig, prepared: dict[int, dict[
 class TransferResult:
     config: TransferConfig
     runs: dict[str, dict[str, list[dict[str, Any]]]]  # group -> "with TF" / "without TF" -> per seed
+    pretraining: list[dict[str, dict[str, Any]]]  # per seed: sub-task -> Algorithm 1's report
+
+    @property
+    def splits(self) -> bool:
+        """Whether the fights are longer than the paper's early phase, so 'early' and 'late' differ."""
+        return self.config.rounds > EARLY_ROUNDS
 
     def values(self, group: str, side: str, reading: str, what: str) -> np.ndarray:
         return np.array([r[reading][what] for r in self.runs[group][side]], dtype=np.float64)
 
     def comparisons(self, group: str, reading: str = "per_robot") -> list[Comparison]:
-        """With TF against without TF over all rounds, the first 220 and the rest; paired by seed, Holm."""
+        """With TF against without TF over all rounds, the first 220 and the rest; paired by seed, Holm.
+        Fights of at most 220 rounds (a smoke run) have no late phase: only 'all' is tested."""
+        phases = ("all", "early", "late") if self.splits else ("all",)
         return holm(
             [
                 compare_paired(
@@ -141,7 +149,7 @@ class TransferResult:
                     labels=(f"with TF ({what})", f"without TF ({what})"),
                     seed=self.config.base_seed,
                 )
-                for what in ("all", "early", "late")
+                for what in phases
             ]
         )
 
@@ -149,6 +157,7 @@ class TransferResult:
         return {
             "config": asdict(self.config),
             "paper": PAPER,
+            "pretraining": self.pretraining,
             "runs": self.runs,
             "comparisons": {g: [c.to_dict() for c in self.comparisons(g)] for g in GROUPS},
         }
@@ -169,7 +178,7 @@ def run(config: TransferConfig | None = None) -> TransferResult:
                 runs[group]["with TF"].append(out[group])
         else:
             runs[list(GROUPS)[kind - 1]]["without TF"].append(out)
-    return TransferResult(config, runs)
+    return TransferResult(config, runs, [prepared[s]["tables"].report() for s in range(config.seeds)])
 
 
 def plot(result: TransferResult, out_dir: Path) -> list[Path]:
@@ -223,6 +232,7 @@ def markdown(result: TransferResult, command: str) -> str:
         "0.5); Eq 28 as printed (red's team total, an even fight is 1/(1+k)) is shown beside it. Tests: paired "
         "by seed, Wilcoxon signed-rank, Holm-adjusted within each group.",
         "",
+        *_pretraining(result),
         "| group | AE-MADM | per robot: all | early | late | Eq 28: all | late | rounds won | paper (late) |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
@@ -230,6 +240,8 @@ def markdown(result: TransferResult, command: str) -> str:
         for side in ("with TF", "without TF"):
             cell = {
                 (reading, what): f"{np.median(result.values(group, side, reading, what)):.3f}"
+                if result.splits or what == "all"
+                else "-"
                 for reading in ("per_robot", "eq28")
                 for what in ("all", "early", "late")
             }
@@ -249,12 +261,11 @@ def markdown(result: TransferResult, command: str) -> str:
             *table(tests, unit="score ratio", quick=quick, lower="lower", higher="higher", digits=3),
             "",
         ]
-        all_, early, late = tests
         lines.append(
             "- "
             + claim(
                 f"Against {group[-1]} robots AE-MADM scores higher with transfer",
-                all_,
+                tests[0],
                 unit="",
                 quick=quick,
                 higher_is_better=True,
@@ -262,27 +273,38 @@ def markdown(result: TransferResult, command: str) -> str:
             )
         )
         if group == "1 v 4":
-            if early.significant:
-                what = "not reproduced: transfer already " + ("helps" if early.better(True) else "hurts")
-            else:
-                what = "too few runs to tell" if quick else "consistent with the paper (no difference shown)"
-            lines.append(
-                f"- No gain from transfer in the first {EARLY_ROUNDS} rounds against 4 robots: {what} "
-                f"({early.evidence('', 3)})."
-            )
-            lines.append(
-                "- "
-                + claim(
-                    f"After round {EARLY_ROUNDS} AE-MADM with transfer scores higher against 4 robots",
-                    late,
-                    unit="",
-                    quick=quick,
-                    higher_is_better=True,
-                    digits=3,
-                )
-            )
+            lines += _phase_claims(result, tests)
     lines += ["", "![score ratios](figures/transfer_score_ratio.png)", ""]
     return "\n".join(lines)
+
+
+def _phase_claims(result: TransferResult, tests: list[Comparison]) -> list[str]:
+    """The paper's two claims about the phases of the 1 v 4 fight: none before round 220, a gain after."""
+    no_gain = f"No gain from transfer in the first {EARLY_ROUNDS} rounds against 4 robots"
+    gain = f"After round {EARLY_ROUNDS} AE-MADM with transfer scores higher against 4 robots"
+    if not result.splits:
+        why = f"not tested in a smoke run: its fights are {result.config.rounds} rounds, no later phase"
+        return [f"- {no_gain}: {why}.", f"- {gain}: {why}."]
+    _, early, late = tests
+    if early.significant:
+        what = "not reproduced: transfer already " + ("helps" if early.better(True) else "hurts")
+    elif result.config.quick:
+        what = "too few runs to tell"
+    else:
+        what = "not shown either way (no difference shown; a non-significant test is not evidence of none)"
+    claim_late = claim(gain, late, unit="", quick=result.config.quick, higher_is_better=True, digits=3)
+    return [f"- {no_gain}: {what} ({early.evidence('', 3)}).", "- " + claim_late]
+
+
+def _pretraining(result: TransferResult) -> list[str]:
+    reports = [r for seed in result.pretraining for r in seed.values()]
+    converged = sum(r["converged"] for r in reports)
+    changes = [r["change"] for r in reports if r["change"] is not None]
+    text = f"Sub-task pre-training (Algorithm 1) converged for {converged} of {len(reports)} tables"
+    if changes:
+        text += f"; the last block's largest change of an entry was {np.median(changes):.1%} of the table's "
+        text += "largest value (median; the criterion is 1%)"
+    return [text + ".", ""]
 
 
 def reproduce(

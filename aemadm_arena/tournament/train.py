@@ -36,11 +36,25 @@ MADM_AGENTS = ("madm", "ae-madm")
 
 @dataclass(frozen=True)
 class Pretrained:
-    """Algorithm 1's result: a table per sub-task, the episodes each took and whether it converged."""
+    """Algorithm 1's result: a table per sub-task, the episodes each took, whether it converged, and the
+    largest change of an entry over the last block relative to the table's largest value (the criterion
+    is ``change <= tolerance``)."""
 
     tables: dict[str, np.ndarray]
     episodes: dict[str, int]
     converged: dict[str, bool]
+    change: dict[str, float]
+
+    def report(self) -> dict[str, dict[str, Any]]:
+        """Per sub-task: episodes, converged and the last block's relative change (JSON-ready)."""
+        return {
+            name: {
+                "episodes": self.episodes[name],
+                "converged": self.converged[name],
+                "change": self.change[name] if np.isfinite(self.change[name]) else None,
+            }
+            for name in self.tables
+        }
 
 
 def _duel(arena: ArenaConfig, opponent: Entrant) -> TankDuelEnv:
@@ -62,13 +76,13 @@ def _duel(arena: ArenaConfig, opponent: Entrant) -> TankDuelEnv:
 
 def _pretrain_one(
     subtask: str, seed: int, *, arena: ArenaConfig, opponent: Entrant, block: int, max_blocks: int, tolerance: float
-) -> tuple[str, np.ndarray, int, bool]:
+) -> tuple[str, np.ndarray, int, bool, float]:
     env = _duel(arena, opponent)
     learner = agents.make(
         "epsilon-greedy", env.observation_space, env.action_space, seed=seed, alpha=0.1, gamma=0.9, epsilon=0.1
     )
     episode_seeds = np.random.SeedSequence(seed).generate_state(block * max_blocks).tolist()
-    episodes = 0
+    episodes, change = 0, float("inf")
     for b in range(max_blocks):
         before = learner.q.copy()  # type: ignore[attr-defined]
         for episode_seed in episode_seeds[b * block : (b + 1) * block]:
@@ -82,9 +96,10 @@ def _pretrain_one(
             episodes += 1
         q = learner.q  # type: ignore[attr-defined]
         scale = float(np.abs(q).max())
-        if scale > 0 and float(np.abs(q - before).max()) <= tolerance * scale:
-            return subtask, q.copy(), episodes, True
-    return subtask, learner.q.copy(), episodes, False  # type: ignore[attr-defined]
+        change = float(np.abs(q - before).max()) / scale if scale > 0 else float("inf")
+        if change <= tolerance:
+            return subtask, q.copy(), episodes, True, change
+    return subtask, learner.q.copy(), episodes, False, change  # type: ignore[attr-defined]
 
 
 def pretrain_until_converged(
@@ -110,9 +125,10 @@ def pretrain_until_converged(
     else:
         results = [job(name, s) for name, s in zip(SUBTASKS, seeds, strict=True)]
     return Pretrained(
-        {name: q for name, q, _, _ in results},
-        {name: n for name, _, n, _ in results},
-        {name: ok for name, _, _, ok in results},
+        {name: q for name, q, *_ in results},
+        {name: n for name, _, n, *_ in results},
+        {name: ok for name, _, _, ok, _ in results},
+        {result[0]: result[4] for result in results},
     )
 
 

@@ -48,3 +48,15 @@ def test_verdict_sentences():
     unclear = Comparison("AE", "UCB", "Mann-Whitney U", 5, -12.0, -30.0, 3.0, 0.01, 0.2)
     assert "no difference shown" in unclear.verdict(unit="steps")
     assert "too few runs to tell" in unclear.verdict(unit="steps", quick=True)
+
+
+def test_direction_comes_from_the_signed_rank_statistic_not_the_median():
+    # median difference +1, but the negative differences carry the larger ranks (4 and 5 against 2, 2, 2)
+    c = compare_paired([1.0, 1.0, 1.0, -5.0, -6.0], [0.0] * 5, censor_at=np.inf, labels=("a", "b"))
+    assert c.difference == 1.0 and c.direction == -1 and c.a_is_lower
+    assert "point opposite ways" in c.evidence("")
+
+
+def test_unpaired_direction_is_u_against_its_mean():
+    c = compare_unpaired([1.0, 2.0, 3.0], [4.0, 5.0, 6.0], censor_at=np.inf, labels=("a", "b"))
+    assert c.direction == -1 and c.a_is_lower

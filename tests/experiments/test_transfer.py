@@ -24,6 +24,10 @@ def test_both_groups_have_both_sides_per_seed_in_both_readings(result):
 def test_report_json_and_plot(result, tmp_path):
     text = transfer.markdown(result, "aemadm-arena reproduce transfer --quick")
     assert text.startswith("> **Smoke run**") and "| 1 v 2 | with TF |" in text and "first 220 rounds" in text
+    # 10-round fights have no phase after round 220: neither phase claim is judged
+    assert text.count("not tested in a smoke run: its fights are 10 rounds") == 2 and "| - |" in text
+    assert "Sub-task pre-training (Algorithm 1) converged for" in text
+    assert [len(result.comparisons(g)) for g in transfer.GROUPS] == [1, 1]
     json.dumps(result.to_json(), allow_nan=False)
     (path,) = transfer.plot(result, tmp_path)
     assert path.stat().st_size > 10_000
