@@ -2,19 +2,23 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import shutil
 import signal
+import sys
 import tempfile
 from collections.abc import Callable, Hashable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
 from tqdm import tqdm
+
+from aemadm_arena.experiments import _jobcache
 
 __all__ = ["Summary", "at_least_one", "check_output_folder", "job_seed", "reproduce_with", "run_jobs", "summarize"]
 
@@ -42,23 +46,44 @@ def _init_worker() -> None:
 def run_jobs(
     fn: Callable[[J], R], jobs: Sequence[J], *, workers: int | None = None, desc: str = "jobs"
 ) -> list[tuple[J, R]]:
-    """Run ``fn`` on every job (in a process pool when ``workers > 1``); results sorted by job key."""
+    """Run ``fn`` on every job (in a process pool when ``workers > 1``); results sorted by job key.
+
+    Inside a :func:`~aemadm_arena.experiments._jobcache.job_cache` block (every ``reproduce`` run), a job
+    already finished by an earlier, stopped run is read back instead of run, and each job is kept as it
+    finishes."""
     workers = (os.cpu_count() or 1) if workers is None else workers
     if workers < 1:
         raise ValueError(f"workers must be >= 1; got {workers}")
-    bar = tqdm(total=len(jobs), desc=desc, unit="run", leave=False, disable=None)
-    results: list[tuple[J, R]] = []
+    folder = _jobcache.CURRENT.get()
+    path = (
+        (lambda job: folder / f"{desc}-{hashlib.sha256(repr(job).encode()).hexdigest()[:16]}.npz") if folder else None
+    )
+    kept = {job: _jobcache.load_kept(path(job)) for job in jobs} if path else {}
+    results = {job: value for job, (found, value) in kept.items() if found}
+    todo = [job for job in jobs if job not in results]
+    bar = tqdm(total=len(jobs), initial=len(results), desc=desc, unit="run", leave=False, disable=None)
+
+    def keep(job: J, result: R) -> None:
+        nonlocal path
+        results[job] = result
+        if path:
+            try:
+                _jobcache.save(path(job), result)
+            except TypeError as error:  # said once, and the run goes on: only resuming is lost
+                tqdm.write(f"{desc}: finished jobs are not kept for resuming ({error})", file=sys.stderr)
+                path = None
+        bar.update()
+
     if workers == 1:
-        for job in jobs:
-            results.append((job, fn(job)))
-            bar.update()
+        for job in todo:
+            keep(job, fn(job))
     else:
         with ProcessPoolExecutor(max_workers=workers, initializer=_init_worker) as pool:
-            for job, result in zip(jobs, pool.map(fn, jobs, chunksize=1), strict=True):
-                results.append((job, result))
-                bar.update()
+            futures = {pool.submit(fn, job): job for job in todo}
+            for future in as_completed(futures):
+                keep(futures[future], future.result())
     bar.close()
-    return sorted(results, key=lambda item: item[0])  # type: ignore[arg-type,return-value]
+    return sorted(results.items(), key=lambda item: item[0])  # type: ignore[arg-type,return-value]
 
 
 @dataclass(frozen=True)
@@ -168,12 +193,18 @@ def reproduce_with(
 ) -> list[Path]:
     """What every ``reproduce`` does: check ``out_dir`` first, build the config (``config_type.smoke()`` or the
     full one, with the overrides), run, write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``)
-    into a staging folder beside ``out_dir``, and swap it in only when everything is written."""
+    into a staging folder beside ``out_dir``, and swap it in only when everything is written. Finished
+    jobs are kept beside ``out_dir`` until then (:mod:`aemadm_arena.experiments._jobcache`): the same
+    command after a stop resumes."""
     out = check_output_folder(out_dir)
     _recover(out)
     config = config_type.smoke() if quick else config_type()
     overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
-    result = run(replace(config, **overrides))
+    config = replace(config, **overrides)
+    cache = _jobcache.cache_folder(out, name, config)
+    _jobcache.remove_others(out, name, keep=cache)
+    with _jobcache.job_cache(cache):
+        result = run(config)
     command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
     out.parent.mkdir(parents=True, exist_ok=True)
     staged = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
@@ -185,6 +216,7 @@ def reproduce_with(
         (staged / f"{name}.md").write_text(markdown(result, command) + "\n")
         figures = [p.name for p in plot(result, staged / "figures")]
         _swap_in(staged, out)
+        shutil.rmtree(cache, ignore_errors=True)
     except BaseException:
         shutil.rmtree(staged, ignore_errors=True)
         raise
