@@ -391,14 +391,16 @@ def _figure_verdicts(result: ConfrontationResult, figure: str) -> list[str]:
     quick, lines = result.config.quick, []
     for family, title in (("paper", "The paper's claims"), ("extra", "The package's extra rows")):
         tested = result.comparisons(figure, family)
-        if not tested:
-            continue
-        lines += ["", f"{title} (Holm-adjusted as one family per measure):", ""]
-        lines += table([t for _, t in tested], unit="", quick=quick, lower="lower", higher="higher", digits=3)
-        lines.append("")
-        for c, t in tested:
-            higher = c.measure == "ratio" and not c.text.startswith("epsilon-decreasing scores lower")
-            lines.append("- " + claim(c.text, t, unit="", quick=quick, higher_is_better=higher, digits=3))
+        for measure, unit in (("ratio", "score ratio"), ("fluctuation", "fluctuation")):
+            rows = [(c, t) for c, t in tested if c.measure == measure]
+            if not rows:
+                continue
+            lines += ["", f"{title}, {unit} (Holm-adjusted as one family):", ""]
+            lines += table([t for _, t in rows], unit=unit, quick=quick, lower="lower", higher="higher", digits=3)
+            lines.append("")
+            for c, t in rows:
+                higher = measure == "ratio" and c.a == "AE-MADM"  # "epsilon-decreasing scores lower" wants lower
+                lines.append("- " + claim(c.text, t, unit="", quick=quick, higher_is_better=higher, digits=3))
     return lines
 
 
