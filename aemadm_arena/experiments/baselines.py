@@ -317,9 +317,18 @@ def markdown(result: BaselinesResult, command: str) -> str:
                 f"| {rank} | {row['label']} | {row['kind']} | {row['score_ratio']:.3f} [{low:.3f}, {high:.3f}] | "
                 f"{row['rating']:.1f} | {row['win_rate']:.3f} | {wall} |"
             )
-        lines += ["", *_verdicts(table, arena), ""]
+        lines += ["", *(_smoke_verdict(c, arena) if c.quick else _verdicts(table, arena)), ""]
     lines += ["![sample efficiency](figures/baselines_sample_efficiency.png)", ""]
     return "\n".join(lines)
+
+
+def _smoke_verdict(config: BaselinesConfig, arena: str) -> list[str]:
+    """A smoke run ranks nothing: its policies are barely trained and its matches too short to order them."""
+    return [
+        f"- {arena}: who leads, and where AE-MADM and the best deep policy stand, is not tested in a smoke run "
+        f"({config.seeds} training seed(s) of {config.steps:,} steps, {config.rounds}-round matches); the table "
+        "shows that every entrant ran."
+    ]
 
 
 def _verdicts(table: list[dict[str, Any]], arena: str) -> list[str]:

@@ -1,3 +1,4 @@
+import dataclasses
 import json
 
 import pytest
@@ -36,7 +37,10 @@ def test_training_is_deterministic_per_seed():
 
 def test_report_json_and_plot(result, tmp_path):
     text = baselines.markdown(result, "aemadm-arena reproduce baselines --quick")
-    assert text.startswith("> **Smoke run**") and "### 1 v 4 (wedge)" in text and "AE-MADM ranks" in text
+    assert text.startswith("> **Smoke run**") and "### 1 v 4 (wedge)" in text
+    assert text.count("is not tested in a smoke run") == 3 and "AE-MADM ranks" not in text
+    full = dataclasses.replace(result, config=dataclasses.replace(result.config, quick=False))
+    assert "AE-MADM ranks" in baselines.markdown(full, "aemadm-arena reproduce baselines")
     json.dumps(result.to_json(), allow_nan=False)
     (path,) = baselines.plot(result, tmp_path)
     assert path.stat().st_size > 10_000

@@ -1,10 +1,15 @@
 import json
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from aemadm_arena.experiments import confrontation
 from aemadm_arena.experiments._arena import session_ratios
+
+sys.path.insert(0, str(Path(__file__).parent))
+import recorded
 
 TINY = {"seeds": 2, "rounds": 10, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1}
 
@@ -68,3 +73,8 @@ def test_same_results_on_any_worker_count(result):
 def test_session_ratio_hand_example():
     blue, red = np.array([3.0, 1.0, 0.0, 0.0]), np.array([1.0, 1.0, 0.0, 0.0])
     np.testing.assert_allclose(session_ratios(blue, red, 2), [4 / 6, 0.5])  # nobody scored: 0.5
+
+
+def test_results_are_the_recorded_ones_that_the_committed_results_were_made_with(result):
+    """Fails when the code's results move: regenerate docs/results/confrontation and run recorded.py with it."""
+    assert recorded.digest(result) == recorded.recorded("confrontation")

@@ -1,8 +1,13 @@
 import json
+import sys
+from pathlib import Path
 
 import pytest
 
 from aemadm_arena.experiments import transfer
+
+sys.path.insert(0, str(Path(__file__).parent))
+import recorded
 
 TINY = {"seeds": 2, "rounds": 10, "source_rounds": 2, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1}
 
@@ -31,3 +36,8 @@ def test_report_json_and_plot(result, tmp_path):
     json.dumps(result.to_json(), allow_nan=False)
     (path,) = transfer.plot(result, tmp_path)
     assert path.stat().st_size > 10_000
+
+
+def test_results_are_the_recorded_ones_that_the_committed_results_were_made_with(result):
+    """Fails when the code's results move: regenerate docs/results/transfer and run recorded.py with it."""
+    assert recorded.digest(result) == recorded.recorded("transfer")
