@@ -3,7 +3,8 @@
 Goal (the ratings issue): the whole leaderboard (read the store, fit the ratings with their bootstrap, the
 cross table, the JSON) in under 2 s on this 2-core machine. Timed three times in a fresh process, as the
 ``leaderboard`` command would run: the first call also pays for importing scipy.optimize (about 1 s here,
-once per process), the goal is judged on the others. Prints one JSON object.
+once per process), the goal is judged on the others. The store is made by the current code (schema 3:
+packed numbers per match). Prints one JSON object.
 
     python benchmarks/bench_leaderboard.py [--rounds 100000] [--out docs/benchmarks/leaderboard.json]
 """

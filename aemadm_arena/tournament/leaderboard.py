@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 from aemadm_arena.scoring import SESSION, score_ratio, session_sums
 from aemadm_arena.tournament.ratings import PRIOR_DRAWS, RESAMPLES, Pairing, fit_ratings
 from aemadm_arena.tournament.sprt import SPRT
-from aemadm_arena.tournament.store import Rounds
+from aemadm_arena.tournament.store import Packed, Rounds
 
 __all__ = ["NEEDED", "SESSION", "leaderboard", "plot", "render"]
 
@@ -92,7 +92,23 @@ def _columns(rounds: Sequence[dict[str, Any]]) -> dict[str, Sequence[Any]]:
     return {name: [r[name] for r in ordered] for name in NEEDED}
 
 
+def _packed_match(pack: Packed) -> _Match:
+    """A stored match from its packed numbers (what ``read_store(path, columns=NEEDED)`` reads)."""
+    is_blue = np.array([side == "blue" for _, side, _ in pack.robots], dtype=bool)
+    totals = np.zeros((pack.rounds, 2))
+    for robot, blue in enumerate(is_blue):  # robot by robot, in the rows' order: the same sums, bit for bit
+        totals[:, 0 if blue else 1] += pack.totals[:, robot]
+    winner = np.zeros(pack.rounds, dtype=np.int8)
+    winner[pack.won[:, ~is_blue].any(axis=1)] = -1
+    winner[pack.won[:, is_blue].any(axis=1)] = 1
+    first_blue, first_red = int(np.argmax(is_blue)), int(np.argmax(~is_blue))
+    labels = (pack.robots[first_blue][2], pack.robots[first_red][2])
+    return _Match(pack.key, labels, (int(is_blue.sum()), int((~is_blue).sum())), totals, winner)
+
+
 def _matches(rounds: Sequence[dict[str, Any]]) -> list[_Match]:
+    if isinstance(rounds, Rounds) and rounds.packed is not None:
+        return [_packed_match(pack) for pack in rounds.packed]
     columns = _columns(rounds)
     keys = columns["match_key"]
     blue = np.array([side == "blue" for side in columns["side"]], dtype=bool)

@@ -2,15 +2,18 @@
 
 Tables: ``meta`` (``app``, ``schema_version`` and the tournament's ``config`` as canonical JSON),
 ``matches`` (one row per finished match, with its round count and a SHA-256 digest of what the leaderboard
-reads of its rounds) and ``rounds`` (one row per round and robot). Each finished match is one transaction,
-so a run killed at any moment leaves every finished match whole and no partial one; rerunning the same
+reads of its rounds), ``rounds`` (one row per round and robot) and ``packed`` (per match, what the
+leaderboard reads, packed: its robots once, every round's totals and winners as two arrays, so a
+leaderboard reads one row per match instead of one per robot and round). Each finished match is one
+transaction, so a run killed at any moment leaves every finished match whole and no partial one; rerunning the same
 command skips the finished matches.
 
 Every read checks each match against its digest and the configuration (its rounds numbered 0.. in order,
-as many as the configuration says, every robot in every round) and refuses a store whose rounds were
-edited, deleted or added, with one line naming the match. The tournament command replays such matches
-instead (it says how many). A file whose creation did not finish (an SQLite file with no tables, as a full
-disk leaves) is made anew by the next run.
+as many as the configuration says, every robot in every round; the packed numbers where it reads only
+those, as the leaderboard does, else the rows; the tournament's own open checks both) and refuses a
+store whose rounds were edited, deleted or added, with one line naming the match. The tournament
+command replays such matches instead (it says how many). A file whose creation did not finish (an
+SQLite file with no tables, as a full disk leaves) is made anew by the next run.
 
 A store grows into a ladder: opened with a configuration that only adds entrants or opponents to the
 stored one (every stored entrant unchanged), it takes the new configuration, and the runner plays only the
@@ -32,15 +35,19 @@ import json
 import os
 import sqlite3
 from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, overload
 
 import numpy as np
+from numpy.typing import NDArray
 
-__all__ = ["APP", "SCHEMA_VERSION", "Rounds", "Store", "StoreError", "read_store"]
+__all__ = ["APP", "SCHEMA_VERSION", "Packed", "Rounds", "Store", "StoreError", "read_store"]
 
 APP = "aemadm-arena tournament"
-SCHEMA_VERSION = 2  # 2: match keys name the entrants (JSON [blue, red, seed index]), ladders, digests
+SCHEMA_VERSION = 3  # 2: match keys name the entrants (JSON [blue, red, seed index]), ladders, digests; 3: packed
+#: versions this one reads; a version-2 store gains its packed table when a tournament next opens it
+READABLE = (2, 3)
 ROUND_COLUMNS = (
     "match_key",
     "round",
@@ -77,7 +84,12 @@ CREATE TABLE rounds (
     survived INTEGER NOT NULL, won INTEGER NOT NULL, length INTEGER NOT NULL, epsilon REAL,
     PRIMARY KEY (match_key, round, robot)
 );
+CREATE TABLE packed (
+    match_key TEXT PRIMARY KEY REFERENCES matches(match_key), robots TEXT NOT NULL, totals BLOB NOT NULL,
+    won BLOB NOT NULL
+);
 """
+PACKED_TABLE = SCHEMA[SCHEMA.index("CREATE TABLE packed") :].strip().rstrip(";")
 
 
 class StoreError(ValueError):
@@ -144,9 +156,10 @@ def _read_meta(path: Path) -> dict[str, str]:
         raise StoreError(f"--db {str(path)!r} is not an aemadm-arena store ({exc})") from None
     if meta.get("app") != APP:
         raise StoreError(f"--db {str(path)!r} is an SQLite file but not an aemadm-arena store")
-    if meta.get("schema_version") != str(SCHEMA_VERSION):
+    if meta.get("schema_version") not in [str(v) for v in READABLE]:
         raise StoreError(
-            f"--db {str(path)!r} has schema version {meta.get('schema_version')}; this version reads {SCHEMA_VERSION}"
+            f"--db {str(path)!r} has schema version {meta.get('schema_version')}; this version reads "
+            f"{' and '.join(map(str, READABLE))}"
         )
     return meta
 
@@ -163,6 +176,123 @@ def match_digest(
     h.update(np.asarray(totals, dtype="<f8").tobytes())
     h.update(np.asarray(won, dtype=np.uint8).tobytes())
     return h.hexdigest()
+
+
+@dataclass(frozen=True)
+class Packed:
+    """One match's packed numbers: its robots (name, side, entrant) in name order, and per round and robot
+    (round-major) the score total and whether it won."""
+
+    key: str
+    robots: tuple[tuple[str, str, str], ...]
+    totals: NDArray[np.float64]  # (rounds, robots)
+    won: NDArray[np.bool_]  # (rounds, robots)
+
+    @classmethod
+    def of_rows(cls, key: str, ordered: Sequence[Mapping[str, Any]]) -> Packed:
+        """From a match's rows in (round, robot) order, every robot in every round."""
+        robots = tuple(dict.fromkeys((r["robot"], r["side"], r["entrant"]) for r in ordered))
+        shape = (len(ordered) // max(len(robots), 1), len(robots))
+        totals = np.array([r["total"] for r in ordered], dtype="<f8").reshape(shape)
+        won = np.array([bool(r["won"]) for r in ordered], dtype=bool).reshape(shape)
+        return cls(key, robots, totals, won)
+
+    @classmethod
+    def of_record(cls, key: str, robots: str, totals: bytes, won: bytes) -> Packed:
+        """From its ``packed`` row."""
+        names = tuple(tuple(r) for r in json.loads(robots))
+        width = max(len(names), 1)
+        return cls(
+            key,
+            names,
+            np.frombuffer(totals, dtype="<f8").reshape(-1, width),
+            np.frombuffer(won, dtype=np.uint8).astype(bool).reshape(-1, width),
+        )
+
+    def record(self) -> tuple[str, str, bytes, bytes]:
+        """Its ``packed`` row."""
+        return (
+            self.key,
+            json.dumps([list(r) for r in self.robots]),
+            np.ascontiguousarray(self.totals, dtype="<f8").tobytes(),
+            self.won.astype(np.uint8).tobytes(),
+        )
+
+    @property
+    def rounds(self) -> int:
+        return int(self.totals.shape[0])
+
+    def columns(self) -> dict[str, list[Any]]:
+        """The digested columns of its rows, in (round, robot) order."""
+        n = self.rounds
+        return {
+            "match_key": [self.key] * (n * len(self.robots)),
+            "round": np.repeat(np.arange(n), len(self.robots)).tolist(),
+            "robot": [r for r, _, _ in self.robots] * n,
+            "side": [s for _, s, _ in self.robots] * n,
+            "entrant": [e for _, _, e in self.robots] * n,
+            "total": self.totals.ravel().tolist(),
+            "won": self.won.ravel().astype(int).tolist(),
+        }
+
+    def digest(self) -> str:
+        """:func:`match_digest` of the rows it packs."""
+        n = self.rounds
+        return match_digest(
+            np.repeat(np.arange(n), len(self.robots)),
+            [r for r, _, _ in self.robots] * n,
+            [s for _, s, _ in self.robots] * n,
+            [e for _, _, e in self.robots] * n,
+            self.totals.ravel(),
+            self.won.ravel(),
+        )
+
+
+def _pack_or_none(key: str, ordered: Sequence[Mapping[str, Any]]) -> Packed | None:
+    """The pack of a match's rows, or None where they are not every robot in every round (damaged)."""
+    try:
+        return Packed.of_rows(key, ordered)
+    except ValueError:
+        return None
+
+
+def _unpack(rows: Iterable[tuple[Any, ...]]) -> dict[str, Packed | None]:
+    """``packed`` rows by match key; None for one that cannot be read (its blobs' sizes do not fit)."""
+    packs: dict[str, Packed | None] = {}
+    for row in rows:
+        try:
+            packs[row[0]] = Packed.of_record(*row)
+        except (ValueError, TypeError):
+            packs[row[0]] = None
+    return packs
+
+
+def _packed_problems(
+    config: dict[str, Any], matches: Sequence[dict[str, Any]], packs: Mapping[str, Packed | None]
+) -> dict[str, str]:
+    """``{match key: what is wrong}`` for every match whose packed numbers fail its digest or the configuration."""
+    try:
+        robots = int(sum(config["arena"]["team_sizes"]))
+        rounds, sprt = int(config["rounds"]), bool(config.get("sprt"))
+    except (KeyError, TypeError, ValueError):
+        return {"(configuration)": "the stored configuration lacks its arena's team sizes or rounds"}
+    listed = {m["match_key"]: m for m in matches}
+    problems = {key: "has packed numbers but no match row" for key in packs if key not in listed}
+    for key, match in listed.items():
+        pack, n = packs.get(key), match["rounds"]
+        if key not in packs:
+            problems[key] = "has no packed numbers"
+        elif pack is None or pack.won.shape != pack.totals.shape:
+            problems[key] = "has packed numbers that cannot be read"
+        elif len(pack.robots) != robots or pack.rounds != n:
+            problems[key] = (
+                f"packs {pack.rounds} rounds of {len(pack.robots)} robots, its match row says {n} of {robots}"
+            )
+        elif n > rounds or (n < rounds and not sprt) or n < 1:
+            problems[key] = f"has {n} rounds, the configuration plays {rounds}"
+        elif pack.digest() != match["digest"]:
+            problems[key] = "does not match its digest (its packed numbers were edited)"
+    return problems
 
 
 def _problems(
@@ -238,6 +368,7 @@ class Store:
         #: matches that failed their check on opening (edited or incomplete) and were removed to be replayed
         self.replayed: dict[str, str] = {}
         if existing:
+            self._upgrade()
             self._drop_damaged(json.loads(canonical(config)))
         if self.added:
             with self.transaction():
@@ -298,17 +429,38 @@ class Store:
     def finished(self) -> set[str]:
         return {key for (key,) in self.con.execute("SELECT match_key FROM matches")}
 
+    def _upgrade(self) -> None:
+        """A version-2 store gains its packed table, filled from its rows (a damaged match's pack fails its
+        digest like its rows, and is replayed with them)."""
+        (version,) = self.con.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+        if version == str(SCHEMA_VERSION):
+            return
+        rows = self.con.execute(f"SELECT {', '.join(DIGESTED)} FROM rounds ORDER BY match_key, round, robot").fetchall()
+        by_match: dict[str, list[dict[str, Any]]] = {}
+        for row in rows:
+            by_match.setdefault(row[0], []).append(dict(zip(DIGESTED, row, strict=True)))
+        with self.transaction():
+            self.con.execute(PACKED_TABLE)
+            self.con.executemany(
+                "INSERT INTO packed VALUES (?, ?, ?, ?)",
+                [pack.record() for key, ordered in by_match.items() if (pack := _pack_or_none(key, ordered))],
+            )
+            self.con.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'", (str(SCHEMA_VERSION),))
+
     def _drop_damaged(self, config: dict[str, Any]) -> None:
         matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in self.con.execute(
             f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches")]  # fmt: skip
         rows = self.con.execute(f"SELECT {', '.join(DIGESTED)} FROM rounds ORDER BY match_key, round, robot").fetchall()
         table = Rounds(rows, DIGESTED)
-        self.replayed = _problems(config, matches, {c: table.column(c) for c in DIGESTED})
+        packs = _unpack(self.con.execute("SELECT * FROM packed"))
+        self.replayed = _packed_problems(config, matches, packs) | _problems(
+            config, matches, {c: table.column(c) for c in DIGESTED}
+        )
         if self.replayed:
             with self.transaction():
                 for key in self.replayed:
-                    self.con.execute("DELETE FROM rounds WHERE match_key = ?", (key,))
-                    self.con.execute("DELETE FROM matches WHERE match_key = ?", (key,))
+                    for table_name in ("rounds", "packed", "matches"):
+                        self.con.execute(f"DELETE FROM {table_name} WHERE match_key = ?", (key,))
 
     def add_match(self, key: str, blue: str, red: str, seed_index: int, wall_s: float, rows: Iterable[dict]) -> None:
         """Store one finished match and all its rounds, with their count and digest, in one transaction."""
@@ -319,6 +471,7 @@ class Store:
             self.con.execute(
                 "INSERT INTO matches VALUES (?, ?, ?, ?, ?, ?, ?)", (key, blue, red, seed_index, wall_s, count, digest)
             )
+            self.con.execute("INSERT INTO packed VALUES (?, ?, ?, ?)", Packed.of_rows(key, ordered).record())
             self.con.executemany(
                 f"INSERT INTO rounds VALUES ({', '.join('?' * len(ROUND_COLUMNS))})",
                 [tuple(row[c] for c in ROUND_COLUMNS) for row in ordered],
@@ -346,6 +499,18 @@ class Rounds(Sequence[dict[str, Any]]):
         self._columns: dict[str, Sequence[Any]] = dict(zip(self.columns, transposed, strict=True))
         self._length = len(rows)
 
+    #: the matches packed, where the rows were read that way (the leaderboard reads these directly)
+    packed: tuple[Packed, ...] | None = None
+
+    @classmethod
+    def from_packed(cls, packs: Sequence[Packed]) -> Rounds:
+        """The digested columns of packed matches (in match-key order); the columns are made when asked for."""
+        table = cls([], DIGESTED)
+        table.packed = tuple(packs)
+        table._columns = {}
+        table._length = sum(p.rounds * len(p.robots) for p in packs)
+        return table
+
     @classmethod
     def from_columns(cls, columns: Mapping[str, Sequence[Any]]) -> Rounds:
         """Rows given column by column (each the same length)."""
@@ -366,10 +531,10 @@ class Rounds(Sequence[dict[str, Any]]):
             return [self[i] for i in range(*index.indices(self._length))]
         if not -self._length <= index < self._length:
             raise IndexError(f"round row {index} of {self._length}")
-        return self._row(tuple(self._columns[c][index] for c in self.columns))
+        return self._row(tuple(self.column(c)[index] for c in self.columns))
 
     def __iter__(self) -> Iterator[dict[str, Any]]:
-        return (self._row(values) for values in zip(*(self._columns[c] for c in self.columns), strict=True))
+        return (self._row(values) for values in zip(*(self.column(c) for c in self.columns), strict=True))
 
     def _row(self, values: tuple[Any, ...]) -> dict[str, Any]:
         row = dict(zip(self.columns, values, strict=True))
@@ -380,7 +545,10 @@ class Rounds(Sequence[dict[str, Any]]):
 
     def column(self, name: str) -> Sequence[Any]:
         """Every row's value of ``name``, in row order (match key, round, robot), as one tuple."""
-        return self._columns[name]
+        if not self._columns and self.packed is not None and self._length:
+            parts = [p.columns() for p in self.packed]
+            self._columns = {c: tuple(v for part in parts for v in part[c]) for c in self.columns}
+        return self._columns.get(name, ()) if self.packed is not None else self._columns[name]
 
 
 def read_store(
@@ -407,15 +575,21 @@ def read_store(
         con.execute("BEGIN")  # one snapshot for both tables, even while a tournament writes
         matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in con.execute(
             f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches ORDER BY match_key")]  # fmt: skip
-        table = _read_compact(con) if set(columns) <= set(DIGESTED) else None
-        if table is None:
+        packs = _read_packed(con, meta) if set(columns) <= set(DIGESTED) else None
+        table = _read_compact(con) if set(columns) <= set(DIGESTED) and packs is None else None
+        if table is None and packs is None:
             listed = ", ".join(columns)
             rows = con.execute(f"SELECT {listed} FROM rounds ORDER BY match_key, round, robot").fetchall()
             table = Rounds(rows, columns)
     finally:
         con.close()
     config = _config_of(path, meta)
-    problems = _problems(config, matches, {c: table.column(c) for c in DIGESTED})
+    if packs is not None:
+        problems = _packed_problems(config, matches, packs)
+        table = Rounds.from_packed([p for m in matches if (p := packs.get(m["match_key"])) is not None])
+    else:
+        assert table is not None
+        problems = _problems(config, matches, {c: table.column(c) for c in DIGESTED})
     if problems:
         key, what = next(iter(sorted(problems.items())))
         more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
@@ -424,6 +598,13 @@ def read_store(
             "the damaged matches"
         )
     return config, matches, table
+
+
+def _read_packed(con: sqlite3.Connection, meta: Mapping[str, str]) -> dict[str, Packed | None] | None:
+    """Every match's packed numbers, or None for a store without them (version 2: the rows are read)."""
+    if meta.get("schema_version") != str(SCHEMA_VERSION):
+        return None
+    return _unpack(con.execute("SELECT * FROM packed ORDER BY match_key"))
 
 
 def _read_compact(con: sqlite3.Connection) -> Rounds | None:

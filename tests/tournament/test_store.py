@@ -144,3 +144,82 @@ def test_a_stored_configuration_that_is_not_a_tournament_is_one_line(tmp_path, c
     assert main(["leaderboard", "--db", str(db)]) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err and "stored configuration is not a tournament's" in err
+
+
+def _board(db, **kwargs):
+    from aemadm_arena.tournament import leaderboard, render
+
+    config, _, rounds = read_store(db, **kwargs)
+    return render(leaderboard(config, rounds), "json")
+
+
+def _two_v_two(tmp_path):
+    """A 2 v 2 store whose totals do not add up exactly in floating point, so sums in another order show."""
+    db = tmp_path / "p.sqlite"
+    config = {**CONFIG, "arena": {"team_sizes": [2, 2], "formation": "line"}, "rounds": 12}
+    robots = [("blue_0", "blue", "a"), ("blue_1", "blue", "a"), ("red_0", "red", "b"), ("red_1", "red", "b")]
+    with Store(db, config) as store:
+        for key, (blue, red) in {"m1": ("a", "b"), "m2": ("b", "a")}.items():
+            rows = [
+                ROW
+                | {"round": k, "robot": robot, "side": side, "entrant": blue if side == "blue" else red}
+                | {"total": 0.1 * (k + 1) + 1e-3 * i + (1 / 3 if side == "red" else 0.7), "won": side == "red"}
+                for k in range(12)
+                for i, (robot, side, _) in enumerate(robots)
+            ]
+            store.add_match(key, blue, red, 0, 1.0, rows)
+    return db
+
+
+def test_the_leaderboard_reads_packed_numbers_and_they_give_the_rows_board_byte_for_byte(tmp_path):
+    from aemadm_arena.tournament.leaderboard import NEEDED
+
+    db = _two_v_two(tmp_path)
+    _, _, rounds = read_store(db, columns=NEEDED)
+    assert rounds.packed is not None and len(rounds) == 2 * 12 * 4
+    assert _board(db, columns=NEEDED) == _board(db)  # packed against every row read
+    assert list(read_store(db, columns=NEEDED)[2]) == [
+        {k: v for k, v in row.items() if k in NEEDED} for row in read_store(db)[2]
+    ]
+
+
+def test_a_version_2_store_is_read_by_its_rows_and_gains_its_packed_numbers_when_a_tournament_opens_it(tmp_path):
+    from aemadm_arena.tournament.leaderboard import NEEDED
+
+    db = _two_v_two(tmp_path)
+    packed_board = _board(db, columns=NEEDED)
+    con = sqlite3.connect(db)
+    con.execute("DROP TABLE packed")
+    con.execute("UPDATE meta SET value = '2' WHERE key = 'schema_version'")
+    con.commit()
+    con.close()
+    assert read_store(db, columns=NEEDED)[2].packed is None and _board(db, columns=NEEDED) == packed_board
+    stored = read_store(db)[0]
+    with Store(db, stored) as store:
+        assert not store.replayed
+    assert read_store(db, columns=NEEDED)[2].packed is not None and _board(db, columns=NEEDED) == packed_board
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        ("UPDATE packed SET totals = zeroblob(length(totals)) WHERE match_key = 'm1'", "m1 does not match its digest"),
+        ("DELETE FROM packed WHERE match_key = 'm2'", "m2 has no packed numbers"),
+        ("UPDATE packed SET won = zeroblob(8) WHERE match_key = 'm1'", "m1 has packed numbers that cannot be read"),
+        ("UPDATE packed SET totals = zeroblob(7) WHERE match_key = 'm2'", "m2 has packed numbers that cannot be read"),
+    ],
+)
+def test_edited_packed_numbers_are_refused_and_replayed(tmp_path, edit, message):
+    from aemadm_arena.tournament.leaderboard import NEEDED
+
+    db = _two_v_two(tmp_path)
+    con = sqlite3.connect(db)
+    con.execute(edit)
+    con.commit()
+    con.close()
+    read_store(db)  # the rows are sound
+    with pytest.raises(StoreError, match=f"is damaged: match {message}"):
+        read_store(db, columns=NEEDED)
+    with Store(db, read_store(db)[0]) as store:
+        assert message.split()[0] in store.replayed
+    read_store(db, columns=NEEDED)
