@@ -12,7 +12,8 @@ softmax              :class:`TabularAgent`, Boltzmann at a fixed temperature
 softmax-sa           :class:`TabularAgent`, Boltzmann with simulated annealing (Eq 4-5)
 vdbe                 :class:`TabularAgent`, value-difference based exploration (Tokic 2010)
 ucb                  :class:`TabularAgent`, UCB1
-sitting-duck         scripted tank bot (:mod:`aemadm_arena.agents.scripted`), never moves
+sitting-duck         scripted tank bot (:mod:`aemadm_arena.agents.scripted`), never moves; fires only through the
+                     shared gunner of paper actions
 spinner              scripted tank bot, drives in circles
 walls                scripted tank bot, drives along the walls
 tracker              scripted tank bot, follows the nearest enemy at 100-150 px

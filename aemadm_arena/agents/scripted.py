@@ -3,13 +3,16 @@
 They read the tank arena's observations through :mod:`aemadm_arena.arena_spec` (never the env itself):
 with ``obs_type="vector"`` they see exact bearings, distances and their own pose; with the paper's
 ``Discrete(320)`` they see only the bins and steer by them. With ``action_type="paper"`` they choose the
-movement and the env's shared gunner shoots; with ``"full"`` they also aim (when the observation gives the
-gun's angle) and fire through the action mask.
+movement and the env's shared gunner shoots for them (for every robot: ``sitting-duck`` included); with
+``"full"`` they also aim (when the observation gives the gun's angle) and fire through the action mask.
 
 =============== ==========================================================================================
 name            behaviour
 =============== ==========================================================================================
-sitting-duck    never moves (with paper actions, which have no "stay", it turns back and forth in place)
+sitting-duck    never moves (with paper actions, which have no "stay", it turns back and forth in place);
+                never aims or fires itself: with paper actions the env's shared gunner fires for it, as for
+                every robot (a stationary turret), with full actions it holds fire (a target that never
+                shoots back)
 spinner         drives in circles (SpinBot)
 walls           drives along the walls (Walls); with paper observations, a square path by step counts
 tracker         turns to the nearest enemy, keeps 100-150 px away (Tracker)

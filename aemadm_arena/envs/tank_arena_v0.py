@@ -136,7 +136,12 @@ dead_agents="remove", event_names=False)`
   bounds, a `(blue, red)` pair of observation or action types. Two rules fixes change trajectories only where a float lands exactly on an edge: a bullet whose
   move ends on (or slides along) a robot's edge hits it, and the overdrive stop uses Robocode's `isNear`
   (1e-5). Columns of 6 or more robots (too deep for a third of the arena) start a robot's width clear
-  of the middle, where their heads touched; no other start moves.
+  of the middle, where their heads touched; no other start moves. Bullet-bullet collisions are
+  Robocode's engine's again (no distance pre-filter: nearly collinear bullets far apart can meet in its
+  floating point), which moves trajectories where such a pair occurs. Documented, unchanged: the shared
+  scripted gunner serves every robot with `"paper"` actions, scripted bots included, so a
+  `sitting-duck` fires with paper actions (its name says how it moves); with `"full"` actions it holds
+  fire.
 """
 
 from __future__ import annotations
