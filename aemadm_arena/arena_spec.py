@@ -18,6 +18,8 @@ from __future__ import annotations
 import math
 from enum import IntEnum
 
+FORMATIONS = ("line", "column", "wedge", "box", "random")  # the arena's starting formations
+
 __all__ = [
     "ENEMY_FIELDS",
     "FIRE_POWERS",

@@ -173,7 +173,12 @@ def test_a_reproduction_replaces_its_folder_whole_and_a_failed_one_keeps_the_old
     with pytest.raises(OSError, match="disk full"):
         migration.reproduce(out / "migration", quick=True, seeds=1, workers=1)
     assert (out / "migration" / "migration.json").read_bytes() == before
-    assert sorted(p.name for p in out.iterdir()) == ["migration"]  # no staging folder left behind
+    names = sorted(p.name for p in out.iterdir())  # no staging folder left behind; the finished jobs kept
+    assert len(names) == 2 and names[0].startswith(".migration.migration.jobs-") and names[1] == "migration"
+    monkeypatch.undo()
+    assert main(["reproduce", "migration", "--quick", "--seeds", "1", "--workers", "1", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["migration"]  # done: the kept jobs go
+    assert (out / "migration" / "migration.json").read_bytes() == before
 
 
 def test_every_flag_of_every_subcommand_has_help_and_no_rest_markup():
@@ -305,3 +310,13 @@ def test_importing_the_package_pulls_in_no_heavy_library():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "[]"
+
+
+def test_the_command_line_builds_its_parser_without_the_subcommands_machinery():
+    code = (
+        "import sys; from aemadm_arena.cli import _parser; _parser(); "
+        "print(sorted({m.split('.')[1] for m in sys.modules if m.startswith('aemadm_arena.')} "
+        "& {'tournament', 'agents', 'experiments', 'testing'}), 'pymunk' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[] False"

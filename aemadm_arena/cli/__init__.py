@@ -15,8 +15,6 @@ from collections.abc import Sequence
 
 import aemadm_arena
 from aemadm_arena.cli import leaderboard_, list_, reproduce, tournament, train, watch
-from aemadm_arena.qtable import CheckpointError
-from aemadm_arena.tournament.runner import WorkerError
 
 __all__ = ["main"]
 
@@ -44,6 +42,22 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     return parser, dict(sub.choices)
 
 
+def _usage_errors() -> tuple[type[BaseException], ...]:
+    """What a subcommand raises for bad input (imported only when something was raised: start-up stays light)."""
+    from aemadm_arena.qtable import CheckpointError
+    from aemadm_arena.tournament.runner import WorkerError
+
+    return (
+        ValueError,
+        TypeError,
+        CheckpointError,
+        OSError,
+        ImportError,  # an optional extra that is not installed
+        sqlite3.DatabaseError,
+        WorkerError,  # a worker killed under the run: what finished is kept
+    )
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser, subparsers = _parser()
     args = parser.parse_args(argv)
@@ -56,15 +70,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 130
-    except (
-        ValueError,
-        TypeError,
-        CheckpointError,
-        OSError,
-        ImportError,  # an optional extra that is not installed
-        sqlite3.DatabaseError,
-        WorkerError,  # a worker killed under the run: what finished is kept
-    ) as exc:  # bad input, found after parsing
+    except _usage_errors() as exc:  # bad input, found after parsing
         command.print_usage(sys.stderr)
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"{command.prog}: error: {message}", file=sys.stderr)

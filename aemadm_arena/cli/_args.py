@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from aemadm_arena.envs.tank_arena.env import FORMATIONS
+from aemadm_arena.arena_spec import FORMATIONS
 
 __all__ = [
     "UsageError",

@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from aemadm_arena.tournament import DEFAULT_DB, leaderboard, plot, read_store, render
-from aemadm_arena.tournament.leaderboard import NEEDED
+from aemadm_arena.paths import DEFAULT_DB
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -29,6 +28,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from aemadm_arena.tournament import leaderboard, plot, read_store, render
+    from aemadm_arena.tournament.leaderboard import NEEDED
+
     config, _, rounds = read_store(args.db, columns=NEEDED)
     board = leaderboard(config, rounds)
     paths = plot(board, args.plot) if args.plot is not None else []  # a plot that cannot be made: before stdout

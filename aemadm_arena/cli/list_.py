@@ -4,18 +4,18 @@ from __future__ import annotations
 
 import argparse
 
-import gymnasium as gym
-
-import aemadm_arena.agents as agents
-from aemadm_arena.envs import ENV_IDS, PETTINGZOO_IDS
-from aemadm_arena.experiments import EXPERIMENTS
-
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     sub.add_parser("list", help="list environments, agents and experiments")
 
 
 def run(args: argparse.Namespace) -> int:
+    import gymnasium as gym
+
+    import aemadm_arena.agents as agents
+    from aemadm_arena.envs import ENV_IDS, PETTINGZOO_IDS
+    from aemadm_arena.experiments import EXPERIMENTS
+
     print("environments:")
     for env_id in ENV_IDS:
         print(f"  {env_id}  (gymnasium: {gym.spec(env_id).entry_point})")

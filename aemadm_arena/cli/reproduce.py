@@ -6,7 +6,6 @@ import argparse
 
 from aemadm_arena.cli._args import UsageError, positive_int
 from aemadm_arena.experiments import EXPERIMENTS
-from aemadm_arena.experiments._common import check_output_folder
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -25,6 +24,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from aemadm_arena.experiments._common import check_output_folder
+
     names = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
     for name in names:  # every output folder is checked before any work
         check_output_folder(f"{args.out}/{name}" if args.out else "")

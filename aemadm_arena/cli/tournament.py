@@ -4,20 +4,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 from aemadm_arena.cli._args import UsageError, add_arena_arguments, entrants_for, non_negative_int, positive_int
-from aemadm_arena.tournament import (
-    DEFAULT_DB,
-    ArenaConfig,
-    TournamentConfig,
-    leaderboard,
-    parse_entrants,
-    read_store,
-    render,
-    run_tournament,
-)
-from aemadm_arena.tournament.leaderboard import NEEDED
-from aemadm_arena.tournament.sprt import SPRT, parse_sprt
+from aemadm_arena.paths import DEFAULT_DB
+
+if TYPE_CHECKING:
+    from aemadm_arena.tournament import TournamentConfig
+    from aemadm_arena.tournament.sprt import SPRT
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -71,6 +65,8 @@ ENTRANTS_FILE_HELP = """\
 
 
 def _sprt(text: str) -> SPRT:
+    from aemadm_arena.tournament.sprt import parse_sprt
+
     try:
         return parse_sprt(text)
     except ValueError as exc:
@@ -78,6 +74,8 @@ def _sprt(text: str) -> SPRT:
 
 
 def config_from(args: argparse.Namespace) -> TournamentConfig:
+    from aemadm_arena.tournament import ArenaConfig, TournamentConfig, parse_entrants
+
     if not args.entrants and not args.entrants_file:
         raise UsageError("--entrants or --entrants-file is required")
     flag = "--entrants" if args.entrants else "--entrants-file"
@@ -92,6 +90,9 @@ def config_from(args: argparse.Namespace) -> TournamentConfig:
 def run(args: argparse.Namespace) -> int:
     if args.address and args.backend != "ray":
         raise UsageError("--address is for --backend ray")
+    from aemadm_arena.tournament import leaderboard, read_store, render, run_tournament
+    from aemadm_arena.tournament.leaderboard import NEEDED
+
     config = config_from(args)
     played, total = run_tournament(
         config,

@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 from collections.abc import Mapping
 
-from tqdm import tqdm
-
 from aemadm_arena.cli._args import (
     UsageError,
     add_arena_arguments,
@@ -15,7 +13,6 @@ from aemadm_arena.cli._args import (
     output_file,
     positive_int,
 )
-from aemadm_arena.tournament import ArenaConfig, parse_spec, train_agent
 
 DEEP = ("ppo", "dqn", "maskable-ppo")
 ARENA_DEFAULTS = {"team_sizes": (1, 1), "formation": "line", "obs_type": "paper", "action_type": "paper"}
@@ -58,6 +55,10 @@ def _given(args: argparse.Namespace, names: Mapping[str, object]) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from aemadm_arena.tournament import ArenaConfig, parse_spec, train_agent
+
     out = output_file(args.out, "--out", (".npz",))
     if args.agent.split(":")[0] in DEEP:
         return _run_deep(args, out)
@@ -107,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _run_deep(args: argparse.Namespace, out: object) -> int:
     from aemadm_arena.tournament.deep_train import DeepTrainConfig, train_deep
-    from aemadm_arena.tournament.entrants import split_spec
+    from aemadm_arena.tournament.entrants import parse_spec, split_spec
 
     wrong = [flag for flag in _given(args, TABULAR_ONLY) if flag != "--team-sizes"]
     if wrong:

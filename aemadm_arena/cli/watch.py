@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from aemadm_arena.cli._args import (
     UsageError,
@@ -16,8 +14,9 @@ from aemadm_arena.cli._args import (
     output_file,
     positive_int,
 )
-from aemadm_arena.tournament.entrants import Entrant, parse_spec
-from aemadm_arena.tournament.match import ArenaConfig
+
+if TYPE_CHECKING:
+    from aemadm_arena.tournament.entrants import Entrant
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -38,6 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from aemadm_arena.envs import tank_arena_v0
+    from aemadm_arena.tournament.entrants import parse_spec
 
     if args.out is not None:
         output_file(args.out, "--out", (".gif", ".mp4"))
@@ -97,6 +97,8 @@ def _arena_types(args: argparse.Namespace, blue: Entrant, red: Entrant) -> tuple
         clash = [side for side, v in needs.items() if given is not None and v is not None and v != given]
         if clash:
             raise UsageError(f"{clash[0]} needs {flag} {needs[clash[0]]}; got {flag} {given}")
+    from aemadm_arena.tournament.match import ArenaConfig
+
     arena = ArenaConfig(obs_type=args.obs_type or "vector", action_type=args.action_type or "full")
     return arena.types(blue, red)
 
@@ -121,6 +123,8 @@ def _write_video(path: str, frames: list[Any], fps: float) -> None:
         macro_block_size=1,
         ffmpeg_log_level="error",
     )
+    import numpy as np
+
     writer.send(None)
     for frame in frames:
         writer.send(np.ascontiguousarray(frame))

@@ -168,8 +168,9 @@ class ConfrontationConfig:
 
     @classmethod
     def smoke(cls, **overrides: Any) -> ConfrontationConfig:
-        """The ``--quick`` size: 3 seeds, 30-round fights, robots trained 20 rounds, 2 pre-training blocks."""
-        return replace(cls(seeds=3, rounds=30, train_rounds=20, pretrain_blocks=2, quick=True), **overrides)
+        """The ``--quick`` size, a smoke run of under a minute: 2 seeds, 5-round fights (no session of 10:
+        no fluctuation), robots trained 2 rounds, 1 pre-training block."""
+        return replace(cls(seeds=2, rounds=5, train_rounds=2, pretrain_blocks=1, quick=True), **overrides)
 
     def __post_init__(self) -> None:
         at_least_one(self, "seeds", "rounds", "train_rounds", "pretrain_blocks")

@@ -94,8 +94,8 @@ class MigrationConfig:
 
     @classmethod
     def smoke(cls, **overrides: Any) -> MigrationConfig:
-        """The ``--quick`` size: 5 seeds, a third of the budgets."""
-        return replace(cls(seeds=5, budgets={4: 1000, 10: 20000}, quick=True), **overrides)
+        """The ``--quick`` size, a smoke run of under a minute: 3 seeds, a tenth of the budgets."""
+        return replace(cls(seeds=3, budgets={4: 300, 10: 6000}, quick=True), **overrides)
 
     def __post_init__(self) -> None:
         if self.seeds < 1:

@@ -58,8 +58,9 @@ class TransferConfig:
 
     @classmethod
     def smoke(cls, **overrides: Any) -> TransferConfig:
-        """The ``--quick`` size: 3 seeds, 30-round fights, 20 rounds of robot and source training."""
-        config = cls(seeds=3, rounds=30, source_rounds=20, train_rounds=20, pretrain_blocks=2, quick=True)
+        """The ``--quick`` size, a smoke run of under a minute: 2 seeds, 10-round fights, 2 rounds of robot
+        and source training, 1 pre-training block."""
+        config = cls(seeds=2, rounds=10, source_rounds=2, train_rounds=2, pretrain_blocks=1, quick=True)
         return replace(config, **overrides)
 
     def __post_init__(self) -> None:

@@ -76,8 +76,8 @@ class WMRConfig:
 
     @classmethod
     def smoke(cls, **overrides: Any) -> WMRConfig:
-        """The ``--quick`` size: 3 trainings of 30 episodes, 3 tests each."""
-        return replace(cls(seeds=3, tests_per_seed=3, train_episodes=30, quick=True), **overrides)
+        """The ``--quick`` size, a smoke run of under a minute: 2 trainings of 20 episodes, 2 tests each."""
+        return replace(cls(seeds=2, tests_per_seed=2, train_episodes=20, quick=True), **overrides)
 
     def __post_init__(self) -> None:
         at_least_one(self, "seeds", "tests_per_seed", "train_episodes")

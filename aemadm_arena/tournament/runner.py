@@ -37,7 +37,8 @@ from aemadm_arena.tournament.store import Store
 
 __all__ = ["BACKENDS", "DEFAULT_DB", "TournamentConfig", "WorkerError", "run_tournament", "schedule"]
 
-DEFAULT_DB = Path("results/tournament.sqlite")
+from aemadm_arena.paths import DEFAULT_DB
+
 BACKENDS = ("local", "ray")
 
 

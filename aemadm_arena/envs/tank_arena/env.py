@@ -18,7 +18,7 @@ from aemadm_arena.envs.tank_arena.world import Robot, TickEvents, World
 
 __all__ = ["FORMATIONS", "TankArenaEnv"]
 
-FORMATIONS = ("line", "column", "wedge", "box", "random")
+FORMATIONS = spec.FORMATIONS
 OBS_TYPES = ("paper", "vector")
 ACTION_TYPES = ("paper", "full")
 TEAMS = ("blue", "red")
