@@ -40,6 +40,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=None)
     parser.add_argument("--only", nargs="*", choices=NAMES, default=list(NAMES))
+    parser.add_argument(
+        "--conditions", default="Measured on this 2-core machine, nothing else running.", help="said under the table"
+    )
     args = parser.parse_args()
     runs = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -52,6 +55,7 @@ def main() -> None:
         "goal_wall_s": GOAL_S,
         "met": all(r["wall_s"] < GOAL_S for r in runs.values()),
         "load_average_at_end": round(os.getloadavg()[0], 2),
+        "conditions": args.conditions,
     }
     print(json.dumps(result, indent=2))
     if args.out:

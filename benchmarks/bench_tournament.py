@@ -1,5 +1,5 @@
 """Tournament throughput: rounds per second and matches per minute, local with 1 and 2 workers and Ray,
-and the wall time of the quick reproductions (confrontation, transfer) and of ``make demo``'s tournament.
+and the wall time of ``make demo``'s tournament (the quick reproductions: ``benchmarks/bench_quick.py``).
 
     python benchmarks/bench_tournament.py [--rounds 20] [--out FILE]
 
@@ -17,7 +17,6 @@ from pathlib import Path
 
 from _common import emit, machine
 
-from aemadm_arena.experiments import EXPERIMENTS
 from aemadm_arena.tournament import TournamentConfig, leaderboard, parse_entrants, read_store, render, run_tournament
 
 
@@ -70,9 +69,7 @@ def main() -> None:
         results["demo_tournament_s"] = _timed(
             run_tournament, _tournament(10, seeds=2), folder / "demo.sqlite", workers=2, progress=False
         )
-        for name in ("confrontation", "transfer"):
-            results[f"{name}_quick_s"] = _timed(EXPERIMENTS[name], folder / name, quick=True, workers=2)
-    results["goals"] = {"demo_tournament_s": "< 120", "confrontation_quick_s": "< 300", "transfer_quick_s": "< 300"}
+    results["goals"] = {"demo_tournament_s": "< 120"}  # the quick reproductions: benchmarks/bench_quick.py
     emit(results, args.out)
 
 

@@ -99,10 +99,17 @@ def tournament(t: dict) -> str:
         f"- The leaderboard JSON is {same} for every backend. Ray's wall time includes starting a local Ray.",
         f"- `make demo`'s tournament: {t['demo_tournament_s']:.0f} s (goal < 120 s: "
         f"{'met' if t['demo_tournament_s'] < 120 else 'NOT met'}).",
-        f"- `reproduce confrontation --quick`: {t['confrontation_quick_s']:.0f} s, `reproduce transfer --quick`: "
-        f"{t['transfer_quick_s']:.0f} s (goal < 300 s each: "
-        f"{'met' if max(t['confrontation_quick_s'], t['transfer_quick_s']) < 300 else 'NOT met'}).",
     ]
+    return "\n".join(lines)
+
+
+def quick(q: dict) -> str:
+    """Every ``reproduce NAME --quick``: wall clock and CPU seconds, against the one-minute goal."""
+    lines = ["| `reproduce NAME --quick` | wall time | CPU time | goal |", "|---|---|---|---|"]
+    for name, run in q["runs"].items():
+        met = "met" if run["wall_s"] < q["goal_wall_s"] else "NOT met"
+        lines.append(f"| {name} | {run['wall_s']:.0f} s | {run['cpu_s']:.0f} s | < {q['goal_wall_s']:.0f} s: {met} |")
+    lines += ["", f"- {q['conditions']}"]
     return "\n".join(lines)
 
 
@@ -143,6 +150,7 @@ SECTIONS = {
     "wmr-benchmark": ("wmr", wmr),
     "tournament-benchmark": ("tournament", tournament),
     "speed-benchmark": ("speed", speed),
+    "quick-benchmark": ("quick", quick),
 }
 
 
