@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 RUNTIME := $(VENV)/.installed
 STAMP := $(VENV)/.installed-dev
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench clean rllib
 
 $(BIN)/python:
 	python3 -m venv $(VENV)
@@ -18,6 +18,18 @@ $(RUNTIME): pyproject.toml | $(BIN)/python
 $(STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	touch $(RUNTIME) $@
+
+# RLlib in an environment of its own: ray[rllib] 2.61.0 requires gymnasium==1.2.2 (this package takes
+# gymnasium>=1.0; the main environment resolves 1.4). `make rllib` builds it and runs the RLlib recipe's test.
+RLLIB_VENV := .venv-rllib
+$(RLLIB_VENV)/.installed: pyproject.toml
+	python3 -m venv $(RLLIB_VENV)
+	$(RLLIB_VENV)/bin/python -m pip install --quiet torch==2.13.0 pytest
+	$(RLLIB_VENV)/bin/python -m pip install --quiet -e . 'ray[rllib]==2.61.0'
+	touch $@
+
+rllib: $(RLLIB_VENV)/.installed
+	SDL_VIDEODRIVER=dummy $(RLLIB_VENV)/bin/python -m pytest -q -p no:cacheprovider tests/test_examples.py -k rllib
 
 DEMO_DB ?= results/demo.sqlite
 

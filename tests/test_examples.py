@@ -39,6 +39,9 @@ def test_rllib_ppo_on_the_parallel_env():
     try:
         import ray.rllib  # noqa: F401
     except ImportError as exc:
-        pytest.skip(f"ray[rllib] is not installed here ({exc}); it pins its own gymnasium, see the README")
+        pytest.skip(
+            f"ray[rllib] is not installed here ({exc}): ray[rllib] 2.61.0 requires gymnasium==1.2.2, so it has an "
+            "environment of its own: make rllib"
+        )
     result = load("rllib_ppo_arena").main(["--iterations", "1"])
     assert result
