@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from aemadm_arena.scoring import score_ratio
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig, seed_ints
 from aemadm_arena.tournament.match import fight as play
@@ -121,5 +122,4 @@ def session_ratios(blue: np.ndarray, red: np.ndarray, session: int) -> np.ndarra
     n = len(blue) // session * session or len(blue)
     b = blue[:n].reshape(-1, min(session, n)).sum(axis=1)
     r = red[:n].reshape(-1, min(session, n)).sum(axis=1)
-    total = b + r
-    return np.divide(b, total, out=np.full_like(b, 0.5), where=total > 0)
+    return score_ratio(b, r)

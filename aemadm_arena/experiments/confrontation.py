@@ -47,6 +47,7 @@ import numpy as np
 from aemadm_arena.experiments._arena import LEARNERS, MADM_KINDS, fight, learner_entrant, prepare, ratios
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
+from aemadm_arena.scoring import score_ratio
 from aemadm_arena.tournament.match import ArenaConfig
 
 __all__ = ["FIGHTS", "FIGURES", "ConfrontationConfig", "claims", "reproduce", "run"]
@@ -198,7 +199,7 @@ def _stage2(job: tuple[int, int], config: ConfrontationConfig, prepared: dict[in
     eps = [r["epsilon"] for r in rows if r["side"] == "blue" and r["epsilon"] is not None]
     return {
         "sessions": sessions,
-        "ratio": blue / (blue + red) if blue + red else 0.5,
+        "ratio": float(score_ratio(blue, red)),
         "fluctuation": float(np.std(np.diff(sessions))) if sessions.size > 1 else 0.0,
         "won": sum(1 for r in rows if r["side"] == "blue" and r["won"]) / config.rounds,
         "epsilon_last_50": float(np.mean(eps[-50:])) if eps else None,
