@@ -43,6 +43,7 @@ from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import smoke_banner
+from aemadm_arena.scoring import score_ratio
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.leaderboard import leaderboard
 from aemadm_arena.tournament.match import ArenaConfig
@@ -81,18 +82,25 @@ class BaselinesConfig:
     eval_rounds: int = 10
     rounds: int = 3
     max_cycles: int = 1000
+    arenas: tuple[str, ...] = tuple(ARENAS)
     base_seed: int = 2020
     workers: int | None = None
     quick: bool = False
 
     @classmethod
     def smoke(cls, **overrides: Any) -> BaselinesConfig:
-        """The ``--quick`` size: 1 seed, 1,500 steps of training, 2 evaluations, 1-round matches, 300 cycles."""
-        config = cls(seeds=1, steps=1_500, checkpoints=2, eval_rounds=1, rounds=1, max_cycles=300, quick=True)
+        """The ``--quick`` size, a smoke run of about a minute: the 1 v 1 arena only, 1 seed, 600 steps of
+        training, 2 evaluations, 1-round matches of at most 100 cycles."""
+        config = cls(
+            seeds=1, steps=600, checkpoints=2, eval_rounds=1, rounds=1, max_cycles=100, arenas=("1 v 1",), quick=True
+        )
         return replace(config, **overrides)
 
     def __post_init__(self) -> None:
         at_least_one(self, "seeds", "steps", "checkpoints", "eval_rounds", "rounds", "max_cycles")
+        unknown = [a for a in self.arenas if a not in ARENAS]
+        if unknown or not self.arenas or len(set(self.arenas)) != len(self.arenas):
+            raise ValueError(f"arenas must be distinct names of {list(ARENAS)}; got {list(self.arenas)}")
 
     def arena(self, name: str) -> ArenaConfig:
         k, formation = ARENAS[name]
@@ -107,7 +115,7 @@ def _score_ratio(policy: Entrant, arena: ArenaConfig, config: BaselinesConfig, s
     rows, _ = fight(policy, TRAINER, arena, rounds=config.eval_rounds, seed=seed)
     blue = sum(r["total"] for r in rows if r["side"] == "blue")
     red = sum(r["total"] for r in rows if r["side"] == "red") / arena.team_sizes[1]
-    return 0.5 if blue + red == 0 else blue / (blue + red)
+    return float(score_ratio(blue, red))
 
 
 def _train_tabular(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> dict[str, Any]:
@@ -220,15 +228,15 @@ class BaselinesResult:
             "config": asdict(self.config),
             "training": self.training,
             "boards": self.boards,
-            "tables": {arena: self.table(arena) for arena in ARENAS},
+            "tables": {arena: self.table(arena) for arena in self.config.arenas},
         }
 
 
 def run(config: BaselinesConfig | None = None) -> BaselinesResult:
     config = config or BaselinesConfig()
-    jobs = [(a, label, s) for a in ARENAS for label in [*DEEP, *TABULAR] for s in range(config.seeds)]
+    jobs = [(a, label, s) for a in config.arenas for label in [*DEEP, *TABULAR] for s in range(config.seeds)]
     training: dict[str, dict[str, list[dict[str, Any]]]] = {
-        a: {label: [] for label in [*TABULAR, *DEEP]} for a in ARENAS
+        a: {label: [] for label in [*TABULAR, *DEEP]} for a in config.arenas
     }
     policies: dict[Any, Entrant] = {}
     for (arena, label, s), out in run_jobs(partial(_train, config=config), jobs, workers=config.workers, desc="train"):
@@ -237,8 +245,8 @@ def run(config: BaselinesConfig | None = None) -> BaselinesResult:
     for arena in training:
         for label in training[arena]:
             training[arena][label].sort(key=lambda run: run["seed"])
-    boards: dict[str, list[dict[str, Any]]] = {a: [] for a in ARENAS}
-    tournaments = [(a, s) for a in ARENAS for s in range(config.seeds)]
+    boards: dict[str, list[dict[str, Any]]] = {a: [] for a in config.arenas}
+    tournaments = [(a, s) for a in config.arenas for s in range(config.seeds)]
     fn = partial(_round_robin, config=config, policies=policies)
     results = dict(run_jobs(fn, tournaments, workers=config.workers, desc="round robins"))
     for arena, s in tournaments:
@@ -253,8 +261,9 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, grid = plt.subplots(2, len(ARENAS), figsize=(15, 8), sharex=True, sharey=True)
-    for col, arena in enumerate(ARENAS):
+    arenas = result.config.arenas
+    fig, grid = plt.subplots(2, len(arenas), figsize=(5 * len(arenas), 8), sharex=True, sharey=True, squeeze=False)
+    for col, arena in enumerate(arenas):
         groups: tuple[list[str], list[str]] = (list(TABULAR), list(DEEP))
         for row, group in enumerate(groups):
             ax = grid[row, col]
@@ -301,7 +310,7 @@ def markdown(result: BaselinesResult, command: str) -> str:
         "policy on this machine, evaluations left out.",
         "",
     ]
-    for arena in ARENAS:
+    for arena in c.arenas:
         formation = ARENAS[arena][1]
         lines += [
             f"### {arena} ({formation})",

@@ -8,6 +8,7 @@ pytest.importorskip("stable_baselines3")
 from aemadm_arena.experiments import baselines
 
 TINY = {"seeds": 1, "steps": 400, "checkpoints": 2, "eval_rounds": 1, "rounds": 1, "max_cycles": 60, "workers": 1}
+TINY["arenas"] = tuple(baselines.ARENAS)  # every arena, though the smoke run plays only 1 v 1
 
 
 @pytest.fixture(scope="module")
@@ -44,3 +45,11 @@ def test_report_json_and_plot(result, tmp_path):
     json.dumps(result.to_json(), allow_nan=False)
     (path,) = baselines.plot(result, tmp_path)
     assert path.stat().st_size > 10_000
+
+
+def test_the_arenas_are_named_and_checked():
+    assert baselines.BaselinesConfig.smoke().arenas == ("1 v 1",)
+    assert baselines.BaselinesConfig().arenas == ("1 v 1", "1 v 2", "1 v 4")
+    for bad in (("1 v 3",), (), ("1 v 1", "1 v 1")):
+        with pytest.raises(ValueError, match="arenas must be distinct names"):
+            baselines.BaselinesConfig(arenas=bad)
