@@ -315,8 +315,8 @@ def test_importing_the_package_pulls_in_no_heavy_library():
 def test_the_command_line_builds_its_parser_without_the_subcommands_machinery():
     code = (
         "import sys; from aemadm_arena.cli import _parser; _parser(); "
-        "print(sorted({m.split('.')[1] for m in sys.modules if m.startswith('aemadm_arena.')} "
-        "& {'tournament', 'agents', 'experiments', 'testing'}), 'pymunk' in sys.modules)"
-    )
+        "heavy = tuple('aemadm_arena.' + m for m in ('tournament', 'agents', 'testing', 'experiments.')); "
+        "print(sorted(m for m in sys.modules if m.startswith(heavy)), 'pymunk' in sys.modules)"
+    )  # the experiments package itself is only the lazy name -> reproduce mapping
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "[] False"
