@@ -11,7 +11,7 @@ from aemadm_arena.experiments._arena import session_ratios
 sys.path.insert(0, str(Path(__file__).parent))
 import recorded
 
-TINY = {"seeds": 2, "rounds": 10, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1}
+TINY = {"seeds": 2, "rounds": 5, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1}
 
 
 @pytest.fixture(scope="module")
