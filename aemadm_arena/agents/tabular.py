@@ -177,7 +177,7 @@ class _TDLearner(TabularBase):
 
     def _arrays(self) -> dict[str, NDArray[Any]]:
         pending = np.array(self._pending if self._pending is not None else (-1, -1), dtype=np.int64)
-        return {"q": self.q, "pending": pending, **{f"strategy__{k}": v for k, v in self.strategy.state_dict().items()}}
+        return {"q": self.q, "pending": pending, **_prefixed("strategy__", self.strategy.state_dict())}
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         self.q = restored(arrays, "q", self.q, self.name)
@@ -188,8 +188,25 @@ class _TDLearner(TabularBase):
             self._pending = (s_next, a_next)
         else:
             raise ValueError(f"{self.name} state 'pending' must be (-1, -1) or a (state, action); got {s_next, a_next}")
-        prefix = "strategy__"
-        self.strategy.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})
+        self.strategy.load_state_dict(_unprefixed("strategy__", arrays))
+
+    def _standardizer_arrays(self) -> dict[str, NDArray[Any]]:
+        """The running standardizer's state as checkpoint arrays (none without sub-tasks)."""
+        return {} if self.standardizer is None else _prefixed("standardizer__", self.standardizer.state_dict())
+
+    def _restore_standardizer(self, arrays: dict[str, NDArray[Any]]) -> None:
+        if self.standardizer is not None:
+            self.standardizer.load_state_dict(_unprefixed("standardizer__", arrays))
+
+
+def _prefixed(prefix: str, state: Mapping[str, NDArray[Any]]) -> dict[str, NDArray[Any]]:
+    """A component's state as checkpoint arrays named ``prefix + key``."""
+    return {f"{prefix}{k}": v for k, v in state.items()}
+
+
+def _unprefixed(prefix: str, arrays: Mapping[str, NDArray[Any]]) -> dict[str, NDArray[Any]]:
+    """The arrays named ``prefix + key``, by ``key``: what :func:`_prefixed` wrote."""
+    return {k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)}
 
 
 def _allowed_max(values: NDArray[np.float64], mask: NDArray[np.bool_] | None) -> float:
@@ -247,16 +264,11 @@ class TabularAgent(_TDLearner):
         return {**super()._params(), "reward": self.reward, "subtasks": list(self.subtasks) or None}
 
     def _arrays(self) -> dict[str, NDArray[Any]]:
-        arrays = super()._arrays()
-        if self.standardizer is not None:
-            arrays.update({f"standardizer__{k}": v for k, v in self.standardizer.state_dict().items()})
-        return arrays
+        return {**super()._arrays(), **self._standardizer_arrays()}
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         super()._restore(arrays)
-        if self.standardizer is not None:
-            prefix = "standardizer__"
-            self.standardizer.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})
+        self._restore_standardizer(arrays)
 
 
 def _subtask_names(names: Sequence[str]) -> tuple[str, ...]:
@@ -439,14 +451,9 @@ class MADMAgent(_TDLearner):
         }
 
     def _arrays(self) -> dict[str, NDArray[Any]]:
-        arrays = {**super()._arrays(), "subtask_q": self.subtask_q}
-        if self.standardizer is not None:
-            arrays.update({f"standardizer__{k}": v for k, v in self.standardizer.state_dict().items()})
-        return arrays
+        return {**super()._arrays(), "subtask_q": self.subtask_q, **self._standardizer_arrays()}
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         super()._restore(arrays)
         self.subtask_q = restored(arrays, "subtask_q", self.subtask_q, self.name)
-        if self.standardizer is not None:
-            prefix = "standardizer__"
-            self.standardizer.load_state_dict({k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)})
+        self._restore_standardizer(arrays)
