@@ -22,6 +22,7 @@ import numpy as np
 
 from aemadm_arena.tournament import Store, read_store
 from aemadm_arena.tournament.leaderboard import NEEDED
+from aemadm_arena.tournament.store import RoundRow
 
 ENTRANTS = [f"bot-{i}" for i in range(10)]
 TIMER = """
@@ -52,7 +53,7 @@ def _config(rounds_per_match: int) -> dict:
     }  # fmt: skip
 
 
-def _rows(rng: np.random.Generator, blue: str, red: str, rounds: int, strength: dict[str, float]) -> list[dict]:
+def _rows(rng: np.random.Generator, blue: str, red: str, rounds: int, strength: dict[str, float]) -> list[RoundRow]:
     rows = []
     for r in range(rounds):
         share = 1 / (1 + np.exp(-(strength[blue] - strength[red] - 0.4)))
@@ -62,10 +63,10 @@ def _rows(rng: np.random.Generator, blue: str, red: str, rounds: int, strength: 
             ("red_0", "red", red, float(rng.gamma(4.0, 30 * (1 - share)))),
             ("red_1", "red", red, float(rng.gamma(4.0, 30 * (1 - share)))),
         ):
-            rows.append({"round": r, "robot": robot, "side": side, "entrant": entrant, "survival": 0.0,
+            rows.append(RoundRow(**{"round": r, "robot": robot, "side": side, "entrant": entrant, "survival": 0.0,
                          "last_survivor": 0.0, "bullet_damage": total, "bullet_kill": 0.0, "ram_damage": 0.0,
                          "ram_kill": 0.0, "total": total, "damage_dealt": total, "survived": True,
-                         "won": bool(side == "red"), "length": 100, "epsilon": None})  # fmt: skip
+                         "won": bool(side == "red"), "length": 100, "epsilon": None}))  # fmt: skip
     return rows
 
 

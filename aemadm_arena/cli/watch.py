@@ -70,18 +70,16 @@ def run(args: argparse.Namespace) -> int:
             if args.out and env.cycles % args.every == 0:
                 frames.append(env.render())
             bar.update()
-    assert env.world is not None
     if args.out and env.cycles % args.every != 0:
         frames.append(env.render())  # the last frame shows the final scores printed below
-    robots = list(zip(env.possible_agents, env.world.robots, strict=True))
-    scores = ", ".join(f"{a} {r.stats.total:.1f}" for a, r in robots)
-    alive = [a for a, r in robots if r.alive]
-    teams = sorted({a.split("_")[0] for a in alive})
-    if env.world.over and len(teams) == 1:
-        result = f"{teams[0]} wins with {', '.join(alive)} alive"
+    result = env.round_result()
+    scores = ", ".join(f"{r.robot} {r.total:.1f}" for r in result.robots)
+    alive = [r.robot for r in result.robots if r.survived]
+    if result.winner is not None:
+        outcome = f"{result.winner} wins with {', '.join(alive)} alive"
     else:
-        result = f"no winner: cut off after {env.cycles} steps with {', '.join(alive) or 'nobody'} alive"
-    print(f"round over after {env.cycles} steps: {result}; scores: {scores}")
+        outcome = f"no winner: cut off after {env.cycles} steps with {', '.join(alive) or 'nobody'} alive"
+    print(f"round over after {env.cycles} steps: {outcome}; scores: {scores}")
     if args.out:
         _write_video(args.out, [f for f in frames if f is not None], env.metadata["render_fps"] / args.every)
         print(args.out)

@@ -29,13 +29,14 @@ from typing import Any
 
 import numpy as np
 
-from aemadm_arena.scoring import score_ratio
+from aemadm_arena.scoring import SESSION, ratio_readings
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig, seed_ints
 from aemadm_arena.tournament.match import fight as play
+from aemadm_arena.tournament.store import RoundRow
 from aemadm_arena.tournament.train import Pretrained, pretrain_until_converged, train_agent
 
-__all__ = ["LEARNERS", "TABLE2", "Learner", "fight", "prepare", "pretrain", "ratios", "session_ratios", "trained_robot"]
+__all__ = ["LEARNERS", "TABLE2", "Learner", "fight", "prepare", "pretrain", "ratios", "trained_robot"]
 
 TABLE2: dict[str, Any] = {"alpha": 0.1, "gamma": 0.9}
 H_C = 0.025
@@ -86,7 +87,7 @@ def trained_robot(label: str, name: str, params: dict[str, Any], *, rounds: int,
     return Entrant.from_agent(label, agent, learn=False)
 
 
-def fight(blue: Entrant, red: Entrant, arena: ArenaConfig, *, rounds: int, seed: int) -> tuple[list[dict], Any]:
+def fight(blue: Entrant, red: Entrant, arena: ArenaConfig, *, rounds: int, seed: int) -> tuple[list[RoundRow], Any]:
     """``blue`` (learning unless frozen) against ``red`` for ``rounds`` rounds: the round rows and blue_0's agent."""
     env_seed, *robot_seeds = seed_ints(np.random.SeedSequence(seed), 1 + sum(arena.team_sizes))
     rows, policies = play(blue, red, arena, rounds=rounds, env_seed=env_seed, robot_seeds=robot_seeds)
@@ -104,22 +105,11 @@ def prepare(
     return trained_robot(label, name, params, rounds=train_rounds, seed=seed)
 
 
-def ratios(rows: list[dict], *, session: int = 10) -> dict[str, np.ndarray]:
+def ratios(rows: list[RoundRow], *, session: int = SESSION) -> dict[str, np.ndarray]:
     """Blue's score ratio per session: Eq 28 as printed (red's team total) and per robot (red's mean robot)."""
-    rounds = max(r["round"] for r in rows) + 1
+    rounds = max(r.round for r in rows) + 1
     blue, red = np.zeros(rounds), np.zeros(rounds)
-    n_red = len({r["robot"] for r in rows if r["side"] == "red"})
+    n_red = len({r.robot for r in rows if r.side == "red"})
     for r in rows:
-        (blue if r["side"] == "blue" else red)[r["round"]] += r["total"]
-    return {
-        "eq28": session_ratios(blue, red, session),
-        "per_robot": session_ratios(blue, red / n_red, session),
-    }
-
-
-def session_ratios(blue: np.ndarray, red: np.ndarray, session: int) -> np.ndarray:
-    """``sum(blue) / (sum(blue) + sum(red))`` over each block of ``session`` rounds (0.5 where neither scored)."""
-    n = len(blue) // session * session or len(blue)
-    b = blue[:n].reshape(-1, min(session, n)).sum(axis=1)
-    r = red[:n].reshape(-1, min(session, n)).sum(axis=1)
-    return score_ratio(b, r)
+        (blue if r.side == "blue" else red)[r.round] += r.total
+    return ratio_readings(blue, red, n_red, session)

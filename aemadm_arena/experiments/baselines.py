@@ -113,8 +113,8 @@ class BaselinesConfig:
 def _score_ratio(policy: Entrant, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> float:
     """The frozen policy against ``tracker``: blue's score over blue's plus red's per robot, all rounds."""
     rows, _ = fight(policy, TRAINER, arena, rounds=config.eval_rounds, seed=seed)
-    blue = sum(r["total"] for r in rows if r["side"] == "blue")
-    red = sum(r["total"] for r in rows if r["side"] == "red") / arena.team_sizes[1]
+    blue = sum(r.total for r in rows if r.side == "blue")
+    red = sum(r.total for r in rows if r.side == "red") / arena.team_sizes[1]
     return float(score_ratio(blue, red))
 
 

@@ -47,7 +47,7 @@ import numpy as np
 from aemadm_arena.experiments._arena import LEARNERS, MADM_KINDS, fight, learner_entrant, prepare, ratios
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
-from aemadm_arena.scoring import score_ratio
+from aemadm_arena.scoring import fluctuation, fluctuation_spread, score_ratio
 from aemadm_arena.tournament.match import ArenaConfig
 
 __all__ = ["FIGHTS", "FIGURES", "ConfrontationConfig", "claims", "reproduce", "run"]
@@ -194,14 +194,14 @@ def _stage2(job: tuple[int, int], config: ConfrontationConfig, prepared: dict[in
     learner = learner_entrant(label, prepared[seed_index]["sub-task tables"].tables, reward=f.reward)
     rows, _ = fight(learner, robot, ArenaConfig(), rounds=config.rounds, seed=job_seed(config.base_seed, (2, *job)))
     sessions = ratios(rows)["eq28"]
-    blue = sum(r["total"] for r in rows if r["side"] == "blue")
-    red = sum(r["total"] for r in rows if r["side"] == "red")
-    eps = [r["epsilon"] for r in rows if r["side"] == "blue" and r["epsilon"] is not None]
+    blue = sum(r.total for r in rows if r.side == "blue")
+    red = sum(r.total for r in rows if r.side == "red")
+    eps = [r.epsilon for r in rows if r.side == "blue" and r.epsilon is not None]
     return {
         "sessions": sessions,
         "ratio": float(score_ratio(blue, red)),
-        "fluctuation": float(np.std(np.diff(sessions))) if sessions.size > 1 else 0.0,
-        "won": sum(1 for r in rows if r["side"] == "blue" and r["won"]) / config.rounds,
+        "fluctuation": fluctuation_spread(sessions),
+        "won": sum(1 for r in rows if r.side == "blue" and r.won) / config.rounds,
         "epsilon_last_50": float(np.mean(eps[-50:])) if eps else None,
     }
 
@@ -293,7 +293,7 @@ def plot(result: ConfrontationResult, out_dir: Path) -> list[Path]:
             for index, learner in enumerate(f.learners):
                 curves = np.stack([r["sessions"] for r in result.runs(figure, learner)])
                 if kind == "fluctuation":
-                    curves = np.diff(curves, axis=1)
+                    curves = fluctuation(curves)
                 x = np.arange(1, curves.shape[1] + 1) + (1 if kind == "fluctuation" else 0)
                 q25, q50, q75 = np.percentile(curves, [25, 50, 75], axis=0)
                 (line,) = ax.plot(x, q50, ls=styles[index % 4], lw=1.3, label=learner)

@@ -35,6 +35,7 @@ from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_w
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig
+from aemadm_arena.tournament.store import RoundRow
 
 __all__ = ["PAPER", "TransferConfig", "reproduce", "run"]
 
@@ -73,7 +74,7 @@ def _prepare(job: tuple[int, int], config: TransferConfig) -> Any:
     return prepare(kind, [ROBOT], seed=seed, pretrain_blocks=config.pretrain_blocks, train_rounds=config.train_rounds)
 
 
-def _measure(rows: list[dict], rounds: int) -> dict[str, Any]:
+def _measure(rows: list[RoundRow], rounds: int) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for reading, sessions in ratios(rows).items():
         early = EARLY_ROUNDS // 10
@@ -83,7 +84,7 @@ def _measure(rows: list[dict], rounds: int) -> dict[str, Any]:
             "early": float(np.mean(sessions[:early])) if sessions.size > early else float(np.mean(sessions)),
             "late": float(np.mean(sessions[early:])) if sessions.size > early else float(np.mean(sessions)),
         }
-    out["won"] = sum(1 for r in rows if r["side"] == "blue" and r["won"]) / rounds
+    out["won"] = sum(1 for r in rows if r.side == "blue" and r.won) / rounds
     return out
 
 

@@ -5,7 +5,8 @@ from aemadm_arena.tournament import TournamentConfig, parse_entrants, run_tourna
 
 config = TournamentConfig(tuple(parse_entrants("ae-madm,ae,madm")), tuple(parse_entrants("epsilon-greedy")), rounds=20)
 run_tournament(config, "results/demo.sqlite", workers=2)
-board = leaderboard(*read_store("results/demo.sqlite")[::2])
+stored = read_store("results/demo.sqlite")
+board = leaderboard(stored.config, stored.rounds)
 ```
 """
 
@@ -15,7 +16,7 @@ from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
 from aemadm_arena.tournament.ratings import RatingFit, fit_ratings
 from aemadm_arena.tournament.runner import BACKENDS, DEFAULT_DB, TournamentConfig, run_tournament, schedule
 from aemadm_arena.tournament.sprt import SPRT, parse_sprt
-from aemadm_arena.tournament.store import Rounds, Store, StoreError, read_store
+from aemadm_arena.tournament.store import RoundRow, Rounds, Store, StoreContents, StoreError, read_store
 from aemadm_arena.tournament.train import pretrain_until_converged, train_agent
 
 __all__ = [
@@ -27,8 +28,10 @@ __all__ = [
     "EntrantError",
     "MatchSpec",
     "RatingFit",
+    "RoundRow",
     "Rounds",
     "Store",
+    "StoreContents",
     "StoreError",
     "TournamentConfig",
     "fit_ratings",

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from aemadm_arena.scoring import SESSION, score_ratio, session_sums
+from aemadm_arena.scoring import SESSION, fluctuation, score_ratio, session_sums
 from aemadm_arena.tournament.ratings import PRIOR_DRAWS, RESAMPLES, Pairing, fit_ratings
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Packed, Rounds
@@ -283,7 +283,7 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
                 "score_ratio_per_robot": _interval(_strata(appearances, True), BOOTSTRAP_SEED) if appearances else None,
                 "sides": _side_rows(appearances),
                 "sessions": sessions,
-                "fluctuation": [float(x) for x in np.diff(sessions)],
+                "fluctuation": [float(x) for x in fluctuation(sessions)],
             }
         )
     # Against --opponents nobody plays both sides: the side term cannot be fitted, so an entrant's rating and
@@ -497,7 +497,7 @@ def plot(board: dict[str, Any], out_dir: str | Path) -> list[Path]:
     paths = []
     for name, transform, ylabel in (
         ("score_ratio", lambda s: s, "score ratio (Eq 28), mean over matches"),
-        ("fluctuation", lambda s: np.diff(s), "change of the score ratio from the session before"),
+        ("fluctuation", fluctuation, "change of the score ratio from the session before"),
     ):
         fig, ax = plt.subplots(figsize=(8, 4.5))
         for index, row in enumerate(board["entrants"]):

@@ -30,9 +30,9 @@ from aemadm_arena.envs import tank_arena_v0
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.tournament.entrants import Entrant, EntrantError
 from aemadm_arena.tournament.sprt import SPRT
+from aemadm_arena.tournament.store import RoundRow
 
 __all__ = [
-    "SCORE_FIELDS",
     "ArenaConfig",
     "MatchSpec",
     "build_policies",
@@ -41,8 +41,6 @@ __all__ = [
     "play_rounds",
     "seed_ints",
 ]
-
-SCORE_FIELDS = ("survival", "last_survivor", "bullet_damage", "bullet_kill", "ram_damage", "ram_kill")
 
 
 @dataclass(frozen=True)
@@ -141,11 +139,11 @@ def play_rounds(
     rounds: int,
     env_seed: int,
     on_round: Any = None,
-    until: Callable[[list[dict[str, Any]]], bool] | None = None,
-) -> list[dict[str, Any]]:
+    until: Callable[[list[RoundRow]], bool] | None = None,
+) -> list[RoundRow]:
     """Play ``rounds`` rounds (fewer if ``until(rows)`` says stop after a round), learners learning online
     after every step; one row per round and robot."""
-    rows: list[dict[str, Any]] = []
+    rows: list[RoundRow] = []
     for round_index in range(rounds):
         for policy in policies.values():
             if isinstance(policy, _Watched):
@@ -212,8 +210,8 @@ def fight(
     env_seed: int,
     robot_seeds: list[int],
     on_round: Any = None,
-    until: Callable[[list[dict[str, Any]]], bool] | None = None,
-) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    until: Callable[[list[RoundRow]], bool] | None = None,
+) -> tuple[list[RoundRow], dict[str, Any]]:
     """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent."""
     env = arena.make(blue, red)
     policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds)
@@ -236,45 +234,29 @@ def play_match(spec: MatchSpec) -> dict[str, Any]:
     return {"key": spec.key_text, "rows": rows, "wall_s": time.perf_counter() - start}
 
 
-def round_shares(rows: list[dict[str, Any]]) -> list[float]:
+def round_shares(rows: list[RoundRow]) -> list[float]:
     """Blue's score share per robot in each round of ``rows`` (the ratings' and the SPRT's outcome)."""
     own: dict[int, list[float]] = {}
     for row in rows:
-        sums = own.setdefault(row["round"], [0.0, 0.0, 0.0, 0.0])
-        side = 0 if row["side"] == "blue" else 1
-        sums[side] += row["total"]
+        sums = own.setdefault(row.round, [0.0, 0.0, 0.0, 0.0])
+        side = 0 if row.side == "blue" else 1
+        sums[side] += row.total
         sums[2 + side] += 1
     return [float(score_ratio(b / nb, r / nr)) for b, r, nb, nr in (own[k] for k in sorted(own))]
 
 
-def _sprt_decided(test: SPRT) -> Callable[[list[dict[str, Any]]], bool]:
+def _sprt_decided(test: SPRT) -> Callable[[list[RoundRow]], bool]:
     return lambda rows: test.decision(round_shares(rows)) is not None
 
 
-def _round_rows(env: Any, round_index: int, policies: dict[str, Any], entrant_of: dict[str, str]) -> list[dict]:
-    world = env.world
-    teams_alive = {
-        name.split("_")[0] for name, robot in zip(env.possible_agents, world.robots, strict=True) if robot.alive
-    }
-    winner = next(iter(teams_alive)) if world.over and len(teams_alive) == 1 else None
-    rows = []
-    for name, robot in zip(env.possible_agents, world.robots, strict=True):
-        side = name.split("_")[0]
-        mean_epsilon = getattr(policies[name], "mean_epsilon", None)
-        epsilon = mean_epsilon() if callable(mean_epsilon) else None
-        rows.append(
-            {
-                "round": round_index,
-                "robot": name,
-                "side": side,
-                "entrant": entrant_of[name],
-                **{k: float(getattr(robot.stats, k)) for k in SCORE_FIELDS},
-                "total": float(robot.stats.total),
-                "damage_dealt": float(sum(robot.stats.damage_dealt.values())),
-                "survived": bool(robot.alive),
-                "won": winner == side,
-                "length": int(env.cycles),
-                "epsilon": None if epsilon is None else float(epsilon),
-            }
-        )
-    return rows
+def _round_rows(env: Any, round_index: int, policies: dict[str, Any], entrant_of: dict[str, str]) -> list[RoundRow]:
+    agents = env.possible_agents
+    return RoundRow.of(
+        env.round_result(), round_index, [entrant_of[a] for a in agents], [_mean_epsilon(policies[a]) for a in agents]
+    )
+
+
+def _mean_epsilon(policy: Any) -> float | None:
+    mean_epsilon = getattr(policy, "mean_epsilon", None)
+    epsilon = mean_epsilon() if callable(mean_epsilon) else None
+    return None if epsilon is None else float(epsilon)

@@ -35,38 +35,79 @@ import json
 import os
 import sqlite3
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
-from typing import Any, overload
+from typing import TYPE_CHECKING, Any, NamedTuple, overload
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["APP", "SCHEMA_VERSION", "Packed", "Rounds", "Store", "StoreError", "read_store"]
+if TYPE_CHECKING:
+    from aemadm_arena.envs.tank_arena.result import RoundResult
+
+__all__ = [
+    "APP",
+    "SCHEMA_VERSION",
+    "Packed",
+    "RoundRow",
+    "Rounds",
+    "Store",
+    "StoreContents",
+    "StoreError",
+    "read_store",
+]
 
 APP = "aemadm-arena tournament"
 SCHEMA_VERSION = 3  # 2: match keys name the entrants (JSON [blue, red, seed index]), ladders, digests; 3: packed
 #: versions this one reads; a version-2 store gains its packed table when a tournament next opens it
 READABLE = (2, 3)
-ROUND_COLUMNS = (
-    "match_key",
-    "round",
-    "robot",
-    "side",
-    "entrant",
-    "survival",
-    "last_survivor",
-    "bullet_damage",
-    "bullet_kill",
-    "ram_damage",
-    "ram_kill",
-    "total",
-    "damage_dealt",
-    "survived",
-    "won",
-    "length",
-    "epsilon",
-)
+
+
+@dataclass(frozen=True)
+class RoundRow:
+    """One robot's round in a match, as stored: the env's :class:`RobotResult` with the round's index, the
+    robot's entrant, whether its side won, the round's length and, for epsilon-based learners, the mean
+    epsilon it used. The store's ``rounds`` columns are its fields after ``match_key``."""
+
+    round: int
+    robot: str
+    side: str
+    entrant: str
+    survival: float
+    last_survivor: float
+    bullet_damage: float
+    bullet_kill: float
+    ram_damage: float
+    ram_kill: float
+    total: float
+    damage_dealt: float
+    survived: bool
+    won: bool
+    length: int
+    epsilon: float | None
+
+    @classmethod
+    def of(
+        cls, result: RoundResult, round_index: int, entrants: Sequence[str], epsilons: Sequence[float | None]
+    ) -> list[RoundRow]:
+        """The rows of one round: one per robot of ``result``, with its entrant's label and mean epsilon."""
+        return [
+            cls(
+                round=round_index,
+                entrant=entrant,
+                won=result.winner == robot.side,
+                length=result.length,
+                epsilon=epsilon,
+                **asdict(robot),
+            )
+            for robot, entrant, epsilon in zip(result.robots, entrants, epsilons, strict=True)
+        ]
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+ROUND_COLUMNS = ("match_key", *(f.name for f in fields(RoundRow)))
 MATCH_COLUMNS = ("match_key", "blue", "red", "seed_index", "wall_s", "rounds", "digest")
 #: the round columns a match's digest covers (what the leaderboard reads)
 DIGESTED = ("match_key", "round", "robot", "side", "entrant", "total", "won")
@@ -462,9 +503,11 @@ class Store:
                     for table_name in ("rounds", "packed", "matches"):
                         self.con.execute(f"DELETE FROM {table_name} WHERE match_key = ?", (key,))
 
-    def add_match(self, key: str, blue: str, red: str, seed_index: int, wall_s: float, rows: Iterable[dict]) -> None:
+    def add_match(
+        self, key: str, blue: str, red: str, seed_index: int, wall_s: float, rows: Iterable[RoundRow]
+    ) -> None:
         """Store one finished match and all its rounds, with their count and digest, in one transaction."""
-        ordered = sorted(({"match_key": key} | row for row in rows), key=lambda r: (r["round"], r["robot"]))
+        ordered = sorted(({"match_key": key} | row.as_dict() for row in rows), key=lambda r: (r["round"], r["robot"]))
         digest = match_digest(*([r[c] for r in ordered] for c in DIGESTED[1:]))
         count = len({r["round"] for r in ordered})
         with self.transaction():
@@ -551,9 +594,16 @@ class Rounds(Sequence[dict[str, Any]]):
         return self._columns.get(name, ()) if self.packed is not None else self._columns[name]
 
 
-def read_store(
-    path: str | os.PathLike[str], *, columns: Sequence[str] = ROUND_COLUMNS
-) -> tuple[dict[str, Any], list[dict[str, Any]], Rounds]:
+class StoreContents(NamedTuple):
+    """What :func:`read_store` reads: the tournament's configuration, its finished matches (one dict of
+    :data:`MATCH_COLUMNS` each) and their rounds."""
+
+    config: dict[str, Any]
+    matches: list[dict[str, Any]]
+    rounds: Rounds
+
+
+def read_store(path: str | os.PathLike[str], *, columns: Sequence[str] = ROUND_COLUMNS) -> StoreContents:
     """``(config, matches, rounds)`` of a store, read-only, in match-key, round and robot order.
 
     ``columns`` reads only those round columns (the leaderboard needs
@@ -597,7 +647,7 @@ def read_store(
             f"--db {str(path)!r} is damaged: match {key} {what}{more}; rerun its tournament command to replay "
             "the damaged matches"
         )
-    return config, matches, table
+    return StoreContents(config, matches, table)
 
 
 def _read_packed(con: sqlite3.Connection, meta: Mapping[str, str]) -> dict[str, Packed | None] | None:

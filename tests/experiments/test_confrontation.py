@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aemadm_arena.experiments import confrontation
-from aemadm_arena.experiments._arena import session_ratios
+from aemadm_arena.scoring import session_ratios
 
 sys.path.insert(0, str(Path(__file__).parent))
 import recorded

@@ -4,6 +4,7 @@ import sqlite3
 import pytest
 
 from aemadm_arena.tournament import Store, StoreError, read_store
+from aemadm_arena.tournament.store import RoundRow
 
 ENTRANT = {"agent": "walls", "checkpoint_sha256": None, "learn": True, "params": {}}
 CONFIG = {
@@ -18,10 +19,14 @@ ROW = {
 RED = ROW | {"robot": "red_0", "side": "red", "entrant": "b", "total": 3.0, "survived": False, "won": False}
 
 
+def _rows(dicts):
+    return [RoundRow(**d) for d in dicts]
+
+
 def test_one_match_round_trips_and_a_reopen_resumes(tmp_path):
     db = tmp_path / "t.sqlite"
     with Store(db, CONFIG) as store:
-        store.add_match("000-001-000", "a", "b", 0, 1.0, [ROW, RED])
+        store.add_match("000-001-000", "a", "b", 0, 1.0, _rows([ROW, RED]))
     with Store(db, CONFIG) as store:
         assert store.finished() == {"000-001-000"} and not store.replayed
     config, matches, rounds = read_store(db)
@@ -80,7 +85,7 @@ def _stored(tmp_path, rounds=2):
     config = {**CONFIG, "rounds": rounds}
     with Store(db, config) as store:
         for key in ("m1", "m2"):
-            store.add_match(key, "a", "b", 0, 1.0, [r | {"round": k} for k in range(rounds) for r in (ROW, RED)])
+            store.add_match(key, "a", "b", 0, 1.0, _rows([r | {"round": k} for k in range(rounds) for r in (ROW, RED)]))
     return db, config
 
 
@@ -126,7 +131,7 @@ def test_a_store_whose_creation_did_not_finish_is_made_anew(tmp_path):
     with pytest.raises(StoreError, match="holds no tournament"):
         read_store(db)
     with Store(db, CONFIG) as store:
-        store.add_match("m", "a", "b", 0, 1.0, [ROW, RED])
+        store.add_match("m", "a", "b", 0, 1.0, _rows([ROW, RED]))
     assert len(read_store(db)[1]) == 1
 
 
@@ -167,7 +172,7 @@ def _two_v_two(tmp_path):
                 for k in range(12)
                 for i, (robot, side, _) in enumerate(robots)
             ]
-            store.add_match(key, blue, red, 0, 1.0, rows)
+            store.add_match(key, blue, red, 0, 1.0, _rows(rows))
     return db
 
 
@@ -223,3 +228,27 @@ def test_edited_packed_numbers_are_refused_and_replayed(tmp_path, edit, message)
     with Store(db, read_store(db)[0]) as store:
         assert message.split()[0] in store.replayed
     read_store(db, columns=NEEDED)
+
+
+def test_the_round_columns_are_the_round_record_and_the_envs_robot_result_fields():
+    from dataclasses import fields
+
+    from aemadm_arena.envs.tank_arena.result import RobotResult
+    from aemadm_arena.tournament.store import ROUND_COLUMNS
+
+    assert ROUND_COLUMNS == ("match_key", *(f.name for f in fields(RoundRow)))
+    robot = {f.name: f.type for f in fields(RobotResult)}
+    row = {f.name: f.type for f in fields(RoundRow)}
+    assert robot.items() <= row.items()
+    con = sqlite3.connect(":memory:")
+    from aemadm_arena.tournament.store import SCHEMA
+
+    con.executescript(SCHEMA)
+    assert tuple(c[1] for c in con.execute("PRAGMA table_info(rounds)")) == ROUND_COLUMNS
+
+
+def test_read_store_names_what_it_reads(tmp_path):
+    db, config = _stored(tmp_path)
+    stored = read_store(db)
+    assert stored.config == config and [m["match_key"] for m in stored.matches] == ["m1", "m2"]
+    assert len(stored.rounds) == 8 and stored.rounds[0]["entrant"] == "a"

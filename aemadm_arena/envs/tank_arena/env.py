@@ -13,6 +13,7 @@ from pettingzoo import ParallelEnv
 
 from aemadm_arena import arena_spec as spec
 from aemadm_arena._validate import choice, env_seed, integer
+from aemadm_arena.envs.tank_arena.result import TEAMS, RoundResult
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules, normal_relative_angle
 from aemadm_arena.envs.tank_arena.world import Robot, TickEvents, World
 
@@ -21,7 +22,6 @@ __all__ = ["FORMATIONS", "TankArenaEnv"]
 FORMATIONS = spec.FORMATIONS
 OBS_TYPES = ("paper", "vector")
 ACTION_TYPES = ("paper", "full")
-TEAMS = ("blue", "red")
 MOVE_DISTANCE = 100.0  # px a forward/backward macro asks for (Robocode's setAhead(100))
 TURN_ANGLE = math.radians(30.0)  # a turn macro asks for 30 degrees (Robocode's setTurnRight(30))
 FORMATION_SPACING = 60.0
@@ -577,6 +577,12 @@ class TankArenaEnv(ParallelEnv):
         ]
 
     # -- rendering ------------------------------------------------------------------------------
+    def round_result(self) -> RoundResult:
+        """The round so far: every robot's score by category and, once the round is over, the winning side."""
+        if self.world is None:
+            raise RuntimeError("round_result() called before reset()")
+        return RoundResult.of(self.world, self.possible_agents, self.cycles)
+
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:
             return None

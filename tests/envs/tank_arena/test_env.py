@@ -134,6 +134,42 @@ def test_rewards_add_up_to_the_robocode_score_and_components_match_events():
     assert sum(hits.values()) > 0
 
 
+def test_the_round_result_reports_the_scores_the_rewards_paid_and_the_last_team_standing():
+    from aemadm_arena.envs.tank_arena.result import SCORE_FIELDS, RoundResult
+
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 2), obs_type="vector", max_cycles=3000)
+    rng = np.random.default_rng(3)
+    env.reset(seed=2)
+    assert env.round_result().winner is None and env.round_result().length == 0
+    paid = dict.fromkeys(env.possible_agents, 0.0)
+    while env.agents:
+        _, rewards, *_ = env.step({a: int(rng.integers(4)) for a in env.agents})
+        for agent, reward in rewards.items():
+            paid[agent] += reward
+    result = env.round_result()
+    assert isinstance(result, RoundResult) and result.length == env.cycles
+    assert [r.robot for r in result.robots] == env.possible_agents
+    for robot in result.robots:
+        assert robot.total == pytest.approx(paid[robot.robot])
+        assert robot.total == pytest.approx(sum(getattr(robot, k) for k in SCORE_FIELDS))
+        assert robot.side == robot.robot.split("_")[0]
+    standing = {r.side for r in result.robots if r.survived}
+    assert result.winner == (standing.pop() if env.world.over and len(standing) == 1 else None)
+    with pytest.raises(AttributeError):
+        result.winner = "red"  # frozen
+
+
+def test_a_round_cut_off_has_no_winner_and_round_result_needs_a_reset():
+    env = tank_arena_v0.parallel_env(max_cycles=2)
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.round_result()
+    env.reset(seed=0)
+    while env.agents:
+        env.step(dict.fromkeys(env.agents, 0))
+    result = env.round_result()
+    assert result.winner is None and all(r.survived for r in result.robots) and result.length == 2
+
+
 def test_paper_observation_encodes_heading_bearing_and_distance():
     env = tank_arena_v0.parallel_env()
     env.reset(seed=0)

@@ -117,12 +117,12 @@ def run_match(name: str) -> dict[str, Any]:
     sizes, formation = MATCHES[name]
     rows, policies = fight(blue, red, ArenaConfig(sizes, formation), rounds=6, env_seed=11,
                            robot_seeds=list(range(1 + sizes[1])))  # fmt: skip
-    digest = hashlib.sha256(json.dumps(_encode(rows)).encode())
+    digest = hashlib.sha256(json.dumps(_encode([r.as_dict() for r in rows])).encode())
     for agent in sorted(policies):
         for key, array in sorted(policies[agent]._arrays().items()):
             digest.update(key.encode() + array.tobytes())
-    return {"sha256": digest.hexdigest(), "rounds": len({r["round"] for r in rows}),
-            "blue_total": sum(r["total"] for r in rows if r["side"] == "blue")}  # fmt: skip
+    return {"sha256": digest.hexdigest(), "rounds": len({r.round for r in rows}),
+            "blue_total": sum(r.total for r in rows if r.side == "blue")}  # fmt: skip
 
 
 def record() -> dict[str, Any]:
