@@ -78,15 +78,6 @@ def choice(value: Any, name: str, allowed: Sequence[str]) -> str:
     return value
 
 
-def generator(seed: Any, name: str = "rng") -> np.random.Generator:
-    """A ``numpy.random.Generator`` from a Generator, an int seed, a SeedSequence or None (fresh entropy)."""
-    if isinstance(seed, np.random.Generator):
-        return seed
-    if seed is None or isinstance(seed, np.random.SeedSequence):
-        return np.random.default_rng(seed)
-    return np.random.default_rng(integer(seed, name, minimum=0))
-
-
 def restored(state: Any, key: str, like: NDArray[Any], owner: str) -> NDArray[Any]:
     """``state[key]`` checked against the shape and dtype of ``like`` and copied (checkpoint restores).
 

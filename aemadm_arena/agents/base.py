@@ -10,10 +10,11 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
-from aemadm_arena._validate import generator, in_range, real
+from aemadm_arena._validate import in_range, real
 from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
+from aemadm_arena.seeding import np_random
 
-__all__ = ["Agent", "TabularBase", "restore_agent", "save_agent", "space_from_json", "space_to_json"]
+__all__ = ["Agent", "Seeded", "TabularBase", "restore_agent", "save_agent", "space_from_json", "space_to_json"]
 
 
 @runtime_checkable
@@ -22,7 +23,8 @@ class Agent(Protocol):
 
     ``act`` returns a valid action of the agent's action space; ``learn`` takes one transition (a no-op
     for agents that do not learn); ``save`` writes a checkpoint that :func:`aemadm_arena.agents.load`
-    reads back.
+    reads back; ``reseed`` restarts the agent's random stream (the package's agents; an outside entrant
+    needs only ``act``, and ``learn`` if it learns).
     """
 
     name: str
@@ -40,6 +42,21 @@ class Agent(Protocol):
     ) -> None: ...
 
     def save(self, path: str | os.PathLike[str]) -> None: ...
+
+    def reseed(self, seed: int | None) -> None: ...
+
+
+class Seeded:
+    """An agent's one ``numpy.random.Generator``, seeded by the caller."""
+
+    seed: int | None
+    rng: np.random.Generator
+
+    def reseed(self, seed: int | None) -> None:
+        """Restart the agent's random stream from ``seed`` (an int >= 0, or None for fresh entropy); what it
+        has learnt stays. A tournament does this to every copy of a checkpoint it builds, one seed per robot."""
+        self.rng = np_random(seed)
+        self.seed = seed
 
 
 def _bound(x: float) -> float | str:
@@ -91,7 +108,7 @@ def _discrete(space: Any, name: str) -> spaces.Discrete:
     return space
 
 
-class TabularBase:
+class TabularBase(Seeded):
     """Discrete spaces, the Generator, TD hyper-parameters, index checks and checkpoint plumbing.
 
     Subclasses define ``_arrays()``/``_restore(arrays)`` for their learnable state and ``_params()``
@@ -118,8 +135,7 @@ class TabularBase:
         self.action_space = _discrete(action_space, "action_space")
         self.n_states = int(self.states.n)
         self.n_actions = int(self.action_space.n)
-        self.seed = seed
-        self.rng = generator(seed, "seed")
+        self.reseed(seed)
         self.alpha = in_range(alpha, "alpha", 0.0, 1.0, low_open=True)
         self.gamma = in_range(gamma, "gamma", 0.0, 1.0)
 

@@ -28,8 +28,7 @@ from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import action_mask as checked_mask
-from aemadm_arena._validate import generator
-from aemadm_arena.agents.base import _is_masked, save_agent
+from aemadm_arena.agents.base import Seeded, _is_masked, save_agent
 
 __all__ = ["ALGORITHMS", "DeepAgent", "from_model", "import_sb3", "sb3_class"]
 
@@ -96,7 +95,7 @@ def _torch_seeded(seed: int | None) -> Any:
         yield
 
 
-class DeepAgent:
+class DeepAgent(Seeded):
     """An SB3 policy network as a frozen :class:`~aemadm_arena.agents.Agent` (see the module docstring).
 
     Parameters: ``net_arch`` (hidden layer widths, default ``[64, 64]``, for both heads of PPO),
@@ -141,8 +140,7 @@ class DeepAgent:
             raise TypeError(f"deterministic must be a bool; got {type(deterministic).__name__}")
         self.deterministic = deterministic
         self.hyperparameters = _json_scalars(hyperparameters, "hyperparameters")
-        self.seed = seed
-        self.rng = generator(seed, "seed")
+        self.reseed(seed)
         self.env_id: str | None = None
         self.policy = self._build_policy()
 

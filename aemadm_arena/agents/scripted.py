@@ -32,8 +32,7 @@ from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena import arena_spec as spec
-from aemadm_arena._validate import generator
-from aemadm_arena.agents.base import save_agent
+from aemadm_arena.agents.base import Seeded, save_agent
 
 __all__ = ["BOTS", "ScriptedBot"]
 
@@ -89,7 +88,7 @@ def _steer(error: float, tolerance: float = math.radians(15)) -> Body | None:
     return Body.TURN_CW if error > 0 else Body.TURN_CCW
 
 
-class ScriptedBot:
+class ScriptedBot(Seeded):
     """Base of the bots: parses observations, chooses a body movement, aims and fires where it can."""
 
     name: str
@@ -113,8 +112,7 @@ class ScriptedBot:
             )
         self.name, self.observation_space, self.action_space = name, observation_space, action_space
         self.full_actions = int(action_space.n) == spec.N_FULL_ACTIONS
-        self.seed = seed
-        self.rng = generator(seed, "seed")
+        self.reseed(seed)
         self.steps = 0
 
     def body(self, view: View) -> Body:

@@ -57,7 +57,8 @@ def _given(args: argparse.Namespace, names: Mapping[str, object]) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from aemadm_arena.tournament import ArenaConfig, parse_spec, train_agent
+    from aemadm_arena.tournament import ArenaConfig, parse_spec
+    from aemadm_arena.training import train_agent
 
     out = output_file(args.out, "--out", (".npz",))
     if args.agent.split(":")[0] in DEEP:
@@ -107,8 +108,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_deep(args: argparse.Namespace, out: object) -> int:
-    from aemadm_arena.tournament.deep_train import DeepTrainConfig, train_deep
     from aemadm_arena.tournament.entrants import parse_spec, split_spec
+    from aemadm_arena.training.deep import DeepTrainConfig, train_deep
 
     wrong = [flag for flag in _given(args, TABULAR_ONLY) if flag != "--team-sizes"]
     if wrong:

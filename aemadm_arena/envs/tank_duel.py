@@ -54,6 +54,7 @@ import numpy as np
 
 from aemadm_arena._validate import env_seed
 from aemadm_arena.envs.tank_arena.env import TankArenaEnv
+from aemadm_arena.seeding import opponent_seed
 
 __all__ = ["TankDuelEnv"]
 
@@ -119,7 +120,7 @@ class TankDuelEnv(gym.Env[Any, Any]):
             if isinstance(spec, str):
                 assert self._factory is not None
                 obs_space, act_space = self.arena.observation_space(agent), self.arena.action_space(agent)
-                spec = self._factory(spec, obs_space, act_space, seed=seed + k)
+                spec = self._factory(spec, obs_space, act_space, seed=opponent_seed(seed, k))
             self.policies[agent] = spec
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:

@@ -7,7 +7,7 @@ Decisions of the protocol the paper leaves open (each also a line of the reports
   schedule starts at Table 2's 0.95 and decays by 0.999 per learning step (the paper gives no rate) to 0.01;
   MADM explores with epsilon = 0.05 (Table 2's 0.95 read as the greedy probability).
 * The sub-task tables of MADM and AE-MADM are pre-trained first (Algorithm 1, one Q-learner per sub-task)
-  against the scripted ``tracker`` bot, to the convergence criterion of :mod:`aemadm_arena.tournament.train`,
+  against the scripted ``tracker`` bot, to the convergence criterion of :mod:`aemadm_arena.training.algorithm1`,
   at most 500 episodes each; per seed.
 * The paper's "epsilon-decreasing" and "epsilon-greedy" robots are trained first, 500 rounds each against
   ``tracker`` on the Robocode score gained, then frozen: they are the fixed robots the learners fight, and
@@ -15,7 +15,7 @@ Decisions of the protocol the paper leaves open (each also a line of the reports
 * In the confrontation every learner learns from the sub-task rewards, standardized and averaged (MADM's
   source-table signal; a single-table learner's ``reward="subtasks"``); the reading where single-table
   learners learn from the score gained is reported beside it.
-* Algorithm 1's convergence criterion (:mod:`aemadm_arena.tournament.train`) is strict (no entry of a
+* Algorithm 1's convergence criterion (:mod:`aemadm_arena.training.algorithm1`) is strict (no entry of a
   table moves by more than 1% of its largest value over a block of 20 episodes); Q-learning with a
   constant step size in a stochastic arena rarely meets it, so the reports give, per seed and sub-task,
   whether it converged and the last block's largest change.
@@ -30,11 +30,12 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.scoring import SESSION, ratio_readings
+from aemadm_arena.seeding import derive_many
 from aemadm_arena.tournament.entrants import Entrant
-from aemadm_arena.tournament.match import ArenaConfig, seed_ints
+from aemadm_arena.tournament.match import ArenaConfig
 from aemadm_arena.tournament.match import fight as play
 from aemadm_arena.tournament.store import RoundRow
-from aemadm_arena.tournament.train import Pretrained, pretrain_until_converged, train_agent
+from aemadm_arena.training import Pretrained, pretrain_until_converged, train_agent
 
 __all__ = ["LEARNERS", "TABLE2", "Learner", "fight", "prepare", "pretrain", "ratios", "trained_robot"]
 
@@ -89,7 +90,7 @@ def trained_robot(label: str, name: str, params: dict[str, Any], *, rounds: int,
 
 def fight(blue: Entrant, red: Entrant, arena: ArenaConfig, *, rounds: int, seed: int) -> tuple[list[RoundRow], Any]:
     """``blue`` (learning unless frozen) against ``red`` for ``rounds`` rounds: the round rows and blue_0's agent."""
-    env_seed, *robot_seeds = seed_ints(np.random.SeedSequence(seed), 1 + sum(arena.team_sizes))
+    env_seed, *robot_seeds = derive_many(seed, 1 + sum(arena.team_sizes))
     rows, policies = play(blue, red, arena, rounds=rounds, env_seed=env_seed, robot_seeds=robot_seeds)
     return rows, policies["blue_0"]
 

@@ -19,6 +19,7 @@ import numpy as np
 from tqdm import tqdm
 
 from aemadm_arena.experiments import _jobcache
+from aemadm_arena.seeding import derive
 
 __all__ = ["Summary", "at_least_one", "check_output_folder", "job_seed", "reproduce_with", "run_jobs", "summarize"]
 
@@ -35,7 +36,7 @@ def at_least_one(config: Any, *names: str) -> None:
 
 def job_seed(base_seed: int, job_key: Sequence[int]) -> int:
     """The seed of one job: ``SeedSequence(base_seed, spawn_key=job_key)``, never the worker or the order."""
-    return int(np.random.SeedSequence(base_seed, spawn_key=tuple(job_key)).generate_state(1, np.uint64)[0] >> 1)
+    return derive(base_seed, job_key)
 
 
 def _init_worker() -> None:

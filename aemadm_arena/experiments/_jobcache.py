@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.tournament.entrants import Entrant
-from aemadm_arena.tournament.train import Pretrained
+from aemadm_arena.training import Pretrained
 
 __all__ = ["TYPES", "cache_folder", "decode", "encode", "job_cache", "load", "load_kept", "save"]
 

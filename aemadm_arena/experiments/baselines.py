@@ -44,11 +44,13 @@ from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import smoke_banner
 from aemadm_arena.scoring import score_ratio
+from aemadm_arena.seeding import words
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.leaderboard import leaderboard
 from aemadm_arena.tournament.match import ArenaConfig
 from aemadm_arena.tournament.runner import TournamentConfig, run_tournament
 from aemadm_arena.tournament.store import read_store
+from aemadm_arena.training.loop import transitions
 
 __all__ = ["ARENAS", "DEEP", "TABULAR", "BaselinesConfig", "reproduce", "run"]
 
@@ -128,29 +130,23 @@ def _train_tabular(label: str, arena: ArenaConfig, config: BaselinesConfig, seed
         max_cycles=arena.max_cycles,
     )
     agent = agents.make(name, env.observation_space, env.action_space, seed=seed, **{**TABLE2, **params})
-    curve, paused, steps = [], 0.0, 0
+    curve, paused = [], 0.0
     pending = config.snapshots()
     start = time.perf_counter()
-    episode_seeds = iter(np.random.SeedSequence(seed).generate_state(config.steps).tolist())
-    while pending:
-        observation, _ = env.reset(seed=int(next(episode_seeds)))
-        done = False
-        while not done and pending:
-            action = agent.act(observation)
-            following, reward, terminated, truncated, info = env.step(action)
-            agent.learn(observation, action, reward, following, terminated, info)
-            observation, done, steps = following, terminated or truncated, steps + 1
-            if steps == pending[0]:
-                stop = time.perf_counter()
-                frozen = Entrant.from_agent(label, agent, learn=False)
-                curve.append((steps, _score_ratio(frozen, arena, config, job_seed(seed, (steps,)))))
-                pending.pop(0)
-                paused += time.perf_counter() - stop
+    for steps, _ in enumerate(transitions(env, agent, words(seed, config.steps)), start=1):
+        if steps == pending[0]:
+            stop = time.perf_counter()
+            frozen = Entrant.from_agent(label, agent, learn=False)
+            curve.append((steps, _score_ratio(frozen, arena, config, job_seed(seed, (steps,)))))
+            pending.pop(0)
+            paused += time.perf_counter() - stop
+            if not pending:
+                break
     return {"curve": curve, "wall_s": time.perf_counter() - start - paused, "policy": frozen}
 
 
 def _train_deep(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> dict[str, Any]:
-    from aemadm_arena.tournament.deep_train import DeepTrainConfig, train_deep
+    from aemadm_arena.training.deep import DeepTrainConfig, train_deep
 
     algorithm, obs_type, action_type = DEEP[label]
     env = f"aemadm_arena/TankDuel-v0:obs_type={obs_type}:action_type={action_type}:max_cycles={arena.max_cycles}"

@@ -23,6 +23,7 @@ plotted.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 from pathlib import Path
@@ -34,6 +35,7 @@ import aemadm_arena.agents as agents
 from aemadm_arena.envs.migration import GOAL_REWARD, MigrationEnv
 from aemadm_arena.experiments._common import Summary, job_seed, reproduce_with, run_jobs, summarize
 from aemadm_arena.experiments._stats import Comparison, claim, compare_unpaired, holm, smoke_banner, table
+from aemadm_arena.training.loop import transitions
 
 __all__ = ["METHODS", "PAPER", "Method", "MigrationConfig", "MigrationResult", "reproduce", "run"]
 
@@ -141,17 +143,12 @@ def run_one(job: tuple[int, int, int], config: MigrationConfig) -> dict[str, Any
     episode_of_step = np.empty(budget, dtype=np.int64)
     q, row = agent.q, node - 1  # type: ignore[attr-defined]
     episode, last_epsilon = 1, np.nan
-    obs, _ = env.reset()
-    for t in range(budget):
-        a = agent.act(obs)
-        nxt, reward, terminated, _, _ = env.step(a)
-        agent.learn(obs, a, reward, nxt, terminated)
+    steps = transitions(env, agent, itertools.repeat(None))  # the tree's start is fixed: no seed to give
+    for t, step in enumerate(itertools.islice(steps, budget)):
         trace[t], episode_of_step[t] = q[row, action], episode
-        obs = nxt
-        if terminated:
+        if step.done:
             used = agent.mean_epsilon()  # type: ignore[attr-defined]
             last_epsilon = np.nan if used is None else used
-            obs, _ = env.reset()
             episode += 1
         epsilon[t] = last_epsilon
     target = optimum(layers)

@@ -14,7 +14,7 @@ paper's 50 runs, doubled: with 30 Holm-adjusted comparisons per table, 10 traini
 show a difference). Table 3's "exploring rate 0.95" is run at both readings (``docs/ERRATA.md``, item 6):
 epsilon = 0.05 (0.95 is the greedy probability) and epsilon = 0.95 (the random probability).
 AE-MADM learns its three sub-task tables online from the same training episodes (no separate Algorithm 1
-pre-training, which ``aemadm_arena.agents.pretrain_subtasks`` offers), so every learner gets the same
+pre-training, which ``aemadm_arena.training.pretrain_subtasks`` offers), so every learner gets the same
 experience. Its ``H_c`` is Table 1's 0.02: Table 3 gives none.
 
 Besides the paper's rows: AE-MADM with the scale-only normalisation of the sub-task rewards instead of
@@ -42,6 +42,8 @@ import aemadm_arena.agents as agents
 from aemadm_arena.envs.wmr.env import DEFAULT_BETAS, WMRServoEnv
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs, summarize
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
+from aemadm_arena.seeding import words
+from aemadm_arena.training.loop import run_episode
 
 __all__ = ["LEARNERS", "PAPER", "WMRConfig", "reproduce", "run"]
 
@@ -97,19 +99,12 @@ def _train(method: str, seed: int, config: WMRConfig) -> tuple[Any, list[int], l
     name, params = LEARNERS[method]
     env = WMRServoEnv(plant="nominal")
     agent = agents.make(name, env.observation_space, env.action_space, seed=seed, **TABLE3, **params)
-    episode_seeds = np.random.SeedSequence(seed).generate_state(config.train_episodes)
+    episode_seeds = words(seed, config.train_episodes)
     lengths, epsilons = [], []
-    for episode_seed in episode_seeds.tolist():
-        obs, info = env.reset(seed=int(episode_seed))
-        while True:
-            action = agent.act(obs)
-            next_obs, reward, terminated, truncated, info = env.step(action)
-            agent.learn(obs, action, reward, next_obs, terminated, info)
-            obs = next_obs
-            if terminated or truncated:
-                lengths.append(env.steps if info["converged"] else -env.steps)
-                epsilons.append(agent.mean_epsilon())  # type: ignore[attr-defined]
-                break
+    for episode_seed in episode_seeds:
+        info = run_episode(env, agent, episode_seed).info
+        lengths.append(env.steps if info["converged"] else -env.steps)
+        epsilons.append(agent.mean_epsilon())  # type: ignore[attr-defined]
     return agent, lengths, epsilons
 
 

@@ -17,7 +17,6 @@ from aemadm_arena.tournament.ratings import RatingFit, fit_ratings
 from aemadm_arena.tournament.runner import BACKENDS, DEFAULT_DB, TournamentConfig, run_tournament, schedule
 from aemadm_arena.tournament.sprt import SPRT, parse_sprt
 from aemadm_arena.tournament.store import RoundRow, Rounds, Store, StoreContents, StoreError, read_store
-from aemadm_arena.tournament.train import pretrain_until_converged, train_agent
 
 __all__ = [
     "BACKENDS",
@@ -42,10 +41,8 @@ __all__ = [
     "parse_sprt",
     "play_match",
     "plot",
-    "pretrain_until_converged",
     "read_store",
     "render",
     "run_tournament",
     "schedule",
-    "train_agent",
 ]

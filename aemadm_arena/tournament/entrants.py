@@ -40,7 +40,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import tomllib
 
 import aemadm_arena.agents as agents
@@ -127,8 +126,7 @@ class Entrant:
         ):
             if space != given:
                 raise EntrantError(f"entrant {self.label!r}: the checkpoint's {name} is {space}, the arena's {given}")
-        agent.rng = np.random.default_rng(seed)  # type: ignore[attr-defined]
-        agent.seed = seed  # type: ignore[attr-defined]
+        agent.reseed(seed)
         return agent
 
 

@@ -17,7 +17,6 @@ winner), the round length in env steps and, for epsilon-based learners, the mean
 
 from __future__ import annotations
 
-import hashlib
 import json
 import time
 from collections.abc import Callable
@@ -28,6 +27,7 @@ import numpy as np
 
 from aemadm_arena.envs import tank_arena_v0
 from aemadm_arena.scoring import score_ratio
+from aemadm_arena.seeding import derive_many, label_key
 from aemadm_arena.tournament.entrants import Entrant, EntrantError
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import RoundRow
@@ -39,7 +39,6 @@ __all__ = [
     "fight",
     "play_match",
     "play_rounds",
-    "seed_ints",
 ]
 
 
@@ -102,16 +101,6 @@ class MatchSpec:
     @property
     def spawn_key(self) -> tuple[int, int, int]:
         return label_key(self.blue.label), label_key(self.red.label), self.seed_index
-
-
-def label_key(label: str) -> int:
-    """A label as a 64-bit int for ``SeedSequence``'s spawn key: the first 8 bytes of its SHA-256."""
-    return int.from_bytes(hashlib.sha256(label.encode("utf-8")).digest()[:8], "big")
-
-
-def seed_ints(seeds: np.random.SeedSequence, n: int) -> list[int]:
-    """``n`` non-negative 63-bit ints drawn from ``seeds``: the arena's seed and one per robot."""
-    return [int(x >> np.uint64(1)) for x in seeds.generate_state(n, np.uint64)]
 
 
 def build_policies(
@@ -225,8 +214,7 @@ def fight(
 def play_match(spec: MatchSpec) -> dict[str, Any]:
     """Play the match; returns ``{"key", "rows", "wall_s"}`` with one row per round and robot."""
     start = time.perf_counter()
-    seeds = np.random.SeedSequence(spec.tournament_seed, spawn_key=spec.spawn_key)
-    env_seed, *robot_seeds = seed_ints(seeds, 1 + sum(spec.arena.team_sizes))
+    env_seed, *robot_seeds = derive_many(spec.tournament_seed, 1 + sum(spec.arena.team_sizes), spec.spawn_key)
     until = None if spec.sprt is None else _sprt_decided(spec.sprt)
     rows, _ = fight(
         spec.blue, spec.red, spec.arena, rounds=spec.rounds, env_seed=env_seed, robot_seeds=robot_seeds, until=until

@@ -195,26 +195,6 @@ def test_tabular_agents_take_pettingzoo_masked_observations():
         learners["blue_0"].act(3)
 
 
-def test_pretrain_subtasks_is_algorithm_1_and_feeds_ae_madm():
-    import gymnasium as gym
-
-    import aemadm_arena  # noqa: F401
-
-    env = gym.make("aemadm_arena/WMRServo-v0")
-    names = ["reach_goal", "keep_features", "reach_faster"]
-    tables = agents.pretrain_subtasks(env, names, episodes=2, seed=0, alpha=0.15, epsilon=0.1)
-    assert list(tables) == names and all(t.shape == (72, 5) for t in tables.values())
-    assert tables["reach_faster"].min() < 0 < tables["keep_features"].max()  # each learnt from its own reward
-    again = agents.pretrain_subtasks(env, names, episodes=2, seed=0, alpha=0.15, epsilon=0.1)
-    assert all(np.array_equal(tables[k], again[k]) for k in names)
-    learner = agents.make(
-        "ae-madm", env.observation_space, env.action_space, subtask_tables=tables, learn_subtasks=False
-    )
-    assert learner.subtasks == tuple(names)
-    with pytest.raises(ValueError, match="must hold the sub-task 'attack'"):
-        agents.pretrain_subtasks(env, ["attack"], episodes=1, seed=0)
-
-
 def _components(rng):
     return {"attack": float(rng.normal(3, 2)), "evade": float(rng.normal(-1, 1)), "avoid_collision": 0.0}
 

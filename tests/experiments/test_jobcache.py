@@ -7,7 +7,7 @@ import pytest
 from aemadm_arena.experiments import _jobcache
 from aemadm_arena.experiments._common import reproduce_with, run_jobs
 from aemadm_arena.tournament.entrants import Entrant
-from aemadm_arena.tournament.train import Pretrained
+from aemadm_arena.training import Pretrained
 
 
 def test_results_round_trip_exactly_without_pickle(tmp_path):

@@ -236,7 +236,7 @@ def test_the_round_columns_are_the_round_record_and_the_envs_robot_result_fields
     from aemadm_arena.envs.tank_arena.result import RobotResult
     from aemadm_arena.tournament.store import ROUND_COLUMNS
 
-    assert ROUND_COLUMNS == ("match_key", *(f.name for f in fields(RoundRow)))
+    assert ("match_key", *(f.name for f in fields(RoundRow))) == ROUND_COLUMNS
     robot = {f.name: f.type for f in fields(RobotResult)}
     row = {f.name: f.type for f in fields(RoundRow)}
     assert robot.items() <= row.items()

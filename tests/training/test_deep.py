@@ -8,7 +8,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 pytest.importorskip("supersuit")
 
-from aemadm_arena.tournament.deep_train import DeepTrainConfig, parse_env, train_deep
+from aemadm_arena.training.deep import DeepTrainConfig, parse_env, train_deep
 
 DUEL = "aemadm_arena/TankDuel-v0:obs_type=vector:max_cycles=200"
 

@@ -1,0 +1,396 @@
+"""Train a Stable-Baselines3 baseline (``ppo``, ``dqn``, ``maskable-ppo``) and keep it as a safe checkpoint.
+
+``train_deep`` trains on
+
+* ``aemadm_arena/TankDuel-v0`` (``blue_0`` against ``opponent``, an entrant: a scripted bot, a registry
+  learner or a checkpoint; red plays with the observation and action types it needs, so a vector-observing
+  PPO meets a tabular robot that sees paper states),
+* ``aemadm_arena/tank_arena-v0``: parameter-shared self-play, one policy for every robot of both teams
+  through SuperSuit (``dead_agents="keep"``, which SuperSuit's vector env needs),
+* any other Gymnasium id (``aemadm_arena/Migration-v0``, ``aemadm_arena/WMRServo-v0``, ``CartPole-v1``),
+
+with the env's keyword arguments in the entrant syntax: ``aemadm_arena/TankDuel-v0:obs_type=vector``.
+The network sees the env's observation (the ``"observation"`` of a masked dict; Discrete observations from
+0); ``maskable-ppo`` reads the env's ``action_masks()``. Progress is a tqdm bar; an SB3 ``EvalCallback``
+(sb3-contrib's maskable one for MaskablePPO) scores the policy every ``eval_every`` steps on a copy of the
+env (TankDuel against ``opponent`` for self-play). Training runs on one torch thread, so the same seed gives
+the same policy whatever the cores or the load (multi-threaded matrix products add up in another order).
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from aemadm_arena.agents.base import _is_masked
+from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
+from aemadm_arena.seeding import derive
+from aemadm_arena.tournament.entrants import Entrant, parse_spec, split_spec
+
+__all__ = ["DEFAULT_HYPERPARAMETERS", "DeepTrainConfig", "DeepTrained", "PolicyView", "parse_env", "train_deep"]
+
+TANK_DUEL, TANK_ARENA = "aemadm_arena/TankDuel-v0", "aemadm_arena/tank_arena-v0"
+DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
+    "ppo": {"n_steps": 512, "batch_size": 64, "learning_rate": 3e-4, "gamma": 0.99, "ent_coef": 0.01},
+    "maskable-ppo": {"n_steps": 512, "batch_size": 64, "learning_rate": 3e-4, "gamma": 0.99, "ent_coef": 0.01},
+    "dqn": {
+        "learning_rate": 1e-4,
+        "buffer_size": 50_000,
+        "learning_starts": 1_000,
+        "train_freq": 4,
+        "target_update_interval": 1_000,
+        "exploration_fraction": 0.3,
+        "gamma": 0.99,
+    },
+}
+_AGENT_PARAMS = ("net_arch", "activation", "deterministic")
+
+
+def parse_env(text: str) -> tuple[str, dict[str, Any]]:
+    """``"ID:key=value:..."`` -> ``(ID, kwargs)``, values read as in entrant specs (int, float, bool, text)."""
+    if not isinstance(text, str) or not text.strip():
+        raise ValueError(f"--env must be a Gymnasium id such as {TANK_DUEL}; got {text!r}")
+    env_id, kwargs = split_spec(text.strip(), f"--env {text!r}", "keyword arguments")
+    if env_id != TANK_ARENA and env_id not in gym.registry:
+        import difflib
+
+        close = difflib.get_close_matches(env_id, [*gym.registry, TANK_ARENA], n=3, cutoff=0.6)
+        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        raise ValueError(f"--env {env_id!r} is not a registered Gymnasium id{hint}")
+    return env_id, kwargs
+
+
+class PolicyView(gym.ObservationWrapper[Any, Any, Any]):
+    """What the network sees: a masked dict's ``"observation"``, a Discrete observation shifted to start at 0.
+
+    ``action_masks()`` (sb3-contrib's convention) is passed through from the env.
+    """
+
+    def __init__(self, env: gym.Env[Any, Any]) -> None:
+        super().__init__(env)
+        space = env.observation_space
+        self.masked = _is_masked(space)
+        inner = space["observation"] if self.masked else space  # type: ignore[index]
+        self.start = int(inner.start) if isinstance(inner, spaces.Discrete) else 0
+        self.observation_space = spaces.Discrete(int(inner.n)) if isinstance(inner, spaces.Discrete) else inner
+
+    def observation(self, observation: Any) -> Any:
+        if self.masked:
+            observation = observation["observation"]
+        return np.int64(int(observation) - self.start) if self.start else observation
+
+    def action_masks(self) -> np.ndarray:
+        return np.asarray(self.env.get_wrapper_attr("action_masks")(), dtype=bool)
+
+
+@dataclass(frozen=True)
+class DeepTrainConfig:
+    """One deep training run; ``params`` are the AGENT spec's: network (``net_arch``, ``activation``,
+    ``deterministic``) and SB3 hyperparameters over :data:`DEFAULT_HYPERPARAMETERS`."""
+
+    algorithm: str
+    env: str = TANK_DUEL + ":obs_type=vector"
+    opponent: str = "tracker"
+    team_sizes: tuple[int, int] | None = None
+    steps: int = 20_000
+    seed: int = 0
+    eval_every: int | None = None  # default: steps // 5
+    eval_episodes: int = 5  # 0: no EvalCallback
+    params: tuple[tuple[str, Any], ...] = field(default=())
+
+
+@dataclass(frozen=True)
+class DeepTrained:
+    """The trained policy, its evaluations ``(env steps, mean return)`` and the wall-clock seconds."""
+
+    agent: DeepAgent
+    evaluations: list[tuple[int, float]]
+    wall_s: float
+    notes: tuple[str, ...] = ()
+
+
+def _duel_kwargs(kwargs: dict[str, Any], opponent: Entrant, team_sizes: tuple[int, int] | None) -> dict[str, Any]:
+    """TankDuel's kwargs: red's types from what ``opponent`` needs, its robots built from the entrant."""
+    if "opponent" in kwargs or "make_policy" in kwargs:
+        raise ValueError("--env: give the opponent with --opponent, not as an env keyword")
+    out = dict(kwargs)
+    if team_sizes is not None:
+        if "team_sizes" in out:
+            raise ValueError("--team-sizes is given twice (flag and --env keyword)")
+        out["team_sizes"] = tuple(team_sizes)
+    needs = opponent.needs()
+    for key, need in zip(("obs_type", "action_type"), needs, strict=True):
+        own = out.get(key, "paper")
+        if not isinstance(own, str):
+            raise ValueError(f"--env {key} must be one type for the learner; got {own!r}")
+        out[key] = own if need is None or need == own else (own, need)
+
+    def factory(name: str, observation_space: Any, action_space: Any, *, seed: int) -> Any:
+        return opponent.build(observation_space, action_space, seed=seed)
+
+    return {**out, "opponent": opponent.label, "make_policy": factory}
+
+
+def _check_fit(algorithm: str, env: gym.Env[Any, Any]) -> None:
+    """Refuse an env the algorithm cannot take, before any training."""
+    action_space = env.action_space
+    if algorithm in ("dqn", "maskable-ppo") and not isinstance(action_space, spaces.Discrete):
+        raise ValueError(f"{algorithm} needs a Discrete action space; the env's is {action_space}")
+    if algorithm == "ppo" and not isinstance(action_space, (spaces.Discrete, spaces.Box)):
+        raise ValueError(f"ppo needs a Discrete or Box action space; the env's is {action_space}")
+    has_masks = callable(getattr(env.unwrapped, "action_masks", None))
+    if algorithm == "maskable-ppo" and not has_masks:
+        raise ValueError(f"maskable-ppo needs an env with action_masks(); {env.spec.id if env.spec else env} has none")
+    base = getattr(env.unwrapped, "arena", None)
+    masking = base is not None and base.action_type != "paper" and base.masked_actions == "raise"
+    if algorithm != "maskable-ppo" and masking:
+        raise ValueError(
+            f"{algorithm} cannot honour the full action mask: use maskable-ppo, or leave masked_actions to hold_fire"
+        )
+
+
+def _agent_and_hyperparameters(algorithm: str, params: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    agent_params = {k: params.pop(k) for k in _AGENT_PARAMS if k in params}
+    if isinstance(agent_params.get("net_arch"), (str, int)):  # "64x64" in a spec
+        text = str(agent_params["net_arch"])
+        try:
+            agent_params["net_arch"] = [int(w) for w in text.split("x")]
+        except ValueError:
+            raise ValueError(f"net_arch is written as widths joined by x, such as 64x64; got {text!r}") from None
+    hyper = {**DEFAULT_HYPERPARAMETERS[algorithm], **params}
+    import inspect
+
+    accepted = set(inspect.signature(sb3_class(algorithm).__init__).parameters) - {"self", "policy", "env"}
+    accepted -= {"policy_kwargs", "seed", "device", "verbose", "tensorboard_log", "_init_setup_model"}
+    accepted = {k for k in accepted if not k.endswith(("_class", "_kwargs"))}  # classes: not from a spec
+    unknown = sorted(set(hyper) - accepted)
+    if unknown:
+        names = ", ".join(map(repr, unknown))
+        raise ValueError(f"{algorithm} takes no hyperparameter {names} (it takes: {', '.join(sorted(accepted))})")
+    return agent_params, hyper
+
+
+def _self_play_env(kwargs: dict[str, Any], sizes: tuple[int, int]) -> tuple[Any, Any, Any]:
+    """A SuperSuit vector env with every robot of both teams, and the agent's spaces (blue_0's)."""
+    import supersuit as ss
+
+    from aemadm_arena.envs import tank_arena_v0
+
+    if kwargs.get("dead_agents", "keep") != "keep":
+        raise ValueError("self-play through SuperSuit needs dead_agents=keep (a fixed set of agents)")
+    env = tank_arena_v0.parallel_env(**{**kwargs, "team_sizes": sizes, "dead_agents": "keep"})
+    for key in ("obs_type", "action_type"):
+        if not isinstance(getattr(env.unwrapped, key), str):
+            raise ValueError(f"self-play shares one policy: {key} must be one type for both teams")
+    obs_space, act_space = env.observation_space("blue_0"), env.action_space("blue_0")
+    vec = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(env), 1, num_cpus=0, base_class="stable_baselines3")
+    return _seeded(vec), obs_space, act_space
+
+
+def _seeded(vec: Any) -> Any:
+    """SuperSuit's SB3 wrapper with ``seed()``: SB3 seeds a vector env, then resets it (SuperSuit has no seed)."""
+    base = type(vec)
+
+    class Seeded(base):  # type: ignore[misc, valid-type]
+        next_seed: int | None = None
+
+        def seed(self, seed: int | None = None) -> list[int | None]:
+            self.next_seed = seed
+            return [seed] * self.num_envs
+
+        def reset(self, seed: int | None = None, options: Any = None) -> Any:
+            seed, self.next_seed = (self.next_seed if seed is None else seed), None
+            observations, self.reset_infos = self.venv.reset(seed=seed, options=options)
+            return observations
+
+    return Seeded(vec.venv)
+
+
+Snapshot = Callable[[int, DeepAgent], None]
+
+
+def _progress(
+    total: int, agent: DeepAgent, snapshots: list[int], on_snapshot: Snapshot | None, paused: list[float]
+) -> Any:
+    """An SB3 callback: a tqdm bar, and ``on_snapshot(steps, policy so far)`` once ``steps`` is reached for
+    each of ``snapshots`` (the time it takes is added to ``paused``, so it is not counted as training)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+    from tqdm import tqdm
+
+    pending = sorted(snapshots)
+
+    class Progress(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.bar = tqdm(total=total, desc=f"train {agent.name}", unit="step", disable=None, leave=False)
+
+        def _on_step(self) -> bool:
+            self.bar.update(self.training_env.num_envs)
+            while pending and self.num_timesteps >= pending[0] and on_snapshot is not None:
+                start = time.perf_counter()
+                copy = DeepAgent(agent.name, agent.observation_space, agent.action_space, seed=agent.seed,
+                                 **agent._params())  # fmt: skip
+                copy.load_weights_from(self.model.policy)
+                copy.env_id = agent.env_id
+                on_snapshot(pending.pop(0), copy)
+                paused.append(time.perf_counter() - start)
+            return True
+
+        def _on_training_end(self) -> None:
+            self.bar.close()
+
+    return Progress()
+
+
+def train_deep(
+    config: DeepTrainConfig, *, snapshots: list[int] | None = None, on_snapshot: Snapshot | None = None
+) -> DeepTrained:
+    """Train ``config.algorithm`` on ``config.env`` for ``config.steps`` env steps; see the module docstring.
+
+    ``on_snapshot(steps, agent)`` is called with the policy so far once training reaches each of
+    ``snapshots``; ``wall_s`` leaves out the time spent in it and in the evaluations.
+    """
+    if config.algorithm not in ALGORITHMS:
+        raise ValueError(f"unknown deep algorithm {config.algorithm!r} (known: {', '.join(ALGORITHMS)})")
+    env_id, kwargs = parse_env(config.env)
+    notes = _hold_fire(config.algorithm, env_id, kwargs)
+    opponent = parse_spec(config.opponent)
+    agent_params, hyper = _agent_and_hyperparameters(config.algorithm, dict(config.params))
+    arena_env = env_id in (TANK_DUEL, TANK_ARENA)
+    if not arena_env and (config.team_sizes is not None or config.opponent != "tracker"):
+        raise ValueError(f"--team-sizes and --opponent are for the tank arena; {env_id} takes neither")
+    if env_id == TANK_ARENA:
+        if config.algorithm == "maskable-ppo":
+            raise ValueError("maskable-ppo cannot self-play through SuperSuit (its vector env has no action_masks())")
+        sizes: tuple[int, int] = tuple(config.team_sizes or kwargs.get("team_sizes", (1, 1)))
+        others = {k: v for k, v in kwargs.items() if k != "team_sizes"}
+        train_env, obs_space, act_space = _self_play_env(others, sizes)
+        eval_kwargs = {k: v for k, v in others.items() if k != "dead_agents"}
+        eval_id, eval_kwargs = TANK_DUEL, _duel_kwargs(eval_kwargs, opponent, sizes)
+    else:
+        if env_id == TANK_DUEL:
+            kwargs = _duel_kwargs(kwargs, opponent, config.team_sizes)
+        raw = gym.make(env_id, **kwargs)
+        _check_fit(config.algorithm, raw)
+        obs_space, act_space = raw.observation_space, raw.action_space
+        train_env, eval_id, eval_kwargs = PolicyView(raw), env_id, kwargs
+    agent = DeepAgent(config.algorithm, obs_space, act_space, seed=config.seed, **agent_params, hyperparameters=hyper)
+    agent.env_id = env_id
+    with _one_thread():
+        return _learn(config, agent, train_env, hyper, eval_id, eval_kwargs, notes, on_snapshot, snapshots)
+
+
+@contextmanager
+def _one_thread() -> Any:
+    """Train on one torch thread: multi-threaded matrix products add up in an order that depends on the
+    thread count, so the same seed would give another policy on a machine with other cores (or load)."""
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(threads)
+
+
+def _learn(
+    config: DeepTrainConfig,
+    agent: DeepAgent,
+    train_env: Any,
+    hyper: dict[str, Any],
+    eval_id: str,
+    eval_kwargs: dict[str, Any],
+    notes: tuple[str, ...],
+    on_snapshot: Snapshot | None,
+    snapshots: list[int] | None,
+) -> DeepTrained:
+    start = time.perf_counter()
+    model = sb3_class(config.algorithm)(
+        "MlpPolicy", train_env, seed=config.seed, device="cpu", policy_kwargs=agent.policy_kwargs(), verbose=0, **hyper
+    )
+    evaluations: list[tuple[int, float]] = []
+    paused: list[float] = []
+    callbacks = [_progress(config.steps, agent, list(snapshots or []), on_snapshot, paused)]
+    if config.eval_episodes:
+        callbacks.append(_evaluation(config, eval_id, eval_kwargs, evaluations, model.n_envs, paused))
+    with warnings.catch_warnings():  # self-play trains on SuperSuit's vector env and evaluates on TankDuel
+        warnings.filterwarnings("ignore", "Training and eval env are not of the same type")
+        model.learn(total_timesteps=config.steps, callback=callbacks)
+    wall_s = time.perf_counter() - start - sum(paused)
+    agent.load_weights_from(model.policy)
+    train_env.close()
+    return DeepTrained(agent, evaluations, wall_s, notes)
+
+
+def _hold_fire(algorithm: str, env_id: str, kwargs: dict[str, Any]) -> tuple[str, ...]:
+    """PPO and DQN ignore masks: on the arena's full actions they train with ``masked_actions="hold_fire"``
+    (a masked shot is not fired; the env says so in ``info["masked_action"]``) unless told otherwise."""
+    full = kwargs.get("action_type", "paper") == "full"
+    if algorithm == "maskable-ppo" or env_id not in (TANK_DUEL, TANK_ARENA) or not full or "masked_actions" in kwargs:
+        return ()
+    kwargs["masked_actions"] = "hold_fire"
+    return (f"{algorithm} does not read action masks: training with masked_actions=hold_fire (a shot the mask "
+            "forbids is not fired); in matches the policy picks among the allowed actions",)  # fmt: skip
+
+
+def _evaluation(
+    config: DeepTrainConfig,
+    env_id: str,
+    kwargs: dict[str, Any],
+    evaluations: list[tuple[int, float]],
+    n_envs: int,
+    paused: list[float],
+) -> Any:
+    """SB3's EvalCallback (the maskable one for MaskablePPO) on a fresh copy of the env, seeded; every
+    ``eval_every`` env steps (SB3 counts vector steps: one per ``n_envs`` env steps)."""
+    from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
+    from stable_baselines3.common.monitor import Monitor
+
+    callback: Any = EvalCallback
+    if config.algorithm == "maskable-ppo":
+        from sb3_contrib.common.maskable.callbacks import MaskableEvalCallback
+
+        callback = MaskableEvalCallback
+    every = max(1, (config.eval_every or max(1, config.steps // 5)) // n_envs)
+    eval_env = Monitor(PolicyView(gym.make(env_id, **kwargs)))
+    eval_env.reset(seed=derive(config.seed, (1,)))
+
+    class Record(BaseCallback):
+        def _on_step(self) -> bool:
+            parent: Any = self.parent
+            evaluations.append((int(parent.num_timesteps), float(parent.last_mean_reward)))
+            return True
+
+    class FinalEvaluation(callback):
+        """Also score the policy at the end of training, unless the last periodic evaluation was there;
+        the time evaluating is not training time."""
+
+        def _on_step(self) -> bool:
+            start = time.perf_counter()
+            try:
+                return bool(super()._on_step())
+            finally:
+                if self.n_calls % self.eval_freq == 0:
+                    paused.append(time.perf_counter() - start)
+
+        def _on_training_end(self) -> None:
+            if not evaluations or evaluations[-1][0] != self.num_timesteps:
+                self.n_calls = self.eval_freq  # the next _on_step evaluates
+                self._on_step()
+
+    return FinalEvaluation(
+        eval_env,
+        callback_after_eval=Record(),
+        n_eval_episodes=config.eval_episodes,
+        eval_freq=every,
+        deterministic=True,
+        verbose=0,
+    )
