@@ -9,34 +9,38 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
+
 
 def as_float_array(value: ArrayLike, name: str, *, ndim: int | None = None, min_ndim: int = 0) -> NDArray[np.float64]:
     """``value`` as a finite float64 array, or a ``TypeError``/``ValueError`` naming ``name``."""
     try:
         array = np.asarray(value)
     except (TypeError, ValueError) as exc:  # ragged lists and the like
-        raise TypeError(f"{name} must be an array of real numbers; got {type(value).__name__} ({exc})") from None
+        raise ArgumentTypeError(
+            f"{name} must be an array of real numbers; got {type(value).__name__} ({exc})"
+        ) from None
     if array.dtype == bool or not (np.issubdtype(array.dtype, np.integer) or np.issubdtype(array.dtype, np.floating)):
-        raise TypeError(f"{name} must hold real numbers (int or float dtype); got dtype {array.dtype}")
+        raise ArgumentTypeError(f"{name} must hold real numbers (int or float dtype); got dtype {array.dtype}")
     if ndim is not None and array.ndim != ndim:
-        raise ValueError(f"{name} must be {ndim}-dimensional; got shape {array.shape}")
+        raise ArgumentValueError(f"{name} must be {ndim}-dimensional; got shape {array.shape}")
     if array.ndim < min_ndim:
-        raise ValueError(f"{name} must have at least {min_ndim} dimension(s); got shape {array.shape}")
+        raise ArgumentValueError(f"{name} must have at least {min_ndim} dimension(s); got shape {array.shape}")
     if array.size == 0:
-        raise ValueError(f"{name} must not be empty; got shape {array.shape}")
+        raise ArgumentValueError(f"{name} must not be empty; got shape {array.shape}")
     array = array.astype(np.float64, copy=False)
     if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} must be finite; got NaN or infinite entries")
+        raise ArgumentValueError(f"{name} must be finite; got NaN or infinite entries")
     return array
 
 
 def real(value: Any, name: str) -> float:
     """``value`` as a finite Python float."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a real number; got {type(value).__name__}")
+        raise ArgumentTypeError(f"{name} must be a real number; got {type(value).__name__}")
     value = float(value)
     if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite; got {value}")
+        raise ArgumentValueError(f"{name} must be finite; got {value}")
     return value
 
 
@@ -49,7 +53,7 @@ def in_range(
     too_high = value >= high if high_open else value > high
     if too_low or too_high:
         lb, rb = ("(" if low_open else "["), (")" if high_open else "]")
-        raise ValueError(f"{name} must lie in {lb}{low}, {high}{rb}; got {value}")
+        raise ArgumentValueError(f"{name} must lie in {lb}{low}, {high}{rb}; got {value}")
     return value
 
 
@@ -57,24 +61,24 @@ def positive(value: Any, name: str) -> float:
     """A real number > 0."""
     value = real(value, name)
     if value <= 0:
-        raise ValueError(f"{name} must be > 0; got {value}")
+        raise ArgumentValueError(f"{name} must be > 0; got {value}")
     return value
 
 
 def integer(value: Any, name: str, *, minimum: int | None = None) -> int:
     """An int (numpy ints accepted, bools and floats refused), optionally >= ``minimum``."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name} must be an int; got {type(value).__name__}")
+        raise ArgumentTypeError(f"{name} must be an int; got {type(value).__name__}")
     value = int(value)
     if minimum is not None and value < minimum:
-        raise ValueError(f"{name} must be >= {minimum}; got {value}")
+        raise ArgumentValueError(f"{name} must be >= {minimum}; got {value}")
     return value
 
 
 def choice(value: Any, name: str, allowed: Sequence[str]) -> str:
     """One of ``allowed`` (strings only at the boundary)."""
     if value not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(repr(a) for a in allowed)}; got {value!r}")
+        raise ArgumentValueError(f"{name} must be one of {', '.join(repr(a) for a in allowed)}; got {value!r}")
     return value
 
 
@@ -85,12 +89,12 @@ def restored(state: Any, key: str, like: NDArray[Any], owner: str) -> NDArray[An
     count of 2**64 - 1 into -1 after the values were checked.
     """
     if key not in state:
-        raise ValueError(f"{owner} state is missing {key!r}")
+        raise ArgumentValueError(f"{owner} state is missing {key!r}")
     value = np.asarray(state[key])
     if value.shape != like.shape:
-        raise ValueError(f"{owner} state {key!r} must have shape {like.shape}; got {value.shape}")
+        raise ArgumentValueError(f"{owner} state {key!r} must have shape {like.shape}; got {value.shape}")
     if value.dtype != like.dtype:
-        raise ValueError(f"{owner} state {key!r} must have dtype {like.dtype}; got {value.dtype}")
+        raise ArgumentValueError(f"{owner} state {key!r} must have dtype {like.dtype}; got {value.dtype}")
     return value.copy()
 
 
@@ -103,15 +107,15 @@ def action_mask(
         return None
     array = np.asarray(mask)
     if array.shape != (n_actions,):
-        raise ValueError(f"{name} must have shape ({n_actions},); got {array.shape}")
+        raise ArgumentValueError(f"{name} must have shape ({n_actions},); got {array.shape}")
     if not (array.dtype == bool or np.issubdtype(array.dtype, np.integer)):
-        raise TypeError(f"{name} must be bool or int8 (0/1); got dtype {array.dtype}")
+        raise ArgumentTypeError(f"{name} must be bool or int8 (0/1); got dtype {array.dtype}")
     if array.dtype != bool:
         if np.any((array != 0) & (array != 1)):
-            raise ValueError(f"{name} entries must be 0 or 1")
+            raise ArgumentValueError(f"{name} entries must be 0 or 1")
         array = array.astype(bool)
     if not allow_empty and not array.any():
-        raise ValueError(f"{name} allows no action: at least one entry must be True")
+        raise ArgumentValueError(f"{name} allows no action: at least one entry must be True")
     return array
 
 

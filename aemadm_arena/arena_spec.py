@@ -18,6 +18,8 @@ from __future__ import annotations
 import math
 from enum import IntEnum
 
+from aemadm_arena.errors import ArgumentValueError
+
 FORMATIONS = ("line", "column", "wedge", "box", "random")  # the arena's starting formations
 
 __all__ = [
@@ -123,7 +125,7 @@ def encode_paper_observation(heading: float, bearing: float, distance: float) ->
 def decode_paper_observation(index: int) -> tuple[int, int, int]:
     """``(heading_bin, bearing_bin, distance_bin)`` of a paper state index."""
     if not 0 <= index < N_PAPER_STATES:
-        raise ValueError(f"index must be in [0, {N_PAPER_STATES}); got {index}")
+        raise ArgumentValueError(f"index must be in [0, {N_PAPER_STATES}); got {index}")
     rest, d_bin = divmod(index, DISTANCE_BINS)
     h_bin, b_bin = divmod(rest, BEARING_BINS)
     return h_bin, b_bin, d_bin
@@ -136,7 +138,7 @@ def encode_full_action(body: int, gun: int, fire: int) -> int:
 
 def decode_full_action(action: int) -> tuple[BodyAction, GunAction, int]:
     if not 0 <= action < N_FULL_ACTIONS:
-        raise ValueError(f"action must be in [0, {N_FULL_ACTIONS}); got {action}")
+        raise ArgumentValueError(f"action must be in [0, {N_FULL_ACTIONS}); got {action}")
     rest, fire = divmod(int(action), len(FIRE_POWERS))
     body, gun = divmod(rest, len(GunAction))
     return BodyAction(body), GunAction(gun), fire

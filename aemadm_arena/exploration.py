@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import action_mask as check_mask
 from aemadm_arena._validate import choice, in_range, integer, positive, restored
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = [
     "STRATEGIES",
@@ -214,7 +215,7 @@ class EpsilonDecreasing(_EpsilonBased):
         self.decay = in_range(decay, "decay", 0.0, 1.0, low_open=True)
         self.min_epsilon = in_range(min_epsilon, "min_epsilon", 0.0, 1.0)
         if self.min_epsilon > self.eps0:
-            raise ValueError(f"min_epsilon ({self.min_epsilon}) must be <= epsilon ({self.eps0})")
+            raise ArgumentValueError(f"min_epsilon ({self.min_epsilon}) must be <= epsilon ({self.eps0})")
         self.steps = np.zeros((), dtype=np.int64)
 
     def epsilon(self, state: int) -> float:
@@ -273,7 +274,7 @@ class SoftmaxAnnealing(Exploration):
         self.t_max = positive(t_max, "t_max")
         self.t_min = positive(t_min, "t_min")
         if self.t_min > self.t_max:
-            raise ValueError(f"t_min ({self.t_min}) must be <= t_max ({self.t_max})")
+            raise ArgumentValueError(f"t_min ({self.t_min}) must be <= t_max ({self.t_max})")
         self.eta = in_range(eta, "eta", 0.0, 1.0)
         self.variant: Variant = choice(variant, "variant", _VARIANTS)  # type: ignore[assignment]
         self.temperature = np.array(self.t_max)
@@ -305,7 +306,7 @@ class SoftmaxAnnealing(Exploration):
         low, high = min(floor, self.t_max), max(floor, self.t_max)
         slack = 1e-9 * max(1.0, abs(low), abs(high))
         if not (math.isfinite(t) and low - slack <= t <= high + slack):
-            raise ValueError(f"{self.name} state 'temperature' must be in [{low:g}, {high:g}]; got {t!r}")
+            raise ArgumentValueError(f"{self.name} state 'temperature' must be in [{low:g}, {high:g}]; got {t!r}")
 
 
 class AdaptiveExploration(_EpsilonBased):
@@ -444,5 +445,5 @@ def make_strategy(name: str, n_states: int, n_actions: int, **params: Any) -> Ex
         return STRATEGIES[name](n_states, n_actions, **params)
     except TypeError as exc:
         if "unexpected keyword" in str(exc):
-            raise TypeError(f"strategy {name!r}: {exc}") from None
+            raise ArgumentTypeError(f"strategy {name!r}: {exc}") from None
         raise

@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import as_float_array, choice, integer
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = [
     "Normalize",
@@ -67,11 +68,11 @@ def owa(values: ArrayLike, weights: ArrayLike) -> float:
     b = as_float_array(values, "values", ndim=1)
     w = as_float_array(weights, "weights", ndim=1)
     if w.shape != b.shape:
-        raise ValueError(f"weights must have the same length as values ({b.size}); got {w.size}")
+        raise ArgumentValueError(f"weights must have the same length as values ({b.size}); got {w.size}")
     if np.any(w < 0) or np.any(w > 1):
-        raise ValueError("weights must lie in [0, 1]")
+        raise ArgumentValueError("weights must lie in [0, 1]")
     if not np.isclose(w.sum(), 1.0, rtol=0, atol=1e-9):
-        raise ValueError(f"weights must sum to 1; got {w.sum():.12g}")
+        raise ArgumentValueError(f"weights must sum to 1; got {w.sum():.12g}")
     return float(np.sort(b)[::-1] @ w)
 
 
@@ -115,7 +116,7 @@ def natural_visibility(values: ArrayLike) -> NDArray[np.bool_]:
 def _check_power(n: int) -> int:
     n = integer(n, "n", minimum=1)
     if n > _MAX_POWER:
-        raise ValueError(f"n must be an int in [1, {_MAX_POWER}]; got {n}")
+        raise ArgumentValueError(f"n must be an int in [1, {_MAX_POWER}]; got {n}")
     return n
 
 
@@ -169,7 +170,9 @@ def _sorted_weights(d_sorted: NDArray[np.float64], variant: Variant, n: int) -> 
         with np.errstate(over="ignore", invalid="ignore"):  # overflow is detected just below and reported
             sums = _support(d_sorted, variant, n).sum(axis=-1)
         if not np.all(np.isfinite(sums)):
-            raise ValueError("values are too large for the paper's support function: D_i D_j / |D_i - D_j|^n overflows")
+            raise ArgumentValueError(
+                "values are too large for the paper's support function: D_i D_j / |D_i - D_j|^n overflows"
+            )
     total = sums.sum(axis=-1, keepdims=True)
     k = d_sorted.shape[-1]
     degenerate = total == 0  # supports cancelling or all zero (paper)
@@ -269,10 +272,10 @@ def vowa_scores_tables(
     ``(n_states, n_actions)``, row ``s`` being :func:`vowa_scores` of state ``s``'s decision matrix.
     """
     if isinstance(tables, np.ndarray) or not isinstance(tables, Sequence) or len(tables) == 0:
-        raise TypeError("tables must be a non-empty sequence of (n_states, n_actions) arrays")
+        raise ArgumentTypeError("tables must be a non-empty sequence of (n_states, n_actions) arrays")
     arrays = [as_float_array(t, f"tables[{i}]", ndim=2) for i, t in enumerate(tables)]
     if len({a.shape for a in arrays}) != 1:
-        raise ValueError(f"tables must all have one shape; got {[a.shape for a in arrays]}")
+        raise ArgumentValueError(f"tables must all have one shape; got {[a.shape for a in arrays]}")
     return vowa_scores(np.stack(arrays, axis=1), variant=variant, n=n, normalize=normalize)
 
 

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import as_float_array, integer, positive, restored
+from aemadm_arena.errors import ArgumentValueError
 
 __all__ = ["RunningScale", "RunningStandardizer", "source_reward_paper", "standardize_across_subtasks"]
 
@@ -83,7 +84,7 @@ class RunningStandardizer:
         """Add one step's sub-task rewards to the statistics and return their standardized values ``z``."""
         r = as_float_array(rewards, "rewards", ndim=1)
         if r.size != self.n_subtasks:
-            raise ValueError(f"rewards must have {self.n_subtasks} entries (one per sub-task); got {r.size}")
+            raise ArgumentValueError(f"rewards must have {self.n_subtasks} entries (one per sub-task); got {r.size}")
         self.count += 1
         delta = r - self.mean
         self.mean += delta / int(self.count)
@@ -123,7 +124,7 @@ class RunningScale:
         """Add one step's sub-task rewards to the scales and return the scaled rewards ``u``."""
         r = as_float_array(rewards, "rewards", ndim=1)
         if r.size != self.n_subtasks:
-            raise ValueError(f"rewards must have {self.n_subtasks} entries (one per sub-task); got {r.size}")
+            raise ArgumentValueError(f"rewards must have {self.n_subtasks} entries (one per sub-task); got {r.size}")
         self.scale = np.maximum(self.scale, np.abs(r))
         return np.divide(r, self.scale, out=np.zeros_like(r), where=self.scale > 0)
 
@@ -140,5 +141,5 @@ class RunningScale:
     def load_state_dict(self, state: dict[str, NDArray[Any]]) -> None:
         scale = restored(state, "scale", self.scale, "scale")
         if not np.all(np.isfinite(scale)) or np.any(scale < 0):
-            raise ValueError("scale state 'scale' must be finite and >= 0")
+            raise ArgumentValueError("scale state 'scale' must be finite and >= 0")
         self.scale = scale

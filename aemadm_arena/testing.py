@@ -32,6 +32,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs import tank_arena_v0
+from aemadm_arena.errors import ArgumentTypeError
 from aemadm_arena.tournament.entrants import EntrantError
 from aemadm_arena.tournament.match import _Watched, play_rounds
 
@@ -61,7 +62,9 @@ def _builder(agent: str | Callable[..., Any], params: Mapping[str, Any]) -> Call
     if isinstance(agent, str):
         return lambda obs, act, seed: agents.make(agent, obs, act, seed=seed, **params)
     if not callable(agent):
-        raise TypeError(f"agent must be a name, an import path or a callable factory; got {type(agent).__name__}")
+        raise ArgumentTypeError(
+            f"agent must be a name, an import path or a callable factory; got {type(agent).__name__}"
+        )
     return lambda obs, act, seed: agent(obs, act, seed=seed, **params)
 
 

@@ -320,3 +320,40 @@ def test_the_command_line_builds_its_parser_without_the_subcommands_machinery():
     )  # the experiments package itself is only the lazy name -> reproduce mapping
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "[] False"
+
+
+def test_a_bug_keeps_its_traceback_and_only_the_packages_own_errors_are_usage_errors(monkeypatch, capsys):
+    from aemadm_arena.cli import list_
+    from aemadm_arena.errors import ArgumentValueError
+
+    def broken(args):
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr(list_, "run", broken)
+    with pytest.raises(ZeroDivisionError):
+        main(["list"])
+    for error in (ValueError("from numpy, say"), TypeError("a bug too")):
+        monkeypatch.setattr(list_, "run", lambda args, error=error: (_ for _ in ()).throw(error))
+        with pytest.raises(type(error)):
+            main(["list"])
+
+    def refused(args):
+        raise ArgumentValueError("layers must be >= 2; got 1")
+
+    monkeypatch.setattr(list_, "run", refused)
+    assert main(["list"]) == 2
+    assert capsys.readouterr().err.strip().endswith("error: layers must be >= 2; got 1")
+
+
+def test_a_missing_optional_dependency_names_its_extra(monkeypatch, capsys):
+    from aemadm_arena.cli import list_
+
+    def needs_torch(args):
+        raise ModuleNotFoundError("No module named 'torch'", name="torch")
+
+    monkeypatch.setattr(list_, "run", needs_torch)
+    assert main(["list"]) == 2
+    assert "pip install 'aemadm-arena[sb3]'" in capsys.readouterr().err
+    monkeypatch.setattr(list_, "run", lambda args: (_ for _ in ()).throw(ModuleNotFoundError("x", name="nothing_ours")))
+    with pytest.raises(ModuleNotFoundError):
+        main(["list"])

@@ -63,6 +63,7 @@ from aemadm_arena.agents.base import Agent, TabularBase, restore_agent
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, import_sb3
 from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = [
     "Agent",
@@ -89,9 +90,9 @@ _REGISTRY: dict[str, Factory] = {}
 def register(name: str, factory: Factory, *, overwrite: bool = False) -> None:
     """Make ``factory(name, observation_space, action_space, *, seed, **params)`` available as ``name``."""
     if not isinstance(name, str) or not name:
-        raise ValueError(f"name must be a non-empty string; got {name!r}")
+        raise ArgumentValueError(f"name must be a non-empty string; got {name!r}")
     if name in _REGISTRY and not overwrite:
-        raise ValueError(f"an agent named {name!r} is already registered (pass overwrite=True to replace it)")
+        raise ArgumentValueError(f"an agent named {name!r} is already registered (pass overwrite=True to replace it)")
     _REGISTRY[name] = factory
 
 
@@ -125,15 +126,15 @@ def _import(name: str) -> Callable[..., Any]:
     try:
         target: Any = importlib.import_module(module_name)
     except Exception as exc:
-        raise ValueError(
+        raise ArgumentValueError(
             f"agent {name!r}: module {module_name!r} does not import ({type(exc).__name__}: {exc})"
         ) from None
     for part in attribute.split("."):
         if not hasattr(target, part):
-            raise ValueError(f"agent {name!r}: module {module_name!r} has no {attribute!r}")
+            raise ArgumentValueError(f"agent {name!r}: module {module_name!r} has no {attribute!r}")
         target = getattr(target, part)
     if not callable(target):
-        raise ValueError(f"agent {name!r}: {attribute!r} is not a class or function")
+        raise ArgumentValueError(f"agent {name!r}: {attribute!r} is not a class or function")
     return target
 
 
@@ -144,11 +145,11 @@ def _outside(name: str) -> Callable[..., Any] | None:
         try:
             factory = entry.load()
         except Exception as exc:
-            raise ValueError(
+            raise ArgumentValueError(
                 f"agent {name!r}: the plugin {entry.value!r} does not load ({type(exc).__name__}: {exc})"
             ) from None
         if not callable(factory):
-            raise ValueError(f"agent {name!r}: the plugin {entry.value!r} is not a class or function")
+            raise ArgumentValueError(f"agent {name!r}: the plugin {entry.value!r} is not a class or function")
         return factory
     if import_path(name):
         return _import(name)
@@ -177,7 +178,7 @@ def make(
     ``env_id``, if given, is kept as ``agent.env_id`` and written into the agent's checkpoints.
     """
     if env_id is not None and not isinstance(env_id, str):
-        raise TypeError(f"env_id must be a string or None; got {type(env_id).__name__}")
+        raise ArgumentTypeError(f"env_id must be a string or None; got {type(env_id).__name__}")
     if name in _REGISTRY:
         agent = _REGISTRY[name](name, observation_space, action_space, seed=seed, **params)
         agent.env_id = env_id  # type: ignore[attr-defined]
@@ -188,7 +189,9 @@ def make(
     agent = factory(observation_space, action_space, seed=seed, **params)
     for method in ("act",):
         if not callable(getattr(agent, method, None)):
-            raise TypeError(f"agent {name!r}: the factory returned a {type(agent).__name__} without an act() method")
+            raise ArgumentTypeError(
+                f"agent {name!r}: the factory returned a {type(agent).__name__} without an act() method"
+            )
     return agent
 
 
@@ -258,7 +261,7 @@ def transfer(source: Agent, *, seed: int | None = None, keep_exploration: bool =
     ``seed``) and a SARSA action pending from the source task.
     """
     if not isinstance(source, TabularAgent | MADMAgent):
-        raise TypeError(f"transfer copies tabular agents' tables; got {type(source).__name__}")
+        raise ArgumentTypeError(f"transfer copies tabular agents' tables; got {type(source).__name__}")
     target = make(source.name, source.observation_space, source.action_space, seed=seed, **source._params())
     arrays = source._arrays()
     if not keep_exploration:

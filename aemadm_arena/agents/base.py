@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, BinaryIO, Protocol, runtime_checkable
 
 import numpy as np
 from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import in_range, real
-from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
+from aemadm_arena.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.seeding import np_random
 
 __all__ = ["Agent", "Seeded", "TabularBase", "restore_agent", "save_agent", "space_from_json", "space_to_json"]
@@ -41,7 +42,7 @@ class Agent(Protocol):
         info: dict[str, Any] | None = None,
     ) -> None: ...
 
-    def save(self, path: str | os.PathLike[str]) -> None: ...
+    def save(self, path: str | os.PathLike[str] | BinaryIO) -> None: ...
 
     def reseed(self, seed: int | None) -> None: ...
 
@@ -78,13 +79,13 @@ def space_to_json(space: spaces.Space[Any]) -> dict[str, Any]:
         }
     if isinstance(space, spaces.Dict):
         return {"type": "Dict", "spaces": {k: space_to_json(v) for k, v in space.spaces.items()}}
-    raise TypeError(f"cannot describe {space!r}; Discrete, Box and Dict spaces are supported")
+    raise ArgumentTypeError(f"cannot describe {space!r}; Discrete, Box and Dict spaces are supported")
 
 
 def space_from_json(data: dict[str, Any]) -> spaces.Space[Any]:
     """The space :func:`space_to_json` described."""
     if not isinstance(data, dict):
-        raise ValueError(f"a space is described by a JSON object; got {type(data).__name__}")
+        raise ArgumentValueError(f"a space is described by a JSON object; got {type(data).__name__}")
     kind = data.get("type")
     if kind == "Discrete":
         return spaces.Discrete(data["n"], start=data["start"])
@@ -95,7 +96,7 @@ def space_from_json(data: dict[str, Any]) -> spaces.Space[Any]:
         return spaces.Box(low, high, shape, dtype)
     if kind == "Dict":
         return spaces.Dict({k: space_from_json(v) for k, v in data["spaces"].items()})
-    raise ValueError(f"unknown space type {kind!r}")
+    raise ArgumentValueError(f"unknown space type {kind!r}")
 
 
 def _is_masked(space: Any) -> bool:
@@ -104,7 +105,7 @@ def _is_masked(space: Any) -> bool:
 
 def _discrete(space: Any, name: str) -> spaces.Discrete:
     if not isinstance(space, spaces.Discrete):
-        raise TypeError(f"tabular agents need a gymnasium.spaces.Discrete {name}; got {space!r}")
+        raise ArgumentTypeError(f"tabular agents need a gymnasium.spaces.Discrete {name}; got {space!r}")
     return space
 
 
@@ -143,15 +144,17 @@ class TabularBase(Seeded):
         """Row index of a Discrete observation (or of a masked dict's ``"observation"``), or a clear error."""
         if self.masked:
             if not isinstance(observation, Mapping) or "observation" not in observation:
-                raise TypeError(f"{name} must be a dict with 'observation' and 'action_mask'; got {observation!r}")
+                raise ArgumentTypeError(
+                    f"{name} must be a dict with 'observation' and 'action_mask'; got {observation!r}"
+                )
             observation = observation["observation"]
         if isinstance(observation, np.ndarray) and observation.shape == ():
             observation = observation.item()
         if isinstance(observation, bool) or not isinstance(observation, (int, np.integer)):
-            raise TypeError(f"{name} must be an int of {self.states}; got {observation!r}")
+            raise ArgumentTypeError(f"{name} must be an int of {self.states}; got {observation!r}")
         index = int(observation) - int(self.states.start)
         if not 0 <= index < self.n_states:
-            raise ValueError(f"{name} {observation} is outside {self.states}")
+            raise ArgumentValueError(f"{name} {observation} is outside {self.states}")
         return index
 
     def _mask_of(self, observation: Any, action_mask: ArrayLike | None) -> ArrayLike | None:
@@ -164,10 +167,10 @@ class TabularBase(Seeded):
         if isinstance(action, np.ndarray) and action.shape == ():
             action = action.item()
         if isinstance(action, bool) or not isinstance(action, (int, np.integer)):
-            raise TypeError(f"action must be an int of {self.action_space}; got {action!r}")
+            raise ArgumentTypeError(f"action must be an int of {self.action_space}; got {action!r}")
         index = int(action) - int(self.action_space.start)
         if not 0 <= index < self.n_actions:
-            raise ValueError(f"action {action} is outside {self.action_space}")
+            raise ArgumentValueError(f"action {action} is outside {self.action_space}")
         return index
 
     def _to_action(self, index: int) -> int:
@@ -176,7 +179,7 @@ class TabularBase(Seeded):
     @staticmethod
     def _transition(reward: Any, terminated: Any) -> tuple[float, bool]:
         if not isinstance(terminated, (bool, np.bool_)):
-            raise TypeError(f"terminated must be a bool; got {type(terminated).__name__}")
+            raise ArgumentTypeError(f"terminated must be a bool; got {type(terminated).__name__}")
         return real(reward, "reward"), bool(terminated)
 
     # -- checkpoints -------------------------------------------------------------------------------
@@ -189,13 +192,13 @@ class TabularBase(Seeded):
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         raise NotImplementedError
 
-    def save(self, path: str | os.PathLike[str]) -> None:
+    def save(self, path: str | os.PathLike[str] | BinaryIO) -> None:
         """Write the full learnable state and the Generator's state to ``path`` (``.npz``)."""
         save_agent(path, self, self._params(), self._arrays())
 
 
 def save_agent(
-    path: str | os.PathLike[str],
+    path: str | os.PathLike[str] | BinaryIO,
     agent: Any,
     params: dict[str, Any],
     arrays: dict[str, NDArray[Any]],
@@ -240,7 +243,7 @@ def restore_agent(source: str | os.PathLike[str] | bytes, factory: Any, *, name:
         obs_space = space_from_json(meta["observation_space"])
         act_space = space_from_json(meta["action_space"])
         if not isinstance(meta["params"], dict):
-            raise TypeError(f"params must be a JSON object; got {type(meta['params']).__name__}")
+            raise ArgumentTypeError(f"params must be a JSON object; got {type(meta['params']).__name__}")
         agent = factory(meta["agent"], obs_space, act_space, seed=meta["seed"], **meta["params"])
         agent._restore(arrays)
         agent.rng.bit_generator.state = _rng_state(meta["rng_state"], agent.rng)
@@ -255,17 +258,17 @@ def _rng_state(state: Any, rng: np.random.Generator) -> dict[str, Any]:
     increment odd (as every seeded PCG64's is), the state not 0."""
     kind = type(rng.bit_generator).__name__
     if not isinstance(state, dict) or state.get("bit_generator") != kind:
-        raise ValueError(f"rng_state must be a {kind} state; got {str(state)[:80]}")
+        raise ArgumentValueError(f"rng_state must be a {kind} state; got {str(state)[:80]}")
     if kind == "PCG64":
         words = state.get("state")
         if not isinstance(words, dict):
-            raise ValueError("rng_state['state'] must hold 'state' and 'inc'")
+            raise ArgumentValueError("rng_state['state'] must hold 'state' and 'inc'")
         value, inc = words.get("state"), words.get("inc")
         for label, x in (("state", value), ("inc", inc)):
             if isinstance(x, bool) or not isinstance(x, int) or not 0 <= x < 2**128:
-                raise ValueError(f"rng_state {label} must be an int in [0, 2**128); got {x!r}")
+                raise ArgumentValueError(f"rng_state {label} must be an int in [0, 2**128); got {x!r}")
         if value == 0 or inc % 2 == 0:  # type: ignore[operator]
-            raise ValueError("rng_state is not one a seeded PCG64 reaches (state 0 or an even increment)")
+            raise ArgumentValueError("rng_state is not one a seeded PCG64 reaches (state 0 or an even increment)")
         if state.get("has_uint32") not in (0, 1) or not isinstance(state.get("uinteger"), int):
-            raise ValueError("rng_state 'has_uint32' must be 0 or 1 and 'uinteger' an int")
+            raise ArgumentValueError("rng_state 'has_uint32' must be 0 or 1 and 'uinteger' an int")
     return state

@@ -21,7 +21,7 @@ import importlib
 import os
 from collections.abc import Mapping, Sequence
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 from gymnasium import spaces
@@ -29,6 +29,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import action_mask as checked_mask
 from aemadm_arena.agents.base import Seeded, _is_masked, save_agent
+from aemadm_arena.errors import (
+    ArgumentTypeError,
+    ArgumentValueError,
+    MissingExtraError,
+    MissingFileError,
+    NotWritableError,
+)
 
 __all__ = ["ALGORITHMS", "DeepAgent", "from_model", "import_sb3", "sb3_class"]
 
@@ -52,24 +59,24 @@ def _import(module: str, algorithm: str) -> Any:
     try:
         return importlib.import_module(module)
     except ImportError:
-        raise ImportError(f"agent {algorithm!r} needs Stable-Baselines3 and sb3-contrib: {_EXTRA}") from None
+        raise MissingExtraError(f"agent {algorithm!r} needs Stable-Baselines3 and sb3-contrib: {_EXTRA}") from None
 
 
 def sb3_class(algorithm: str) -> Any:
     """The SB3 algorithm class of a registry name (``PPO``, ``DQN`` or ``MaskablePPO``)."""
     if algorithm not in ALGORITHMS:
-        raise ValueError(f"unknown deep algorithm {algorithm!r} (known: {', '.join(ALGORITHMS)})")
+        raise ArgumentValueError(f"unknown deep algorithm {algorithm!r} (known: {', '.join(ALGORITHMS)})")
     module, cls, _, _ = ALGORITHMS[algorithm]
     return getattr(_import(module, algorithm), cls)
 
 
 def _net_arch(net_arch: Any) -> list[int]:
     if isinstance(net_arch, (str, bytes)) or not isinstance(net_arch, Sequence) or len(net_arch) > MAX_LAYERS:
-        raise ValueError(f"net_arch must be a list of at most {MAX_LAYERS} layer widths; got {net_arch!r}")
+        raise ArgumentValueError(f"net_arch must be a list of at most {MAX_LAYERS} layer widths; got {net_arch!r}")
     widths = []
     for width in net_arch:
         if isinstance(width, bool) or not isinstance(width, (int, np.integer)) or not 1 <= width <= MAX_UNITS:
-            raise ValueError(f"net_arch widths must be ints in [1, {MAX_UNITS}]; got {net_arch!r}")
+            raise ArgumentValueError(f"net_arch widths must be ints in [1, {MAX_UNITS}]; got {net_arch!r}")
         widths.append(int(width))
     return widths
 
@@ -78,10 +85,10 @@ def _json_scalars(value: Any, name: str) -> dict[str, Any]:
     if value is None:
         return {}
     if not isinstance(value, Mapping) or not all(isinstance(k, str) for k in value):
-        raise TypeError(f"{name} must be a mapping of names to numbers, strings or bools; got {value!r}")
+        raise ArgumentTypeError(f"{name} must be a mapping of names to numbers, strings or bools; got {value!r}")
     for key, item in value.items():
         if not isinstance(item, (int, float, str, bool)) or item is None:
-            raise TypeError(f"{name}[{key!r}] must be a number, string or bool; got {item!r}")
+            raise ArgumentTypeError(f"{name}[{key!r}] must be a number, string or bool; got {item!r}")
     return dict(value)
 
 
@@ -117,27 +124,27 @@ class DeepAgent(Seeded):
         hyperparameters: Mapping[str, Any] | None = None,
     ) -> None:
         if name not in ALGORITHMS:
-            raise ValueError(f"unknown deep algorithm {name!r} (known: {', '.join(ALGORITHMS)})")
+            raise ArgumentValueError(f"unknown deep algorithm {name!r} (known: {', '.join(ALGORITHMS)})")
         self.name = name
         self.observation_space = observation_space
         self.action_space = action_space
         self.masked = _is_masked(observation_space)
         inner = observation_space["observation"] if self.masked else observation_space  # type: ignore[index]
         if not isinstance(inner, (spaces.Box, spaces.Discrete)):
-            raise TypeError(f"{name} takes a Box or Discrete observation_space; got {inner!r}")
+            raise ArgumentTypeError(f"{name} takes a Box or Discrete observation_space; got {inner!r}")
         # SB3 one-hot encodes Discrete(n) as 0..n-1: the network sees observation - start
         self.policy_observation_space = spaces.Discrete(int(inner.n)) if isinstance(inner, spaces.Discrete) else inner
         if not isinstance(action_space, spaces.Discrete) and not (
             name == "ppo" and isinstance(action_space, spaces.Box)
         ):
             allowed = "a Discrete or Box" if name == "ppo" else "a Discrete"
-            raise TypeError(f"{name} takes {allowed} action_space; got {action_space!r}")
+            raise ArgumentTypeError(f"{name} takes {allowed} action_space; got {action_space!r}")
         self.net_arch = _net_arch(net_arch)
         self.activation = activation or ("relu" if name == "dqn" else "tanh")
         if self.activation not in ACTIVATIONS:
-            raise ValueError(f"activation must be one of {', '.join(ACTIVATIONS)}; got {activation!r}")
+            raise ArgumentValueError(f"activation must be one of {', '.join(ACTIVATIONS)}; got {activation!r}")
         if not isinstance(deterministic, bool):
-            raise TypeError(f"deterministic must be a bool; got {type(deterministic).__name__}")
+            raise ArgumentTypeError(f"deterministic must be a bool; got {type(deterministic).__name__}")
         self.deterministic = deterministic
         self.hyperparameters = _json_scalars(hyperparameters, "hyperparameters")
         self.reseed(seed)
@@ -173,7 +180,7 @@ class DeepAgent(Seeded):
         expected = {_array_name(k): (k, v) for k, v in self.policy.state_dict().items()}
         missing, unexpected = sorted(set(expected) - set(arrays)), sorted(set(arrays) - set(expected))
         if missing or unexpected:
-            raise ValueError(
+            raise ArgumentValueError(
                 f"the weights do not fit a {self.name} network of net_arch {self.net_arch} "
                 f"(missing {missing[:3]}, unexpected {unexpected[:3]})"
             )
@@ -181,7 +188,7 @@ class DeepAgent(Seeded):
         for name, (key, tensor) in expected.items():
             array = arrays[name]
             if tuple(array.shape) != tuple(tensor.shape) or array.dtype != np.float32:
-                raise ValueError(
+                raise ArgumentValueError(
                     f"weight {key!r} must be float32 of shape {tuple(tensor.shape)}; got {array.dtype} {array.shape}"
                 )
             state[key] = torch.from_numpy(np.ascontiguousarray(array))
@@ -198,7 +205,9 @@ class DeepAgent(Seeded):
 
         if self.masked:
             if not isinstance(observation, Mapping) or "observation" not in observation:
-                raise TypeError(f"observation must be a dict with 'observation' and 'action_mask'; got {observation!r}")
+                raise ArgumentTypeError(
+                    f"observation must be a dict with 'observation' and 'action_mask'; got {observation!r}"
+                )
             if action_mask is None:
                 action_mask = observation.get("action_mask")
             observation = observation["observation"]
@@ -207,7 +216,7 @@ class DeepAgent(Seeded):
             tensor, _ = self.policy.obs_to_tensor(x)
             if isinstance(self.action_space, spaces.Box):
                 if action_mask is not None:
-                    raise ValueError("action_mask is for Discrete action spaces; this agent's is a Box")
+                    raise ArgumentValueError("action_mask is for Discrete action spaces; this agent's is a Box")
                 action, _ = self.policy.predict(x, deterministic=self.deterministic)
                 return action
             scores = self._scores(tensor)
@@ -229,15 +238,15 @@ class DeepAgent(Seeded):
             if isinstance(observation, np.ndarray) and observation.shape == ():
                 observation = observation.item()
             if isinstance(observation, bool) or not isinstance(observation, (int, np.integer)):
-                raise TypeError(f"observation must be an int of {given}; got {observation!r}")
+                raise ArgumentTypeError(f"observation must be an int of {given}; got {observation!r}")
             if not given.contains(np.int64(observation)):
-                raise ValueError(f"observation {observation} is outside {given}")
+                raise ArgumentValueError(f"observation {observation} is outside {given}")
             return np.int64(int(observation) - int(given.start))
         array = np.asarray(observation, dtype=space.dtype)
         if array.shape != space.shape:
-            raise ValueError(f"observation must have shape {space.shape}; got {array.shape}")
+            raise ArgumentValueError(f"observation must have shape {space.shape}; got {array.shape}")
         if not np.all(np.isfinite(array)):
-            raise ValueError("observation holds NaN or infinite values")
+            raise ArgumentValueError("observation holds NaN or infinite values")
         return array
 
     def _scores(self, tensor: Any) -> NDArray[np.float64]:
@@ -256,7 +265,7 @@ class DeepAgent(Seeded):
             "hyperparameters": dict(self.hyperparameters),
         }
 
-    def save(self, path: str | os.PathLike[str]) -> None:
+    def save(self, path: str | os.PathLike[str] | BinaryIO) -> None:
         """Write the weights as arrays and the rest as JSON metadata (atomic; no pickle)."""
         module = ALGORITHMS[self.name][0]
         save_agent(
@@ -295,7 +304,7 @@ def _algorithm_of(model: Any) -> str:
     for name, (_, cls, _, _) in ALGORITHMS.items():
         if type(model).__name__ == cls:
             return name
-    raise TypeError(
+    raise ArgumentTypeError(
         f"cannot convert a {type(model).__name__}; supported: {', '.join(c for _, c, _, _ in ALGORITHMS.values())}"
     )
 
@@ -318,22 +327,22 @@ def from_model(
     arch = kwargs.pop("net_arch", None)
     activation_fn = kwargs.pop("activation_fn", None)
     if kwargs:
-        raise ValueError(
+        raise ArgumentValueError(
             f"cannot convert a policy with policy_kwargs {sorted(kwargs)}; only net_arch and activation_fn"
         )
     if isinstance(arch, Mapping):
         if list(arch.get("pi", [])) != list(arch.get("vf", [])):
-            raise ValueError(f"cannot convert a policy whose pi and vf nets differ: {arch}")
+            raise ArgumentValueError(f"cannot convert a policy whose pi and vf nets differ: {arch}")
         arch = arch.get("pi")
     activation = {None: None, "Tanh": "tanh", "ReLU": "relu"}.get(getattr(activation_fn, "__name__", None), "?")
     if activation == "?":
-        raise ValueError(f"cannot convert activation_fn {activation_fn!r}; only Tanh and ReLU")
+        raise ArgumentValueError(f"cannot convert activation_fn {activation_fn!r}; only Tanh and ReLU")
     space = model.observation_space if observation_space is None else observation_space
     inner = space["observation"] if _is_masked(space) else space  # type: ignore[index]
     if isinstance(inner, spaces.Discrete):
         inner = spaces.Discrete(int(inner.n))  # models see Discrete observations from 0 (see DeepAgent)
     if inner != model.observation_space:
-        raise ValueError(f"observation_space {space} does not fit the model's {model.observation_space}")
+        raise ArgumentValueError(f"observation_space {space} does not fit the model's {model.observation_space}")
     default_arch = [64, 64]
     agent = DeepAgent(
         name,
@@ -363,11 +372,11 @@ def import_sb3(
     trust. ``algorithm`` (``ppo``, ``dqn``, ``maskable-ppo``) is found by trying each when not given.
     """
     if trust is not True:
-        raise PermissionError(
+        raise NotWritableError(
             f"{os.fspath(zip_path)!r}: SB3 zips unpickle on load and can run code; pass trust=True for a file you trust"
         )
     if not os.path.isfile(zip_path):
-        raise FileNotFoundError(f"{os.fspath(zip_path)!r} does not exist")
+        raise MissingFileError(f"{os.fspath(zip_path)!r} does not exist")
     candidates = [algorithm] if algorithm is not None else list(ALGORITHMS)
     errors = []
     for name in candidates:
@@ -381,4 +390,4 @@ def import_sb3(
             errors.append(f"{name}: {type(exc).__name__}")
             continue
         return from_model(model, observation_space=observation_space, env_id=env_id)
-    raise ValueError(f"{os.fspath(zip_path)!r} is not a {' / '.join(candidates)} zip ({'; '.join(errors)})")
+    raise ArgumentValueError(f"{os.fspath(zip_path)!r} is not a {' / '.join(candidates)} zip ({'; '.join(errors)})")

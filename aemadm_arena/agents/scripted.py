@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, BinaryIO, ClassVar
 
 import numpy as np
 from gymnasium import spaces
@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena import arena_spec as spec
 from aemadm_arena.agents.base import Seeded, save_agent
+from aemadm_arena.errors import ArgumentTypeError
 
 __all__ = ["BOTS", "ScriptedBot"]
 
@@ -106,7 +107,7 @@ class ScriptedBot(Seeded):
             len(spec.PaperAction),
             spec.N_FULL_ACTIONS,
         ):
-            raise TypeError(
+            raise ArgumentTypeError(
                 f"scripted bots need the tank arena's Discrete({len(spec.PaperAction)}) or "
                 f"Discrete({spec.N_FULL_ACTIONS}) action_space; got {action_space!r}"
             )
@@ -151,7 +152,7 @@ class ScriptedBot(Seeded):
     def learn(self, *args: Any, **kwargs: Any) -> None:
         """Scripted bots do not learn."""
 
-    def save(self, path: str | os.PathLike[str]) -> None:
+    def save(self, path: str | os.PathLike[str] | BinaryIO) -> None:
         save_agent(path, self, {}, {"steps": np.array(self.steps)})
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:

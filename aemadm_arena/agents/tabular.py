@@ -14,6 +14,7 @@ from aemadm_arena._validate import action_mask as check_mask
 from aemadm_arena._validate import as_float_array, choice, integer, positive, real, restored
 from aemadm_arena.agents import _madm_fast
 from aemadm_arena.agents.base import TabularBase
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.exploration import Exploration, make_strategy
 from aemadm_arena.rewards import RunningScale, RunningStandardizer, source_reward_paper
 
@@ -141,10 +142,10 @@ class _TDLearner(TabularBase):
         components = None if info is None else info.get("reward_components")
         if components is None:
             if self.subtasks:
-                raise ValueError(f"info['reward_components'] with keys {list(self.subtasks)} is required")
+                raise ArgumentValueError(f"info['reward_components'] with keys {list(self.subtasks)} is required")
             return None
         if not isinstance(components, Mapping):
-            raise TypeError(f"info['reward_components'] must be a mapping; got {type(components).__name__}")
+            raise ArgumentTypeError(f"info['reward_components'] must be a mapping; got {type(components).__name__}")
         if not self.subtasks:
             self._set_subtasks(list(components))
         try:
@@ -152,7 +153,9 @@ class _TDLearner(TabularBase):
         except KeyError:
             values = []
         if len(components) != len(self.subtasks) or len(values) != len(self.subtasks):
-            raise ValueError(f"info['reward_components'] must have keys {list(self.subtasks)}; got {list(components)}")
+            raise ArgumentValueError(
+                f"info['reward_components'] must have keys {list(self.subtasks)}; got {list(components)}"
+            )
         for v in values:
             if type(v) is not float or v - v != 0.0:  # not a finite float: check each, with a clear message
                 values = [real(components[k], f"reward_components[{k!r}]") for k in self.subtasks]
@@ -187,7 +190,9 @@ class _TDLearner(TabularBase):
         elif 0 <= s_next < self.n_states and 0 <= a_next < self.n_actions:
             self._pending = (s_next, a_next)
         else:
-            raise ValueError(f"{self.name} state 'pending' must be (-1, -1) or a (state, action); got {s_next, a_next}")
+            raise ArgumentValueError(
+                f"{self.name} state 'pending' must be (-1, -1) or a (state, action); got {s_next, a_next}"
+            )
         self.strategy.load_state_dict(_unprefixed("strategy__", arrays))
 
     def _standardizer_arrays(self) -> dict[str, NDArray[Any]]:
@@ -244,7 +249,7 @@ class TabularAgent(_TDLearner):
         self.reward: RewardSignal = choice(reward, "reward", REWARD_SIGNALS)  # type: ignore[assignment]
         if subtasks is not None:
             if self.reward != "subtasks":
-                raise ValueError("subtasks is a parameter of reward='subtasks'; got reward='env'")
+                raise ArgumentValueError("subtasks is a parameter of reward='subtasks'; got reward='env'")
             self._set_subtasks(subtasks)
 
     def _learn_step(
@@ -253,7 +258,7 @@ class TabularAgent(_TDLearner):
         if self.reward == "subtasks":
             components = self._components(info)
             if components is None:
-                raise ValueError("reward='subtasks' learns from info['reward_components']; the env gave none")
+                raise ArgumentValueError("reward='subtasks' learns from info['reward_components']; the env gave none")
             assert self.standardizer is not None
             reward = self.standardizer(components)
         return super()._learn_step(reward, info, transition, next_mask)
@@ -273,7 +278,7 @@ class TabularAgent(_TDLearner):
 
 def _subtask_names(names: Sequence[str]) -> tuple[str, ...]:
     if not names or not all(isinstance(x, str) and x for x in names) or len(set(names)) != len(names):
-        raise ValueError(f"subtasks must be distinct non-empty names; got {list(names)!r}")
+        raise ArgumentValueError(f"subtasks must be distinct non-empty names; got {list(names)!r}")
     return tuple(names)
 
 
@@ -320,7 +325,7 @@ class MADMAgent(_TDLearner):
     ) -> None:
         super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, **td_and_strategy_params)
         if not isinstance(learn_subtasks, bool):
-            raise TypeError(f"learn_subtasks must be a bool; got {type(learn_subtasks).__name__}")
+            raise ArgumentTypeError(f"learn_subtasks must be a bool; got {type(learn_subtasks).__name__}")
         self.learn_subtasks = learn_subtasks
         self.standardization = choice(standardization, "standardization", STANDARDIZATIONS)
         self.warmup = integer(warmup, "warmup", minimum=0)
@@ -350,10 +355,10 @@ class MADMAgent(_TDLearner):
     def set_subtask_table(self, subtask: str, table: ArrayLike) -> None:
         """Install a pre-trained Q-table (``(n_states, n_actions)``) for ``subtask``."""
         if subtask not in self.subtasks:
-            raise ValueError(f"subtask must be one of {list(self.subtasks)}; got {subtask!r}")
+            raise ArgumentValueError(f"subtask must be one of {list(self.subtasks)}; got {subtask!r}")
         values = as_float_array(table, f"subtask_tables[{subtask!r}]", ndim=2)
         if values.shape != (self.n_states, self.n_actions):
-            raise ValueError(
+            raise ArgumentValueError(
                 f"subtask_tables[{subtask!r}] must have shape {(self.n_states, self.n_actions)}; got {values.shape}"
             )
         self.subtask_q[self.subtasks.index(subtask)] = values

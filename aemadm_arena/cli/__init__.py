@@ -9,12 +9,12 @@ exit status 2, no traceback; Ctrl-C with a line saying what was kept, exit statu
 from __future__ import annotations
 
 import argparse
-import sqlite3
 import sys
 from collections.abc import Sequence
 
 import aemadm_arena
 from aemadm_arena.cli import leaderboard_, list_, reproduce, tournament, train, watch
+from aemadm_arena.errors import ArenaError
 
 __all__ = ["main"]
 
@@ -42,20 +42,25 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     return parser, dict(sub.choices)
 
 
-def _usage_errors() -> tuple[type[BaseException], ...]:
-    """What a subcommand raises for bad input (imported only when something was raised: start-up stays light)."""
-    from aemadm_arena.qtable import CheckpointError
-    from aemadm_arena.tournament.runner import WorkerError
+#: optional dependencies (the extras of pyproject.toml): not having one is not a bug
+OPTIONAL = {
+    "torch": "sb3",
+    "stable_baselines3": "sb3",
+    "sb3_contrib": "sb3",
+    "supersuit": "interop",
+    "tianshou": "interop",
+    "ray": "ray",
+    "imageio_ffmpeg": "video",
+}
 
-    return (
-        ValueError,
-        TypeError,
-        CheckpointError,
-        OSError,
-        ImportError,  # an optional extra that is not installed
-        sqlite3.DatabaseError,
-        WorkerError,  # a worker killed under the run: what finished is kept
-    )
+
+def _missing_extra(exc: BaseException) -> str | None:
+    """The extra to install, where ``exc`` is an optional dependency that is not installed."""
+    if isinstance(exc, ModuleNotFoundError) and exc.name is not None:
+        extra = OPTIONAL.get(exc.name.split(".")[0])
+        if extra is not None:
+            return f"{exc.name} is not installed: pip install 'aemadm-arena[{extra}]'"
+    return None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -70,11 +75,19 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 130
-    except _usage_errors() as exc:  # bad input, found after parsing
-        command.print_usage(sys.stderr)
-        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        print(f"{command.prog}: error: {message}", file=sys.stderr)
-        return 2
+    except ArenaError as exc:  # bad input, found after parsing (anything else is a bug: its traceback shows)
+        return _usage_error(command, str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
+    except ModuleNotFoundError as exc:
+        message = _missing_extra(exc)
+        if message is None:
+            raise
+        return _usage_error(command, message)
+
+
+def _usage_error(command: argparse.ArgumentParser, message: str) -> int:
+    command.print_usage(sys.stderr)
+    print(f"{command.prog}: error: {message}", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from aemadm_arena.arena_spec import FORMATIONS
+from aemadm_arena.errors import ArgumentValueError
 
 __all__ = [
     "UsageError",
@@ -19,7 +20,7 @@ __all__ = [
 ]
 
 
-class UsageError(ValueError):
+class UsageError(ArgumentValueError):
     """A bad argument found after parsing; the CLI prints it after the usage line and exits with status 2."""
 
 
@@ -96,10 +97,17 @@ def output_file(path: str, flag: str, suffixes: tuple[str, ...]) -> Path:
     if not parent.is_dir():
         raise UsageError(f"{flag} {path!r}: {str(parent)!r} is a file, not a folder")
     import os
+    import tempfile
 
     if not os.access(parent, os.W_OK):
         raise UsageError(f"{flag} {path!r}: no permission to write in {str(parent)!r}")
-    out.parent.mkdir(parents=True, exist_ok=True)  # now, not after the work
+    try:  # now, not after the work: make the folder and a file in it
+        out.parent.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".probe", dir=out.parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise UsageError(f"{flag} {path!r} cannot be written ({exc.strerror or exc})") from None
     return out
 
 

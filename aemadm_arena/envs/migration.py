@@ -58,6 +58,7 @@ import numpy as np
 from gymnasium import spaces
 
 from aemadm_arena._validate import choice, env_seed, integer
+from aemadm_arena.errors import ArgumentValueError
 
 __all__ = ["GOAL_REWARD", "MigrationEnv"]
 
@@ -73,7 +74,9 @@ class MigrationEnv(gym.Env[Any, Any]):
     def __init__(self, layers: int = 4, render_mode: str | None = None) -> None:
         self.layers = integer(layers, "layers", minimum=2)
         if self.layers > 30:
-            raise ValueError(f"layers must be an int in [2, 30] (the tree has 2**layers - 1 nodes); got {layers}")
+            raise ArgumentValueError(
+                f"layers must be an int in [2, 30] (the tree has 2**layers - 1 nodes); got {layers}"
+            )
         if render_mode is not None:
             choice(render_mode, "render_mode", self.metadata["render_modes"])
         self.render_mode = render_mode
@@ -95,7 +98,7 @@ class MigrationEnv(gym.Env[Any, Any]):
         if self.node >= self.first_leaf:
             raise RuntimeError("step() called after the episode terminated; call reset() first")
         if isinstance(action, (bool, np.bool_)) or not self.action_space.contains(action):
-            raise ValueError(f"action must be 0 (left) or 1 (right); got {action!r}")
+            raise ArgumentValueError(f"action must be 0 (left) or 1 (right); got {action!r}")
         self.node = 2 * self.node + int(action)
         self.path.append(self.node)
         terminated = self.node >= self.first_leaf

@@ -152,6 +152,7 @@ from pettingzoo.utils import conversions, wrappers
 from pettingzoo.utils.wrappers import BaseWrapper
 
 from aemadm_arena.envs.tank_arena.env import TankArenaEnv
+from aemadm_arena.errors import ArgumentValueError
 
 __all__ = ["env", "parallel_env", "raw_env"]
 
@@ -171,7 +172,7 @@ class CheckedActions(BaseWrapper):
         agent = self.agent_selection
         done = self.terminations.get(agent, False) or self.truncations.get(agent, False)
         if not done and not self.action_space(agent).contains(action):
-            raise ValueError(f"action for {agent!r} must be in {self.action_space(agent)}; got {action!r}")
+            raise ArgumentValueError(f"action for {agent!r} must be in {self.action_space(agent)}; got {action!r}")
         super().step(action)
 
 

@@ -54,6 +54,7 @@ import numpy as np
 
 from aemadm_arena._validate import env_seed
 from aemadm_arena.envs.tank_arena.env import TankArenaEnv
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.seeding import opponent_seed
 
 __all__ = ["TankDuelEnv"]
@@ -67,7 +68,7 @@ def _load_factory(factory: Callable[..., Any] | str | None) -> Callable[..., Any
     if isinstance(factory, str) and ":" in factory:
         module, _, attr = factory.partition(":")
         return getattr(importlib.import_module(module), attr)
-    raise TypeError(f"make_policy must be a callable or a 'module:function' string; got {factory!r}")
+    raise ArgumentTypeError(f"make_policy must be a callable or a 'module:function' string; got {factory!r}")
 
 
 class TankDuelEnv(gym.Env[Any, Any]):
@@ -84,7 +85,9 @@ class TankDuelEnv(gym.Env[Any, Any]):
         **arena_kwargs: Any,
     ) -> None:
         if tuple(team_sizes)[:1] != (1,):
-            raise ValueError(f"team_sizes must be (1, red) in TankDuel: blue_0 is the only learner; got {team_sizes!r}")
+            raise ArgumentValueError(
+                f"team_sizes must be (1, red) in TankDuel: blue_0 is the only learner; got {team_sizes!r}"
+            )
         self.arena = TankArenaEnv(team_sizes=team_sizes, render_mode=render_mode, **arena_kwargs)
         self.render_mode = render_mode
         self.observation_space = self.arena.observation_space(LEARNER)
@@ -101,16 +104,20 @@ class TankDuelEnv(gym.Env[Any, Any]):
         """Red agent name -> registry name or policy object, checked."""
         specs = dict(opponent) if isinstance(opponent, Mapping) else dict.fromkeys(self._reds, opponent)
         if set(specs) != set(self._reds):
-            raise ValueError(f"opponent mapping must name exactly the red agents {self._reds}; got {sorted(specs)}")
+            raise ArgumentValueError(
+                f"opponent mapping must name exactly the red agents {self._reds}; got {sorted(specs)}"
+            )
         for spec in specs.values():
             if isinstance(spec, str):
                 if self._factory is None:
-                    raise ValueError(
+                    raise ArgumentValueError(
                         f"opponent {spec!r} is a name: pass make_policy (for example 'aemadm_arena.agents:make') "
                         "or give policy objects"
                     )
             elif not callable(getattr(spec, "act", None)):
-                raise TypeError(f"an opponent must be a name or have act(observation, action_mask=None); got {spec!r}")
+                raise ArgumentTypeError(
+                    f"an opponent must be a name or have act(observation, action_mask=None); got {spec!r}"
+                )
         return specs
 
     def _build_policies(self, seed: int) -> None:

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import SESSION, ratio_readings
 from aemadm_arena.seeding import derive_many
 from aemadm_arena.tournament.entrants import Entrant
@@ -65,7 +66,7 @@ def learner_entrant(label: str, tables: dict[str, np.ndarray] | None, *, reward:
     score gained) or ``"subtasks"`` (the sub-task rewards standardized and averaged, as MADM's source table
     learns); MADM kinds always learn from the sub-task rewards."""
     if reward not in ("score", "subtasks"):
-        raise ValueError(f"reward must be 'score' or 'subtasks'; got {reward!r}")
+        raise ArgumentValueError(f"reward must be 'score' or 'subtasks'; got {reward!r}")
     name, params = LEARNERS[label]
     params = {**TABLE2, **params}
     if name in MADM_KINDS:

@@ -18,6 +18,7 @@ from typing import Any, TypeVar
 import numpy as np
 from tqdm import tqdm
 
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments import _jobcache
 from aemadm_arena.seeding import derive
 
@@ -31,7 +32,7 @@ def at_least_one(config: Any, *names: str) -> None:
     """Raise a ``ValueError`` naming the first of ``config``'s fields ``names`` that is below 1."""
     for name in names:
         if getattr(config, name) < 1:
-            raise ValueError(f"{name} must be >= 1; got {getattr(config, name)}")
+            raise ArgumentValueError(f"{name} must be >= 1; got {getattr(config, name)}")
 
 
 def job_seed(base_seed: int, job_key: Sequence[int]) -> int:
@@ -54,7 +55,7 @@ def run_jobs(
     finishes."""
     workers = (os.cpu_count() or 1) if workers is None else workers
     if workers < 1:
-        raise ValueError(f"workers must be >= 1; got {workers}")
+        raise ArgumentValueError(f"workers must be >= 1; got {workers}")
     folder = _jobcache.CURRENT.get()
     path = (
         (lambda job: folder / f"{desc}-{hashlib.sha256(repr(job).encode()).hexdigest()[:16]}.npz") if folder else None
@@ -111,7 +112,7 @@ def summarize(values: Sequence[float], *, seed: int = 0, resamples: int = 2000) 
     """Median and 95% bootstrap CI (percentile method, ``resamples`` draws from a seeded Generator)."""
     x = np.asarray(values, dtype=np.float64)
     if x.size == 0:
-        raise ValueError("values must not be empty")
+        raise ArgumentValueError("values must not be empty")
     rng = np.random.default_rng(seed)
     medians = np.median(x[rng.integers(0, x.size, size=(resamples, x.size))], axis=1)
     low = np.quantile(medians, 0.025, method="lower")
@@ -122,15 +123,15 @@ def summarize(values: Sequence[float], *, seed: int = 0, resamples: int = 2000) 
 def check_output_folder(out_dir: str | Path, flag: str = "--out") -> Path:
     """``out_dir`` resolved, or a ``ValueError`` naming the flag: empty, a file, or not writable."""
     if not str(out_dir).strip():
-        raise ValueError(f"{flag} must name a folder; got an empty path")
+        raise ArgumentValueError(f"{flag} must name a folder; got an empty path")
     out = Path(out_dir).resolve()
     existing = out
     while not existing.exists():
         existing = existing.parent
     if not existing.is_dir():
-        raise ValueError(f"{flag} {str(out_dir)!r}: {str(existing)!r} is a file, not a folder")
+        raise ArgumentValueError(f"{flag} {str(out_dir)!r}: {str(existing)!r} is a file, not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
-        raise ValueError(f"{flag} {str(out_dir)!r}: no permission to write in {str(existing)!r}")
+        raise ArgumentValueError(f"{flag} {str(out_dir)!r}: no permission to write in {str(existing)!r}")
     return out
 
 

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.training import Pretrained
 
@@ -94,12 +95,14 @@ def encode(value: Any, arrays: list[np.ndarray]) -> Any:
         return {"list" if isinstance(value, list) else "tuple": [encode(v, arrays) for v in value]}
     if isinstance(value, dict):
         if not all(isinstance(k, str | int) for k in value):
-            raise TypeError("a job result's dict keys must be str or int")
+            raise ArgumentTypeError("a job result's dict keys must be str or int")
         return {"dict": [[encode(k, arrays), encode(v, arrays)] for k, v in value.items()]}
     kind = type(value).__name__
     if is_dataclass(value) and TYPES.get(kind) is type(value):
         return {"dataclass": kind, "fields": {f.name: encode(getattr(value, f.name), arrays) for f in fields(value)}}
-    raise TypeError(f"a job result cannot hold a {kind}; allowed: plain values, arrays, bytes, {', '.join(TYPES)}")
+    raise ArgumentTypeError(
+        f"a job result cannot hold a {kind}; allowed: plain values, arrays, bytes, {', '.join(TYPES)}"
+    )
 
 
 def decode(tree: Any, arrays: Callable[[int], np.ndarray]) -> Any:
@@ -120,7 +123,7 @@ def decode(tree: Any, arrays: Callable[[int], np.ndarray]) -> Any:
         return items if tag == "list" else tuple(items)
     if tag == "dict":
         return {decode(k, arrays): decode(v, arrays) for k, v in body}
-    raise ValueError(f"unknown tag {tag!r} in a job cache file")
+    raise ArgumentValueError(f"unknown tag {tag!r} in a job cache file")
 
 
 def save(path: Path, value: Any) -> None:
@@ -153,5 +156,5 @@ def load(path: Path) -> Any:
     with np.load(path, allow_pickle=False) as data:
         header = json.loads(data["__tree__"].tobytes())
         if header.get("format") != FORMAT:
-            raise ValueError(f"{path}: job cache format {header.get('format')!r}, expected {FORMAT}")
+            raise ArgumentValueError(f"{path}: job cache format {header.get('format')!r}, expected {FORMAT}")
         return decode(header["value"], lambda i: data[f"a{i}"])

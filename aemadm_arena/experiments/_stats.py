@@ -24,6 +24,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import stats
 
+from aemadm_arena.errors import ArgumentValueError
+
 __all__ = [
     "ALPHA",
     "Comparison",
@@ -116,7 +118,7 @@ def compare_unpaired(
     """Mann-Whitney U (two-sided) and a bootstrap CI of ``median(a) - median(b)``; non-converged runs censored."""
     x, y = censor(a, censor_at), censor(b, censor_at)
     if x.size < 1 or y.size < 1:
-        raise ValueError("both samples need at least one run")
+        raise ArgumentValueError("both samples need at least one run")
     if np.all(x == x[0]) and np.all(y == x[0]):
         p, direction = 1.0, 0
     else:
@@ -146,7 +148,7 @@ def compare_paired(
     """
     d = censor(a, censor_at) - censor(b, censor_at)
     if d.size < 1:
-        raise ValueError("need at least one pair")
+        raise ArgumentValueError("need at least one pair")
     rng = np.random.default_rng(seed)
     if clusters is None:
         units, test = d, "Wilcoxon signed-rank"
@@ -154,7 +156,7 @@ def compare_paired(
     else:
         ids = np.asarray(clusters)
         if ids.shape != d.shape:
-            raise ValueError(f"clusters must have one id per pair ({d.size}); got {ids.size}")
+            raise ArgumentValueError(f"clusters must have one id per pair ({d.size}); got {ids.size}")
         groups = [d[ids == c] for c in np.unique(ids)]
         units = np.array([np.median(g) for g in groups])
         test = f"Wilcoxon signed-rank on {len(groups)} per-training medians, cluster bootstrap"

@@ -40,6 +40,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.tank_duel import TankDuelEnv
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import smoke_banner
@@ -102,7 +103,7 @@ class BaselinesConfig:
         at_least_one(self, "seeds", "steps", "checkpoints", "eval_rounds", "rounds", "max_cycles")
         unknown = [a for a in self.arenas if a not in ARENAS]
         if unknown or not self.arenas or len(set(self.arenas)) != len(self.arenas):
-            raise ValueError(f"arenas must be distinct names of {list(ARENAS)}; got {list(self.arenas)}")
+            raise ArgumentValueError(f"arenas must be distinct names of {list(ARENAS)}; got {list(self.arenas)}")
 
     def arena(self, name: str) -> ArenaConfig:
         k, formation = ARENAS[name]

@@ -33,6 +33,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.migration import GOAL_REWARD, MigrationEnv
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._common import Summary, job_seed, reproduce_with, run_jobs, summarize
 from aemadm_arena.experiments._stats import Comparison, claim, compare_unpaired, holm, smoke_banner, table
 from aemadm_arena.training.loop import transitions
@@ -101,12 +102,12 @@ class MigrationConfig:
 
     def __post_init__(self) -> None:
         if self.seeds < 1:
-            raise ValueError(f"seeds must be >= 1; got {self.seeds}")
+            raise ArgumentValueError(f"seeds must be >= 1; got {self.seeds}")
         if not 0 < self.tolerance < 1:
-            raise ValueError(f"tolerance must lie in (0, 1); got {self.tolerance}")
+            raise ArgumentValueError(f"tolerance must lie in (0, 1); got {self.tolerance}")
         for layers, budget in self.budgets.items():
             if layers not in TRACKED or budget < self.curve_points:
-                raise ValueError(
+                raise ArgumentValueError(
                     f"budgets must map 4 and/or 10 layers to >= {self.curve_points} steps; got {self.budgets}"
                 )
 

@@ -34,7 +34,7 @@ from __future__ import annotations
 import difflib
 import hashlib
 import inspect
-import tempfile
+import io
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -43,14 +43,15 @@ from typing import Any
 import tomllib
 
 import aemadm_arena.agents as agents
-from aemadm_arena.qtable import CheckpointError, load_checkpoint
+from aemadm_arena.checkpoint import CheckpointError, load_checkpoint
+from aemadm_arena.errors import ArgumentValueError
 
 __all__ = ["ARENA_ENV_IDS", "Entrant", "EntrantError", "checkpoint_spaces", "from_toml", "parse_entrants", "parse_spec"]
 
 ARENA_ENV_IDS = ("aemadm_arena/tank_arena-v0", "aemadm_arena/TankDuel-v0")
 
 
-class EntrantError(ValueError):
+class EntrantError(ArgumentValueError):
     """An entrant spec or file that cannot be used; the message names the input and what is allowed."""
 
 
@@ -77,11 +78,9 @@ class Entrant:
     @classmethod
     def from_agent(cls, label: str, agent: Any, *, learn: bool = True) -> Entrant:
         """An entrant whose initial state is ``agent``'s current state (its checkpoint, held in memory)."""
-        with tempfile.TemporaryDirectory() as folder:
-            path = Path(folder) / f"{agent.name}.npz"
-            agent.save(path)
-            data = path.read_bytes()
-        return cls(label, agent.name, (), f"{agent.name}.npz", learn, data)
+        buffer = io.BytesIO()
+        agent.save(buffer)
+        return cls(label, agent.name, (), f"{agent.name}.npz", learn, buffer.getvalue())
 
     def describe(self) -> dict[str, Any]:
         """What identifies this entrant in a store's configuration (the checkpoint by its content)."""

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import SESSION, fluctuation, score_ratio, session_sums
 from aemadm_arena.tournament.ratings import PRIOR_DRAWS, RESAMPLES, Pairing, fit_ratings
 from aemadm_arena.tournament.sprt import SPRT
@@ -483,7 +484,7 @@ def plot(board: dict[str, Any], out_dir: str | Path) -> list[Path]:
     """
     if not any(len(row["sessions"]) >= 2 for row in board["entrants"]):
         rounds = board["config"]["rounds"]
-        raise ValueError(
+        raise ArgumentValueError(
             f"--plot: the curves need 2 sessions of {SESSION} rounds per match; this store has {rounds} rounds "
             "a match (raise --rounds)"
         )

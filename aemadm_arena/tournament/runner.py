@@ -30,6 +30,7 @@ from typing import Any
 from tqdm import tqdm
 
 from aemadm_arena._validate import integer
+from aemadm_arena.errors import ArenaError, ArgumentValueError
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, unique_labels
 from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
 from aemadm_arena.tournament.sprt import SPRT
@@ -113,7 +114,7 @@ def check_entrants(config: TournamentConfig) -> None:
                 env.close()
 
 
-class WorkerError(RuntimeError):
+class WorkerError(ArenaError, RuntimeError):
     """A worker process died (killed, or out of memory); the matches finished before it are kept."""
 
 
@@ -299,7 +300,7 @@ def run_tournament(
     """
     workers = integer(workers, "workers", minimum=1)
     if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {', '.join(BACKENDS)}; got {backend!r}")
+        raise ArgumentValueError(f"backend must be one of {', '.join(BACKENDS)}; got {backend!r}")
     matches = schedule(config)
     check_entrants(config)
     with Store(db, config.describe()) as store:

@@ -24,6 +24,8 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
+from aemadm_arena.errors import ArgumentValueError
+
 __all__ = ["SPRT", "parse_sprt"]
 
 
@@ -40,12 +42,12 @@ class SPRT:
         for name in ("elo0", "elo1", "alpha", "beta"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-                raise ValueError(f"--sprt {name} must be a finite number; got {value!r}")
+                raise ArgumentValueError(f"--sprt {name} must be a finite number; got {value!r}")
         if not self.elo0 < self.elo1:
-            raise ValueError(f"--sprt needs elo0 < elo1; got elo0={self.elo0}, elo1={self.elo1}")
+            raise ArgumentValueError(f"--sprt needs elo0 < elo1; got elo0={self.elo0}, elo1={self.elo1}")
         for name in ("alpha", "beta"):
             if not 0.0 < getattr(self, name) < 0.5:
-                raise ValueError(f"--sprt {name} must be in (0, 0.5); got {getattr(self, name)}")
+                raise ArgumentValueError(f"--sprt {name} must be in (0, 0.5); got {getattr(self, name)}")
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -91,12 +93,12 @@ def parse_sprt(text: str) -> SPRT:
     for part in text.split(","):
         key, sep, value = part.strip().partition("=")
         if not sep or key not in ("elo0", "elo1", "alpha", "beta"):
-            raise ValueError(f"--sprt takes elo0=E0,elo1=E1[,alpha=A,beta=B]; got {part.strip()!r}")
+            raise ArgumentValueError(f"--sprt takes elo0=E0,elo1=E1[,alpha=A,beta=B]; got {part.strip()!r}")
         try:
             values[key] = float(value)
         except ValueError:
-            raise ValueError(f"--sprt {key} must be a number; got {value!r}") from None
+            raise ArgumentValueError(f"--sprt {key} must be a number; got {value!r}") from None
     missing = [k for k in ("elo0", "elo1") if k not in values]
     if missing:
-        raise ValueError(f"--sprt needs {' and '.join(missing)} (elo0=E0,elo1=E1[,alpha=A,beta=B])")
+        raise ArgumentValueError(f"--sprt needs {' and '.join(missing)} (elo0=E0,elo1=E1[,alpha=A,beta=B])")
     return SPRT(**values)

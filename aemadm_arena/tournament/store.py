@@ -42,6 +42,8 @@ from typing import TYPE_CHECKING, Any, NamedTuple, overload
 import numpy as np
 from numpy.typing import NDArray
 
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
+
 if TYPE_CHECKING:
     from aemadm_arena.envs.tank_arena.result import RoundResult
 
@@ -133,7 +135,7 @@ CREATE TABLE packed (
 PACKED_TABLE = SCHEMA[SCHEMA.index("CREATE TABLE packed") :].strip().rstrip(";")
 
 
-class StoreError(ValueError):
+class StoreError(ArgumentValueError):
     """A store that cannot be used as asked; the message names the file and what is wrong."""
 
 
@@ -611,7 +613,7 @@ def read_store(path: str | os.PathLike[str], *, columns: Sequence[str] = ROUND_C
     """
     unknown = sorted(set(columns) - set(ROUND_COLUMNS))
     if unknown:
-        raise ValueError(f"columns: no round column {', '.join(unknown)} (known: {', '.join(ROUND_COLUMNS)})")
+        raise ArgumentValueError(f"columns: no round column {', '.join(unknown)} (known: {', '.join(ROUND_COLUMNS)})")
     columns = tuple(dict.fromkeys([*columns, *(c for c in DIGESTED if c not in columns)]))  # the check reads them
     path = Path(path)
     if not path.exists():
@@ -701,7 +703,7 @@ def _config_of(path: Path, meta: dict[str, str]) -> dict[str, Any]:
         config = json.loads(meta["config"])
         for group in ("entrants", "opponents"):
             if not all(isinstance(e, dict) and isinstance(e["label"], str) for e in config[group]):
-                raise TypeError(f"{group} must be a list of entrants with labels")
+                raise ArgumentTypeError(f"{group} must be a list of entrants with labels")
         [int(n) for n in config["arena"]["team_sizes"]]
         int(config["rounds"]), int(config["seeds"])
     except (KeyError, TypeError, ValueError, json.JSONDecodeError) as exc:

@@ -26,6 +26,7 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena._validate import integer
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.seeding import words
 from aemadm_arena.training.loop import run_episode, subtask_reward
 
@@ -107,13 +108,13 @@ def pretrain_subtasks(
     integer(max_blocks, "max_blocks", minimum=1)
     integer(workers, "workers", minimum=1)
     if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) or not tolerance > 0:
-        raise ValueError(f"tolerance must be a number > 0 (inf: never converged early); got {tolerance!r}")
+        raise ArgumentValueError(f"tolerance must be a number > 0 (inf: never converged early); got {tolerance!r}")
     names = list(subtasks)
     if not names or len(set(names)) != len(names) or not all(isinstance(n, str) for n in names):
-        raise ValueError(f"subtasks must be distinct names; got {names!r}")
+        raise ArgumentValueError(f"subtasks must be distinct names; got {names!r}")
     make_env = env if callable(env) and not hasattr(env, "step") else (lambda: env)
     if workers > 1 and make_env is not env:
-        raise ValueError("workers > 1 needs env to be a picklable function that makes the env, not an env")
+        raise ArgumentValueError("workers > 1 needs env to be a picklable function that makes the env, not an env")
     job = partial(
         _one_subtask, make_env=make_env, block=block, max_blocks=max_blocks, tolerance=tolerance, learner=learner
     )

@@ -32,6 +32,7 @@ from gymnasium import spaces
 
 from aemadm_arena.agents.base import _is_masked
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.seeding import derive
 from aemadm_arena.tournament.entrants import Entrant, parse_spec, split_spec
 
@@ -57,14 +58,14 @@ _AGENT_PARAMS = ("net_arch", "activation", "deterministic")
 def parse_env(text: str) -> tuple[str, dict[str, Any]]:
     """``"ID:key=value:..."`` -> ``(ID, kwargs)``, values read as in entrant specs (int, float, bool, text)."""
     if not isinstance(text, str) or not text.strip():
-        raise ValueError(f"--env must be a Gymnasium id such as {TANK_DUEL}; got {text!r}")
+        raise ArgumentValueError(f"--env must be a Gymnasium id such as {TANK_DUEL}; got {text!r}")
     env_id, kwargs = split_spec(text.strip(), f"--env {text!r}", "keyword arguments")
     if env_id != TANK_ARENA and env_id not in gym.registry:
         import difflib
 
         close = difflib.get_close_matches(env_id, [*gym.registry, TANK_ARENA], n=3, cutoff=0.6)
         hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-        raise ValueError(f"--env {env_id!r} is not a registered Gymnasium id{hint}")
+        raise ArgumentValueError(f"--env {env_id!r} is not a registered Gymnasium id{hint}")
     return env_id, kwargs
 
 
@@ -120,17 +121,17 @@ class DeepTrained:
 def _duel_kwargs(kwargs: dict[str, Any], opponent: Entrant, team_sizes: tuple[int, int] | None) -> dict[str, Any]:
     """TankDuel's kwargs: red's types from what ``opponent`` needs, its robots built from the entrant."""
     if "opponent" in kwargs or "make_policy" in kwargs:
-        raise ValueError("--env: give the opponent with --opponent, not as an env keyword")
+        raise ArgumentValueError("--env: give the opponent with --opponent, not as an env keyword")
     out = dict(kwargs)
     if team_sizes is not None:
         if "team_sizes" in out:
-            raise ValueError("--team-sizes is given twice (flag and --env keyword)")
+            raise ArgumentValueError("--team-sizes is given twice (flag and --env keyword)")
         out["team_sizes"] = tuple(team_sizes)
     needs = opponent.needs()
     for key, need in zip(("obs_type", "action_type"), needs, strict=True):
         own = out.get(key, "paper")
         if not isinstance(own, str):
-            raise ValueError(f"--env {key} must be one type for the learner; got {own!r}")
+            raise ArgumentValueError(f"--env {key} must be one type for the learner; got {own!r}")
         out[key] = own if need is None or need == own else (own, need)
 
     def factory(name: str, observation_space: Any, action_space: Any, *, seed: int) -> Any:
@@ -143,16 +144,18 @@ def _check_fit(algorithm: str, env: gym.Env[Any, Any]) -> None:
     """Refuse an env the algorithm cannot take, before any training."""
     action_space = env.action_space
     if algorithm in ("dqn", "maskable-ppo") and not isinstance(action_space, spaces.Discrete):
-        raise ValueError(f"{algorithm} needs a Discrete action space; the env's is {action_space}")
+        raise ArgumentValueError(f"{algorithm} needs a Discrete action space; the env's is {action_space}")
     if algorithm == "ppo" and not isinstance(action_space, (spaces.Discrete, spaces.Box)):
-        raise ValueError(f"ppo needs a Discrete or Box action space; the env's is {action_space}")
+        raise ArgumentValueError(f"ppo needs a Discrete or Box action space; the env's is {action_space}")
     has_masks = callable(getattr(env.unwrapped, "action_masks", None))
     if algorithm == "maskable-ppo" and not has_masks:
-        raise ValueError(f"maskable-ppo needs an env with action_masks(); {env.spec.id if env.spec else env} has none")
+        raise ArgumentValueError(
+            f"maskable-ppo needs an env with action_masks(); {env.spec.id if env.spec else env} has none"
+        )
     base = getattr(env.unwrapped, "arena", None)
     masking = base is not None and base.action_type != "paper" and base.masked_actions == "raise"
     if algorithm != "maskable-ppo" and masking:
-        raise ValueError(
+        raise ArgumentValueError(
             f"{algorithm} cannot honour the full action mask: use maskable-ppo, or leave masked_actions to hold_fire"
         )
 
@@ -164,7 +167,9 @@ def _agent_and_hyperparameters(algorithm: str, params: dict[str, Any]) -> tuple[
         try:
             agent_params["net_arch"] = [int(w) for w in text.split("x")]
         except ValueError:
-            raise ValueError(f"net_arch is written as widths joined by x, such as 64x64; got {text!r}") from None
+            raise ArgumentValueError(
+                f"net_arch is written as widths joined by x, such as 64x64; got {text!r}"
+            ) from None
     hyper = {**DEFAULT_HYPERPARAMETERS[algorithm], **params}
     import inspect
 
@@ -174,7 +179,9 @@ def _agent_and_hyperparameters(algorithm: str, params: dict[str, Any]) -> tuple[
     unknown = sorted(set(hyper) - accepted)
     if unknown:
         names = ", ".join(map(repr, unknown))
-        raise ValueError(f"{algorithm} takes no hyperparameter {names} (it takes: {', '.join(sorted(accepted))})")
+        raise ArgumentValueError(
+            f"{algorithm} takes no hyperparameter {names} (it takes: {', '.join(sorted(accepted))})"
+        )
     return agent_params, hyper
 
 
@@ -185,11 +192,11 @@ def _self_play_env(kwargs: dict[str, Any], sizes: tuple[int, int]) -> tuple[Any,
     from aemadm_arena.envs import tank_arena_v0
 
     if kwargs.get("dead_agents", "keep") != "keep":
-        raise ValueError("self-play through SuperSuit needs dead_agents=keep (a fixed set of agents)")
+        raise ArgumentValueError("self-play through SuperSuit needs dead_agents=keep (a fixed set of agents)")
     env = tank_arena_v0.parallel_env(**{**kwargs, "team_sizes": sizes, "dead_agents": "keep"})
     for key in ("obs_type", "action_type"):
         if not isinstance(getattr(env.unwrapped, key), str):
-            raise ValueError(f"self-play shares one policy: {key} must be one type for both teams")
+            raise ArgumentValueError(f"self-play shares one policy: {key} must be one type for both teams")
     obs_space, act_space = env.observation_space("blue_0"), env.action_space("blue_0")
     vec = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(env), 1, num_cpus=0, base_class="stable_baselines3")
     return _seeded(vec), obs_space, act_space
@@ -258,17 +265,19 @@ def train_deep(
     ``snapshots``; ``wall_s`` leaves out the time spent in it and in the evaluations.
     """
     if config.algorithm not in ALGORITHMS:
-        raise ValueError(f"unknown deep algorithm {config.algorithm!r} (known: {', '.join(ALGORITHMS)})")
+        raise ArgumentValueError(f"unknown deep algorithm {config.algorithm!r} (known: {', '.join(ALGORITHMS)})")
     env_id, kwargs = parse_env(config.env)
     notes = _hold_fire(config.algorithm, env_id, kwargs)
     opponent = parse_spec(config.opponent)
     agent_params, hyper = _agent_and_hyperparameters(config.algorithm, dict(config.params))
     arena_env = env_id in (TANK_DUEL, TANK_ARENA)
     if not arena_env and (config.team_sizes is not None or config.opponent != "tracker"):
-        raise ValueError(f"--team-sizes and --opponent are for the tank arena; {env_id} takes neither")
+        raise ArgumentValueError(f"--team-sizes and --opponent are for the tank arena; {env_id} takes neither")
     if env_id == TANK_ARENA:
         if config.algorithm == "maskable-ppo":
-            raise ValueError("maskable-ppo cannot self-play through SuperSuit (its vector env has no action_masks())")
+            raise ArgumentValueError(
+                "maskable-ppo cannot self-play through SuperSuit (its vector env has no action_masks())"
+            )
         sizes: tuple[int, int] = tuple(config.team_sizes or kwargs.get("team_sizes", (1, 1)))
         others = {k: v for k, v in kwargs.items() if k != "team_sizes"}
         train_env, obs_space, act_space = _self_play_env(others, sizes)

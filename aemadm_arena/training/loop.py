@@ -10,6 +10,8 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
+from aemadm_arena.errors import ArgumentValueError
+
 __all__ = ["Episode", "Transition", "run_episode", "subtask_reward", "transitions"]
 
 #: how a loop turns the env's reward and step info into the reward an agent learns from
@@ -77,7 +79,7 @@ def subtask_reward(name: str) -> RewardOf:
     def reward(_: Any, info: dict[str, Any]) -> float:
         components = info.get("reward_components")
         if not isinstance(components, dict) or name not in components:
-            raise ValueError(f"info['reward_components'] must hold the sub-task {name!r}; got {components!r}")
+            raise ArgumentValueError(f"info['reward_components'] must hold the sub-task {name!r}; got {components!r}")
         return float(components[name])
 
     return reward

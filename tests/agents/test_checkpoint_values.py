@@ -5,8 +5,8 @@ import pytest
 from gymnasium import spaces
 
 import aemadm_arena.agents as agents
-import aemadm_arena.qtable as qtable
-from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
+import aemadm_arena.checkpoint as qtable
+from aemadm_arena.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
 
 def saved(tmp_path, name="ae", **params):

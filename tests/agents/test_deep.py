@@ -16,7 +16,7 @@ pytest.importorskip("sb3_contrib")
 
 import aemadm_arena.agents as agents
 from aemadm_arena.agents.deep import DeepAgent, from_model
-from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
+from aemadm_arena.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
 BOX = spaces.Box(-1.0, 1.0, (6,), np.float32)
 MASKED = spaces.Dict({"observation": BOX, "action_mask": spaces.Box(0, 1, (5,), np.int8)})

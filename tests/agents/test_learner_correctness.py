@@ -119,7 +119,7 @@ def test_save_mid_episode_load_and_continue_equals_the_uninterrupted_run(tmp_pat
 
 
 def test_a_tampered_pending_action_is_refused(tmp_path):
-    from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
+    from aemadm_arena.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
     agent = agents.make("epsilon-greedy", PLAIN, ACT, seed=0, rule="sarsa")
     agent.learn(0, 0, 0.0, 1, False)
@@ -218,7 +218,7 @@ def test_an_entrant_from_an_agent_starts_where_the_agent_is():
     ],
 )
 def test_checkpoint_values_are_checked_not_only_their_shapes(tmp_path, key, value, message):
-    from aemadm_arena.qtable import CheckpointError, load_checkpoint, save_checkpoint
+    from aemadm_arena.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
     agents.make("ae", PLAIN, ACT, seed=0).save(tmp_path / "a.npz")
     arrays, meta = load_checkpoint(tmp_path / "a.npz", kind="agent")

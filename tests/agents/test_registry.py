@@ -54,7 +54,7 @@ def test_save_load_round_trip_continues_identically(name, tmp_path):
 
 
 def test_checkpoint_metadata_names_the_env_and_the_seed(tmp_path):
-    from aemadm_arena.qtable import load_checkpoint
+    from aemadm_arena.checkpoint import load_checkpoint
 
     agent = agents.make("ae-madm", OBS, ACT, seed=9, env_id="aemadm_arena/TankDuel-v0")
     agent.save(tmp_path / "a.npz")

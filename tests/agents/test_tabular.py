@@ -3,8 +3,8 @@ import pytest
 from gymnasium import spaces
 
 import aemadm_arena.agents as agents
+from aemadm_arena.checkpoint import CheckpointError
 from aemadm_arena.madm import vowa_scores
-from aemadm_arena.qtable import CheckpointError
 
 OBS, ACT = spaces.Discrete(4), spaces.Discrete(2)
 
@@ -151,7 +151,7 @@ def test_without_subtasks_madm_learns_from_the_env_reward():
 
 
 def test_checkpoint_of_another_kind_is_refused(tmp_path):
-    from aemadm_arena.qtable import QTable
+    from aemadm_arena.checkpoint import QTable
 
     QTable.zeros(4, 2).save(tmp_path / "q.npz")
     with pytest.raises(CheckpointError, match="expected 'agent'"):

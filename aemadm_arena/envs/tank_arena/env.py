@@ -16,6 +16,7 @@ from aemadm_arena._validate import choice, env_seed, integer
 from aemadm_arena.envs.tank_arena.result import TEAMS, RoundResult
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules, normal_relative_angle
 from aemadm_arena.envs.tank_arena.world import Robot, TickEvents, World
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = ["FORMATIONS", "TankArenaEnv"]
 
@@ -53,7 +54,9 @@ def _per_team(value: str | Sequence[str], name: str, allowed: Sequence[str]) -> 
     if isinstance(value, str):
         return choice(value, name, allowed)
     if not isinstance(value, Sequence) or len(value) != 2:
-        raise ValueError(f"{name} must be one of {', '.join(allowed)} or a (blue, red) pair of them; got {value!r}")
+        raise ArgumentValueError(
+            f"{name} must be one of {', '.join(allowed)} or a (blue, red) pair of them; got {value!r}"
+        )
     blue, red = (choice(v, name, allowed) for v in value)
     return blue if blue == red else (blue, red)
 
@@ -97,18 +100,18 @@ class TankArenaEnv(ParallelEnv):
         self.obs_type = _per_team(obs_type, "obs_type", OBS_TYPES)
         self.action_type = _per_team(action_type, "action_type", ACTION_TYPES)
         if not isinstance(friendly_fire, bool):
-            raise TypeError(f"friendly_fire must be a bool; got {type(friendly_fire).__name__}")
+            raise ArgumentTypeError(f"friendly_fire must be a bool; got {type(friendly_fire).__name__}")
         self.friendly_fire = friendly_fire
         self.max_cycles = integer(max_cycles, "max_cycles", minimum=1)
         self.action_ticks = integer(action_ticks, "action_ticks", minimum=1)
         self.masked_actions = choice(masked_actions, "masked_actions", ("raise", "hold_fire"))
         self.dead_agents = choice(dead_agents, "dead_agents", ("remove", "keep"))
         if not isinstance(event_names, bool):
-            raise TypeError(f"event_names must be a bool; got {type(event_names).__name__}")
+            raise ArgumentTypeError(f"event_names must be a bool; got {type(event_names).__name__}")
         self.event_names = event_names
         self._masked_this_step: set[str] = set()
         if not isinstance(rules, Rules):
-            raise TypeError(f"rules must be a Rules instance; got {type(rules).__name__}")
+            raise ArgumentTypeError(f"rules must be a Rules instance; got {type(rules).__name__}")
         self.rules = rules
         if render_mode is not None:
             choice(render_mode, "render_mode", self.metadata["render_modes"])
@@ -139,10 +142,12 @@ class TankArenaEnv(ParallelEnv):
     @staticmethod
     def _check_team_sizes(team_sizes: Sequence[int]) -> tuple[int, int]:
         if isinstance(team_sizes, (str, bytes)) or not isinstance(team_sizes, Sequence) or len(team_sizes) != 2:
-            raise ValueError(f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {team_sizes!r}")
+            raise ArgumentValueError(f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {team_sizes!r}")
         blue, red = (integer(n, "team_sizes entries", minimum=1) for n in team_sizes)
         if blue > 8 or red > 8:
-            raise ValueError(f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {tuple(team_sizes)}")
+            raise ArgumentValueError(
+                f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {tuple(team_sizes)}"
+            )
         return blue, red
 
     # -- copies and pickles ---------------------------------------------------------------------
@@ -234,7 +239,7 @@ class TankArenaEnv(ParallelEnv):
 
     def _check_agent(self, agent: str) -> None:
         if agent not in self._index:
-            raise ValueError(f"unknown agent {agent!r}; the agents are {', '.join(self.possible_agents)}")
+            raise ArgumentValueError(f"unknown agent {agent!r}; the agents are {', '.join(self.possible_agents)}")
 
     # -- reset ----------------------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[dict, dict]:
@@ -335,16 +340,18 @@ class TankArenaEnv(ParallelEnv):
 
     def _apply_actions(self, actions: dict[str, Any]) -> None:
         if not isinstance(actions, dict):
-            raise TypeError(f"actions must be a dict agent -> action; got {type(actions).__name__}")
+            raise ArgumentTypeError(f"actions must be a dict agent -> action; got {type(actions).__name__}")
         missing = [a for a in self.agents if a not in actions]
         if missing or len(actions) != len(self.agents):  # else the keys are exactly the live agents
             for agent in actions:
                 if agent not in self._index:
-                    raise ValueError(
+                    raise ArgumentValueError(
                         f"action for unknown agent {agent!r}; the agents are {', '.join(self.possible_agents)}"
                     )
             if missing:
-                raise ValueError(f"missing actions for live agents {missing}; every agent in env.agents must act")
+                raise ArgumentValueError(
+                    f"missing actions for live agents {missing}; every agent in env.agents must act"
+                )
         assert self.world is not None
         # every action is checked before any is applied, so a bad one changes nothing; actions of agents
         # already done are ignored, as PettingZoo's AEC conversion sends them (as None), and so are a kept
@@ -369,12 +376,14 @@ class TankArenaEnv(ParallelEnv):
             if isinstance(action, np.ndarray) and action.shape == ():
                 action = action.item()
             if isinstance(action, bool) or not isinstance(action, (int, np.integer)):
-                raise ValueError(f"action for {agent!r} must be an int in [0, {n}); got {action!r}")
+                raise ArgumentValueError(f"action for {agent!r} must be an int in [0, {n}); got {action!r}")
         if not 0 <= action < n:
-            raise ValueError(f"action for {agent!r} must be an int in [0, {n}); got {action!r}")
+            raise ArgumentValueError(f"action for {agent!r} must be an int in [0, {n}); got {action!r}")
         if not self._paper_act[robot.index] and not self._mask(robot)[int(action)]:
             if self.masked_actions == "raise":
-                raise ValueError(f"action {int(action)} for {agent!r} is masked out (the gun is hot or energy is 0)")
+                raise ArgumentValueError(
+                    f"action {int(action)} for {agent!r} is masked out (the gun is hot or energy is 0)"
+                )
             self._masked_this_step.add(agent)  # "hold_fire": move and aim as asked, do not fire; infos say so
             return int(action) - int(action) % len(spec.FIRE_POWERS)
         return int(action)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
+from aemadm_arena.errors import ArgumentValueError
+
 __all__ = ["RULES", "Rules", "normal_absolute_angle", "normal_relative_angle"]
 
 TWO_PI = 2.0 * math.pi
@@ -69,15 +71,15 @@ class Rules:
         for f in fields(self):
             value = getattr(self, f.name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"Rules.{f.name} must be a finite number; got {value!r}")
+                raise ArgumentValueError(f"Rules.{f.name} must be a finite number; got {value!r}")
             if value < 0 or (value == 0 and f.name not in _MAY_BE_ZERO):
                 allowed = ">= 0" if f.name in _MAY_BE_ZERO else "> 0"
-                raise ValueError(f"Rules.{f.name} must be {allowed}; got {value!r}")
+                raise ArgumentValueError(f"Rules.{f.name} must be {allowed}; got {value!r}")
         if self.min_bullet_power > self.max_bullet_power:
             low, high = self.min_bullet_power, self.max_bullet_power
-            raise ValueError(f"Rules.min_bullet_power ({low}) must be <= max_bullet_power ({high})")
+            raise ArgumentValueError(f"Rules.min_bullet_power ({low}) must be <= max_bullet_power ({high})")
         if 4 * self.robot_size > min(self.arena_width, self.arena_height):
-            raise ValueError(
+            raise ArgumentValueError(
                 f"Rules.robot_size ({self.robot_size}) must be at most a quarter of the arena's smaller side "
                 f"({min(self.arena_width, self.arena_height)}): robots start two robot sizes from the walls"
             )

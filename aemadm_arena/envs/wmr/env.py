@@ -81,6 +81,7 @@ from gymnasium import spaces
 from aemadm_arena._validate import as_float_array, choice, env_seed, in_range, integer, positive
 from aemadm_arena.envs.wmr.model import Camera, Geometry, depth_from_size, ibvs_command, interaction_matrix, project
 from aemadm_arena.envs.wmr.plant import FeatureReading, NominalPlant, Perturbations, PerturbedPlant, Plant
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = ["DEFAULT_BETAS", "WMRServoEnv", "observation_bins"]
 
@@ -132,7 +133,7 @@ class WMRServoEnv(gym.Env[Any, Any]):
         self.gain = positive(gain, "gain")
         betas_array = as_float_array(betas, "betas", ndim=1)
         if np.any((betas_array < 0) | (betas_array > 1)):
-            raise ValueError(f"betas must lie in [0, 1]; got {betas_array.tolist()}")
+            raise ArgumentValueError(f"betas must lie in [0, 1]; got {betas_array.tolist()}")
         self.betas = tuple(betas_array.tolist())
         self.converged_px = in_range(converged_px, "converged_px", 0.0, 100.0, low_open=True)
         self.max_steps = integer(max_steps, "max_steps", minimum=1)
@@ -162,16 +163,18 @@ class WMRServoEnv(gym.Env[Any, Any]):
         names = [f.name for f in dataclasses.fields(Perturbations)]
         unknown = sorted(set(sizes) - set(names))
         if unknown:
-            raise TypeError(f"unknown argument(s) {unknown}; perturbation sizes are {names}")
+            raise ArgumentTypeError(f"unknown argument(s) {unknown}; perturbation sizes are {names}")
         if plant == "real":
             return PerturbedPlant(perturbations=Perturbations(**sizes))
         if sizes:
-            raise ValueError(f"perturbation sizes {sorted(sizes)} need plant='real'")
+            raise ArgumentValueError(f"perturbation sizes {sorted(sizes)} need plant='real'")
         if plant == "nominal":
             return NominalPlant()
         if isinstance(plant, Plant):
             return plant
-        raise ValueError(f"plant must be 'nominal', 'real' or a Plant (see aemadm_arena.envs.wmr.plant); got {plant!r}")
+        raise ArgumentValueError(
+            f"plant must be 'nominal', 'real' or a Plant (see aemadm_arena.envs.wmr.plant); got {plant!r}"
+        )
 
     # -- gym API ---------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
@@ -180,14 +183,14 @@ class WMRServoEnv(gym.Env[Any, Any]):
         pose = None if options is None else options.get("pose")
         if pose is not None:
             if not hasattr(self.plant, "pose"):
-                raise ValueError("options['pose'] needs a simulated plant")
+                raise ArgumentValueError("options['pose'] needs a simulated plant")
             self.plant.reset(self.np_random, pose=_pose(pose))  # type: ignore[call-arg]
         else:
             self.plant.reset(self.np_random)
         self.reading = self.plant.read_features()
         if not self.reading.visible:
             given = f"options['pose'] {pose!r}" if pose is not None else "the plant's start pose"
-            raise ValueError(f"{given} does not see all four corners of the target")
+            raise ArgumentValueError(f"{given} does not see all four corners of the target")
         self.steps = 0
         self.history = [self.reading.pixels.copy()]
         self.poses = [self.plant.pose] if hasattr(self.plant, "pose") else []
@@ -205,7 +208,9 @@ class WMRServoEnv(gym.Env[Any, Any]):
         if isinstance(action, np.ndarray) and action.shape == ():
             action = action.item()
         if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or not 0 <= action < len(self.betas):
-            raise ValueError(f"action must be an int in [0, {len(self.betas)}) (an index into betas); got {action!r}")
+            raise ArgumentValueError(
+                f"action must be an int in [0, {len(self.betas)}) (an index into betas); got {action!r}"
+            )
         beta = self.betas[int(action)]
         v, omega = self.command(self.reading, beta)
         self.plant.send_velocity(v, omega)
@@ -322,5 +327,7 @@ def _pose(pose: Any) -> tuple[float, float, float]:
     except (TypeError, ValueError):
         values = ()
     if len(values) != 3 or not all(np.isfinite(values)) or any(isinstance(v, bool) for v in pose):
-        raise ValueError(f"options['pose'] must be three finite numbers (x, y, theta) in m, m, rad; got {pose!r}")
+        raise ArgumentValueError(
+            f"options['pose'] must be three finite numbers (x, y, theta) in m, m, rad; got {pose!r}"
+        )
     return values

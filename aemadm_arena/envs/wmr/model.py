@@ -29,6 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from aemadm_arena.errors import ArgumentValueError
+
 __all__ = ["Camera", "Geometry", "depth_from_size", "ibvs_command", "interaction_matrix", "project"]
 
 
@@ -45,9 +47,9 @@ class Camera:
 
     def __post_init__(self) -> None:
         if not (self.fx > 0 and self.fy > 0):
-            raise ValueError(f"fx and fy must be > 0; got {self.fx}, {self.fy}")
+            raise ArgumentValueError(f"fx and fy must be > 0; got {self.fx}, {self.fy}")
         if self.width < 2 or self.height < 2:
-            raise ValueError(f"width and height must be >= 2 pixels; got {self.width} x {self.height}")
+            raise ArgumentValueError(f"width and height must be >= 2 pixels; got {self.width} x {self.height}")
 
     @property
     def diagonal(self) -> float:
@@ -124,7 +126,7 @@ def depth_from_size(pixels: NDArray[np.float64], camera: Camera, target_size: fl
     sides = np.linalg.norm(np.roll(pixels, -1, axis=0) - pixels, axis=1)
     mean_side = float(sides.mean())
     if not math.isfinite(mean_side) or mean_side <= 1e-9:
-        raise ValueError("the target's corners coincide: no depth can be estimated")
+        raise ArgumentValueError("the target's corners coincide: no depth can be estimated")
     return 0.5 * (camera.fx + camera.fy) * target_size / mean_side
 
 

@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 
 from aemadm_arena._validate import in_range, integer
 from aemadm_arena.envs.wmr.model import Camera, Geometry, project
+from aemadm_arena.errors import ArgumentValueError
 
 __all__ = ["FeatureReading", "NominalPlant", "Perturbations", "PerturbedPlant", "Plant", "StartRegion"]
 
@@ -109,7 +110,7 @@ class NominalPlant:
         if pose is not None:
             self.pose = tuple(float(p) for p in pose)  # type: ignore[assignment]
             if not self._observe_now().visible:
-                raise ValueError(f"start pose {pose} does not see all four corners of the target (or Z <= 0)")
+                raise ArgumentValueError(f"start pose {pose} does not see all four corners of the target (or Z <= 0)")
             return
         g, region = self.geometry, self.start
         for _ in range(1000):
@@ -124,7 +125,7 @@ class NominalPlant:
             )
             if self._observe_now().visible:
                 return
-        raise ValueError(f"no start pose in {region} sees the whole target")
+        raise ArgumentValueError(f"no start pose in {region} sees the whole target")
 
     def read_features(self) -> FeatureReading:
         return self._observe_now()
@@ -179,7 +180,7 @@ class Perturbations:
         in_range(self.pixel_noise_px, "pixel_noise_px", 0.0, 10.0)
         latency = integer(self.latency_frames, "latency_frames", minimum=0)
         if latency > 10:
-            raise ValueError(f"latency_frames must be an int in [0, 10]; got {latency}")
+            raise ArgumentValueError(f"latency_frames must be an int in [0, 10]; got {latency}")
         in_range(self.v_max, "v_max", 0.0, 10.0, low_open=True)
         in_range(self.omega_max, "omega_max", 0.0, 20.0, low_open=True)
         in_range(self.v_deadband, "v_deadband", 0.0, self.v_max)

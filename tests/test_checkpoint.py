@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aemadm_arena.qtable import CheckpointError, QTable, load_checkpoint, save_checkpoint
+from aemadm_arena.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
 MARKER = Path("/tmp/aemadm-arena-pickle-ran")
 
@@ -28,10 +28,30 @@ def test_round_trip(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["ck.npz"]  # no temp file left behind
 
 
-def test_qtable_round_trip(tmp_path):
-    table = QTable(np.eye(3))
+def test_the_old_module_name_still_works_one_release_with_a_warning(tmp_path):
+    import importlib
+    import sys
+
+    sys.modules.pop("aemadm_arena.qtable", None)
+    with pytest.warns(DeprecationWarning, match="aemadm_arena.checkpoint"):
+        qtable = importlib.import_module("aemadm_arena.qtable")
+    assert qtable.load_checkpoint is load_checkpoint and qtable.CheckpointError is CheckpointError
+    table = qtable.QTable(np.eye(3))
     table.save(tmp_path / "q.npz", env_id="x")
-    np.testing.assert_array_equal(QTable.load(tmp_path / "q.npz").values, np.eye(3))
+    np.testing.assert_array_equal(qtable.QTable.load(tmp_path / "q.npz").values, np.eye(3))
+
+
+def test_a_checkpoint_written_to_memory_is_the_bytes_a_file_gets_and_loads_from_them(tmp_path):
+    import io
+
+    arrays, meta = {"q": np.arange(4.0)}, {"kind": "test"}
+    buffer = io.BytesIO()
+    save_checkpoint(buffer, arrays, meta)
+    save_checkpoint(tmp_path / "ck.npz", arrays, meta)
+    from_bytes, _ = load_checkpoint(buffer.getvalue(), kind="test")
+    from_file, _ = load_checkpoint(tmp_path / "ck.npz", kind="test")
+    np.testing.assert_array_equal(from_bytes["q"], from_file["q"])
+    assert not list(tmp_path.glob(".*"))  # nothing temporary left beside the file
 
 
 def test_overwrite_is_atomic_and_keeps_the_old_file_on_failure(tmp_path):
