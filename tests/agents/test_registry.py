@@ -5,13 +5,15 @@ from gymnasium import spaces
 import aemadm_arena.agents as agents
 from aemadm_arena.agents import Agent
 
-TABULAR = ["ae-madm", "ae", "madm", "epsilon-greedy", "epsilon-decreasing", "softmax", "softmax-sa", "vdbe", "ucb"]
+DESIGN = ["ae-madm", "ae", "madm", "epsilon-greedy", "epsilon-decreasing", "softmax", "softmax-sa", "vdbe", "ucb"]
+#: every registered learner gets the protocol tests below without being listed
+TABULAR = [name for name in agents.names() if agents.describe(name)["kind"] == "learner"]
 OBS, ACT = spaces.Discrete(6), spaces.Discrete(3)
 COMPONENTS = {"attack": 1.0, "evade": -3.0, "avoid_collision": 0.0}
 
 
 def test_every_design_name_is_registered():
-    assert set(TABULAR) <= set(agents.names())
+    assert set(DESIGN) <= set(TABULAR)
 
 
 def play(agent, steps=60, seed=0):

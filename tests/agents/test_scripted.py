@@ -8,8 +8,12 @@ import aemadm_arena.agents as agents
 from aemadm_arena.agents import Agent
 from aemadm_arena.envs import tank_arena_v0
 
-BOTS = ["sitting-duck", "spinner", "walls", "tracker", "rammer"]
+BOTS = [name for name in agents.names() if agents.describe(name)["kind"] == "scripted bot"]
 MODES = [{"obs_type": o, "action_type": a} for o, a in itertools.product(("paper", "vector"), ("paper", "full"))]
+
+
+def test_every_design_bot_is_registered():
+    assert {"sitting-duck", "spinner", "walls", "tracker", "rammer"} <= set(BOTS)
 
 
 def battle(blue, red, rounds=4, seed=0, **kwargs):
