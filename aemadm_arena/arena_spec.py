@@ -16,27 +16,39 @@ each enemy slot (enemies in a fixed order; dead or absent ones are all zeros, ``
 from __future__ import annotations
 
 import math
-from enum import IntEnum
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import Enum, IntEnum
+from typing import Any, TypeVar
 
-from aemadm_arena.errors import ArgumentValueError
-
-FORMATIONS = ("line", "column", "wedge", "box", "random")  # the arena's starting formations
+from aemadm_arena._validate import integer
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = [
     "ENEMY_FIELDS",
     "FIRE_POWERS",
+    "FORMATIONS",
+    "MAX_CYCLES",
     "MAX_DISTANCE",
+    "MAX_TEAM",
     "N_FULL_ACTIONS",
     "N_PAPER_STATES",
     "OWN_FIELDS",
+    "ActionType",
+    "ArenaOptions",
     "BodyAction",
+    "DeadAgents",
+    "Formation",
     "GunAction",
+    "MaskedActions",
+    "ObsType",
     "PaperAction",
     "angle_bin",
     "decode_full_action",
     "decode_paper_observation",
     "encode_full_action",
     "encode_paper_observation",
+    "side_types",
     "vector_size",
 ]
 
@@ -142,3 +154,156 @@ def decode_full_action(action: int) -> tuple[BodyAction, GunAction, int]:
     rest, fire = divmod(int(action), len(FIRE_POWERS))
     body, gun = divmod(rest, len(GunAction))
     return BodyAction(body), GunAction(gun), fire
+
+
+# -- the arena's options ---------------------------------------------------------------------------
+
+
+class _Choice(str, Enum):
+    """A string option: compares equal to its value, and prints as it."""
+
+    def __str__(self) -> str:
+        return str(self.value)
+
+    def __format__(self, spec: str) -> str:
+        return format(str(self.value), spec)
+
+    @classmethod
+    def values(cls) -> tuple[str, ...]:
+        return tuple(str(m.value) for m in cls)
+
+
+class ObsType(_Choice):
+    PAPER = "paper"
+    VECTOR = "vector"
+
+
+class ActionType(_Choice):
+    PAPER = "paper"
+    FULL = "full"
+
+
+class Formation(_Choice):
+    LINE = "line"
+    COLUMN = "column"
+    WEDGE = "wedge"
+    BOX = "box"
+    RANDOM = "random"
+
+
+class DeadAgents(_Choice):
+    REMOVE = "remove"
+    KEEP = "keep"
+
+
+class MaskedActions(_Choice):
+    RAISE = "raise"
+    HOLD_FIRE = "hold_fire"
+
+
+FORMATIONS = Formation.values()  # the arena's starting formations
+MAX_TEAM = 8  # robots per team at most
+MAX_CYCLES = 2000  # env steps per round, by default
+
+_C = TypeVar("_C", bound=_Choice)
+#: one type for both teams, or a (blue, red) pair
+Types = Any
+
+
+def _choice(kind: type[_C], value: Any, name: str) -> _C:
+    try:
+        return kind(value)
+    except ValueError:
+        raise ArgumentValueError(
+            f"{name} must be one of {', '.join(repr(v) for v in kind.values())}; got {value!r}"
+        ) from None
+
+
+def _per_team(kind: type[_C], value: Any, name: str) -> _C | tuple[_C, _C]:
+    if isinstance(value, str):
+        return _choice(kind, value, name)
+    if not isinstance(value, Sequence) or len(value) != 2:
+        raise ArgumentValueError(
+            f"{name} must be one of {', '.join(kind.values())} or a (blue, red) pair of them; got {value!r}"
+        )
+    blue, red = (_choice(kind, v, name) for v in value)
+    return blue if blue == red else (blue, red)
+
+
+def team_sizes(value: Any) -> tuple[int, int]:
+    """``(blue, red)``, each an int in ``[1, MAX_TEAM]``."""
+    wanted = f"team_sizes must be a pair (blue, red) of ints in [1, {MAX_TEAM}]"
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or len(value) != 2:
+        raise ArgumentValueError(f"{wanted}; got {value!r}")
+    blue, red = (integer(n, "team_sizes entries", minimum=1) for n in value)
+    if blue > MAX_TEAM or red > MAX_TEAM:
+        raise ArgumentValueError(f"{wanted}; got {tuple(value)}")
+    return blue, red
+
+
+@dataclass(frozen=True)
+class ArenaOptions:
+    """The arena's options, checked once: strings become their enums, a per-team type pair whose sides agree
+    becomes one type. ``ArenaOptions(**kwargs)`` refuses what the env would; :meth:`kwargs` gives them back
+    as the env's keyword arguments."""
+
+    team_sizes: tuple[int, int] = (1, 1)
+    formation: Formation = Formation.LINE
+    obs_type: ObsType | tuple[ObsType, ObsType] = ObsType.PAPER
+    action_type: ActionType | tuple[ActionType, ActionType] = ActionType.PAPER
+    friendly_fire: bool = False
+    max_cycles: int = MAX_CYCLES
+    masked_actions: MaskedActions = MaskedActions.RAISE
+    dead_agents: DeadAgents = DeadAgents.REMOVE
+
+    def __post_init__(self) -> None:
+        fix = object.__setattr__
+        fix(self, "team_sizes", team_sizes(self.team_sizes))
+        fix(self, "formation", _choice(Formation, self.formation, "formation"))
+        fix(self, "obs_type", _per_team(ObsType, self.obs_type, "obs_type"))
+        fix(self, "action_type", _per_team(ActionType, self.action_type, "action_type"))
+        if not isinstance(self.friendly_fire, bool):
+            raise ArgumentTypeError(f"friendly_fire must be a bool; got {type(self.friendly_fire).__name__}")
+        fix(self, "max_cycles", integer(self.max_cycles, "max_cycles", minimum=1))
+        fix(self, "masked_actions", _choice(MaskedActions, self.masked_actions, "masked_actions"))
+        fix(self, "dead_agents", _choice(DeadAgents, self.dead_agents, "dead_agents"))
+
+    def side(self, team: int) -> tuple[ObsType, ActionType]:
+        """Team ``team``'s (0 blue, 1 red) observation and action types."""
+        obs, act = self.obs_type, self.action_type
+        return (obs if isinstance(obs, ObsType) else obs[team]), (act if isinstance(act, ActionType) else act[team])
+
+    def kwargs(self) -> dict[str, Any]:
+        """The env's keyword arguments, as plain strings, ints and bools."""
+
+        def plain(value: Any) -> Any:
+            return tuple(str(v) for v in value) if isinstance(value, tuple) else value
+
+        return {
+            "team_sizes": self.team_sizes,
+            "formation": str(self.formation),
+            "obs_type": plain(self.obs_type) if isinstance(self.obs_type, tuple) else str(self.obs_type),
+            "action_type": plain(self.action_type) if isinstance(self.action_type, tuple) else str(self.action_type),
+            "friendly_fire": self.friendly_fire,
+            "max_cycles": self.max_cycles,
+            "masked_actions": str(self.masked_actions),
+            "dead_agents": str(self.dead_agents),
+        }
+
+
+def side_types(
+    defaults: tuple[Any, Any], blue_needs: tuple[str | None, str | None], red_needs: tuple[str | None, str | None]
+) -> tuple[Types, Types]:
+    """``(obs_type, action_type)`` for an arena whose sides need ``blue_needs`` and ``red_needs`` (``None``: no
+    need, the default serves): one type where both sides play with the same, else a ``(blue, red)`` pair.
+
+    This is the one place that decides it, for the tournament, ``TankDuel`` training and ``watch``."""
+    chosen = []
+    for k, default in enumerate(defaults):
+        pair = tuple(need[k] or _team_default(default, team) for team, need in enumerate((blue_needs, red_needs)))
+        chosen.append(pair[0] if pair[0] == pair[1] else pair)
+    return chosen[0], chosen[1]
+
+
+def _team_default(default: Any, team: int) -> Any:
+    return default if isinstance(default, str) else default[team]

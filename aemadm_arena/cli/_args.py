@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from aemadm_arena.arena_spec import FORMATIONS
+from aemadm_arena.arena_spec import FORMATIONS, MAX_CYCLES, MAX_TEAM, ActionType, ObsType
 from aemadm_arena.errors import ArgumentValueError
 
 __all__ = [
@@ -46,8 +46,8 @@ def team_sizes(text: str) -> tuple[int, int]:
     if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
         raise argparse.ArgumentTypeError(f"expected two integers 'blue,red' such as 1,4; got {text!r}")
     blue, red = int(parts[0]), int(parts[1])
-    if not (1 <= blue <= 8 and 1 <= red <= 8):
-        raise argparse.ArgumentTypeError(f"each team size must be 1 to 8; got {text!r}")
+    if not (1 <= blue <= MAX_TEAM and 1 <= red <= MAX_TEAM):
+        raise argparse.ArgumentTypeError(f"each team size must be 1 to {MAX_TEAM}; got {text!r}")
     return blue, red
 
 
@@ -61,24 +61,29 @@ def add_arena_arguments(
     parser: argparse.ArgumentParser, *, obs_type: str | None = "paper", action_type: str | None = "paper"
 ) -> None:
     """The arena flags; a default of None means "what the entrants need" (watch)."""
-    parser.add_argument("--team-sizes", type=team_sizes, default=(1, 1), help="blue,red, each 1-8 (default: 1,1)")
+    parser.add_argument(
+        "--team-sizes", type=team_sizes, default=(1, 1), help=f"blue,red, each 1-{MAX_TEAM} (default: 1,1)"
+    )
     parser.add_argument("--formation", type=formation, default="line", help=f"{', '.join(FORMATIONS)} (default: line)")
     parser.add_argument(
         "--obs-type",
         default=obs_type,
-        choices=["paper", "vector"],
+        choices=ObsType.values(),
         help="paper: Discrete(320) heading/bearing/distance bins; vector: floats for deep RL "
         f"(default: {obs_type or 'what the agents need, else vector'})",
     )
     parser.add_argument(
         "--action-type",
         default=action_type,
-        choices=["paper", "full"],
+        choices=ActionType.values(),
         help="paper: 4 moves, scripted gunner; full: body x gun x fire power, masked "
         f"(default: {action_type or 'what the agents need, else full'})",
     )
     parser.add_argument(
-        "--max-cycles", type=positive_int, default=2000, help="env steps per round at most (default: 2000)"
+        "--max-cycles",
+        type=positive_int,
+        default=MAX_CYCLES,
+        help=f"env steps per round at most (default: {MAX_CYCLES})",
     )
 
 

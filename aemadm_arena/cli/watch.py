@@ -95,10 +95,9 @@ def _arena_types(args: argparse.Namespace, blue: Entrant, red: Entrant) -> tuple
         clash = [side for side, v in needs.items() if given is not None and v is not None and v != given]
         if clash:
             raise UsageError(f"{clash[0]} needs {flag} {needs[clash[0]]}; got {flag} {given}")
-    from aemadm_arena.tournament.match import ArenaConfig
+    from aemadm_arena.arena_spec import side_types
 
-    arena = ArenaConfig(obs_type=args.obs_type or "vector", action_type=args.action_type or "full")
-    return arena.types(blue, red)
+    return side_types((args.obs_type or "vector", args.action_type or "full"), blue.needs(), red.needs())
 
 
 def _write_video(path: str, frames: list[Any], fps: float) -> None:

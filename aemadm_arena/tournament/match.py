@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from aemadm_arena.arena_spec import MAX_CYCLES, ArenaOptions, side_types
 from aemadm_arena.envs import tank_arena_v0
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive_many, label_key
@@ -50,7 +51,20 @@ class ArenaConfig:
     formation: str = "line"
     obs_type: str = "paper"
     action_type: str = "paper"
-    max_cycles: int = 2000
+    max_cycles: int = MAX_CYCLES
+
+    def __post_init__(self) -> None:
+        self.options()  # refused here, as the env would refuse it, not in the first match
+
+    def options(self) -> ArenaOptions:
+        """The arena's options, checked (:class:`~aemadm_arena.arena_spec.ArenaOptions`)."""
+        return ArenaOptions(
+            team_sizes=self.team_sizes,
+            formation=self.formation,  # type: ignore[arg-type]
+            obs_type=self.obs_type,  # type: ignore[arg-type]
+            action_type=self.action_type,  # type: ignore[arg-type]
+            max_cycles=self.max_cycles,
+        )
 
     def make(self, blue: Entrant | None = None, red: Entrant | None = None) -> Any:
         """The arena; a side whose entrant needs other observation or action types gets them (a checkpoint
@@ -66,12 +80,8 @@ class ArenaConfig:
 
     def types(self, blue: Entrant | None, red: Entrant | None) -> tuple[Any, Any]:
         """``(obs_type, action_type)`` for the env: one type, or a ``(blue, red)`` pair where the sides differ."""
-        needs = [e.needs() if e is not None else (None, None) for e in (blue, red)]
-        chosen = []
-        for k, default in enumerate((self.obs_type, self.action_type)):
-            pair = tuple(need[k] or default for need in needs)
-            chosen.append(pair[0] if pair[0] == pair[1] else pair)
-        return chosen[0], chosen[1]
+        blue_needs, red_needs = (e.needs() if e is not None else (None, None) for e in (blue, red))
+        return side_types((self.obs_type, self.action_type), blue_needs, red_needs)
 
     def to_dict(self) -> dict[str, Any]:
         return {**asdict(self), "team_sizes": list(self.team_sizes)}

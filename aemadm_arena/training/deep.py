@@ -32,6 +32,7 @@ from gymnasium import spaces
 
 from aemadm_arena.agents.base import _is_masked
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
+from aemadm_arena.arena_spec import side_types
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.seeding import derive
 from aemadm_arena.tournament.entrants import Entrant, parse_spec, split_spec
@@ -127,12 +128,11 @@ def _duel_kwargs(kwargs: dict[str, Any], opponent: Entrant, team_sizes: tuple[in
         if "team_sizes" in out:
             raise ArgumentValueError("--team-sizes is given twice (flag and --env keyword)")
         out["team_sizes"] = tuple(team_sizes)
-    needs = opponent.needs()
-    for key, need in zip(("obs_type", "action_type"), needs, strict=True):
-        own = out.get(key, "paper")
-        if not isinstance(own, str):
-            raise ArgumentValueError(f"--env {key} must be one type for the learner; got {own!r}")
-        out[key] = own if need is None or need == own else (own, need)
+    own = tuple(out.get(key, "paper") for key in ("obs_type", "action_type"))
+    for key, value in zip(("obs_type", "action_type"), own, strict=True):
+        if not isinstance(value, str):
+            raise ArgumentValueError(f"--env {key} must be one type for the learner; got {value!r}")
+    out["obs_type"], out["action_type"] = side_types(own, (None, None), opponent.needs())
 
     def factory(name: str, observation_space: Any, action_space: Any, *, seed: int) -> Any:
         return opponent.build(observation_space, action_space, seed=seed)

@@ -21,8 +21,8 @@ from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 __all__ = ["FORMATIONS", "TankArenaEnv"]
 
 FORMATIONS = spec.FORMATIONS
-OBS_TYPES = ("paper", "vector")
-ACTION_TYPES = ("paper", "full")
+OBS_TYPES = spec.ObsType.values()
+ACTION_TYPES = spec.ActionType.values()
 MOVE_DISTANCE = 100.0  # px a forward/backward macro asks for (Robocode's setAhead(100))
 TURN_ANGLE = math.radians(30.0)  # a turn macro asks for 30 degrees (Robocode's setTurnRight(30))
 FORMATION_SPACING = 60.0
@@ -47,22 +47,6 @@ class MaskedDiscrete(spaces.Discrete):
 
     def __reduce__(self) -> Any:  # copies and pickles are plain Discrete spaces
         return (spaces.Discrete, (int(self.n),))
-
-
-def _per_team(value: str | Sequence[str], name: str, allowed: Sequence[str]) -> str | tuple[str, str]:
-    """One type for both teams, or a ``(blue, red)`` pair of them."""
-    if isinstance(value, str):
-        return choice(value, name, allowed)
-    if not isinstance(value, Sequence) or len(value) != 2:
-        raise ArgumentValueError(
-            f"{name} must be one of {', '.join(allowed)} or a (blue, red) pair of them; got {value!r}"
-        )
-    blue, red = (choice(v, name, allowed) for v in value)
-    return blue if blue == red else (blue, red)
-
-
-def _team_value(value: str | tuple[str, str], team: int) -> str:
-    return value if isinstance(value, str) else value[team]
 
 
 def gunner_power(distance: float) -> float:
@@ -95,17 +79,29 @@ class TankArenaEnv(ParallelEnv):
         dead_agents: str = "remove",
         event_names: bool = False,
     ) -> None:
-        self.team_sizes = self._check_team_sizes(team_sizes)
-        self.formation = choice(formation, "formation", FORMATIONS)
-        self.obs_type = _per_team(obs_type, "obs_type", OBS_TYPES)
-        self.action_type = _per_team(action_type, "action_type", ACTION_TYPES)
-        if not isinstance(friendly_fire, bool):
-            raise ArgumentTypeError(f"friendly_fire must be a bool; got {type(friendly_fire).__name__}")
-        self.friendly_fire = friendly_fire
-        self.max_cycles = integer(max_cycles, "max_cycles", minimum=1)
+        self.options = spec.ArenaOptions(
+            team_sizes=team_sizes,  # type: ignore[arg-type]
+            formation=formation,  # type: ignore[arg-type]
+            obs_type=obs_type,  # type: ignore[arg-type]
+            action_type=action_type,  # type: ignore[arg-type]
+            friendly_fire=friendly_fire,
+            max_cycles=max_cycles,
+            masked_actions=masked_actions,  # type: ignore[arg-type]
+            dead_agents=dead_agents,  # type: ignore[arg-type]
+        )
+        plain = self.options.kwargs()
+        self.team_sizes: tuple[int, int] = plain["team_sizes"]
+        self.formation: str = plain["formation"]
+        self.obs_type: str | tuple[str, str] = plain["obs_type"]
+        self.action_type: str | tuple[str, str] = plain["action_type"]
+        self.friendly_fire: bool = plain["friendly_fire"]
+        self.max_cycles: int = plain["max_cycles"]
+        self.masked_actions: str = plain["masked_actions"]
+        self.dead_agents: str = plain["dead_agents"]
+        # the modes as flags, read every step
+        self._keep_dead = self.options.dead_agents is spec.DeadAgents.KEEP
+        self._raise_masked = self.options.masked_actions is spec.MaskedActions.RAISE
         self.action_ticks = integer(action_ticks, "action_ticks", minimum=1)
-        self.masked_actions = choice(masked_actions, "masked_actions", ("raise", "hold_fire"))
-        self.dead_agents = choice(dead_agents, "dead_agents", ("remove", "keep"))
         if not isinstance(event_names, bool):
             raise ArgumentTypeError(f"event_names must be a bool; got {type(event_names).__name__}")
         self.event_names = event_names
@@ -120,8 +116,8 @@ class TankArenaEnv(ParallelEnv):
         self.agents: list[str] = []
         self._index = {name: i for i, name in enumerate(self.possible_agents)}
         self._team_of = [TEAMS.index(name.split("_")[0]) for name in self.possible_agents]
-        self._paper_obs = [_team_value(self.obs_type, t) == "paper" for t in self._team_of]
-        self._paper_act = [_team_value(self.action_type, t) == "paper" for t in self._team_of]
+        self._paper_obs = [self.options.side(t)[0] is spec.ObsType.PAPER for t in self._team_of]
+        self._paper_act = [self.options.side(t)[1] is spec.ActionType.PAPER for t in self._team_of]
         self._any_gunner = any(self._paper_act)  # the scripted gunner serves the paper-action robots
         self._enemies = [[j for j, t in enumerate(self._team_of) if t != team] for team in self._team_of]
         self._diagonal = math.hypot(rules.arena_width, rules.arena_height)  # 1000 px in Robocode's arena
@@ -139,18 +135,6 @@ class TankArenaEnv(ParallelEnv):
         self._mask_cache: tuple[Any, Any] = (None, None)
         self._renderer: Any = None
 
-    @staticmethod
-    def _check_team_sizes(team_sizes: Sequence[int]) -> tuple[int, int]:
-        if isinstance(team_sizes, (str, bytes)) or not isinstance(team_sizes, Sequence) or len(team_sizes) != 2:
-            raise ArgumentValueError(f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {team_sizes!r}")
-        blue, red = (integer(n, "team_sizes entries", minimum=1) for n in team_sizes)
-        if blue > 8 or red > 8:
-            raise ArgumentValueError(
-                f"team_sizes must be a pair (blue, red) of ints in [1, 8]; got {tuple(team_sizes)}"
-            )
-        return blue, red
-
-    # -- copies and pickles ---------------------------------------------------------------------
     def __getstate__(self) -> dict[str, Any]:
         """Everything but the renderer (a window or fonts) and the mask-aware action spaces (bound to this env)."""
         state = dict(self.__dict__)
@@ -318,7 +302,7 @@ class TankArenaEnv(ParallelEnv):
             self._count_components(events, components)
         observations, rewards, terminations, truncations, infos = {}, {}, {}, {}, {}
         truncated = self.cycles >= self.max_cycles and not world.over
-        keep = self.dead_agents == "keep"
+        keep = self._keep_dead
         quiet = not (events.hits or events.rams or events.deaths)
         over = world.over
         still = []
@@ -380,7 +364,7 @@ class TankArenaEnv(ParallelEnv):
         if not 0 <= action < n:
             raise ArgumentValueError(f"action for {agent!r} must be an int in [0, {n}); got {action!r}")
         if not self._paper_act[robot.index] and not self._mask(robot)[int(action)]:
-            if self.masked_actions == "raise":
+            if self._raise_masked:
                 raise ArgumentValueError(
                     f"action {int(action)} for {agent!r} is masked out (the gun is hot or energy is 0)"
                 )
@@ -461,7 +445,7 @@ class TankArenaEnv(ParallelEnv):
     def _observe(self, index: int) -> Any:
         assert self.world is not None
         robot = self.world.robots[index]
-        if not robot.alive and self.dead_agents == "keep":
+        if not robot.alive and self._keep_dead:
             base: Any = np.int64(0) if self._paper_obs[index] else np.zeros(self._vector_size, dtype=np.float32)
         else:
             base = self._observe_paper(index) if self._paper_obs[index] else self._observe_vector(index)
@@ -519,7 +503,7 @@ class TankArenaEnv(ParallelEnv):
 
     def _mask(self, robot: Robot) -> np.ndarray:
         mask = np.ones(spec.N_FULL_ACTIONS, dtype=bool)
-        if not robot.alive and self.dead_agents == "keep":
+        if not robot.alive and self._keep_dead:
             mask[1:] = False  # only "do nothing" (no move, no gun turn, no shot)
         elif robot.gun_heat > 0 or robot.energy == 0 or not robot.alive:
             mask.reshape(-1, len(spec.FIRE_POWERS))[:, 1:] = False
