@@ -8,6 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import aemadm_arena.agents as agents
+from aemadm_arena.agents.params import table
 
 PATH = Path(__file__).parent / "agents.md"
 
@@ -29,7 +30,17 @@ def page() -> str:
         info = agents.describe(name)
         params = ", ".join(f"`{k}={v!r}`" for k, v in info["params"].items()) or "-"
         lines.append(f"| `{name}` | {info['kind']} | `{info['class']}` | {params} |")
-    return "\n".join(lines) + "\n"
+    lines += ["", "## Parameters", "", "Each agent declares them (`aemadm_arena.agents.parameters(name)`; "
+              "`aemadm-arena list --agent NAME` prints the same).", ""]  # fmt: skip
+    for name in agents.names():
+        declared = agents.parameters(name)
+        rows = table(declared) if declared is not None else []
+        if not rows:
+            continue
+        lines += [f"### `{name}`", "", "| parameter | type | default | what it does |", "|---|---|---|---|"]
+        lines += [f"| `{k}` | `{t}` | `{d!r}` | {h} |" for k, t, d, h in rows]
+        lines.append("")
+    return "\n".join(lines).rstrip("\n") + "\n"
 
 
 if __name__ == "__main__":

@@ -51,6 +51,7 @@ import inspect
 import os
 import re
 from collections.abc import Callable
+from dataclasses import dataclass
 from functools import cache
 from importlib.metadata import EntryPoint, entry_points
 from typing import Any
@@ -59,8 +60,9 @@ import numpy as np
 from gymnasium import spaces
 
 from aemadm_arena._validate import integer
-from aemadm_arena.agents.base import Agent, TabularBase, restore_agent
+from aemadm_arena.agents.base import Agent, TabularBase, restore_agent, space_from_json
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, import_sb3
+from aemadm_arena.agents.params import AGENT_PARAMS, Declared, NoParams
 from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
@@ -75,11 +77,15 @@ __all__ = [
     "import_path",
     "import_sb3",
     "is_outside",
+    "kind",
     "load",
     "make",
     "names",
+    "needs",
     "outside_params",
+    "parameters",
     "register",
+    "space_from_json",
     "transfer",
 ]
 
@@ -87,13 +93,61 @@ Factory = Callable[..., Agent]
 _REGISTRY: dict[str, Factory] = {}
 
 
-def register(name: str, factory: Factory, *, overwrite: bool = False) -> None:
-    """Make ``factory(name, observation_space, action_space, *, seed, **params)`` available as ``name``."""
+@dataclass(frozen=True)
+class _Declaration:
+    kind: str  # "learner", "scripted bot", "deep policy (frozen)"
+    cls: str
+    params: type[Declared]
+    needs: tuple[str | None, str | None]  # the (obs_type, action_type) it plays in the arena; None: any
+
+
+_DECLARED: dict[str, _Declaration] = {}
+
+
+def register(
+    name: str,
+    factory: Factory,
+    *,
+    overwrite: bool = False,
+    params: type[Declared] | None = None,
+    kind: str = "learner",
+    needs: tuple[str | None, str | None] = (None, None),
+) -> None:
+    """Make ``factory(name, observation_space, action_space, *, seed, **params)`` available as ``name``.
+
+    ``params`` declares what it takes (a frozen dataclass on :class:`~aemadm_arena.agents.params.Declared`,
+    fields with defaults and help); without it the parameters are found by building one. ``kind`` and
+    ``needs`` (the arena's observation and action types it plays with, ``None`` for any) go with it."""
     if not isinstance(name, str) or not name:
         raise ArgumentValueError(f"name must be a non-empty string; got {name!r}")
     if name in _REGISTRY and not overwrite:
         raise ArgumentValueError(f"an agent named {name!r} is already registered (pass overwrite=True to replace it)")
+    if params is not None and not (isinstance(params, type) and issubclass(params, Declared)):
+        raise ArgumentTypeError(f"params must be a dataclass on aemadm_arena.agents.params.Declared; got {params!r}")
     _REGISTRY[name] = factory
+    _DECLARED.pop(name, None)
+    if params is not None:
+        cls = getattr(factory, "__qualname__", type(factory).__name__)
+        _DECLARED[name] = _Declaration(kind, cls, params, needs)
+
+
+def parameters(name: str) -> type[Declared] | None:
+    """The parameters ``name`` declares (a frozen dataclass: defaults, types, help), or None where it declares
+    none (an import path, a plugin, or an agent registered without ``params``)."""
+    declaration = _DECLARED.get(name)
+    return None if declaration is None else declaration.params
+
+
+def kind(name: str) -> str:
+    """What ``name`` is: ``learner``, ``scripted bot``, ``deep policy (frozen)``, ``plugin`` or ``import path``."""
+    declaration = _DECLARED.get(name)
+    return declaration.kind if declaration is not None else str(describe(name)["kind"])
+
+
+def needs(name: str) -> tuple[str | None, str | None]:
+    """The arena's ``(obs_type, action_type)`` that ``name`` plays with (``None``: whatever the arena has)."""
+    declaration = _DECLARED.get(name)
+    return (None, None) if declaration is None else declaration.needs
 
 
 PLUGIN_GROUP = "aemadm_arena.agents"
@@ -232,13 +286,19 @@ def describe(name: str) -> dict[str, Any]:
             pass
         defaults.pop("seed", None)
         return {"kind": kind, "class": getattr(factory, "__qualname__", type(factory).__name__), "params": defaults}
-    if name in ALGORITHMS and _REGISTRY[name] is _deep:
-        signature = inspect.signature(DeepAgent.__init__).parameters
-        params = {k: p.default for k, p in signature.items() if p.kind is inspect.Parameter.KEYWORD_ONLY}
-        params.pop("seed")
-        params["net_arch"] = list(params["net_arch"])
-        params["activation"] = "relu" if name == "dqn" else "tanh"
-        return {"kind": "deep policy (frozen)", "class": "DeepAgent", "params": params}
+    declaration = _DECLARED.get(name)
+    if declaration is not None:
+        params = declaration.params.defaults()
+        if declaration.kind.startswith("deep"):
+            params["net_arch"] = list(params["net_arch"])
+            params["activation"] = "relu" if name == "dqn" else "tanh"
+        return {
+            "kind": declaration.kind,
+            "class": declaration.cls,
+            "params": params,
+            "help": declaration.params.help(),
+            "needs": list(declaration.needs),
+        }
     probe = make(name, spaces.Discrete(320), spaces.Discrete(4), seed=0)
     if isinstance(probe, TabularBase):
         return {"kind": "learner", "class": type(probe).__name__, "params": probe._params()}
@@ -279,6 +339,7 @@ def _preset(cls: Callable[..., Agent], strategy: str, **defaults: Any) -> Factor
     ) -> Agent:
         return cls(name, observation_space, action_space, seed=seed, strategy=strategy, **{**defaults, **params})
 
+    factory.__qualname__ = cls.__name__
     return factory
 
 
@@ -286,15 +347,17 @@ def _deep(name: str, observation_space: Any, action_space: Any, *, seed: int | N
     return DeepAgent(name, observation_space, action_space, seed=seed, **params)
 
 
-register("ae-madm", _preset(MADMAgent, "ae"))
-register("ae", _preset(TabularAgent, "ae"))
-register("madm", _preset(MADMAgent, "epsilon-greedy"))
+_PAPER = ("paper", "paper")  # a tabular learner sees the paper's Discrete states and plays its 4 actions
+register("ae-madm", _preset(MADMAgent, "ae"), params=AGENT_PARAMS["ae-madm"], needs=_PAPER)
+register("ae", _preset(TabularAgent, "ae"), params=AGENT_PARAMS["ae"], needs=_PAPER)
+register("madm", _preset(MADMAgent, "epsilon-greedy"), params=AGENT_PARAMS["madm"], needs=_PAPER)
 for _strategy in ("epsilon-greedy", "epsilon-decreasing", "softmax", "softmax-sa", "vdbe", "ucb"):
-    register(_strategy, _preset(TabularAgent, _strategy))
+    register(_strategy, _preset(TabularAgent, _strategy), params=AGENT_PARAMS[_strategy], needs=_PAPER)
 for _bot, _cls in BOTS.items():
-    register(_bot, _cls)
+    register(_bot, _cls, params=NoParams, kind="scripted bot")
+_deep.__qualname__ = "DeepAgent"
 for _algorithm in ALGORITHMS:
-    register(_algorithm, _deep)
+    register(_algorithm, _deep, params=AGENT_PARAMS[_algorithm], kind="deep policy (frozen)")
 
 
 def _pretrain_subtasks(

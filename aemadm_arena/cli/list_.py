@@ -1,4 +1,5 @@
-"""``aemadm-arena list``: the environments, agents and experiments."""
+"""``aemadm-arena list``: the environments, agents and experiments; ``list --agent NAME``: one agent's
+declared parameters (type, default, help)."""
 
 from __future__ import annotations
 
@@ -6,10 +7,13 @@ import argparse
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    sub.add_parser("list", help="list environments, agents and experiments")
+    p = sub.add_parser("list", help="list environments, agents and experiments")
+    p.add_argument("--agent", default=None, help="show this agent's parameters: type, default and what each does")
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.agent is not None:
+        return _agent(args.agent)
     import gymnasium as gym
 
     import aemadm_arena.agents as agents
@@ -29,4 +33,32 @@ def run(args: argparse.Namespace) -> int:
     print("experiments:")
     for name in EXPERIMENTS:
         print(f"  {name}")
+    return 0
+
+
+def _agent(name: str) -> int:
+    import aemadm_arena.agents as agents
+    from aemadm_arena.agents.params import table
+    from aemadm_arena.cli._args import UsageError
+
+    if name not in agents.names() and not agents.import_path(name):
+        import difflib
+
+        close = difflib.get_close_matches(name, agents.names(), n=3, cutoff=0.5)
+        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        raise UsageError(f"--agent: unknown agent {name!r}{hint} (known: {', '.join(agents.names())})")
+    declared = agents.parameters(name)
+    print(f"{name}: {agents.kind(name)}")
+    if declared is None:
+        params = agents.describe(name)["params"]
+        print(
+            "  parameters (undeclared; from its signature): "
+            + (", ".join(f"{k}={v!r}" for k, v in params.items()) or "none")
+        )
+        return 0
+    rows = table(declared)
+    if not rows:
+        print("  no parameters")
+    for key, kind, default, text in rows:
+        print(f"  {key}: {kind} = {default!r}\n      {text}")
     return 0

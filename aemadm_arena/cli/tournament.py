@@ -27,7 +27,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--entrants",
         default=None,
         help="comma-separated entrant specs: name, name:key=value..., file.npz, package.module:Name (your own "
-        "agent class or factory), a plugin's name",
+        "agent class or factory), a plugin's name; an agent's parameters: aemadm-arena list --agent NAME",
     )
     t.add_argument("--entrants-file", default=None, help="a TOML file of named entrants (format below)")
     t.add_argument("--opponents", default=None, help="entrant specs for red; every entrant plays every opponent")

@@ -27,7 +27,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     t.add_argument(
         "agent",
         help="an entrant spec: name, name:key=value..., or a checkpoint to train further; ppo, dqn and "
-        "maskable-ppo (the [sb3] extra) take SB3 hyperparameters and net_arch=64x64",
+        "maskable-ppo (the [sb3] extra) take SB3 hyperparameters and net_arch=64x64; an agent's parameters: "
+        "aemadm-arena list --agent NAME",
     )
     t.add_argument("--opponent", default="tracker", help="entrant spec for every red robot (default: tracker)")
     t.add_argument(

@@ -107,9 +107,11 @@ class Entrant:
             inner = obs["observation"] if isinstance(obs, spaces.Dict) else obs
             obs_type = "paper" if isinstance(inner, spaces.Discrete) else "vector"
             return obs_type, "full" if int(getattr(act, "n", 0)) == N_FULL_ACTIONS else "paper"
-        if not self.external and agents.describe(self.agent)["kind"] == "learner":
-            return "paper", "paper"
-        return None, None
+        if self.external:
+            return None, None
+        if agents.parameters(self.agent) is not None:
+            return agents.needs(self.agent)
+        return ("paper", "paper") if agents.kind(self.agent) == "learner" else (None, None)
 
     def build(self, observation_space: Any, action_space: Any, *, seed: int) -> Any:
         """A fresh agent for one robot, in this entrant's initial state, its random stream seeded by ``seed``."""
@@ -131,11 +133,9 @@ class Entrant:
 
 def checkpoint_spaces(entrant: Entrant) -> tuple[Any, Any]:
     """The observation and action spaces a checkpoint entrant was made for."""
-    from aemadm_arena.agents.base import space_from_json
-
     _, meta = load_checkpoint(entrant.checkpoint_bytes, kind="agent", name=entrant.checkpoint)
     try:
-        return space_from_json(meta["observation_space"]), space_from_json(meta["action_space"])
+        return agents.space_from_json(meta["observation_space"]), agents.space_from_json(meta["action_space"])
     except (KeyError, TypeError, ValueError) as exc:
         raise CheckpointError(f"{entrant.checkpoint}: its observation or action space is malformed ({exc})") from None
 
@@ -153,20 +153,15 @@ def _value(text: str) -> Any:
 
 
 def _accepted_params(name: str) -> list[str] | None:
-    """The keyword parameters the agent takes, where its factory says (None: it takes any)."""
+    """The keyword parameters the agent takes: those it declares, else those its class's signature names
+    (None: it takes any)."""
+    declared = agents.parameters(name)
+    if declared is not None:
+        return sorted(declared.defaults())
     try:
-        from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
-        from aemadm_arena.exploration import STRATEGIES
-
         probe = agents.make(name, _PROBE_OBS, _PROBE_ACT, seed=0)
     except (TypeError, ValueError, ImportError):
         return None
-    if isinstance(probe, (TabularAgent, MADMAgent)):
-        keys = set(inspect.signature(type(probe).__init__).parameters) | {"alpha", "gamma", "rule", "init_q"}
-        keys |= set(inspect.signature(STRATEGIES[probe.strategy.name].__init__).parameters)
-        keys -= {"self", "name", "observation_space", "action_space", "seed", "strategy", "n_states", "n_actions"}
-        keys -= {"td_and_strategy_params", "strategy_params"}
-        return sorted(keys)
     params = inspect.signature(type(probe).__init__).parameters
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
         return None
@@ -200,12 +195,11 @@ def _check_name(name: str, spec: str) -> None:
 
 def _learn(params: dict[str, Any], agent: str, spec: str) -> bool:
     """``learn`` from the parameters: true by default, false (and only false) for the frozen deep policies."""
-    from aemadm_arena.agents.deep import ALGORITHMS
-
-    learn = params.pop("learn", agent not in ALGORITHMS)
+    frozen = agent in agents.names() and agents.kind(agent).endswith("(frozen)")
+    learn = params.pop("learn", not frozen)
     if not isinstance(learn, bool):
         raise EntrantError(f"entrant {spec!r}: learn must be true or false; got {learn!r}")
-    if learn and agent in ALGORITHMS:
+    if learn and frozen:
         raise EntrantError(f"entrant {spec!r}: {agent} policies are frozen during matches; learn=true is not possible")
     return learn
 

@@ -151,9 +151,9 @@ def test_without_subtasks_madm_learns_from_the_env_reward():
 
 
 def test_checkpoint_of_another_kind_is_refused(tmp_path):
-    from aemadm_arena.checkpoint import QTable
+    from aemadm_arena.checkpoint import save_checkpoint
 
-    QTable.zeros(4, 2).save(tmp_path / "q.npz")
+    save_checkpoint(tmp_path / "q.npz", {"q": np.zeros((4, 2))}, {"kind": "qtable"})
     with pytest.raises(CheckpointError, match="expected 'agent'"):
         agents.load(tmp_path / "q.npz")
 
