@@ -58,7 +58,7 @@ def test_a_declaration_is_frozen_and_an_entrant_misspelling_lists_the_declared_n
     declared = agents.parameters("ucb")
     with pytest.raises(FrozenInstanceError):
         declared().c = 2.0
-    with pytest.raises(EntrantError, match="'ucb' takes no parameter 'cc' .it takes: alpha, c, gamma, init_q"):
+    with pytest.raises(EntrantError, match=r"'ucb' takes no parameter 'cc' \(it takes: alpha, c, gamma, init_q"):
         parse_spec("ucb:cc=2")
 
 
