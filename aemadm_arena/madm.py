@@ -56,7 +56,7 @@ _MAX_POWER = 8
 _PAPER_TIE_DISTANCE = 1e-12
 # Relative slack of the repaired visibility test on range-normalised values, so that rounding cannot turn
 # an exactly collinear (blocking) point into a visible one after an affine change of the inputs.
-_REPAIRED_VISIBILITY_TOL = 1e-9
+REPAIRED_VISIBILITY_TOL = 1e-9
 
 
 def owa(values: ArrayLike, weights: ArrayLike) -> float:
@@ -159,7 +159,7 @@ def _support(d: NDArray[np.float64], variant: Variant, n: int) -> NDArray[np.flo
         return np.where(_visibility(d), _paper_pair_support(d, n), 0.0)
     u, _ = _range_normalized(d)  # visibility is unchanged by the positive affine map to [0, 1]
     pair_support = 1.0 / (1.0 + np.abs(u[..., :, None] - u[..., None, :]) ** n)
-    return np.where(_visibility(u, _REPAIRED_VISIBILITY_TOL), pair_support, 0.0)
+    return np.where(_visibility(u, REPAIRED_VISIBILITY_TOL), pair_support, 0.0)
 
 
 def _sorted_weights(d_sorted: NDArray[np.float64], variant: Variant, n: int) -> NDArray[np.float64]:

@@ -19,18 +19,31 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["MAX_ATTRIBUTES", "MAX_POWER", "available", "learn_step", "state_scores"]
+from aemadm_arena.madm import REPAIRED_VISIBILITY_TOL as VISIBILITY_TOL
+
+__all__ = ["MAX_ATTRIBUTES", "MAX_POWER", "available", "learn_step", "learns", "scores", "state_scores"]
 
 MAX_ATTRIBUTES = 7
 # numpy's ``x ** 1`` and ``x ** 2`` are x and x * x; from 3 on it calls a pow that a compiled ``**`` need not
 # match to the last bit (hypothesis found one), so powers above 2 take the reference path
 MAX_POWER = 2
-VISIBILITY_TOL = 1e-9  # madm._REPAIRED_VISIBILITY_TOL
 _kernels: dict[str, Any] = {}
+
+
+def scores(*, variant: str, power: int, n_attributes: int) -> bool:
+    """Whether the kernels score this agent's actions: the repaired support, a power up to :data:`MAX_POWER`,
+    at most :data:`MAX_ATTRIBUTES` attributes, numba importable (the reference path runs otherwise)."""
+    return variant == "repaired" and power <= MAX_POWER and n_attributes <= MAX_ATTRIBUTES and available()
+
+
+def learns(*, rule: str, standardization: str) -> bool:
+    """Whether the learn kernel applies, given that :func:`scores` does: Q-learning, with the running or the
+    scale-only standardization (the paper's reading runs the reference path)."""
+    return rule == "q-learning" and standardization in ("running", "scale")
 
 
 def available() -> bool:
@@ -74,33 +87,38 @@ def learn_step(
     step on it; returns the source TD error."""
     s, a, s_next, terminated = transition
     mask = _all_allowed(subtask_q.shape[2]) if next_mask is None else next_mask
+    state, params = standardizer.state_dict(), standardizer.params()  # the arrays themselves: updated in place
     if running:
-        count, mean, m2 = standardizer.count.reshape(1), standardizer.mean, standardizer.m2
-        warmup, floor = standardizer.warmup, standardizer.sigma_floor
+        count, mean, m2 = state["count"].reshape(1), state["mean"], state["m2"]
+        warmup, floor = params["warmup"], params["sigma_floor"]
     else:
-        count, mean, m2 = _NO_COUNT, standardizer.scale, standardizer.scale
+        count, mean, m2 = _NO_COUNT, state["scale"], state["scale"]
         warmup, floor = 0, 1.0
-    return float(
-        _kernels["learn"](
-            subtask_q,
-            q,
-            s,
-            a,
-            s_next,
-            terminated,
-            mask,
-            rewards,
-            alpha,
-            gamma,
-            learn_subtasks,
-            running,
-            count,
-            mean,
-            m2,
-            warmup,
-            floor,
-        )
-    )
+    step = _LearnStep(subtask_q, q, s, a, s_next, terminated, mask, rewards, alpha, gamma, learn_subtasks, running,
+                      count, mean, m2, warmup, floor)  # fmt: skip
+    return float(_kernels["learn"](*step))
+
+
+class _LearnStep(NamedTuple):
+    """The learn kernel's arguments, in its order."""
+
+    subtask_q: np.ndarray
+    q: np.ndarray
+    s: int
+    a: int
+    s_next: int
+    terminated: bool
+    mask: np.ndarray
+    rewards: np.ndarray
+    alpha: float
+    gamma: float
+    learn_subtasks: bool
+    running: bool
+    n: np.ndarray  # (1,) view of RunningStandardizer.count (a field named count would hide tuple.count)
+    mean: np.ndarray  # RunningStandardizer.mean, or RunningScale.scale
+    m2: np.ndarray  # RunningStandardizer.m2, or RunningScale.scale (unused)
+    warmup: int
+    floor: float
 
 
 _NO_COUNT = np.zeros(1, dtype=np.int64)

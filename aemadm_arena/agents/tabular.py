@@ -374,11 +374,8 @@ class MADMAgent(_TDLearner):
         """Whether the compiled kernels (:mod:`aemadm_arena.agents._madm_fast`) compute this agent's steps."""
         if self._fast_for != self.subtasks:  # decided once per set of sub-tasks
             self._fast_for = self.subtasks
-            self._fast_ok = (
-                self.variant == "repaired"
-                and self.power <= _madm_fast.MAX_POWER
-                and len(self.subtasks) + 1 <= _madm_fast.MAX_ATTRIBUTES
-                and _madm_fast.available()
+            self._fast_ok = _madm_fast.scores(
+                variant=self.variant, power=self.power, n_attributes=len(self.subtasks) + 1
             )
         return self.use_fast_path and self._fast_ok
 
@@ -400,7 +397,8 @@ class MADMAgent(_TDLearner):
         """Algorithm 2's updates: every sub-task table on its reward, the source table on the standardized
         sub-task rewards (see the class docstring); the compiled kernel where it applies, else the reference."""
         rewards = self._components(info)
-        if rewards is None or self.rule != "q-learning" or self.standardization == "paper" or not self._fast():
+        fast = self._fast() and _madm_fast.learns(rule=self.rule, standardization=self.standardization)
+        if rewards is None or not fast:
             s, a, s_next, terminated = transition
             source_reward = reward if rewards is None else self._subtask_reward(rewards, transition, next_mask)
             return self._td_update(self.q, s, a, source_reward, s_next, terminated, next_mask)

@@ -328,3 +328,59 @@ def test_bullet_pair_test_is_robocodes_formula(coordinates):
     first.last_x, first.last_y, first.x, first.y = a
     second.last_x, second.last_y, second.x, second.y = b
     assert _segments_intersect(first, second) == _robocode_intersect(b, a)
+
+
+def _turns_as_robocode(robot, rules):
+    """RobotPeer.updateGunHeading and updateHeading, one call each as Robocode makes them (the reference the
+    inlined turning in World._move replaced): the body turn at turn_rate(velocity), carrying the gun, unless
+    the robot is in a collision; the gun's own turn at gun_turn_rate."""
+    from aemadm_arena.envs.tank_arena.rules import normal_absolute_angle
+
+    heading, gun = robot.heading, robot.gun_heading
+    body_left, gun_left = robot.turn_remaining, robot.gun_turn_remaining
+    if not robot.in_collision and body_left != 0.0:
+        rate = rules.turn_rate(robot.velocity)
+        step = max(-rate, min(rate, body_left))
+        heading, gun, body_left = (
+            normal_absolute_angle(heading + step),
+            normal_absolute_angle(gun + step),
+            body_left - step,
+        )
+    if gun_left != 0.0:
+        step = max(-rules.gun_turn_rate, min(rules.gun_turn_rate, gun_left))
+        gun, gun_left = normal_absolute_angle(gun + step), gun_left - step
+    return heading, gun, body_left, gun_left
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    heading=st.floats(0, 2 * math.pi, exclude_max=True),
+    gun=st.floats(0, 2 * math.pi, exclude_max=True),
+    velocity=st.floats(-8, 8),
+    body_left=st.one_of(st.just(0.0), st.floats(-4, 4)),
+    gun_left=st.one_of(st.just(0.0), st.floats(-4, 4)),
+    in_collision=st.booleans(),
+)
+def test_the_inlined_turning_of_a_move_is_robocodes_update_of_the_headings(
+    heading, gun, velocity, body_left, gun_left, in_collision
+):
+    w = world((400.0, 300.0, heading), (100.0, 100.0, 0.0))
+    robot = w.robots[0]
+    robot.gun_heading, robot.velocity, robot.in_collision = gun, velocity, in_collision
+    robot.turn_remaining, robot.gun_turn_remaining, robot.distance_remaining = body_left, gun_left, 0.0
+    expected = _turns_as_robocode(robot, RULES)
+    from aemadm_arena.envs.tank_arena.world import TickEvents
+
+    w._move(robot, TickEvents())
+    assert (robot.heading, robot.gun_heading, robot.turn_remaining, robot.gun_turn_remaining) == expected
+
+
+@settings(max_examples=300, deadline=None)
+@given(heading=st.floats(-20, 20), bearing=st.floats(-20, 20), distance=st.floats(0, 1500))
+def test_the_inlined_paper_state_encoding_is_the_angle_bins_it_replaced(heading, bearing, distance):
+    from aemadm_arena import arena_spec as spec
+
+    d_bin = min(spec.DISTANCE_BINS - 1, int(distance // spec.DISTANCE_BIN_WIDTH))
+    expected = (spec.angle_bin(heading, spec.HEADING_BINS) * spec.BEARING_BINS
+                + spec.angle_bin(bearing, spec.BEARING_BINS)) * spec.DISTANCE_BINS + d_bin  # fmt: skip
+    assert spec.encode_paper_observation(heading, bearing, distance) == expected
