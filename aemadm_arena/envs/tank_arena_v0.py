@@ -87,6 +87,9 @@ gun, alive.
 The agent's Robocode score gained during the step (`RobotStatistics`): bullet damage dealt, 20% of the
 damage its team dealt to a robot it kills by bullet, 1.2 per ram it is at fault for, 30% ram-kill bonus,
 50 for each enemy that dies while it lives, and 10 per enemy for each survivor of the winning team.
+Rewards stop when a robot dies, in its dying step, in both `dead_agents` modes (so both give the same
+return for the same play): a bullet it fired before dying still adds to its Robocode score when it lands
+(`infos[agent]["score"]` and `env.round_result()`, as Robocode credits it), but not to its rewards.
 
 `infos[agent]` holds `reward_components`, the paper's sub-task rewards for the step:
 `{"attack": +3 per hit on an enemy, -3 per hit taken, "evade": -3 per hit taken, "avoid_collision": -2
@@ -141,7 +144,9 @@ dead_agents="remove", event_names=False)`
   floating point), which moves trajectories where such a pair occurs. Documented, unchanged: the shared
   scripted gunner serves every robot with `"paper"` actions, scripted bots included, so a
   `sitting-duck` fires with paper actions (its name says how it moves); with `"full"` actions it holds
-  fire.
+  fire. With `dead_agents="keep"`, a dead robot's reward is 0 even when a bullet it fired lands after its
+  death (it was paid that damage before), so both modes give the same return; `"remove"` trajectories are
+  unchanged.
 """
 
 from __future__ import annotations

@@ -283,7 +283,9 @@ class TankArenaEnv(ParallelEnv):
         self._apply_actions(actions)
         index, robots, live = self._index, world.robots, self.agents
         components = {a: {"attack": 0.0, "evade": 0.0, "avoid_collision": 0.0} for a in live}
-        scores_before = [robots[index[a]].stats.total for a in live]
+        # a robot dead before this step earns no reward (in either dead_agents mode), though its bullets in
+        # flight still add to its Robocode score, as in Robocode
+        scores_before = [robots[index[a]].stats.total if robots[index[a]].alive else None for a in live]
         gunners = self._any_gunner
         if self.action_ticks == 1:
             if gunners:
@@ -311,7 +313,7 @@ class TankArenaEnv(ParallelEnv):
             robot = robots[i]
             observations[agent] = self._observe(i)
             score = robot.stats.total
-            rewards[agent] = score - before
+            rewards[agent] = 0.0 if before is None else score - before
             terminations[agent] = done = over or (not robot.alive and not keep)
             truncations[agent] = truncated
             infos[agent] = self._info(i, components[agent], events, quiet, score)

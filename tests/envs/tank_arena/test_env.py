@@ -436,3 +436,34 @@ def test_observation_and_state_bounds_are_finite(obs_type):
     assert np.isfinite(env.state_space.high).all() and np.isfinite(env.state_space.low).all()
     env.reset(seed=0)
     assert env.state_space.contains(env.state())
+
+
+def _returns_and_scores(dead_agents, seed):
+    """Every robot's return and final Robocode score for one round of fixed random full actions."""
+    env = tank_arena_v0.parallel_env(team_sizes=(2, 2), action_type="full", dead_agents=dead_agents, max_cycles=1500)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    plan = {a: rng.integers(0, 60, size=1500) for a in env.possible_agents}
+    returns = dict.fromkeys(env.possible_agents, 0.0)
+    while env.agents:
+        actions = {}
+        for a in env.agents:
+            mask = env.action_mask(a)
+            wanted = int(plan[a][env.cycles])
+            actions[a] = wanted if mask[wanted] else 0
+        _, rewards, _, _, _ = env.step(actions)
+        for a, r in rewards.items():
+            returns[a] += r
+    return returns, {r.robot: r.total for r in env.round_result().robots}, env.cycles
+
+
+@pytest.mark.parametrize("seed", [0, 2, 5])
+def test_both_dead_agent_modes_give_the_same_return_for_the_same_play(seed):
+    keep, keep_scores, keep_steps = _returns_and_scores("keep", seed)
+    remove, remove_scores, remove_steps = _returns_and_scores("remove", seed)
+    assert keep_steps == remove_steps and keep_scores == remove_scores
+    assert keep == pytest.approx(remove)
+    late = {agent: keep_scores[agent] - keep[agent] for agent in keep}
+    assert all(gap >= -1e-9 for gap in late.values())  # a return stops at death; the score may gain later
+    if seed == 2:  # red_1's last bullet lands after it died: 16 points of score, no reward, in both modes
+        assert late["red_1"] == pytest.approx(16.0)
