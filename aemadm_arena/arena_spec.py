@@ -40,6 +40,7 @@ __all__ = [
     "DeadAgents",
     "Formation",
     "GunAction",
+    "MaskIn",
     "MaskedActions",
     "ObsType",
     "PaperAction",
@@ -201,6 +202,14 @@ class MaskedActions(_Choice):
     HOLD_FIRE = "hold_fire"
 
 
+class MaskIn(_Choice):
+    """Where a ``"full"``-action robot's action mask goes: the observation dict, the infos, or both."""
+
+    BOTH = "both"
+    OBSERVATION = "observation"
+    INFOS = "infos"
+
+
 FORMATIONS = Formation.values()  # the arena's starting formations
 MAX_TEAM = 8  # robots per team at most
 MAX_CYCLES = 2000  # env steps per round, by default
@@ -255,6 +264,7 @@ class ArenaOptions:
     max_cycles: int = MAX_CYCLES
     masked_actions: MaskedActions = MaskedActions.RAISE
     dead_agents: DeadAgents = DeadAgents.REMOVE
+    action_mask_in: MaskIn = MaskIn.BOTH
 
     def __post_init__(self) -> None:
         fix = object.__setattr__
@@ -267,6 +277,7 @@ class ArenaOptions:
         fix(self, "max_cycles", integer(self.max_cycles, "max_cycles", minimum=1))
         fix(self, "masked_actions", _choice(MaskedActions, self.masked_actions, "masked_actions"))
         fix(self, "dead_agents", _choice(DeadAgents, self.dead_agents, "dead_agents"))
+        fix(self, "action_mask_in", _choice(MaskIn, self.action_mask_in, "action_mask_in"))
 
     def side(self, team: int) -> tuple[ObsType, ActionType]:
         """Team ``team``'s (0 blue, 1 red) observation and action types."""
@@ -288,6 +299,7 @@ class ArenaOptions:
             "max_cycles": self.max_cycles,
             "masked_actions": str(self.masked_actions),
             "dead_agents": str(self.dead_agents),
+            "action_mask_in": str(self.action_mask_in),
         }
 
 

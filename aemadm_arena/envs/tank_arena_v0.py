@@ -63,7 +63,10 @@ anticlockwise; gun 0 hold, 1 turn clockwise 20 degrees, 2 anticlockwise; fire 0 
 observation is then `{"observation": ..., "action_mask": int8[60]}` (PettingZoo's placement); firing
 actions are masked out while the gun is hot or energy is 0. The same mask is in `infos[agent]["action_mask"]`
 and `env.action_mask(agent)` (and `action_masks()` on `TankDuel-v0`, sb3-contrib's convention), so every
-library finds it where it looks. `aemadm_arena.arena_spec` encodes and decodes.
+library finds it where it looks. Some refuse it in one of those places (AgileRL refuses an `action_mask`
+key in the observation; TorchRL's `PettingZooWrapper` fails when it is in both): `action_mask_in="infos"`
+keeps the observation plain (no `Dict`) and the mask in the infos, `"observation"` keeps it out of the
+infos. `aemadm_arena.arena_spec` encodes and decodes.
 
 ## Observation Space
 
@@ -116,7 +119,7 @@ action is carried out without its shot and `infos[agent]["masked_action"]` is Tr
 
 `tank_arena_v0.parallel_env(team_sizes=(1, 1), formation="line", obs_type="paper", action_type="paper",
 friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=None, masked_actions="raise",
-dead_agents="remove", event_names=False)`
+dead_agents="remove", event_names=False, action_mask_in="both")`
 
 - `team_sizes`: `(blue, red)`, each 1 to 8; the paper uses (1, 1), (1, 2) and (1, 4).
 - `formation`: `"line"`, `"column"`, `"wedge"`, `"box"` or `"random"` (seeded jitter around the box).
@@ -131,11 +134,13 @@ dead_agents="remove", event_names=False)`
 - `masked_actions`: `"raise"` (default) or `"hold_fire"`, what a masked `"full"` action does.
 - `dead_agents`: `"remove"` (default) or `"keep"`, whether a dead robot leaves `env.agents` at once.
 - `event_names`: `False` (default: `infos[agent]["events"]` holds counts) or `True` (lists of agent names).
+- `action_mask_in`: `"both"` (default), `"observation"` or `"infos"`: where a `"full"`-action robot's mask
+  goes (`env.action_mask(agent)` has it in every case).
 
 ## Version History
 
 - v0: initial version. Later, without changing any trajectory: `dead_agents`, `event_names`,
-  `action_mask(agent)`, `infos[agent]["action_mask"]`, event counts in infos, finite observation and state
+  `action_mask(agent)`, `infos[agent]["action_mask"]`, `action_mask_in`, event counts in infos, finite observation and state
   bounds, a `(blue, red)` pair of observation or action types. Two rules fixes change trajectories only where a float lands exactly on an edge: a bullet whose
   move ends on (or slides along) a robot's edge hits it, and the overdrive stop uses Robocode's `isNear`
   (1e-5). Columns of 6 or more robots (too deep for a third of the arena) start a robot's width clear

@@ -78,6 +78,7 @@ class TankArenaEnv(ParallelEnv):
         masked_actions: str = "raise",
         dead_agents: str = "remove",
         event_names: bool = False,
+        action_mask_in: str = "both",
     ) -> None:
         self.options = spec.ArenaOptions(
             team_sizes=team_sizes,  # type: ignore[arg-type]
@@ -88,6 +89,7 @@ class TankArenaEnv(ParallelEnv):
             max_cycles=max_cycles,
             masked_actions=masked_actions,  # type: ignore[arg-type]
             dead_agents=dead_agents,  # type: ignore[arg-type]
+            action_mask_in=action_mask_in,  # type: ignore[arg-type]
         )
         plain = self.options.kwargs()
         self.team_sizes: tuple[int, int] = plain["team_sizes"]
@@ -98,6 +100,9 @@ class TankArenaEnv(ParallelEnv):
         self.max_cycles: int = plain["max_cycles"]
         self.masked_actions: str = plain["masked_actions"]
         self.dead_agents: str = plain["dead_agents"]
+        self.action_mask_in: str = plain["action_mask_in"]
+        self._mask_in_obs = self.options.action_mask_in is not spec.MaskIn.INFOS
+        self._mask_in_info = self.options.action_mask_in is not spec.MaskIn.OBSERVATION
         # the modes as flags, read every step
         self._keep_dead = self.options.dead_agents is spec.DeadAgents.KEEP
         self._raise_masked = self.options.masked_actions is spec.MaskedActions.RAISE
@@ -172,7 +177,7 @@ class TankArenaEnv(ParallelEnv):
                     low[offset + spec.ENEMY_FIELDS.index(name)] = 0.0
                 high[offset + spec.ENEMY_FIELDS.index("energy")] = self._energy_high
             base = spaces.Box(low, high, dtype=np.float32)
-        if self._paper_act[index]:
+        if self._paper_act[index] or not self._mask_in_obs:
             return base
         return spaces.Dict({"observation": base, "action_mask": spaces.Box(0, 1, (spec.N_FULL_ACTIONS,), np.int8)})
 
@@ -451,7 +456,7 @@ class TankArenaEnv(ParallelEnv):
             base: Any = np.int64(0) if self._paper_obs[index] else np.zeros(self._vector_size, dtype=np.float32)
         else:
             base = self._observe_paper(index) if self._paper_obs[index] else self._observe_vector(index)
-        if self._paper_act[index]:
+        if self._paper_act[index] or not self._mask_in_obs:
             return base
         return {"observation": base, "action_mask": self._int8_mask(robot)}
 
@@ -531,7 +536,7 @@ class TankArenaEnv(ParallelEnv):
             "masked_action": names[index] in self._masked_this_step,
             "events": self._events(index, events) if not quiet else _quiet_events(self.event_names),
         }
-        if not self._paper_act[index]:
+        if not self._paper_act[index] and self._mask_in_info:
             info["action_mask"] = self._int8_mask(robot)
         return info
 

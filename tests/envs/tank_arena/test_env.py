@@ -2,6 +2,7 @@ import itertools
 from functools import partial
 from types import SimpleNamespace
 
+import gymnasium as gym
 import numpy as np
 import pettingzoo
 import pytest
@@ -467,3 +468,26 @@ def test_both_dead_agent_modes_give_the_same_return_for_the_same_play(seed):
     assert all(gap >= -1e-9 for gap in late.values())  # a return stops at death; the score may gain later
     if seed == 2:  # red_1's last bullet lands after it died: 16 points of score, no reward, in both modes
         assert late["red_1"] == pytest.approx(16.0)
+
+
+@pytest.mark.parametrize("where", ["observation", "infos"])
+def test_the_action_mask_goes_where_it_is_asked_and_the_env_still_passes_the_api_test(where):
+    kwargs = {"team_sizes": (1, 2), "action_type": "full", "obs_type": "vector", "action_mask_in": where}
+    env = tank_arena_v0.parallel_env(**kwargs)
+    observations, infos = env.reset(seed=3)
+    for agent in env.agents:
+        in_obs = isinstance(observations[agent], dict)
+        assert in_obs == (where == "observation") and ("action_mask" in infos[agent]) == (where == "infos")
+        assert isinstance(env.observation_space(agent), gym.spaces.Dict) == in_obs
+        mask = observations[agent]["action_mask"] if in_obs else infos[agent]["action_mask"]
+        np.testing.assert_array_equal(mask, env.action_mask(agent))
+    parallel_api_test(tank_arena_v0.parallel_env(**kwargs), num_cycles=60)
+    with pytest.raises(ValueError, match="action_mask_in must be one of 'both', 'observation', 'infos'"):
+        tank_arena_v0.parallel_env(action_mask_in="obs")
+
+
+def test_tank_duel_with_the_mask_in_the_infos_gives_sb3_contrib_its_masks():
+    duel = gym.make("aemadm_arena/TankDuel-v0", action_type="full", obs_type="vector", action_mask_in="infos")
+    observation, info = duel.reset(seed=0)
+    assert isinstance(observation, np.ndarray) and "action_mask" in info
+    np.testing.assert_array_equal(duel.unwrapped.action_masks(), info["action_mask"].astype(bool))
