@@ -35,6 +35,14 @@ def test_tianshou_fills_its_replay_buffer_from_the_arena():
     assert len(buffer) == 3000
 
 
+def test_torchrl_reinforce_through_its_pettingzoo_wrapper_reports_before_and_after(capsys):
+    pytest.importorskip("torchrl", reason="the [interop] extra is not installed")
+    result = load("torchrl_arena").main(["--iterations", "2", "--steps", "150", "--max-cycles", "150",
+                                         "--eval-rounds", "1"])  # fmt: skip
+    assert result["steps"] == 300 and 0.0 <= result["ratio_before"] <= 1.0 and 0.0 <= result["ratio_after"] <= 1.0
+    assert "before" in capsys.readouterr().out
+
+
 def test_rllib_ppo_on_the_parallel_env():
     try:
         import ray.rllib  # noqa: F401

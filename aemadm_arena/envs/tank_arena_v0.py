@@ -119,7 +119,7 @@ action is carried out without its shot and `infos[agent]["masked_action"]` is Tr
 
 `tank_arena_v0.parallel_env(team_sizes=(1, 1), formation="line", obs_type="paper", action_type="paper",
 friendly_fire=False, max_cycles=2000, action_ticks=1, rules=RULES, render_mode=None, masked_actions="raise",
-dead_agents="remove", event_names=False, action_mask_in="both")`
+dead_agents="remove", event_names=False, action_mask_in="both", flat_infos=False)`
 
 - `team_sizes`: `(blue, red)`, each 1 to 8; the paper uses (1, 1), (1, 2) and (1, 4).
 - `formation`: `"line"`, `"column"`, `"wedge"`, `"box"` or `"random"` (seeded jitter around the box).
@@ -136,11 +136,16 @@ dead_agents="remove", event_names=False, action_mask_in="both")`
 - `event_names`: `False` (default: `infos[agent]["events"]` holds counts) or `True` (lists of agent names).
 - `action_mask_in`: `"both"` (default), `"observation"` or `"infos"`: where a `"full"`-action robot's mask
   goes (`env.action_mask(agent)` has it in every case).
+- `flat_infos`: `False` (default) or `True`: infos without nested dicts, for clients that turn every info
+  value into a tensor (TorchRL): `reward_attack`, `reward_evade`, `reward_avoid_collision`, `energy`,
+  `score`, `alive`, `disabled`, `masked_action`, `events_hits`, `events_hit_by`, `events_rams`,
+  `events_rammed_by`, `events_deaths` (and `action_mask`). MADM learners read `reward_components`, so they
+  need the nested infos.
 
 ## Version History
 
 - v0: initial version. Later, without changing any trajectory: `dead_agents`, `event_names`,
-  `action_mask(agent)`, `infos[agent]["action_mask"]`, `action_mask_in`, event counts in infos, finite observation and state
+  `action_mask(agent)`, `infos[agent]["action_mask"]`, `action_mask_in`, `flat_infos`, event counts in infos, finite observation and state
   bounds, a `(blue, red)` pair of observation or action types. Two rules fixes change trajectories only where a float lands exactly on an edge: a bullet whose
   move ends on (or slides along) a robot's edge hits it, and the overdrive stop uses Robocode's `isNear`
   (1e-5). Columns of 6 or more robots (too deep for a third of the arena) start a robot's width clear

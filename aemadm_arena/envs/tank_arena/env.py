@@ -79,6 +79,7 @@ class TankArenaEnv(ParallelEnv):
         dead_agents: str = "remove",
         event_names: bool = False,
         action_mask_in: str = "both",
+        flat_infos: bool = False,
     ) -> None:
         self.options = spec.ArenaOptions(
             team_sizes=team_sizes,  # type: ignore[arg-type]
@@ -110,6 +111,11 @@ class TankArenaEnv(ParallelEnv):
         if not isinstance(event_names, bool):
             raise ArgumentTypeError(f"event_names must be a bool; got {type(event_names).__name__}")
         self.event_names = event_names
+        if not isinstance(flat_infos, bool):
+            raise ArgumentTypeError(f"flat_infos must be a bool; got {type(flat_infos).__name__}")
+        if flat_infos and event_names:
+            raise ArgumentValueError("flat_infos holds event counts; it cannot take event_names=True (lists of names)")
+        self.flat_infos = flat_infos
         self._masked_this_step: set[str] = set()
         if not isinstance(rules, Rules):
             raise ArgumentTypeError(f"rules must be a Rules instance; got {type(rules).__name__}")
@@ -536,6 +542,8 @@ class TankArenaEnv(ParallelEnv):
             "masked_action": names[index] in self._masked_this_step,
             "events": self._events(index, events) if not quiet else _quiet_events(self.event_names),
         }
+        if self.flat_infos:
+            info = _flat(info)
         if not self._paper_act[index] and self._mask_in_info:
             info["action_mask"] = self._int8_mask(robot)
         return info
@@ -615,6 +623,13 @@ def _quiet_events(names: bool) -> dict[str, Any]:
     if names:
         return {"hits": [], "hit_by": [], "rams": [], "rammed_by": [], "deaths": []}
     return {"hits": 0, "hit_by": 0, "rams": 0, "rammed_by": 0, "deaths": 0}
+
+
+def _flat(info: dict[str, Any]) -> dict[str, Any]:
+    """An info with its nested dicts spread out: ``reward_<sub-task>``, ``events_<event>``, scalars only."""
+    flat = {f"reward_{k}": float(v) for k, v in info.pop("reward_components").items()}
+    events = info.pop("events")
+    return {**flat, **info, **{f"events_{k}": int(v) for k, v in events.items()}}
 
 
 def _empty_components() -> dict[str, float]:

@@ -491,3 +491,33 @@ def test_tank_duel_with_the_mask_in_the_infos_gives_sb3_contrib_its_masks():
     observation, info = duel.reset(seed=0)
     assert isinstance(observation, np.ndarray) and "action_mask" in info
     np.testing.assert_array_equal(duel.unwrapped.action_masks(), info["action_mask"].astype(bool))
+
+
+def test_flat_infos_hold_scalars_under_fixed_keys_step_after_step():
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 2), action_type="full", obs_type="vector", flat_infos=True)
+    _, infos = env.reset(seed=1)
+    keys = {a: set(info) for a, info in infos.items()}
+    for _ in range(80):
+        if not env.agents:
+            break
+        _, _, _, _, infos = env.step(dict.fromkeys(env.agents, 0))
+        for agent, info in infos.items():
+            assert set(info) == keys[agent]
+            assert all(np.isscalar(v) for k, v in info.items() if k != "action_mask")
+    assert {"reward_attack", "events_hits", "score", "action_mask"} <= keys["blue_0"]
+    with pytest.raises(ValueError, match=r"flat_infos .* cannot take event_names=True"):
+        tank_arena_v0.parallel_env(flat_infos=True, event_names=True)
+
+
+def test_torchrl_wraps_the_arena_with_flat_infos_and_the_mask_in_the_infos():
+    pytest.importorskip("torchrl")
+    from torchrl.envs.libs.pettingzoo import PettingZooWrapper
+
+    kwargs = {"action_type": "full", "obs_type": "vector"}
+    with pytest.raises(RuntimeError, match="Could not infer dtype of dict"):  # what the issue saw
+        PettingZooWrapper(env=tank_arena_v0.parallel_env(**kwargs), use_mask=True, categorical_actions=True)
+    env = tank_arena_v0.parallel_env(**kwargs, action_mask_in="infos", flat_infos=True)
+    wrapped = PettingZooWrapper(env=env, use_mask=True, categorical_actions=True, done_on_any=False)
+    rollout = wrapped.rollout(8)
+    assert rollout["blue", "observation"].shape[-1] == env.observation_space("blue_0").shape[0]
+    assert rollout["blue", "action_mask"].shape[-1] == 60 and "score" in rollout["blue", "info"].keys()  # noqa: SIM118  (a TensorDict: in tests its keys)
