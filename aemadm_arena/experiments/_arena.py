@@ -25,11 +25,13 @@ Decisions of the protocol the paper leaves open (each also a line of the reports
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from aemadm_arena.errors import ArgumentValueError
+from aemadm_arena.experiments._common import job_seed
 from aemadm_arena.scoring import SESSION, ratio_readings
 from aemadm_arena.seeding import derive_many
 from aemadm_arena.tournament.entrants import Entrant
@@ -38,7 +40,19 @@ from aemadm_arena.tournament.match import fight as play
 from aemadm_arena.tournament.store import RoundRow
 from aemadm_arena.training import Pretrained, pretrain_until_converged, train_agent
 
-__all__ = ["LEARNERS", "TABLE2", "Learner", "fight", "prepare", "pretrain", "ratios", "trained_robot"]
+__all__ = [
+    "LEARNERS",
+    "TABLE2",
+    "Learner",
+    "Pretrain",
+    "TrainRobot",
+    "fight",
+    "prepare",
+    "pretrain",
+    "ratios",
+    "stage1_jobs",
+    "trained_robot",
+]
 
 TABLE2: dict[str, Any] = {"alpha": 0.1, "gamma": 0.9}
 H_C = 0.025
@@ -96,15 +110,52 @@ def fight(blue: Entrant, red: Entrant, arena: ArenaConfig, *, rounds: int, seed:
     return rows, policies["blue_0"]
 
 
+@dataclass(frozen=True)
+class Pretrain:
+    """First stage: Algorithm 1's sub-task tables for one seed."""
+
+    seed_index: int
+
+    @property
+    def seed_key(self) -> tuple[int, ...]:
+        return (1, 0, self.seed_index)
+
+
+@dataclass(frozen=True)
+class TrainRobot:
+    """First stage: robot ``robot`` (an index into the experiment's robots) trained and frozen, one seed."""
+
+    robot: int
+    seed_index: int
+
+    @property
+    def seed_key(self) -> tuple[int, ...]:
+        return (1, self.robot + 1, self.seed_index)
+
+
 def prepare(
-    kind: int, robots: list[tuple[str, str, dict[str, Any]]], *, seed: int, pretrain_blocks: int, train_rounds: int
+    job: Pretrain | TrainRobot,
+    robots: list[tuple[str, str, dict[str, Any]]],
+    *,
+    base_seed: int,
+    pretrain_blocks: int,
+    train_rounds: int,
 ) -> Any:
-    """A reproduction's first stage for one seed: kind 0 pre-trains the sub-task tables, kind k >= 1 trains
-    ``robots[k - 1]`` (label, registry name, parameters) and freezes it."""
-    if kind == 0:
+    """A reproduction's first stage: the sub-task tables (:class:`Pretrain`) or a trained, frozen robot
+    (:class:`TrainRobot`, ``robots[k]`` as label, registry name, parameters), seeded by the job's key."""
+    seed = job_seed(base_seed, job.seed_key)
+    if isinstance(job, Pretrain):
         return pretrain(seed, max_blocks=pretrain_blocks)
-    label, name, params = robots[kind - 1]
+    label, name, params = robots[job.robot]
     return trained_robot(label, name, params, rounds=train_rounds, seed=seed)
+
+
+def stage1_jobs(seeds: int, robots: int) -> list[Pretrain | TrainRobot]:
+    """Every first-stage job of a reproduction: per seed, the tables and each robot."""
+    jobs: list[Pretrain | TrainRobot] = []
+    for s in range(seeds):
+        jobs += [Pretrain(s), *(TrainRobot(k, s) for k in range(robots))]
+    return jobs
 
 
 def ratios(rows: list[RoundRow], *, session: int = SESSION) -> dict[str, np.ndarray]:

@@ -11,7 +11,7 @@ import sys
 import tempfile
 from collections.abc import Callable, Hashable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass, replace
+from dataclasses import astuple, dataclass, is_dataclass, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -85,7 +85,12 @@ def run_jobs(
             for future in as_completed(futures):
                 keep(futures[future], future.result())
     bar.close()
-    return sorted(results.items(), key=lambda item: item[0])  # type: ignore[arg-type,return-value]
+    return sorted(results.items(), key=lambda item: _order(item[0]))
+
+
+def _order(job: Any) -> Any:
+    """A job's place in the results: a tuple job by itself, a typed one by its kind, then its fields."""
+    return (type(job).__name__, *astuple(job)) if is_dataclass(job) and not isinstance(job, type) else job
 
 
 @dataclass(frozen=True)

@@ -44,7 +44,17 @@ from typing import Any
 
 import numpy as np
 
-from aemadm_arena.experiments._arena import LEARNERS, MADM_KINDS, fight, learner_entrant, prepare, ratios
+from aemadm_arena.experiments._arena import (
+    LEARNERS,
+    MADM_KINDS,
+    Pretrain,
+    TrainRobot,
+    fight,
+    learner_entrant,
+    prepare,
+    ratios,
+    stage1_jobs,
+)
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 from aemadm_arena.scoring import fluctuation, fluctuation_spread, score_ratio
@@ -177,22 +187,38 @@ class ConfrontationConfig:
         at_least_one(self, "seeds", "rounds", "train_rounds", "pretrain_blocks")
 
 
-def _stage1(job: tuple[int, int], config: ConfrontationConfig) -> Any:
-    kind, seed_index = job
+@dataclass(frozen=True)
+class Fight:
+    """Second stage: fight ``index`` of :data:`FIGHTS` (a figure's learner against its robot), one seed."""
+
+    index: int
+    seed_index: int
+
+    @property
+    def seed_key(self) -> tuple[int, ...]:
+        return (2, self.index, self.seed_index)
+
+
+def _stage1(job: Pretrain | TrainRobot, config: ConfrontationConfig) -> Any:
     robots = [(label, name, params) for label, (name, params) in ROBOTS.items()]
-    seed = job_seed(config.base_seed, (1, kind, seed_index))
-    return prepare(kind, robots, seed=seed, pretrain_blocks=config.pretrain_blocks, train_rounds=config.train_rounds)
+    return prepare(
+        job,
+        robots,
+        base_seed=config.base_seed,
+        pretrain_blocks=config.pretrain_blocks,
+        train_rounds=config.train_rounds,
+    )
 
 
-def _stage2(job: tuple[int, int], config: ConfrontationConfig, prepared: dict[int, dict[str, Any]]) -> dict:
-    fight_index, seed_index = job
-    figure, label = FIGHTS[fight_index]
+def _stage2(job: Fight, config: ConfrontationConfig, prepared: dict[int, dict[str, Any]]) -> dict:
+    seed_index = job.seed_index
+    figure, label = FIGHTS[job.index]
     f = FIGURES[figure]
     robot = prepared[seed_index][f.robot]
     if f.robot_learns:
         robot = replace(robot, learn=True)
     learner = learner_entrant(label, prepared[seed_index]["sub-task tables"].tables, reward=f.reward)
-    rows, _ = fight(learner, robot, ArenaConfig(), rounds=config.rounds, seed=job_seed(config.base_seed, (2, *job)))
+    rows, _ = fight(learner, robot, ArenaConfig(), rounds=config.rounds, seed=job_seed(config.base_seed, job.seed_key))
     sessions = ratios(rows)["eq28"]
     blue = sum(r.total for r in rows if r.side == "blue")
     red = sum(r.total for r in rows if r.side == "red")
@@ -261,17 +287,15 @@ class ConfrontationResult:
 
 def run(config: ConfrontationConfig | None = None) -> ConfrontationResult:
     config = config or ConfrontationConfig()
-    stage1 = [(k, s) for s in range(config.seeds) for k in range(len(STAGE1))]
+    stage1 = stage1_jobs(config.seeds, len(ROBOTS))
     prepared: dict[int, dict[str, Any]] = {s: {} for s in range(config.seeds)}
-    for (kind, seed_index), out in run_jobs(
-        partial(_stage1, config=config), stage1, workers=config.workers, desc="train"
-    ):
-        prepared[seed_index][STAGE1[kind]] = out
-    stage2 = [(f, s) for s in range(config.seeds) for f in range(len(FIGHTS))]
+    for job, out in run_jobs(partial(_stage1, config=config), stage1, workers=config.workers, desc="train"):
+        prepared[job.seed_index][STAGE1[0] if isinstance(job, Pretrain) else STAGE1[job.robot + 1]] = out
+    stage2 = [Fight(f, s) for s in range(config.seeds) for f in range(len(FIGHTS))]
     fn = partial(_stage2, config=config, prepared=prepared)
     fights: dict[str, dict[str, list[dict[str, Any]]]] = {fig: {} for fig in FIGURES}
-    for (f, _), out in run_jobs(fn, stage2, workers=config.workers, desc="fights"):
-        figure, learner = FIGHTS[f]
+    for fought, out in run_jobs(fn, stage2, workers=config.workers, desc="fights"):
+        figure, learner = FIGHTS[fought.index]
         fights[figure].setdefault(learner, []).append(out)
     pretraining = [prepared[s]["sub-task tables"].report() for s in range(config.seeds)]
     return ConfrontationResult(config, fights, pretraining)

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 import aemadm_arena.agents as agents
-from aemadm_arena.experiments._arena import fight, learner_entrant, prepare, ratios
+from aemadm_arena.experiments._arena import Pretrain, TrainRobot, fight, learner_entrant, prepare, ratios, stage1_jobs
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
 from aemadm_arena.tournament.entrants import Entrant
@@ -68,10 +68,29 @@ class TransferConfig:
         at_least_one(self, "seeds", "rounds", "source_rounds", "train_rounds", "pretrain_blocks")
 
 
-def _prepare(job: tuple[int, int], config: TransferConfig) -> Any:
-    kind, seed_index = job
-    seed = job_seed(config.base_seed, (1, kind, seed_index))
-    return prepare(kind, [ROBOT], seed=seed, pretrain_blocks=config.pretrain_blocks, train_rounds=config.train_rounds)
+@dataclass(frozen=True)
+class Chain:
+    """Second stage: the source task, then group 1 and group 2 with transfer, one agent carried through."""
+
+    seed_index: int
+
+
+@dataclass(frozen=True)
+class Fresh:
+    """Second stage: AE-MADM without transfer in group ``group`` (0: 1 v 2, 1: 1 v 4), one seed."""
+
+    group: int
+    seed_index: int
+
+
+def _prepare(job: Pretrain | TrainRobot, config: TransferConfig) -> Any:
+    return prepare(
+        job,
+        [ROBOT],
+        base_seed=config.base_seed,
+        pretrain_blocks=config.pretrain_blocks,
+        train_rounds=config.train_rounds,
+    )
 
 
 def _measure(rows: list[RoundRow], rounds: int) -> dict[str, Any]:
@@ -108,8 +127,8 @@ def _chain(seed_index: int, config: TransferConfig, prepared: dict[int, dict[str
     return out
 
 
-def _fresh(job: tuple[int, int], config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
-    g, seed_index = job
+def _fresh(job: Fresh, config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
+    g, seed_index = job.group, job.seed_index
     arena = list(GROUPS.values())[g]
     entrant = learner_entrant("AE-MADM", prepared[seed_index]["tables"].tables)
     robot = prepared[seed_index]["robot"]
@@ -117,11 +136,10 @@ def _fresh(job: tuple[int, int], config: TransferConfig, prepared: dict[int, dic
     return _measure(rows, config.rounds)
 
 
-def _job(job: tuple[int, int], config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
-    kind, seed_index = job
-    if kind == 0:
-        return _chain(seed_index, config, prepared)
-    return _fresh((kind - 1, seed_index), config, prepared)
+def _job(job: Chain | Fresh, config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
+    if isinstance(job, Chain):
+        return _chain(job.seed_index, config, prepared)
+    return _fresh(job, config, prepared)
 
 
 @dataclass
@@ -167,19 +185,21 @@ class TransferResult:
 
 def run(config: TransferConfig | None = None) -> TransferResult:
     config = config or TransferConfig()
-    first = [(k, s) for s in range(config.seeds) for k in range(2)]
+    first = stage1_jobs(config.seeds, 1)
     prepared: dict[int, dict[str, Any]] = {s: {} for s in range(config.seeds)}
-    for (kind, s), out in run_jobs(partial(_prepare, config=config), first, workers=config.workers, desc="train"):
-        prepared[s]["tables" if kind == 0 else "robot"] = out
-    jobs = [(k, s) for s in range(config.seeds) for k in range(1 + len(GROUPS))]
+    for job, out in run_jobs(partial(_prepare, config=config), first, workers=config.workers, desc="train"):
+        prepared[job.seed_index]["tables" if isinstance(job, Pretrain) else "robot"] = out
+    jobs: list[Chain | Fresh] = []
+    for s in range(config.seeds):
+        jobs += [Chain(s), *(Fresh(g, s) for g in range(len(GROUPS)))]
     fn = partial(_job, config=config, prepared=prepared)
     runs: dict[str, dict[str, list[dict[str, Any]]]] = {g: {"with TF": [], "without TF": []} for g in GROUPS}
-    for (kind, _), out in run_jobs(fn, jobs, workers=config.workers, desc="fights"):
-        if kind == 0:
+    for fought, out in run_jobs(fn, jobs, workers=config.workers, desc="fights"):
+        if isinstance(fought, Chain):
             for group in GROUPS:
                 runs[group]["with TF"].append(out[group])
         else:
-            runs[list(GROUPS)[kind - 1]]["without TF"].append(out)
+            runs[list(GROUPS)[fought.group]]["without TF"].append(out)
     return TransferResult(config, runs, [prepared[s]["tables"].report() for s in range(config.seeds)])
 
 
