@@ -19,14 +19,14 @@ def load(name):
 
 def test_supersuit_parameter_shared_ppo_with_kept_dead_agents():
     pytest.importorskip("supersuit", reason="the [interop] extra is not installed")
-    model = load("supersuit_ppo_shared").main(["--steps", "4000"])
-    assert model.num_timesteps >= 4000
+    model = load("supersuit_ppo_shared").main(["--steps", "4000", "--eval-rounds", "1"])
+    assert model.num_timesteps >= 4000 and all(0.0 <= r <= 1.0 for r in model.score_ratios)
 
 
 def test_maskable_ppo_on_tank_duel_reads_the_envs_masks():
     pytest.importorskip("sb3_contrib", reason="the [interop] extra is not installed")
-    model = load("maskable_ppo_duel").main(["--steps", "2048"])
-    assert model.num_timesteps >= 2048
+    model = load("maskable_ppo_duel").main(["--steps", "2048", "--eval-rounds", "1"])
+    assert model.num_timesteps >= 2048 and all(0.0 <= r <= 1.0 for r in model.score_ratios)
 
 
 def test_tianshou_fills_its_replay_buffer_from_the_arena():

@@ -169,6 +169,19 @@ class TankDuelEnv(gym.Env[Any, Any]):
         """The learner's allowed actions now, as booleans (sb3-contrib's ``MaskablePPO`` convention)."""
         return self.arena.action_mask(LEARNER).astype(bool)
 
+    def round_result(self) -> Any:
+        """The arena's :meth:`~aemadm_arena.envs.tank_arena.TankArenaEnv.round_result`: every robot's score."""
+        return self.arena.round_result()
+
+    def score_ratio(self) -> float:
+        """The learner's per-robot score ratio of the round so far: its score over its own plus the red robots'
+        mean (0.5 where nobody scored; DESIGN 4.9)."""
+        from aemadm_arena.scoring import score_ratio
+
+        robots = self.arena.round_result().robots
+        red = [r.total for r in robots if r.side == "red"]
+        return float(score_ratio(robots[0].total, sum(red) / len(red)))
+
     def render(self) -> np.ndarray | None:
         return self.arena.render()
 
