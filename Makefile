@@ -39,8 +39,9 @@ demo: $(RUNTIME)
 	$(BIN)/aemadm-arena tournament --entrants ae-madm,ae,madm \
 		--opponents epsilon-greedy,epsilon-decreasing,softmax --rounds 10 --seeds 2 --workers 2 --db $(DEMO_DB)
 
+# one pytest worker per core (pytest-xdist): the suite is CPU-bound and its tests are independent
 test: $(STAMP)
-	SDL_VIDEODRIVER=dummy $(BIN)/python -m pytest
+	SDL_VIDEODRIVER=dummy $(BIN)/python -m pytest -n auto --durations=25
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
