@@ -296,7 +296,7 @@ class TankArenaEnv(ParallelEnv):
         components = {a: {"attack": 0.0, "evade": 0.0, "avoid_collision": 0.0} for a in live}
         # a robot dead before this step earns no reward (in either dead_agents mode), though its bullets in
         # flight still add to its Robocode score, as in Robocode
-        scores_before = [robots[index[a]].stats.total if robots[index[a]].alive else None for a in live]
+        scores_before = [r.stats.total if r.alive else None for r in (robots[index[a]] for a in live)]
         gunners = self._any_gunner
         if self.action_ticks == 1:
             if gunners:
