@@ -3,10 +3,18 @@
     pip install 'ray[rllib]'      # in its own environment: RLlib pins its own gymnasium
     python examples/rllib_ppo_arena.py [--iterations 2]
 
-RLlib's remote workers build the env by name in processes that have not imported this package; the
+RLlib's remote env runners build the env by name in processes that have not imported this package; the
 ``"aemadm_arena:aemadm_arena/..."`` form of a Gymnasium id, or an env creator that imports the package
-itself (as here), makes that work. Vector observations and paper actions: RLlib's default model takes
-them as they are.
+itself (as here, with one remote env runner), makes that work. The recipe prints the mean episode return
+of the shared policy after its first and its last training iteration.
+
+Where RLlib and the arena meet awkwardly, and what to do:
+
+* observations: RLlib's default encoders take a ``Box``; the paper's ``Discrete(320)`` states need its
+  ``FlattenObservations`` connector (one-hot), so this recipe uses ``obs_type="vector"``;
+* action masks: RLlib's action-masking RLModule example reads a Dict observation with the keys
+  ``"action_mask"`` and ``"observations"`` (plural), PettingZoo's placement is ``"observation"``: rename the
+  key in an observation wrapper, or keep ``action_type="paper"`` (no mask), as here.
 """
 
 from __future__ import annotations
@@ -39,17 +47,22 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     config = (
         PPOConfig()
         .environment("tank_arena", env_config={"max_cycles": 300})
-        .env_runners(num_env_runners=0)
+        .env_runners(num_env_runners=1)  # a remote env runner: a process that has not imported the package
         .training(train_batch_size=1000, minibatch_size=250, num_epochs=2)
         .multi_agent(policies={"shared"}, policy_mapping_fn=lambda agent_id, *args, **kwargs: "shared")
     )
     del probe
     algorithm = config.build_algo()
+    returns: list[float] = []
     result: dict[str, Any] = {}
     for _ in range(args.iterations):
         result = algorithm.train()
+        returns.append(float(result.get("env_runners", {}).get("episode_return_mean", float("nan"))))
     algorithm.stop()
     ray.shutdown()
+    print(f"RLlib PPO, one shared policy, {args.iterations} iterations: mean episode return {returns[0]:.1f} after the "
+          f"first, {returns[-1]:.1f} after the last (nan: no episode finished yet)")  # fmt: skip
+    result["returns"] = returns
     return result
 
 

@@ -52,4 +52,4 @@ def test_rllib_ppo_on_the_parallel_env():
             "environment of its own: make rllib"
         )
     result = load("rllib_ppo_arena").main(["--iterations", "1"])
-    assert result
+    assert len(result["returns"]) == 1 and result["env_runners"]["num_env_steps_sampled"] > 0
