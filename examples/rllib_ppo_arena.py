@@ -20,6 +20,7 @@ Where RLlib and the arena meet awkwardly, and what to do:
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 
@@ -42,12 +43,16 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     from ray.tune.registry import register_env
 
     ray.init(include_dashboard=False, num_cpus=2, ignore_reinit_error=True)
+    if __name__ != "__main__":  # imported (as the tests do): send the creator by value, its module is not importable
+        from ray import cloudpickle
+
+        cloudpickle.register_pickle_by_value(sys.modules[__name__])
     register_env("tank_arena", env_creator)
     probe = env_creator({})
     config = (
         PPOConfig()
         .environment("tank_arena", env_config={"max_cycles": 300})
-        .env_runners(num_env_runners=1)  # a remote env runner: a process that has not imported the package
+        .env_runners(num_env_runners=1, sample_timeout_s=600)  # remote: a process that has not imported the package
         .training(train_batch_size=1000, minibatch_size=250, num_epochs=2)
         .multi_agent(policies={"shared"}, policy_mapping_fn=lambda agent_id, *args, **kwargs: "shared")
     )
