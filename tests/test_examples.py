@@ -29,10 +29,12 @@ def test_maskable_ppo_on_tank_duel_reads_the_envs_masks():
     assert model.num_timesteps >= 2048 and all(0.0 <= r <= 1.0 for r in model.score_ratios)
 
 
-def test_tianshou_fills_its_replay_buffer_from_the_arena():
+def test_tianshou_trains_dqn_for_blue_and_reports_before_and_after(capsys):
     pytest.importorskip("tianshou", reason="the [interop] extra is not installed")
-    buffer = load("tianshou_arena").main(["--steps", "3000"])
-    assert len(buffer) == 3000
+    result = load("tianshou_arena").main(["--steps", "1500", "--eval-rounds", "1"])
+    assert result["buffer"] >= 1500 and 0.0 <= result["before"] <= 1.0 and 0.0 <= result["after"] <= 1.0
+    out = capsys.readouterr().out
+    assert "before" in out and "Sequence has shape" not in out
 
 
 def test_torchrl_reinforce_through_its_pettingzoo_wrapper_reports_before_and_after(capsys):
