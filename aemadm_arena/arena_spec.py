@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from enum import Enum, IntEnum
 from typing import Any, TypeVar
 
-from aemadm_arena._validate import integer
+from aemadm_arena._validate import choice, integer
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = [
@@ -220,12 +220,7 @@ Types = Any
 
 
 def _choice(kind: type[_C], value: Any, name: str) -> _C:
-    try:
-        return kind(value)
-    except ValueError:
-        raise ArgumentValueError(
-            f"{name} must be one of {', '.join(repr(v) for v in kind.values())}; got {value!r}"
-        ) from None
+    return kind(choice(value, name, kind.values()))
 
 
 def _per_team(kind: type[_C], value: Any, name: str) -> _C | tuple[_C, _C]:
@@ -288,13 +283,13 @@ class ArenaOptions:
         """The env's keyword arguments, as plain strings, ints and bools."""
 
         def plain(value: Any) -> Any:
-            return tuple(str(v) for v in value) if isinstance(value, tuple) else value
+            return tuple(str(v) for v in value) if isinstance(value, tuple) else str(value)
 
         return {
             "team_sizes": self.team_sizes,
             "formation": str(self.formation),
-            "obs_type": plain(self.obs_type) if isinstance(self.obs_type, tuple) else str(self.obs_type),
-            "action_type": plain(self.action_type) if isinstance(self.action_type, tuple) else str(self.action_type),
+            "obs_type": plain(self.obs_type),
+            "action_type": plain(self.action_type),
             "friendly_fire": self.friendly_fire,
             "max_cycles": self.max_cycles,
             "masked_actions": str(self.masked_actions),
