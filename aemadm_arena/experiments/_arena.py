@@ -39,6 +39,7 @@ from aemadm_arena.tournament.match import ArenaConfig
 from aemadm_arena.tournament.match import fight as play
 from aemadm_arena.tournament.store import RoundRow
 from aemadm_arena.training import Pretrained, pretrain_until_converged, train_agent
+from aemadm_arena.training.arena import MADM_AGENTS
 
 __all__ = [
     "LEARNERS",
@@ -57,7 +58,7 @@ __all__ = [
 TABLE2: dict[str, Any] = {"alpha": 0.1, "gamma": 0.9}
 H_C = 0.025
 SCRIPTED_TRAINER = Entrant("tracker", "tracker")
-MADM_KINDS = ("ae-madm", "madm")
+MADM_KINDS = MADM_AGENTS  # the learners that start from pre-trained sub-task tables
 
 # label -> (registry name, parameters); MADM kinds get the pre-trained sub-task tables
 LEARNERS: dict[str, tuple[str, dict[str, Any]]] = {
