@@ -13,7 +13,7 @@ import sys
 from collections.abc import Sequence
 
 import aemadm_arena
-from aemadm_arena.cli import leaderboard_, list_, reproduce, tournament, train, watch
+from aemadm_arena.cli import evaluate, leaderboard_, list_, reproduce, tournament, train, watch
 from aemadm_arena.errors import ArenaError
 
 __all__ = ["main"]
@@ -25,11 +25,13 @@ COMMANDS = {
     "tournament": tournament,
     "leaderboard": leaderboard_,
     "train": train,
+    "evaluate": evaluate,
 }
 KEPT = {
     "tournament": "every finished match is kept in the store; rerun the same command to resume",
     "reproduce": "nothing was written for the experiment that was running",
     "train": "no checkpoint was written",
+    "evaluate": "nothing was written",
 }
 
 

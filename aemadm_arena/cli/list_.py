@@ -1,5 +1,5 @@
-"""``aemadm-arena list``: the environments, agents and experiments; ``list --agent NAME``: one agent's
-declared parameters (type, default, help)."""
+"""``aemadm-arena list``: the environments, agents, experiments and evaluation suites; ``list --agent NAME``:
+one agent's declared parameters (type, default, help)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import argparse
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("list", help="list environments, agents and experiments")
+    p = sub.add_parser("list", help="list environments, agents, experiments and evaluation suites")
     p.add_argument("--agent", default=None, help="show this agent's parameters: type, default and what each does")
 
 
@@ -33,7 +33,22 @@ def run(args: argparse.Namespace) -> int:
     print("experiments:")
     for name in EXPERIMENTS:
         print(f"  {name}")
+    _suites()
     return 0
+
+
+def _suites() -> None:
+    from aemadm_arena.evaluation.suite import SUITES
+
+    print("evaluation suites (aemadm-arena evaluate SPEC --suite NAME; docs/evaluation.md):")
+    for suite in SUITES.values():
+        full, quick = suite.protocol, suite.quick
+        print(
+            f"  {suite.name}: {len(suite.scenarios)} scenarios, {full.runs} runs of {full.rounds} rounds each "
+            f"(--quick: {quick.runs} of {quick.rounds})"
+        )
+        for scenario in suite.scenarios:
+            print(f"    {scenario.name}: {scenario.description}")
 
 
 def _agent(name: str) -> int:

@@ -8,7 +8,6 @@ import os
 import shutil
 import signal
 import sys
-import tempfile
 from collections.abc import Callable, Hashable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import astuple, dataclass, is_dataclass, replace
@@ -20,6 +19,7 @@ from tqdm import tqdm
 
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments import _jobcache
+from aemadm_arena.outputs import check_output_folder, recover, write_folder
 from aemadm_arena.seeding import derive
 
 __all__ = ["Summary", "at_least_one", "check_output_folder", "job_seed", "reproduce_with", "run_jobs", "summarize"]
@@ -125,67 +125,6 @@ def summarize(values: Sequence[float], *, seed: int = 0, resamples: int = 2000) 
     return Summary(float(np.median(x)), float(low), float(high), int(x.size), int(np.isfinite(x).sum()))
 
 
-def check_output_folder(out_dir: str | Path, flag: str = "--out") -> Path:
-    """``out_dir`` resolved, or a ``ValueError`` naming the flag: empty, a file, or not writable."""
-    if not str(out_dir).strip():
-        raise ArgumentValueError(f"{flag} must name a folder; got an empty path")
-    out = Path(out_dir).resolve()
-    existing = out
-    while not existing.exists():
-        existing = existing.parent
-    if not existing.is_dir():
-        raise ArgumentValueError(f"{flag} {str(out_dir)!r}: {str(existing)!r} is a file, not a folder")
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise ArgumentValueError(f"{flag} {str(out_dir)!r}: no permission to write in {str(existing)!r}")
-    return out
-
-
-def _swap_in(staged: Path, out: Path) -> None:
-    """Put the folder ``staged`` where ``out`` is: the old results stay whole until the new ones are in place.
-
-    ``out`` is renamed aside, ``staged`` renamed to ``out``, then the old copy removed; a run killed between
-    the two renames leaves the old results complete in ``out``'s ``.previous`` sibling, which the next run
-    puts back before it starts.
-    """
-    previous = out.with_name(f".{out.name}.previous")
-    if previous.exists():
-        shutil.rmtree(previous)
-    if out.exists():
-        out.rename(previous)
-    staged.rename(out)
-    if previous.exists():
-        shutil.rmtree(previous)
-
-
-def _recover(out: Path) -> None:
-    previous = out.with_name(f".{out.name}.previous")
-    if previous.exists() and not out.exists():
-        previous.rename(out)  # a run was killed between the two renames of _swap_in
-    for stale in out.parent.glob(f".{out.name}.staging-*") if out.parent.exists() else ():
-        shutil.rmtree(stale, ignore_errors=True)  # left by a run killed while writing
-
-
-def _exit_on_termination() -> Callable[[], None]:
-    """Until the returned function is called, SIGTERM and SIGHUP raise SystemExit, so the staging folder is
-    removed on the way out (SIGKILL cannot be caught: the next run removes it); a no-op off the main thread."""
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        return lambda: None
-
-    def leave(signum: int, _frame: Any) -> None:
-        raise SystemExit(128 + signum)
-
-    wanted = [s for s in (getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None)) if s is not None]
-    previous = {s: signal.signal(s, leave) for s in wanted}
-
-    def restore() -> None:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
-
-    return restore
-
-
 def reproduce_with(
     name: str,
     config_type: Any,
@@ -204,7 +143,7 @@ def reproduce_with(
     jobs are kept beside ``out_dir`` until then (:mod:`aemadm_arena.experiments._jobcache`): the same
     command after a stop resumes."""
     out = check_output_folder(out_dir)
-    _recover(out)
+    recover(out)
     config = config_type.smoke() if quick else config_type()
     overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
     config = replace(config, **overrides)
@@ -213,20 +152,14 @@ def reproduce_with(
     with _jobcache.job_cache(cache):
         result = run(config)
     command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staged = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
-    restore = _exit_on_termination()
-    try:
+
+    def fill(staged: Path) -> list[str]:
         (staged / "figures").mkdir()
         data = json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n"
         (staged / f"{name}.json").write_text(data)
         (staged / f"{name}.md").write_text(markdown(result, command) + "\n")
-        figures = [p.name for p in plot(result, staged / "figures")]
-        _swap_in(staged, out)
-        shutil.rmtree(cache, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(staged, ignore_errors=True)
-        raise
-    finally:
-        restore()
+        return [p.name for p in plot(result, staged / "figures")]
+
+    figures = write_folder(out, fill)
+    shutil.rmtree(cache, ignore_errors=True)
     return [out / f"{name}.json", out / f"{name}.md", *(out / "figures" / f for f in figures)]

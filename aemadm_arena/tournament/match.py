@@ -37,6 +37,7 @@ __all__ = [
     "ArenaConfig",
     "MatchSpec",
     "build_policies",
+    "build_roster",
     "fight",
     "play_match",
     "play_rounds",
@@ -117,9 +118,18 @@ def build_policies(
     env: Any, blue: Entrant, red: Entrant, robot_seeds: list[int]
 ) -> tuple[dict[str, Any], dict[str, bool], dict[str, str]]:
     """One agent per robot (its entrant's initial state, its own seed); who learns; each robot's entrant."""
+    roster = {agent: blue if agent.startswith("blue") else red for agent in env.possible_agents}
+    return build_roster(env, roster, robot_seeds)
+
+
+def build_roster(
+    env: Any, roster: dict[str, Entrant], robot_seeds: list[int]
+) -> tuple[dict[str, Any], dict[str, bool], dict[str, str]]:
+    """As :func:`build_policies`, with each robot's entrant given (``roster``: robot -> entrant), so that
+    one side may mix entrants (an evaluated agent beside a scripted teammate)."""
     policies, learning, entrant_of = {}, {}, {}
     for agent, seed in zip(env.possible_agents, robot_seeds, strict=True):
-        entrant = blue if agent.startswith("blue") else red
+        entrant = roster[agent]
         policy = entrant.build(env.observation_space(agent), env.action_space(agent), seed=seed)
         if entrant.external:
             policy = _Watched(policy, entrant.label, agent, env.action_space(agent))

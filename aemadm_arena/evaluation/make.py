@@ -1,0 +1,107 @@
+"""Make what the evaluation ships: the frozen reference policies and the reference table.
+
+``python -m aemadm_arena.evaluation.make policies`` trains each reference policy of
+:data:`~aemadm_arena.evaluation.suite.REFERENCE_POLICIES` (300 rounds against ``tracker``, seed 0, in the
+1 v 1 arena with the paper's states and moves) and writes ``aemadm_arena/evaluation/data/reference-NAME.npz``.
+A changed reference policy changes every evaluation that plays it: it comes with a new suite version.
+
+``python -m aemadm_arena.evaluation.make table --deep DIR [--work DIR] [--workers N]`` evaluates every
+registered learner and scripted bot, and the deep policies ``DIR/ppo.npz``, ``DIR/dqn.npz`` and
+``DIR/maskable-ppo.npz`` (made with ``aemadm-arena train``: the command is recorded in the table), on
+``arena-v0`` and writes ``aemadm_arena/evaluation/data/arena-v0-reference.json``. Each agent's evaluation is
+kept in ``--work`` as it finishes, so a stopped run resumes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import aemadm_arena.agents as agents
+from aemadm_arena.evaluation.reference import reference_table, reference_table_path
+from aemadm_arena.evaluation.run import evaluate
+from aemadm_arena.evaluation.suite import REFERENCE_POLICIES, reference_path
+from aemadm_arena.tournament.entrants import Entrant, parse_spec
+from aemadm_arena.tournament.match import ArenaConfig
+from aemadm_arena.training.arena import train_agent
+
+__all__ = ["DEEP_TRAINING", "main", "make_policies", "make_table"]
+
+POLICY_ROUNDS = 300
+#: how each deep policy of the table was trained (run from the repository root)
+DEEP_TRAINING = {
+    "ppo": "aemadm-arena train ppo --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type=paper "
+    "--opponent tracker --steps 30000 --seed 0 --out DIR/ppo.npz",
+    "dqn": "aemadm-arena train dqn --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type=paper "
+    "--opponent tracker --steps 30000 --seed 0 --out DIR/dqn.npz",
+    "maskable-ppo": "aemadm-arena train maskable-ppo --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type=full "
+    "--opponent tracker --steps 30000 --seed 0 --out DIR/maskable-ppo.npz",
+}
+
+
+def make_policies() -> list[Path]:
+    """Train and write every reference policy."""
+    written = []
+    for name in REFERENCE_POLICIES:
+        agent, _ = train_agent(
+            Entrant(name, name), Entrant("tracker", "tracker"), ArenaConfig(), rounds=POLICY_ROUNDS, seed=0
+        )
+        path = reference_path(name)
+        agent.save(path)
+        written.append(path)
+        print(path)
+    return written
+
+
+def table_entrants(deep: Path) -> list[tuple[Entrant, str]]:
+    """Every registered learner and bot (registry defaults), and the three deep policies, with how each was made."""
+    out = [
+        (parse_spec(name), f"registry defaults of {name!r}")
+        for name in agents.names()
+        if agents.kind(name) in ("learner", "scripted bot")
+    ]
+    for name, command in DEEP_TRAINING.items():
+        path = deep / f"{name}.npz"
+        out.append((replace(parse_spec(str(path)), label=name), command))
+    return out
+
+
+def make_table(deep: Path, work: Path, *, workers: int | None = None) -> Path:
+    """Evaluate every entrant of :func:`table_entrants` (resuming from ``work``) and write the shipped table."""
+    work.mkdir(parents=True, exist_ok=True)
+    entries = []
+    for entrant, made_by in table_entrants(deep):
+        kept = work / f"{entrant.label}.json"
+        if not kept.exists():
+            print(f"evaluating {entrant.label}", file=sys.stderr)
+            data = evaluate(entrant, "arena-v0", seed=0, workers=workers).to_json()
+            kept.write_text(json.dumps({**data, "made_by": made_by}, indent=2, sort_keys=True) + "\n")
+        entries.append(json.loads(kept.read_text()))
+    table = reference_table(entries, suite="arena-v0", made_by="python -m aemadm_arena.evaluation.make table")
+    path = reference_table_path("arena-v0")
+    path.write_text(json.dumps(table, indent=2, sort_keys=True, allow_nan=False) + "\n")
+    print(path)
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m aemadm_arena.evaluation.make", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="what", required=True)
+    sub.add_parser("policies", help="train the reference policies into the package")
+    t = sub.add_parser("table", help="evaluate every registered agent and the deep policies into the package")
+    t.add_argument("--deep", type=Path, required=True, help="folder with ppo.npz, dqn.npz, maskable-ppo.npz")
+    t.add_argument("--work", type=Path, default=Path("results/reference-table"), help="kept evaluations (resume)")
+    t.add_argument("--workers", type=int, default=None)
+    args = parser.parse_args(argv)
+    if args.what == "policies":
+        make_policies()
+    else:
+        make_table(args.deep, args.work, workers=args.workers)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,137 @@
+"""The reference table (every registered agent evaluated on a suite, shipped in the package) and
+``--against``: the probability of improvement over the agents of an earlier evaluation or of that table.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from aemadm_arena.errors import ArgumentValueError, MissingFileError
+from aemadm_arena.evaluation import aggregate
+from aemadm_arena.evaluation.suite import Protocol, Scenario, Suite
+
+__all__ = [
+    "TABLE_SCHEMA",
+    "comparisons",
+    "improvement_matrix",
+    "load_against",
+    "reference_table",
+    "reference_table_path",
+]
+
+TABLE_SCHEMA = "aemadm-arena/reference-table/1"
+EVALUATION_SCHEMA = "aemadm-arena/evaluation/1"
+
+
+def reference_table_path(suite: str = "arena-v0") -> Path:
+    """The shipped reference table of ``suite`` (``data/SUITE-reference.json`` inside the package)."""
+    return Path(str(resources.files("aemadm_arena.evaluation") / "data" / f"{suite}-reference.json"))
+
+
+def _read(path: Path, flag: str) -> dict[str, Any]:
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise MissingFileError(f"{flag} {str(path)!r} does not exist") from None
+    except OSError as exc:
+        raise ArgumentValueError(f"{flag} {str(path)!r}: cannot be read ({exc.strerror or exc})") from None
+    except (json.JSONDecodeError, UnicodeDecodeError, RecursionError) as exc:
+        raise ArgumentValueError(f"{flag} {str(path)!r}: not an evaluation JSON file ({exc})") from None
+    if not isinstance(data, dict) or data.get("schema") not in (EVALUATION_SCHEMA, TABLE_SCHEMA):
+        found = data.get("schema") if isinstance(data, dict) else type(data).__name__
+        raise ArgumentValueError(
+            f"{flag} {str(path)!r}: not an evaluation or reference table (schema {found!r}; "
+            f"expected {EVALUATION_SCHEMA!r} or {TABLE_SCHEMA!r})"
+        )
+    return data
+
+
+def _entries(data: dict[str, Any]) -> list[dict[str, Any]]:
+    return list(data.get("entries", [])) if data["schema"] == TABLE_SCHEMA else [data]
+
+
+def _scores(entry: dict[str, Any], names: Sequence[str], flag: str) -> NDArray[np.float64]:
+    """An evaluation's ``(runs, scenarios)`` scores for the scenarios ``names``, in that order."""
+    try:
+        by_name = {s["name"]: s["runs"] for s in entry["scenarios"]}
+        missing = [n for n in names if n not in by_name]
+        if missing:
+            raise ArgumentValueError(f"{flag}: {entry['entrant']['label']!r} was not evaluated on {missing}")
+        return np.array([by_name[n] for n in names], dtype=np.float64).T
+    except (KeyError, TypeError, ValueError) as exc:
+        if isinstance(exc, ArgumentValueError):
+            raise
+        raise ArgumentValueError(f"{flag}: a malformed evaluation entry ({type(exc).__name__}: {exc})") from None
+
+
+def load_against(
+    against: str | Path, suite: Suite, scenarios: Sequence[Scenario], protocol: Protocol, quick: bool
+) -> list[tuple[str, NDArray[np.float64]]]:
+    """The agents of an evaluation file or reference table (``"reference"``: the shipped one) with their
+    scores on ``scenarios``; refused unless made on the same suite with the same protocol."""
+    flag = "--against"
+    path = reference_table_path(suite.name) if str(against) == "reference" else Path(against)
+    data = _read(path, flag)
+    if data.get("suite") != suite.name:
+        raise ArgumentValueError(f"{flag} {str(path)!r}: made on suite {data.get('suite')!r}, not {suite.name!r}")
+    if data.get("protocol") != protocol.to_dict():
+        kind = "a --quick" if quick else "a full"
+        raise ArgumentValueError(
+            f"{flag} {str(path)!r}: made with protocol {data.get('protocol')}, this is {kind} evaluation with "
+            f"{protocol.to_dict()} (a --quick evaluation compares only with a --quick one)"
+        )
+    names = [s.name for s in scenarios]
+    return [(str(entry["entrant"]["label"]), _scores(entry, names, flag)) for entry in _entries(data)]
+
+
+def comparisons(evaluation: Any, previous: list[tuple[str, NDArray[np.float64]]]) -> list[dict[str, Any]]:
+    """P(this entrant > each earlier agent), with its 95% interval."""
+    from aemadm_arena.seeding import derive, label_key
+
+    return [
+        {
+            "label": label,
+            "probability_of_improvement": aggregate.probability_of_improvement(
+                evaluation.scores, scores, seed=derive(evaluation.seed, (label_key(label),))
+            ),
+        }
+        for label, scores in previous
+    ]
+
+
+def improvement_matrix(entries: Sequence[dict[str, Any]], names: Sequence[str]) -> list[list[float]]:
+    """P(row > column) for every pair of the entries (point estimates; 0.5 on the diagonal)."""
+    scores = [_scores(e, names, "reference table") for e in entries]
+    return [
+        [aggregate.probability_of_improvement(x, y, seed=0, interval=False)["value"] for y in scores] for x in scores
+    ]
+
+
+def reference_table(entries: Sequence[dict[str, Any]], *, suite: str, made_by: str) -> dict[str, Any]:
+    """The reference table of evaluations made on one suite with one protocol."""
+    if not entries:
+        raise ArgumentValueError("a reference table needs at least one evaluation")
+    protocols = {json.dumps(e["protocol"], sort_keys=True) for e in entries}
+    suites = {e["suite"] for e in entries}
+    if len(protocols) != 1 or suites != {suite}:
+        raise ArgumentValueError(f"a reference table holds evaluations of one suite and protocol; got {suites}")
+    names = [s["name"] for s in entries[0]["scenarios"]]
+    return {
+        "schema": TABLE_SCHEMA,
+        "suite": suite,
+        "protocol": entries[0]["protocol"],
+        "quick": entries[0]["quick"],
+        "made_by": made_by,
+        "entries": list(entries),
+        "probability_of_improvement": {
+            "labels": [e["entrant"]["label"] for e in entries],
+            "matrix": improvement_matrix(entries, names),
+        },
+    }

@@ -1,0 +1,170 @@
+"""An evaluation's report: a markdown table and a figure; the reference table's markdown and figures.
+
+Everything here reads the evaluation's JSON (``Evaluation.to_json()`` or a file), so the numbers shown are
+the file's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["markdown", "plot", "plot_table", "table_markdown"]
+
+
+def _ci(interval: dict[str, float], digits: int = 2) -> str:
+    return f"{interval['value']:.{digits}f} [{interval['low']:.{digits}f}, {interval['high']:.{digits}f}]"
+
+
+def markdown(data: dict[str, Any]) -> str:
+    """The evaluation as markdown: per scenario and over the suite, and against earlier agents if asked."""
+    protocol = data["protocol"]
+    lines = [
+        f"# {data['entrant']['label']} on {data['suite']}",
+        "",
+    ]
+    if data["quick"]:
+        lines += [
+            "**Smoke run (`--quick`)**: too few runs and rounds to measure anything; not comparable with a full run.",
+            "",
+        ]
+    lines += [
+        f"{protocol['runs']} runs of {protocol['rounds']} rounds per scenario (rounds cut at {protocol['max_cycles']} "
+        f"steps), seed {data['seed']}. Score: the agent's per-robot score ratio over a run (0.5 = an even fight), "
+        "mean over runs with a 95% stratified-bootstrap interval.",
+        "",
+        "| scenario | arena | score ratio [95% CI] | rounds won |",
+        "|---|---|---|---|",
+    ]
+    for s in data["scenarios"]:
+        blue, red = s["team_sizes"]
+        mate = f" + {s['teammate']}" if s["teammate"] else ""
+        arena = f"{blue} v {red} {s['formation']}: {s['opponent']}{mate}"
+        lines.append(f"| {s['name']} | {arena} | {_ci(s['score_ratio'])} | {s['win_rate']:.0%} |")
+    agg = data["aggregates"]
+    lines += [
+        "",
+        "Over the suite (rliable's aggregates; the optimality gap is the mean shortfall below an even fight, 0.5):",
+        "",
+        "| IQM | mean | median | optimality gap |",
+        "|---|---|---|---|",
+        f"| {_ci(agg['iqm'])} | {_ci(agg['mean'])} | {_ci(agg['median'])} | {_ci(agg['optimality_gap'])} |",
+    ]
+    if data["against"]:
+        lines += ["", "Probability of improvement over each earlier agent, P(this > it) [95% CI]:", ""]
+        lines += ["| agent | P(improvement) |", "|---|---|"]
+        for row in data["against"]:
+            lines.append(f"| {row['label']} | {_ci(row['probability_of_improvement'])} |")
+    return "\n".join(lines)
+
+
+def plot(data: dict[str, Any], path: Path) -> Path:
+    """Each scenario's score ratio with its interval, and the suite's aggregates, in one figure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [s["name"] for s in data["scenarios"]]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 0.4 * len(names) + 1.6), width_ratios=(3, 2))
+    _bars(left, names, [s["score_ratio"] for s in data["scenarios"]], "score ratio per robot (0.5 = even)")
+    agg = data["aggregates"]
+    _bars(right, ["IQM", "mean", "median"], [agg["iqm"], agg["mean"], agg["median"]], "over the suite")
+    title = f"{data['entrant']['label']} on {data['suite']}" + (" (smoke run)" if data["quick"] else "")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def _bars(ax: Any, names: Sequence[str], intervals: Sequence[dict[str, float]], xlabel: str) -> None:
+    values = np.array([i["value"] for i in intervals])
+    errors = np.array([[i["value"] - i["low"] for i in intervals], [i["high"] - i["value"] for i in intervals]])
+    y = np.arange(len(names))[::-1]
+    ax.barh(y, values, xerr=errors, color="#0072B2", alpha=0.8, capsize=3)
+    ax.axvline(0.5, color="#555555", linestyle="--", linewidth=1)
+    ax.set_yticks(y, names)
+    ax.set_xlim(0, 1)
+    ax.set_xlabel(xlabel)
+
+
+def table_markdown(table: dict[str, Any]) -> str:
+    """The reference table as markdown: agents by IQM, with the per-scenario means."""
+    entries = sorted(table["entries"], key=lambda e: -e["aggregates"]["iqm"]["value"])
+    names = [s["name"] for s in table["entries"][0]["scenarios"]]
+    short = [n.replace("duel-reference-", "ref-").replace("duel-", "") for n in names]
+    protocol = table["protocol"]
+    lines = [
+        f"Suite `{table['suite']}`: {protocol['runs']} runs of {protocol['rounds']} rounds per scenario, seed "
+        f"{table['entries'][0]['seed']}; made by `{table['made_by']}`. IQM, mean and optimality gap (to 0.5) with "
+        "95% stratified-bootstrap intervals; per scenario, the mean score ratio per robot over runs.",
+        "",
+        "| agent | IQM | mean | optimality gap | " + " | ".join(short) + " |",
+        "|---|---|---|---|" + "---|" * len(short),
+    ]
+    for e in entries:
+        agg = e["aggregates"]
+        cells = " | ".join(f"{s['score_ratio']['value']:.2f}" for s in e["scenarios"])
+        aggregates = " | ".join(_ci(agg[name]) for name in ("iqm", "mean", "optimality_gap"))
+        lines.append(f"| {e['entrant']['label']} | {aggregates} | {cells} |")
+    return "\n".join(lines)
+
+
+def plot_table(table: dict[str, Any], folder: Path, *, seed: int = 0) -> list[Path]:
+    """The reference table's figures: aggregate intervals, performance profiles, probability of improvement."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from aemadm_arena.evaluation import aggregate
+
+    entries = sorted(table["entries"], key=lambda e: -e["aggregates"]["iqm"]["value"])
+    labels = [e["entrant"]["label"] for e in entries]
+    paths = []
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 0.35 * len(labels) + 1.5), sharey=True)
+    for ax, name in zip(axes, ("iqm", "mean", "optimality_gap"), strict=True):
+        _bars(ax, labels, [e["aggregates"][name] for e in entries], name.replace("_", " "))
+    fig.tight_layout()
+    paths.append(folder / "aggregates.png")
+    fig.savefig(paths[-1], dpi=100)
+    plt.close(fig)
+
+    taus = np.linspace(0, 1, 41)
+    scores = {e["entrant"]["label"]: np.array([s["runs"] for s in e["scenarios"]]).T for e in entries}
+    profiles = aggregate.profiles(scores, taus, seed=seed)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    colours = plt.get_cmap("tab20")(np.linspace(0, 1, len(labels)))
+    for label, colour in zip(labels, colours, strict=True):
+        p = profiles[label]
+        ax.plot(taus, p["value"], label=label, color=colour)
+        ax.fill_between(taus, p["low"], p["high"], color=colour, alpha=0.15)
+    ax.set_xlabel("score ratio per robot (tau)")
+    ax.set_ylabel("fraction of runs with score > tau")
+    ax.axvline(0.5, color="#555555", linestyle="--", linewidth=1)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    paths.append(folder / "performance_profiles.png")
+    fig.savefig(paths[-1], dpi=100)
+    plt.close(fig)
+
+    poi = table["probability_of_improvement"]
+    order = [poi["labels"].index(label) for label in labels]
+    matrix = np.array(poi["matrix"])[np.ix_(order, order)]
+    fig, ax = plt.subplots(figsize=(0.45 * len(labels) + 3, 0.45 * len(labels) + 2))
+    image = ax.imshow(matrix, cmap="cividis", vmin=0, vmax=1)
+    ax.set_xticks(range(len(labels)), labels, rotation=90)
+    ax.set_yticks(range(len(labels)), labels)
+    ax.set_xlabel("Y")
+    ax.set_ylabel("X")
+    fig.colorbar(image, ax=ax, label="P(X > Y)")
+    fig.tight_layout()
+    paths.append(folder / "probability_of_improvement.png")
+    fig.savefig(paths[-1], dpi=100)
+    plt.close(fig)
+    return paths

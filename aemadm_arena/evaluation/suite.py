@@ -1,0 +1,171 @@
+"""The evaluation suites: fixed, versioned sets of scenarios an entrant is scored on.
+
+A scenario is one arena with fixed opponents (and, where the evaluated agent has a teammate, a fixed
+teammate: MeltingPot's focal and background players), played for a fixed number of rounds per run and a
+fixed number of runs. In every run the evaluated agent starts from its initial state (a learner learns
+online, as in a tournament, unless frozen with ``learn=false``) and is scored by its score ratio per robot
+over the run's rounds: its own Robocode score over its own plus the opponents' mean robot's, so 0.5 is an
+even fight whatever the formation (:func:`aemadm_arena.scoring.score_ratio`).
+
+A suite's name carries its version: a change of a scenario, of the protocol or of a reference policy is a
+new name (``arena-v1``), so that an evaluation file always names what it measured. ``--quick`` plays the
+same scenarios with fewer runs and rounds, as a smoke run that says so; its numbers are not comparable with
+a full evaluation's.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, replace
+from functools import cache
+from importlib import resources
+from pathlib import Path
+
+from aemadm_arena.errors import ArgumentValueError
+from aemadm_arena.tournament.entrants import Entrant, parse_spec
+
+__all__ = ["REFERENCE_POLICIES", "SUITES", "Protocol", "Scenario", "Suite", "get_suite", "reference_path"]
+
+#: the frozen reference policies shipped in ``aemadm_arena/evaluation/data`` (name -> how they were trained)
+REFERENCE_POLICIES = {
+    "ae-madm": "ae-madm (registry defaults) trained 300 rounds against tracker, seed 0",
+    "epsilon-greedy": "epsilon-greedy (registry defaults) trained 300 rounds against tracker, seed 0",
+}
+REFERENCE_PREFIX = "reference:"
+
+
+def reference_path(name: str) -> Path:
+    """The file of a shipped reference policy (``data/reference-NAME.npz`` inside the package)."""
+    if name not in REFERENCE_POLICIES:
+        raise ArgumentValueError(f"unknown reference policy {name!r} (known: {', '.join(REFERENCE_POLICIES)})")
+    return Path(str(resources.files("aemadm_arena.evaluation") / "data" / f"reference-{name}.npz"))
+
+
+@cache
+def opponent(spec: str) -> Entrant:
+    """The entrant of a scenario's opponent or teammate spec: a registry name, or ``reference:NAME`` (a
+    shipped reference policy, frozen)."""
+    if spec.startswith(REFERENCE_PREFIX):
+        name = spec[len(REFERENCE_PREFIX) :]
+        path = reference_path(name)
+        if not path.is_file():
+            raise ArgumentValueError(
+                f"reference policy {name!r} is missing ({path}); make it with python -m aemadm_arena.evaluation.make"
+            )
+        return replace(parse_spec(f"{path}:learn=false"), label=spec)
+    return parse_spec(spec)
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """How much is played: ``runs`` independent runs of ``rounds`` rounds per scenario, rounds cut at
+    ``max_cycles`` env steps."""
+
+    runs: int
+    rounds: int
+    max_cycles: int
+
+    def to_dict(self) -> dict[str, int]:
+        return {"runs": self.runs, "rounds": self.rounds, "max_cycles": self.max_cycles}
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One arena of a suite: the evaluated agent is ``blue_0``; ``teammate`` drives the other blue robots,
+    ``opponent`` every red robot."""
+
+    name: str
+    description: str
+    opponent: str
+    red: int = 1
+    formation: str = "line"
+    blue: int = 1
+    teammate: str | None = None
+
+    @property
+    def team_sizes(self) -> tuple[int, int]:
+        return self.blue, self.red
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "name": self.name,
+            "description": self.description,
+            "team_sizes": list(self.team_sizes),
+            "formation": self.formation,
+            "opponent": self.opponent,
+            "teammate": self.teammate,
+        }
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A named, versioned set of scenarios with its protocol (and the smaller ``--quick`` one)."""
+
+    name: str
+    scenarios: tuple[Scenario, ...]
+    protocol: Protocol
+    quick: Protocol
+
+    def scenario_names(self) -> list[str]:
+        return [s.name for s in self.scenarios]
+
+    def select(self, names: list[str] | None) -> tuple[Scenario, ...]:
+        """The scenarios named (all of them for None), in the suite's order; an unknown name is refused."""
+        if names is None:
+            return self.scenarios
+        known = self.scenario_names()
+        for name in names:
+            if name not in known:
+                close = difflib.get_close_matches(name, known, n=2, cutoff=0.5)
+                hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+                raise ArgumentValueError(
+                    f"--scenarios: {self.name} has no scenario {name!r}{hint} (it has: {', '.join(known)})"
+                )
+        if len(set(names)) != len(names) or not names:
+            raise ArgumentValueError(f"--scenarios must name distinct scenarios of {self.name}; got {names}")
+        return tuple(s for s in self.scenarios if s.name in names)
+
+
+def _duels() -> tuple[Scenario, ...]:
+    bots = {
+        "sitting-duck": "a robot that never moves; with the paper's actions the shared gunner fires for it",
+        "spinner": "drives in circles (Robocode's SpinBot)",
+        "walls": "drives along the walls (Robocode's Walls)",
+        "tracker": "closes to 100-150 px of its enemy and holds there (Robocode's Tracker)",
+        "rammer": "drives straight at its enemy to ram it",
+    }
+    scripted = tuple(Scenario(f"duel-{bot}", f"1 v 1 against {bot}: {text}", bot) for bot, text in bots.items())
+    references = tuple(
+        Scenario(f"duel-reference-{name}", f"1 v 1 against the frozen reference policy: {text}", f"reference:{name}")
+        for name, text in REFERENCE_POLICIES.items()
+    )
+    return scripted + references
+
+
+ARENA_V0 = Suite(
+    name="arena-v0",
+    scenarios=(
+        *_duels(),
+        Scenario("wedge2-tracker", "1 v 2 against a wedge of two trackers", "tracker", red=2, formation="wedge"),
+        Scenario("wedge4-tracker", "1 v 4 against a wedge of four trackers", "tracker", red=4, formation="wedge"),
+        Scenario(
+            "pair-tracker",
+            "2 v 2: the evaluated agent beside a tracker teammate, against two trackers (only its own robot scores)",
+            "tracker",
+            red=2,
+            blue=2,
+            teammate="tracker",
+        ),
+    ),
+    protocol=Protocol(runs=10, rounds=10, max_cycles=1000),
+    quick=Protocol(runs=2, rounds=2, max_cycles=300),
+)
+
+SUITES = {ARENA_V0.name: ARENA_V0}
+
+
+def get_suite(name: str) -> Suite:
+    """The suite called ``name``; an unknown one is refused with the known names."""
+    if name not in SUITES:
+        raise ArgumentValueError(f"--suite: unknown suite {name!r} (known: {', '.join(SUITES)})")
+    return SUITES[name]

@@ -1,0 +1,44 @@
+"""``aemadm-arena evaluate``: the report written whole, bad input answered in one line with exit 2."""
+
+import json
+
+import pytest
+
+from aemadm_arena.cli import main
+
+
+def test_evaluate_writes_json_markdown_and_figure(tmp_path, capsys):
+    out = tmp_path / "eval"
+    args = ["evaluate", "tracker", "--quick", "--scenarios", "duel-spinner", "--workers", "1", "--out", str(out)]
+    assert main(args) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["evaluation.json", "evaluation.md", "evaluation.png"]
+    data = json.loads((out / "evaluation.json").read_text())
+    assert data["entrant"]["label"] == "tracker" and data["quick"]
+    printed = capsys.readouterr().out
+    assert "Smoke run" in printed and "duel-spinner" in printed
+    assert (out / "evaluation.md").read_text().strip() in printed
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["trakcer"], "did you mean 'tracker'"),
+        (["tracker", "--suite", "arena-v9"], "unknown suite 'arena-v9'"),
+        (["tracker", "--scenarios", "duel-nobody"], "has no scenario 'duel-nobody'"),
+        (["tracker", "--against", "missing.json"], "does not exist"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2_nothing_written(tmp_path, monkeypatch, capsys, args, message):
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "eval"
+    assert main(["evaluate", *args, "--quick", "--out", str(out)]) == 2
+    error = capsys.readouterr().err.strip().splitlines()[-1]
+    assert message in error and "Traceback" not in error
+    assert not out.exists() and not list(tmp_path.glob(".eval*"))
+
+
+def test_an_output_folder_that_cannot_be_written_is_refused_first(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["evaluate", "tracker", "--quick", "--out", str(blocker / "eval")]) == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
