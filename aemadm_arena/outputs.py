@@ -59,6 +59,9 @@ def write_folder(out: Path, fill: Callable[[Path], T]) -> T:
     failure or termination signal the staging folder is removed and ``out`` is left as it was."""
     out.parent.mkdir(parents=True, exist_ok=True)
     staged = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    staged.chmod(0o777 & ~umask)  # mkdtemp's folder is private; the results are not
     restore = _exit_on_termination()
     try:
         value = fill(staged)

@@ -113,6 +113,20 @@ def quick(q: dict) -> str:
     return "\n".join(lines)
 
 
+def evaluate(e: dict) -> str:
+    """``evaluate SPEC`` over the whole suite and ``--quick``: wall clock and CPU seconds against the goals."""
+    goals = e["goal_wall_s"]
+    lines = ["| `evaluate SPEC` | suite | wall time | CPU time | goal |", "|---|---|---|---|---|"]
+    for spec, sizes in e["runs"].items():
+        for size, run in sizes.items():
+            met = "met" if run["wall_s"] < goals[size] else "NOT met"
+            lines.append(
+                f"| {spec} | {size} | {run['wall_s']:.0f} s | {run['cpu_s']:.0f} s | < {goals[size]:.0f} s: {met} |"
+            )
+    lines += ["", f"- {e['conditions']}"]
+    return "\n".join(lines)
+
+
 def speed(d: dict) -> str:
     """Issue 12's goals: decisions beside epsilon-greedy, the arena beside pistonball, a full match."""
     dec, arena, match, goals = d["decisions"], d["arena"], d["match"], d["goals"]
@@ -151,6 +165,7 @@ SECTIONS = {
     "tournament-benchmark": ("tournament", tournament),
     "speed-benchmark": ("speed", speed),
     "quick-benchmark": ("quick", quick),
+    "evaluate-benchmark": ("evaluate", evaluate),
 }
 
 

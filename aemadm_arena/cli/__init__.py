@@ -13,7 +13,7 @@ import sys
 from collections.abc import Sequence
 
 import aemadm_arena
-from aemadm_arena.cli import evaluate, leaderboard_, list_, reproduce, tournament, train, watch
+from aemadm_arena.cli import evaluate, leaderboard_, list_, report, reproduce, tournament, train, watch
 from aemadm_arena.errors import ArenaError
 
 __all__ = ["main"]
@@ -26,6 +26,7 @@ COMMANDS = {
     "leaderboard": leaderboard_,
     "train": train,
     "evaluate": evaluate,
+    "report": report,
 }
 KEPT = {
     "tournament": "every finished match is kept in the store; rerun the same command to resume",

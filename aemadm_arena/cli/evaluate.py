@@ -33,7 +33,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "probability of improvement over each agent in it",
     )
     e.add_argument(
-        "--out", default=DEFAULT_OUT, help=f"folder for evaluation.json, .md and .png (default: {DEFAULT_OUT})"
+        "--out",
+        default=DEFAULT_OUT,
+        help=f"folder for evaluation.json, .md, .png and index.html (default: {DEFAULT_OUT})",
     )
 
 
@@ -44,6 +46,7 @@ def run(args: argparse.Namespace) -> int:
     from aemadm_arena.evaluation import evaluate
     from aemadm_arena.evaluation.report import markdown, plot
     from aemadm_arena.outputs import check_output_folder, recover, write_folder
+    from aemadm_arena.report import evaluation_page
     from aemadm_arena.tournament.entrants import parse_spec
 
     out = check_output_folder(args.out)
@@ -66,10 +69,11 @@ def run(args: argparse.Namespace) -> int:
         (staged / "evaluation.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
         (staged / "evaluation.md").write_text(report + "\n")
         plot(data, staged / "evaluation.png")
+        evaluation_page(data, staged)
 
     write_folder(out, fill)
     print(report)
     print("written:")
-    for name in ("evaluation.json", "evaluation.md", "evaluation.png"):
+    for name in ("evaluation.json", "evaluation.md", "evaluation.png", "index.html"):
         print(f"  {out / name}")
     return 0

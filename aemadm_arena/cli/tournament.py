@@ -36,6 +36,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     t.add_argument("--seeds", type=positive_int, default=1, help="matches per pairing, each its own seed (default: 1)")
     t.add_argument("--seed", type=non_negative_int, default=0, help="the tournament seed (default: 0)")
     t.add_argument("--db", default=str(DEFAULT_DB), help=f"the SQLite store (default: {DEFAULT_DB})")
+    t.add_argument(
+        "--record",
+        type=non_negative_int,
+        default=0,
+        help="keep the first N rounds of every match played now as a replay in DB.replays/ (aemadm-arena report "
+        "shows them; about 135 bytes per step of a 1 v 1 round, 25 kB for 190 steps; default: 0)",
+    )
     t.add_argument("--workers", type=positive_int, default=1, help="worker processes or Ray tasks at once (default: 1)")
     t.add_argument(
         "--backend", default="local", choices=["local", "ray"], help="local processes, or Ray (the [ray] extra)"
@@ -101,6 +108,7 @@ def run(args: argparse.Namespace) -> int:
         backend=args.backend,
         address=args.address,
         log=lambda line: print(line, file=sys.stderr),
+        record=args.record,
     )
     print(f"{played} matches played now, {total - played} found in {args.db}, {total} in all")
     stored, _, rounds = read_store(args.db, columns=NEEDED)

@@ -31,12 +31,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="write an animated .gif, or an .mp4 (the [video] extra), instead of opening a window",
     )
     watch.add_argument("--every", type=positive_int, default=2, help="keep every Nth frame in the video (default: 2)")
+    watch.add_argument(
+        "--record", default=None, help="also write the round as a replay file (.json; aemadm-arena report shows it)"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from aemadm_arena.envs import tank_arena_v0
+    from aemadm_arena.envs.tank_arena.replay import Recorder, save_replay
     from aemadm_arena.tournament.entrants import parse_spec
 
     if args.out is not None:
@@ -44,6 +48,8 @@ def run(args: argparse.Namespace) -> int:
         if args.out.lower().endswith(".mp4") and importlib.util.find_spec("imageio_ffmpeg") is None:
             raise UsageError(f"--out {args.out!r}: an mp4 needs imageio-ffmpeg: pip install 'aemadm-arena[video]'")
     blue, red = entrants_for("--blue", parse_spec, args.blue), entrants_for("--red", parse_spec, args.red)
+    if args.record is not None:
+        output_file(args.record, "--record", (".json",))
     if args.out is None and not _has_display():
         raise UsageError(
             "watch opens a window and there is no display here (no DISPLAY or WAYLAND_DISPLAY, or "
@@ -64,9 +70,14 @@ def run(args: argparse.Namespace) -> int:
         for a in env.possible_agents
     }
     frames = [env.render()] if args.out else []
+    recorder = Recorder("watch") if args.record else None
+    if recorder is not None:
+        recorder.start(env, [(blue if a.startswith("blue") else red).label for a in env.possible_agents])
     with tqdm(total=args.max_cycles, desc="watch", unit="step", leave=False, disable=None) as bar:
         while env.agents:
             observations, *_ = env.step({a: policies[a].act(observations[a]) for a in env.agents})
+            if recorder is not None:
+                recorder.step()
             if args.out and env.cycles % args.every == 0:
                 frames.append(env.render())
             bar.update()
@@ -80,6 +91,9 @@ def run(args: argparse.Namespace) -> int:
     else:
         outcome = f"no winner: cut off after {env.cycles} steps with {', '.join(alive) or 'nobody'} alive"
     print(f"round over after {env.cycles} steps: {outcome}; scores: {scores}")
+    if recorder is not None:
+        recorder.finish(0)
+        print(save_replay(args.record, [recorder.replay()]))
     if args.out:
         _write_video(args.out, [f for f in frames if f is not None], env.metadata["render_fps"] / args.every)
         print(args.out)

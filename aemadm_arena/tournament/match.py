@@ -27,6 +27,7 @@ import numpy as np
 
 from aemadm_arena.arena_spec import MAX_CYCLES, ArenaOptions, side_types
 from aemadm_arena.envs import tank_arena_v0
+from aemadm_arena.envs.tank_arena.replay import Recorder
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive_many, label_key
 from aemadm_arena.tournament.entrants import Entrant, EntrantError
@@ -99,6 +100,7 @@ class MatchSpec:
     rounds: int
     tournament_seed: int
     sprt: SPRT | None = None
+    record: int = 0  # rounds to record as a replay (changes nothing played)
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -149,15 +151,21 @@ def play_rounds(
     env_seed: int,
     on_round: Any = None,
     until: Callable[[list[RoundRow]], bool] | None = None,
+    recorder: Recorder | None = None,
+    record: int = 0,
 ) -> list[RoundRow]:
     """Play ``rounds`` rounds (fewer if ``until(rows)`` says stop after a round), learners learning online
-    after every step; one row per round and robot."""
+    after every step; one row per round and robot. ``recorder`` records the first ``record`` rounds (it only
+    reads the env: nothing played changes)."""
     rows: list[RoundRow] = []
     for round_index in range(rounds):
         for policy in policies.values():
             if isinstance(policy, _Watched):
                 policy.round = round_index
         observations, _ = env.reset(seed=env_seed if round_index == 0 else None)
+        recording = recorder is not None and round_index < record
+        if recording:
+            recorder.start(env, [entrant_of[a] for a in env.possible_agents])  # type: ignore[union-attr]
         while env.agents:
             live = list(env.agents)
             actions = {a: policies[a].act(observations[a]) for a in live}
@@ -166,6 +174,10 @@ def play_rounds(
                 if learning[a]:
                     policies[a].learn(observations[a], actions[a], rewards[a], following[a], terminations[a], infos[a])
             observations = following
+            if recording:
+                recorder.step()  # type: ignore[union-attr]
+        if recording:
+            recorder.finish(round_index)  # type: ignore[union-attr]
         rows += _round_rows(env, round_index, policies, entrant_of)
         if on_round is not None:
             on_round()
@@ -220,26 +232,51 @@ def fight(
     robot_seeds: list[int],
     on_round: Any = None,
     until: Callable[[list[RoundRow]], bool] | None = None,
+    recorder: Recorder | None = None,
+    record: int = 0,
 ) -> tuple[list[RoundRow], dict[str, Any]]:
-    """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent."""
+    """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent;
+    ``recorder`` records the first ``record`` rounds."""
     env = arena.make(blue, red)
     policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds)
     rows = play_rounds(
-        env, policies, learning, entrant_of, rounds=rounds, env_seed=env_seed, on_round=on_round, until=until
+        env,
+        policies,
+        learning,
+        entrant_of,
+        rounds=rounds,
+        env_seed=env_seed,
+        on_round=on_round,
+        until=until,
+        recorder=recorder,
+        record=record,
     )
     env.close()
     return rows, policies
 
 
 def play_match(spec: MatchSpec) -> dict[str, Any]:
-    """Play the match; returns ``{"key", "rows", "wall_s"}`` with one row per round and robot."""
+    """Play the match; returns ``{"key", "rows", "wall_s"}`` with one row per round and robot (and
+    ``"replay"`` when the spec records rounds)."""
     start = time.perf_counter()
     env_seed, *robot_seeds = derive_many(spec.tournament_seed, 1 + sum(spec.arena.team_sizes), spec.spawn_key)
     until = None if spec.sprt is None else _sprt_decided(spec.sprt)
+    recorder = Recorder(spec.key_text) if spec.record else None
     rows, _ = fight(
-        spec.blue, spec.red, spec.arena, rounds=spec.rounds, env_seed=env_seed, robot_seeds=robot_seeds, until=until
+        spec.blue,
+        spec.red,
+        spec.arena,
+        rounds=spec.rounds,
+        env_seed=env_seed,
+        robot_seeds=robot_seeds,
+        until=until,
+        recorder=recorder,
+        record=spec.record,
     )
-    return {"key": spec.key_text, "rows": rows, "wall_s": time.perf_counter() - start}
+    result: dict[str, Any] = {"key": spec.key_text, "rows": rows, "wall_s": time.perf_counter() - start}
+    if recorder is not None:
+        result["replay"] = recorder.replay()
+    return result
 
 
 def round_shares(rows: list[RoundRow]) -> list[float]:

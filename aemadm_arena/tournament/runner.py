@@ -16,6 +16,7 @@ rerun with more entrants on the same store, the tournament plays only the new pa
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import signal
 import sys
@@ -23,13 +24,14 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
 
 from aemadm_arena._validate import integer
+from aemadm_arena.envs.tank_arena.replay import save_replay
 from aemadm_arena.errors import ArenaError, ArgumentValueError
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, unique_labels
 from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
@@ -82,6 +84,16 @@ class TournamentConfig:
             "seed": self.seed,
             **({"sprt": asdict(self.sprt)} if self.sprt is not None else {}),
         }
+
+
+def replays_folder(db: str | os.PathLike[str]) -> Path:
+    """Where a store's replays go: ``DB.replays/`` beside it."""
+    return Path(f"{os.fspath(db)}.replays")
+
+
+def replay_path(db: str | os.PathLike[str], key_text: str) -> Path:
+    """The replay file of one match (named by its key's digest; the key itself is inside)."""
+    return replays_folder(db) / f"{hashlib.sha256(key_text.encode()).hexdigest()[:16]}.json"
 
 
 def schedule(config: TournamentConfig) -> list[MatchSpec]:
@@ -289,6 +301,7 @@ def run_tournament(
     progress: bool = True,
     on_match: Callable[[dict[str, Any]], None] | None = None,
     log: Callable[[str], None] | None = None,
+    record: int = 0,
 ) -> tuple[int, int]:
     """Play every match the store at ``db`` lacks; returns ``(played now, total)``.
 
@@ -297,15 +310,19 @@ def run_tournament(
     A ``KeyboardInterrupt`` stops the run after closing the store: every finished match is kept, and
     rerunning the same call resumes. A failing entrant stops it with an :class:`EntrantError` naming the
     entrant; every match finished before is kept.
+
+    ``record`` keeps the first ``record`` rounds of every match played now as a replay file in
+    :func:`replays_folder` (one per match); recording changes no result.
     """
     workers = integer(workers, "workers", minimum=1)
+    record = integer(record, "record", minimum=0)
     if backend not in BACKENDS:
         raise ArgumentValueError(f"backend must be one of {', '.join(BACKENDS)}; got {backend!r}")
     matches = schedule(config)
     check_entrants(config)
     with Store(db, config.describe()) as store:
         done = store.finished()
-        todo = [m for m in matches if m.key_text not in done]
+        todo = [replace(m, record=record) for m in matches if m.key_text not in done]
         by_key = {m.key_text: m for m in todo}
         if store.replayed and log is not None:
             key, what = next(iter(sorted(store.replayed.items())))
@@ -321,6 +338,8 @@ def run_tournament(
         try:
             for result in results:
                 spec = by_key[result["key"]]
+                if "replay" in result:
+                    save_replay(replay_path(db, result["key"]), [result["replay"]])
                 store.add_match(
                     result["key"], spec.blue.label, spec.red.label, spec.seed_index, result["wall_s"], result["rows"]
                 )

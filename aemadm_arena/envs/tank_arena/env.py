@@ -143,6 +143,7 @@ class TankArenaEnv(ParallelEnv):
         self.world: World | None = None
         self.cycles = 0
         self.rounds = 0  # rounds started by this env (reset() starts one)
+        self.last_events = TickEvents()  # the last step's (read by frame() for replays)
         self._mask_cache: tuple[Any, Any] = (None, None)
         self._renderer: Any = None
 
@@ -311,6 +312,7 @@ class TankArenaEnv(ParallelEnv):
                 if world.over:
                     break
         self.cycles += 1
+        self.last_events = events
         if events.hits or events.rams:
             self._count_components(events, components)
         observations, rewards, terminations, truncations, infos = {}, {}, {}, {}, {}
@@ -585,6 +587,24 @@ class TankArenaEnv(ParallelEnv):
         ]
 
     # -- rendering ------------------------------------------------------------------------------
+    def frame(self) -> dict[str, Any]:
+        """The arena now, for a replay (:mod:`aemadm_arena.envs.tank_arena.replay`): every robot's pose, gun,
+        energy and score, the bullets in flight and the last step's events (all by robot index)."""
+        if self.world is None:
+            raise RuntimeError("frame() called before reset()")
+        robots = [
+            [r.x, r.y, r.heading, r.gun_heading, r.energy, float(r.alive), r.stats.total] for r in self.world.robots
+        ]
+        bullets = [[b.x, b.y, b.power, b.owner.index] for b in self.world.bullets if b.active]
+        events = self.last_events if self.cycles else TickEvents()
+        happened = {
+            "fired": [[i, p] for i, p in events.fired],
+            "hits": [[s, v, d] for s, v, d in events.hits],
+            "rams": [list(pair) for pair in events.rams],
+            "deaths": list(events.deaths),
+        }
+        return {"robots": robots, "bullets": bullets, "events": {k: v for k, v in happened.items() if v}}
+
     def round_result(self) -> RoundResult:
         """The round so far: every robot's score by category and, once the round is over, the winning side."""
         if self.world is None:

@@ -1,0 +1,147 @@
+"""The pages in a real browser: headless Chromium (Debian's ``chromium`` and ``chromium-driver``) driven by
+Selenium, every page opened from ``file://``.
+
+Skipped where Chromium is not installed, except under ``.ci/run`` (``AEMADM_REQUIRE_BROWSER=1``), which
+installs it and must not skip.
+"""
+
+import json
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+from aemadm_arena.tournament import read_store
+
+from .conftest import HOSTILE
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+DRIVER = shutil.which("chromedriver")
+if not (CHROMIUM and DRIVER):
+    if os.environ.get("AEMADM_REQUIRE_BROWSER") == "1":
+        raise RuntimeError("AEMADM_REQUIRE_BROWSER=1 but chromium / chromedriver are not installed")
+    pytest.skip("Debian's chromium and chromium-driver are not installed", allow_module_level=True)
+webdriver = pytest.importorskip("selenium.webdriver")
+from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.webdriver.common.keys import Keys  # noqa: E402
+
+FLAGS = (
+    "--headless=new --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking "
+    "--disable-component-update --disable-sync --window-size=1300,1000"
+)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for flag in FLAGS.split():
+        options.add_argument(flag)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=webdriver.ChromeService(DRIVER), options=options)
+    yield driver
+    driver.quit()
+
+
+def _open(browser, path):
+    browser.get(path.as_uri())
+    assert browser.execute_script("return document.body.getAttribute('data-ready')") == "true"
+    errors = [e for e in browser.get_log("browser") if e["level"] in ("SEVERE", "WARNING")]
+    assert errors == []
+
+
+def _board_rows(browser):
+    rows = browser.find_elements(By.CSS_SELECTOR, "#leaderboard tbody tr")
+    return [[td.text for td in row.find_elements(By.TAG_NAME, "td")] for row in rows]
+
+
+def test_the_leaderboard_has_the_jsons_rows_and_values(browser, recorded):
+    _, page = recorded
+    _open(browser, page / "index.html")
+    board = json.loads((page / "leaderboard.json").read_text())
+    rows = _board_rows(browser)
+    assert len(rows) == len(board["entrants"])
+    for row, entrant in zip(rows, board["entrants"], strict=True):
+        assert row[0] == str(entrant["rank"]) and row[1] == entrant["label"]
+        assert row[3].startswith(f"{entrant['score_ratio_per_robot']['mean']:.3f}")
+        assert row[5] == str(entrant["wins"]) and row[7] == str(entrant["losses"])
+    assert HOSTILE in [r[1] for r in rows]  # shown as text ...
+    assert browser.title.startswith("Tournament")  # ... and never run: its onerror would set the title
+
+
+def test_sorting_by_a_column_reorders_the_table(browser, recorded):
+    _, page = recorded
+    _open(browser, page / "index.html")
+    button = browser.find_element(By.CSS_SELECTOR, '#leaderboard th[data-key="losses"] button')
+    button.click()
+    losses = [int(r[7]) for r in _board_rows(browser)]
+    assert losses == sorted(losses, reverse=True)
+    button = browser.find_element(By.CSS_SELECTOR, '#leaderboard th[data-key="losses"] button')
+    button.send_keys(Keys.ENTER)  # keyboard-operable
+    losses = [int(r[7]) for r in _board_rows(browser)]
+    assert losses == sorted(losses)
+    header = browser.find_element(By.CSS_SELECTOR, '#leaderboard th[data-key="losses"]')
+    assert header.get_attribute("aria-sort") == "ascending"
+
+
+def _deuteranopia(rgb):
+    """Machado et al. (2009) deuteranopia at severity 1, on linear RGB."""
+    matrix = np.array(
+        [[0.367322, 0.860646, -0.227968], [0.280085, 0.672501, 0.047413], [-0.011820, 0.042940, 0.968881]]
+    )
+    linear = (np.asarray(rgb) / 255.0) ** 2.2
+    return np.clip(matrix @ linear, 0, 1) ** (1 / 2.2) * 255
+
+
+def test_the_cross_table_heat_map_survives_colour_blindness(browser, recorded):
+    _, page = recorded
+    _open(browser, page / "index.html")
+    cells = browser.find_elements(By.CSS_SELECTOR, "#cross-table td.heat")
+    values = [float(c.get_attribute("data-value")) for c in cells]
+    colours = [browser.execute_script("return getComputedStyle(arguments[0]).backgroundColor", c) for c in cells]
+    rgb = [[int(v) for v in c[c.index("(") + 1 : c.index(")")].split(",")[:3]] for c in colours]
+    low, high = rgb[int(np.argmin(values))], rgb[int(np.argmax(values))]
+    assert max(values) - min(values) > 0.05
+    seen = np.linalg.norm(_deuteranopia(low) - _deuteranopia(high))
+    assert seen > 0.25 * 255 * np.sqrt(3) * (max(values) - min(values))  # still told apart, in proportion
+
+
+def test_a_replay_plays_and_ends_on_the_stored_scores(browser, recorded):
+    db, page = recorded
+    _open(browser, page / "index.html")
+    link = browser.find_element(By.CSS_SELECTOR, "#matches a")
+    match = browser.execute_script(
+        "return JSON.parse(document.getElementById('report-data').textContent).matches.find(m => m.replay).key"
+    )
+    link.click()
+    assert browser.execute_script("return document.body.getAttribute('data-ready')") == "true"
+    assert [e for e in browser.get_log("browser") if e["level"] == "SEVERE"] == []
+    canvas = browser.find_element(By.ID, "arena")
+    first = browser.execute_script("return arguments[0].toDataURL()", canvas)
+    for _ in range(10):
+        browser.find_element(By.ID, "forward").click()
+    assert browser.execute_script("return document.body.getAttribute('data-frame')") == "10"
+    assert browser.execute_script("return arguments[0].toDataURL()", canvas) != first
+    browser.find_element(By.ID, "end").click()
+    shown = [
+        float(r.find_elements(By.TAG_NAME, "td")[3].text) for r in browser.find_elements(By.CSS_SELECTOR, "#robots tr")
+    ]
+    stored = [r for r in read_store(db).rounds if r["match_key"] == match and r["round"] == 0]
+    assert shown == [round(r["total"], 1) for r in stored]
+    browser.find_element(By.TAG_NAME, "body").send_keys(Keys.SPACE)  # Space plays (from the start again)
+    assert browser.find_element(By.ID, "play").get_attribute("aria-pressed") == "true"
+
+
+def test_the_evaluation_page_opens_clean(browser, tmp_path):
+    from aemadm_arena.cli import main
+
+    out = tmp_path / "eval"
+    assert (
+        main(["evaluate", "tracker", "--quick", "--scenarios", "duel-spinner", "--workers", "1", "--out", str(out)])
+        == 0
+    )
+    _open(browser, out / "index.html")
+    data = json.loads((out / "evaluation.json").read_text())
+    row = browser.find_element(By.CSS_SELECTOR, "#scenarios tr:nth-child(2)").text
+    assert row.startswith("duel-spinner") and f"{data['scenarios'][0]['score_ratio']['value']:.3f}" in row
