@@ -5,11 +5,17 @@
 
 Each report sits between ``<!-- reproduce:NAME -->`` and ``<!-- /reproduce:NAME -->`` markers, its figure
 links pointed at docs/results/NAME/figures/; nothing else is touched. Every number and verdict in those
-sections is the reproduction's own output.
+sections is the reproduction's own output. Each committed result folder also gets the ``index.html`` that
+``reproduce`` writes (for results made before it did).
+
+The evaluation suite's reference table (shipped in the package, made by ``python -m
+aemadm_arena.evaluation.make table``) goes between ``<!-- reference-table -->`` markers, its figures into
+docs/results/evaluation/figures/.
 """
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -25,19 +31,58 @@ def section(name: str) -> str | None:
     return path.read_text().strip().replace("](figures/", f"](results/{name}/figures/")
 
 
+def reference_section() -> str:
+    """The reference table as it appears in RESULTS.md (its figures are written by :func:`reference_figures`)."""
+    from aemadm_arena.evaluation import reference_table_path
+    from aemadm_arena.evaluation.report import table_markdown
+
+    table = json.loads(reference_table_path("arena-v0").read_text())
+    figures = "\n".join(
+        f"![{alt}](results/evaluation/figures/{name}.png)"
+        for name, alt in (
+            ("aggregates", "IQM, mean and optimality gap of every agent with 95% intervals"),
+            ("performance_profiles", "performance profiles: the fraction of runs scoring above each threshold"),
+            ("probability_of_improvement", "P(row agent > column agent) for every pair"),
+        )
+    )
+    return table_markdown(table) + "\n\n" + figures
+
+
+def reference_figures() -> None:
+    from aemadm_arena.evaluation import reference_table_path
+    from aemadm_arena.evaluation.report import plot_table
+
+    folder = DOCS / "results" / "evaluation" / "figures"
+    folder.mkdir(parents=True, exist_ok=True)
+    plot_table(json.loads(reference_table_path("arena-v0").read_text()), folder)
+
+
+def _pages() -> None:
+    from aemadm_arena.report.page import reproduction_page
+
+    for name in REPORTS:
+        report = DOCS / "results" / name / f"{name}.md"
+        if report.exists():
+            reproduction_page(report.parent, name, report.read_text().strip())
+
+
+def _replace(text: str, begin: str, end: str, body: str) -> str:
+    if begin not in text:
+        raise SystemExit(f"docs/RESULTS.md has no {begin} marker")
+    pattern = re.compile(re.escape(begin) + r".*?" + re.escape(end), re.DOTALL)
+    return pattern.sub(lambda _, r=f"{begin}\n{body}\n{end}": r, text)
+
+
 def main() -> None:
     path = DOCS / "RESULTS.md"
     text = path.read_text()
+    text = _replace(text, "<!-- reference-table -->", "<!-- /reference-table -->", reference_section())
+    reference_figures()
+    _pages()
     for name in REPORTS:
         body = section(name)
-        if body is None:
-            continue
-        begin, end = f"<!-- reproduce:{name} -->", f"<!-- /reproduce:{name} -->"
-        if begin not in text:
-            raise SystemExit(f"docs/RESULTS.md has no {begin} marker")
-        pattern = re.compile(re.escape(begin) + r".*?" + re.escape(end), re.DOTALL)
-        replacement = f"{begin}\n{body}\n{end}"
-        text = pattern.sub(lambda _, r=replacement: r, text)
+        if body is not None:
+            text = _replace(text, f"<!-- reproduce:{name} -->", f"<!-- /reproduce:{name} -->", body)
     path.write_text(text)
 
 

@@ -20,6 +20,7 @@ from tqdm import tqdm
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments import _jobcache
 from aemadm_arena.outputs import check_output_folder, recover, write_folder
+from aemadm_arena.report.page import reproduction_page
 from aemadm_arena.seeding import derive
 
 __all__ = ["Summary", "at_least_one", "check_output_folder", "job_seed", "reproduce_with", "run_jobs", "summarize"]
@@ -157,9 +158,12 @@ def reproduce_with(
         (staged / "figures").mkdir()
         data = json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n"
         (staged / f"{name}.json").write_text(data)
-        (staged / f"{name}.md").write_text(markdown(result, command) + "\n")
-        return [p.name for p in plot(result, staged / "figures")]
+        report = markdown(result, command)
+        (staged / f"{name}.md").write_text(report + "\n")
+        figures = [p.name for p in plot(result, staged / "figures")]
+        reproduction_page(staged, name, report)
+        return figures
 
     figures = write_folder(out, fill)
     shutil.rmtree(cache, ignore_errors=True)
-    return [out / f"{name}.json", out / f"{name}.md", *(out / "figures" / f for f in figures)]
+    return [out / f"{name}.json", out / f"{name}.md", out / "index.html", *(out / "figures" / f for f in figures)]

@@ -24,7 +24,7 @@ import aemadm_arena
 from aemadm_arena.envs.tank_arena.replay import load_replay
 from aemadm_arena.outputs import check_output_folder, recover, write_folder
 
-__all__ = ["evaluation_page", "tournament_page", "versions"]
+__all__ = ["evaluation_page", "replay_page", "reproduction_page", "tournament_page", "versions"]
 
 
 def _asset(name: str) -> str:
@@ -210,3 +210,19 @@ median; the tables above give the same numbers." style="max-width:100%"></p>
 {_config_section({k: data[k] for k in ("suite", "protocol", "seed", "quick", "entrant")}, made_with)}
 </main>"""
     (staged / "index.html").write_text(_document(title, body, "evaluation-data", data, "evaluation.js"))
+
+
+def reproduction_page(staged: Path, name: str, report: str) -> None:
+    """Write a reproduction's ``index.html`` into ``staged`` (beside ``NAME.json``, ``NAME.md`` and its
+    figures): the markdown report as a page, its figures with their text alternatives."""
+    from aemadm_arena.report.markdown import to_html
+
+    made_with = versions()
+    title = f"aemadm-arena reproduce {name}"
+    body = (
+        f'<header><h1>{html.escape(title)}</h1>\n<p class="note">The report as written to '
+        f'<a href="{name}.md">{name}.md</a>; every number is <a href="{name}.json">{name}.json</a>\'s.</p></header>\n'
+        f'<main>\n{to_html(report)}\n<p class="note">Made with '
+        f"{html.escape(', '.join(f'{k} {v}' for k, v in made_with.items()))}.</p>\n</main>"
+    )
+    (staged / "index.html").write_text(_document(title, body, "report-data", {"name": name}, "static.js"))

@@ -125,10 +125,29 @@ class Entrant:
             ("observation_space", agent.observation_space, observation_space),  # type: ignore[attr-defined]
             ("action_space", agent.action_space, action_space),  # type: ignore[attr-defined]
         ):
-            if space != given:
+            if not _fits(given, space):
                 raise EntrantError(f"entrant {self.label!r}: the checkpoint's {name} is {space}, the arena's {given}")
         agent.reseed(seed)
         return agent
+
+
+def _fits(arena: Any, policy: Any) -> bool:
+    """Whether everything the arena's space holds is in the policy's: the same space, or Boxes of one shape
+    and dtype whose bounds contain the arena's (the vector observation's energy bound grows with
+    ``max_cycles``: a policy trained in longer rounds reads shorter ones), or Dicts whose parts fit."""
+    from gymnasium import spaces
+
+    if arena == policy:
+        return True
+    if isinstance(arena, spaces.Box) and isinstance(policy, spaces.Box):
+        return (
+            arena.shape == policy.shape
+            and arena.dtype == policy.dtype
+            and bool((arena.low >= policy.low).all() and (arena.high <= policy.high).all())
+        )
+    if isinstance(arena, spaces.Dict) and isinstance(policy, spaces.Dict):
+        return arena.keys() == policy.keys() and all(_fits(arena[k], policy[k]) for k in arena.spaces)
+    return False
 
 
 def checkpoint_spaces(entrant: Entrant) -> tuple[Any, Any]:

@@ -106,3 +106,26 @@ def test_watch_record_writes_a_replay_the_report_shows(tmp_path):
     assert len(data["rounds"]) == 1 and len(data["rounds"][0]["frames"]) == 31
     assert main(["report", "--replay", str(replay), "--out", str(tmp_path / "page")]) == 0
     assert (tmp_path / "page" / "index.html").is_file()
+
+
+def test_markdown_pages_escape_everything_but_the_reports_own_markup():
+    from aemadm_arena.report.markdown import to_html
+
+    page = to_html(
+        "## A <b>title</b>\n\n| a | b |\n|---|---|\n| `x<y` | **bold** |\n\n- [link](javascript:alert(1)) and "
+        "![a figure](figures/f.png)\n"
+    )
+    assert "<h2>A &lt;b&gt;title&lt;/b&gt;</h2>" in page
+    assert "<code>x&lt;y</code>" in page and "<strong>bold</strong>" in page
+    assert '<a href="#">link</a>' in page and "javascript" not in page
+    assert '<img src="figures/f.png" alt="a figure"' in page
+
+
+def test_every_reproduction_writes_its_page(tmp_path):
+    assert main(["reproduce", "migration", "--quick", "--seeds", "1", "--workers", "1", "--out", str(tmp_path)]) == 0
+    page = (tmp_path / "migration" / "index.html").read_text()
+    report = (tmp_path / "migration" / "migration.md").read_text()
+    heading = next(line for line in report.splitlines() if line.startswith("## "))
+    assert f"<h2>{heading[3:]}</h2>" in page and "<table>" in page and "<blockquote>" in page
+    for figure in (tmp_path / "migration" / "figures").iterdir():
+        assert f'src="figures/{figure.name}"' in page

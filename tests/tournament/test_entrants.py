@@ -70,3 +70,17 @@ def test_duplicate_labels_and_bad_files(tmp_path):
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
     with pytest.raises(EntrantError, match=r"junk\.npz"):
         parse_spec(str(tmp_path / "junk.npz"))
+
+
+def test_a_vector_policy_of_longer_rounds_fits_shorter_ones_not_the_reverse():
+    from aemadm_arena.envs import tank_arena_v0
+    from aemadm_arena.tournament.entrants import _fits
+
+    long, short = (
+        tank_arena_v0.parallel_env(obs_type="vector", action_type="full", max_cycles=n).observation_space("blue_0")
+        for n in (2000, 1000)
+    )
+    assert long != short  # the energy bound grows with max_cycles
+    assert _fits(short, long) and not _fits(long, short)
+    paper = tank_arena_v0.parallel_env().observation_space("blue_0")
+    assert not _fits(paper, long)
