@@ -23,7 +23,7 @@ from pathlib import Path
 import aemadm_arena.agents as agents
 from aemadm_arena.evaluation.reference import reference_table, reference_table_path
 from aemadm_arena.evaluation.run import evaluate
-from aemadm_arena.evaluation.suite import REFERENCE_POLICIES, reference_path
+from aemadm_arena.evaluation.suite import REFERENCE_POLICIES, get_suite, reference_path
 from aemadm_arena.tournament.entrants import Entrant, parse_spec
 from aemadm_arena.tournament.match import ArenaConfig
 from aemadm_arena.training.arena import train_agent
@@ -56,16 +56,19 @@ def make_policies() -> list[Path]:
     return written
 
 
-def table_entrants(deep: Path) -> list[tuple[Entrant, str]]:
-    """Every registered learner and bot (registry defaults), and the three deep policies, with how each was made."""
-    out = [
-        (parse_spec(name), f"registry defaults of {name!r}")
+def table_entrants(deep: Path) -> list[tuple[Entrant, str, list[str] | None]]:
+    """Every registered learner and bot (registry defaults), and the three deep policies, with how each was
+    made and the scenarios it plays (None: all; a deep policy's vector observation has one robot per enemy,
+    so a policy trained 1 v 1 plays the 1 v 1 scenarios only)."""
+    out: list[tuple[Entrant, str, list[str] | None]] = [
+        (parse_spec(name), f"registry defaults of {name!r}", None)
         for name in agents.names()
         if agents.kind(name) in ("learner", "scripted bot")
     ]
+    duels = [s.name for s in get_suite("arena-v0").scenarios if s.team_sizes == (1, 1)]
     for name, command in DEEP_TRAINING.items():
         path = deep / f"{name}.npz"
-        out.append((replace(parse_spec(str(path)), label=name), command))
+        out.append((replace(parse_spec(str(path)), label=name), command, duels))
     return out
 
 
@@ -73,11 +76,11 @@ def make_table(deep: Path, work: Path, *, workers: int | None = None) -> Path:
     """Evaluate every entrant of :func:`table_entrants` (resuming from ``work``) and write the shipped table."""
     work.mkdir(parents=True, exist_ok=True)
     entries = []
-    for entrant, made_by in table_entrants(deep):
+    for entrant, made_by, scenarios in table_entrants(deep):
         kept = work / f"{entrant.label}.json"
         if not kept.exists():
             print(f"evaluating {entrant.label}", file=sys.stderr)
-            data = evaluate(entrant, "arena-v0", seed=0, workers=workers).to_json()
+            data = evaluate(entrant, "arena-v0", seed=0, scenarios=scenarios, workers=workers).to_json()
             kept.write_text(json.dumps({**data, "made_by": made_by}, indent=2, sort_keys=True) + "\n")
         entries.append(json.loads(kept.read_text()))
     table = reference_table(entries, suite="arena-v0", made_by="python -m aemadm_arena.evaluation.make table")

@@ -24,6 +24,8 @@ __all__ = [
     "load_against",
     "reference_table",
     "reference_table_path",
+    "scenario_names",
+    "shared",
 ]
 
 TABLE_SCHEMA = "aemadm-arena/reference-table/1"
@@ -71,11 +73,23 @@ def _scores(entry: dict[str, Any], names: Sequence[str], flag: str) -> NDArray[n
         raise ArgumentValueError(f"{flag}: a malformed evaluation entry ({type(exc).__name__}: {exc})") from None
 
 
+def scenario_names(entry: dict[str, Any]) -> list[str]:
+    """The scenarios an evaluation played (a deep policy plays only those of the arena it was trained for)."""
+    return [s["name"] for s in entry["scenarios"]]
+
+
+def shared(names: Sequence[str], entry: dict[str, Any]) -> list[str]:
+    """The scenarios of ``names`` that ``entry`` also played, in ``names``' order."""
+    theirs = set(scenario_names(entry))
+    return [n for n in names if n in theirs]
+
+
 def load_against(
     against: str | Path, suite: Suite, scenarios: Sequence[Scenario], protocol: Protocol, quick: bool
-) -> list[tuple[str, NDArray[np.float64]]]:
-    """The agents of an evaluation file or reference table (``"reference"``: the shipped one) with their
-    scores on ``scenarios``; refused unless made on the same suite with the same protocol."""
+) -> list[tuple[str, list[str], NDArray[np.float64]]]:
+    """The agents of an evaluation file or reference table (``"reference"``: the shipped one) with the
+    scenarios of ``scenarios`` each played and its scores on them; refused unless made on the same suite with
+    the same protocol."""
     flag = "--against"
     path = reference_table_path(suite.name) if str(against) == "reference" else Path(against)
     data = _read(path, flag)
@@ -88,30 +102,44 @@ def load_against(
             f"{protocol.to_dict()} (a --quick evaluation compares only with a --quick one)"
         )
     names = [s.name for s in scenarios]
-    return [(str(entry["entrant"]["label"]), _scores(entry, names, flag)) for entry in _entries(data)]
+    out = []
+    for entry in _entries(data):
+        common = shared(names, entry)
+        if common:
+            out.append((str(entry["entrant"]["label"]), common, _scores(entry, common, flag)))
+    if not out:
+        raise ArgumentValueError(f"{flag} {str(path)!r}: no agent in it played any of the scenarios {names}")
+    return out
 
 
-def comparisons(evaluation: Any, previous: list[tuple[str, NDArray[np.float64]]]) -> list[dict[str, Any]]:
-    """P(this entrant > each earlier agent), with its 95% interval."""
+def comparisons(evaluation: Any, previous: list[tuple[str, list[str], NDArray[np.float64]]]) -> list[dict[str, Any]]:
+    """P(this entrant > each earlier agent) over the scenarios both played, with its 95% interval."""
     from aemadm_arena.seeding import derive, label_key
 
+    columns = [s.name for s in evaluation.scenarios]
     return [
         {
             "label": label,
+            "scenarios": len(common),
             "probability_of_improvement": aggregate.probability_of_improvement(
-                evaluation.scores, scores, seed=derive(evaluation.seed, (label_key(label),))
+                evaluation.scores[:, [columns.index(n) for n in common]],
+                scores,
+                seed=derive(evaluation.seed, (label_key(label),)),
             ),
         }
-        for label, scores in previous
+        for label, common, scores in previous
     ]
 
 
-def improvement_matrix(entries: Sequence[dict[str, Any]], names: Sequence[str]) -> list[list[float]]:
-    """P(row > column) for every pair of the entries (point estimates; 0.5 on the diagonal)."""
-    scores = [_scores(e, names, "reference table") for e in entries]
-    return [
-        [aggregate.probability_of_improvement(x, y, seed=0, interval=False)["value"] for y in scores] for x in scores
-    ]
+def improvement_matrix(entries: Sequence[dict[str, Any]]) -> list[list[float]]:
+    """P(row > column) for every pair of the entries over the scenarios both played (point estimates)."""
+
+    def p(x: dict[str, Any], y: dict[str, Any]) -> float:
+        common = shared(scenario_names(x), y)
+        a, b = _scores(x, common, "reference table"), _scores(y, common, "reference table")
+        return aggregate.probability_of_improvement(a, b, seed=0, interval=False)["value"]
+
+    return [[p(x, y) for y in entries] for x in entries]
 
 
 def reference_table(entries: Sequence[dict[str, Any]], *, suite: str, made_by: str) -> dict[str, Any]:
@@ -122,7 +150,6 @@ def reference_table(entries: Sequence[dict[str, Any]], *, suite: str, made_by: s
     suites = {e["suite"] for e in entries}
     if len(protocols) != 1 or suites != {suite}:
         raise ArgumentValueError(f"a reference table holds evaluations of one suite and protocol; got {suites}")
-    names = [s["name"] for s in entries[0]["scenarios"]]
     return {
         "schema": TABLE_SCHEMA,
         "suite": suite,
@@ -132,6 +159,6 @@ def reference_table(entries: Sequence[dict[str, Any]], *, suite: str, made_by: s
         "entries": list(entries),
         "probability_of_improvement": {
             "labels": [e["entrant"]["label"] for e in entries],
-            "matrix": improvement_matrix(entries, names),
+            "matrix": improvement_matrix(entries),
         },
     }

@@ -11,8 +11,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-__all__ = ["markdown", "plot", "plot_table", "table_markdown"]
+__all__ = ["duel_aggregates", "markdown", "plot", "plot_table", "table_markdown"]
 
 
 def _ci(interval: dict[str, float], digits: int = 2) -> str:
@@ -55,9 +56,9 @@ def markdown(data: dict[str, Any]) -> str:
     ]
     if data["against"]:
         lines += ["", "Probability of improvement over each earlier agent, P(this > it) [95% CI]:", ""]
-        lines += ["| agent | P(improvement) |", "|---|---|"]
+        lines += ["| agent | scenarios compared | P(improvement) |", "|---|---|---|"]
         for row in data["against"]:
-            lines.append(f"| {row['label']} | {_ci(row['probability_of_improvement'])} |")
+            lines.append(f"| {row['label']} | {row['scenarios']} | {_ci(row['probability_of_improvement'])} |")
     return "\n".join(lines)
 
 
@@ -92,25 +93,49 @@ def _bars(ax: Any, names: Sequence[str], intervals: Sequence[dict[str, float]], 
     ax.set_xlabel(xlabel)
 
 
+def _duels(table: dict[str, Any]) -> list[str]:
+    """The 1 v 1 scenarios: the ones every entry of the table played (deep policies play only these)."""
+    return [s["name"] for s in table["entries"][0]["scenarios"] if s["team_sizes"] == [1, 1]]
+
+
+def _subset(entry: dict[str, Any], names: Sequence[str]) -> NDArray[np.float64]:
+    runs = {s["name"]: s["runs"] for s in entry["scenarios"]}
+    return np.array([runs[n] for n in names], dtype=np.float64).T
+
+
+def duel_aggregates(table: dict[str, Any]) -> dict[str, dict[str, dict[str, float]]]:
+    """Every entry's aggregates over the 1 v 1 scenarios (seed 0): the comparison every entry can enter."""
+    from aemadm_arena.evaluation import aggregate
+
+    names = _duels(table)
+    return {e["entrant"]["label"]: aggregate.aggregates(_subset(e, names), seed=0) for e in table["entries"]}
+
+
 def table_markdown(table: dict[str, Any]) -> str:
-    """The reference table as markdown: agents by IQM, with the per-scenario means."""
-    entries = sorted(table["entries"], key=lambda e: -e["aggregates"]["iqm"]["value"])
-    names = [s["name"] for s in table["entries"][0]["scenarios"]]
+    """The reference table as markdown: agents by IQM over the 1 v 1 scenarios, with the suite's aggregates
+    where an agent played every scenario, and the per-scenario means."""
+    duel = duel_aggregates(table)
+    entries = sorted(table["entries"], key=lambda e: -duel[e["entrant"]["label"]]["iqm"]["value"])
+    names = [s["name"] for s in max(table["entries"], key=lambda e: len(e["scenarios"]))["scenarios"]]
     short = [n.replace("duel-reference-", "ref-").replace("duel-", "") for n in names]
     protocol = table["protocol"]
     lines = [
         f"Suite `{table['suite']}`: {protocol['runs']} runs of {protocol['rounds']} rounds per scenario, seed "
-        f"{table['entries'][0]['seed']}; made by `{table['made_by']}`. IQM, mean and optimality gap (to 0.5) with "
-        "95% stratified-bootstrap intervals; per scenario, the mean score ratio per robot over runs.",
+        f"{table['entries'][0]['seed']}; made by `{table['made_by']}`. Ranked by the IQM over the "
+        f"{len(_duels(table))} 1 v 1 scenarios, which every agent plays (a deep policy's vector observation has one "
+        "block per enemy: the 1 v 1 policies cannot play 1 v 2, 1 v 4 or 2 v 2). IQM and optimality gap (to 0.5) "
+        "with 95% stratified-bootstrap intervals; per scenario, the mean score ratio per robot over runs.",
         "",
-        "| agent | IQM | mean | optimality gap | " + " | ".join(short) + " |",
+        "| agent | IQM, 1 v 1 | IQM, all | optimality gap, all | " + " | ".join(short) + " |",
         "|---|---|---|---|" + "---|" * len(short),
     ]
     for e in entries:
-        agg = e["aggregates"]
-        cells = " | ".join(f"{s['score_ratio']['value']:.2f}" for s in e["scenarios"])
-        aggregates = " | ".join(_ci(agg[name]) for name in ("iqm", "mean", "optimality_gap"))
-        lines.append(f"| {e['entrant']['label']} | {aggregates} | {cells} |")
+        label, agg = e["entrant"]["label"], e["aggregates"]
+        full = len(e["scenarios"]) == len(names)
+        by_name = {s["name"]: s["score_ratio"]["value"] for s in e["scenarios"]}
+        cells = " | ".join(f"{by_name[n]:.2f}" if n in by_name else "-" for n in names)
+        whole = f"{_ci(agg['iqm'])} | {_ci(agg['optimality_gap'])}" if full else "- | -"
+        lines.append(f"| {label} | {_ci(duel[label]['iqm'])} | {whole} | {cells} |")
     return "\n".join(lines)
 
 
@@ -123,20 +148,22 @@ def plot_table(table: dict[str, Any], folder: Path, *, seed: int = 0) -> list[Pa
 
     from aemadm_arena.evaluation import aggregate
 
-    entries = sorted(table["entries"], key=lambda e: -e["aggregates"]["iqm"]["value"])
+    duel = duel_aggregates(table)
+    entries = sorted(table["entries"], key=lambda e: -duel[e["entrant"]["label"]]["iqm"]["value"])
     labels = [e["entrant"]["label"] for e in entries]
+    names = _duels(table)
     paths = []
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 0.35 * len(labels) + 1.5), sharey=True)
     for ax, name in zip(axes, ("iqm", "mean", "optimality_gap"), strict=True):
-        _bars(ax, labels, [e["aggregates"][name] for e in entries], name.replace("_", " "))
+        _bars(ax, labels, [duel[label][name] for label in labels], name.replace("_", " ") + f" ({len(names)} 1 v 1)")
     fig.tight_layout()
     paths.append(folder / "aggregates.png")
     fig.savefig(paths[-1], dpi=100)
     plt.close(fig)
 
     taus = np.linspace(0, 1, 41)
-    scores = {e["entrant"]["label"]: np.array([s["runs"] for s in e["scenarios"]]).T for e in entries}
+    scores = {e["entrant"]["label"]: _subset(e, names) for e in entries}
     profiles = aggregate.profiles(scores, taus, seed=seed)
     fig, ax = plt.subplots(figsize=(7, 4.5))
     colours = plt.get_cmap("tab20")(np.linspace(0, 1, len(labels)))
@@ -145,7 +172,7 @@ def plot_table(table: dict[str, Any], folder: Path, *, seed: int = 0) -> list[Pa
         ax.plot(taus, p["value"], label=label, color=colour)
         ax.fill_between(taus, p["low"], p["high"], color=colour, alpha=0.15)
     ax.set_xlabel("score ratio per robot (tau)")
-    ax.set_ylabel("fraction of runs with score > tau")
+    ax.set_ylabel(f"fraction of runs with score > tau ({len(names)} 1 v 1 scenarios)")
     ax.axvline(0.5, color="#555555", linestyle="--", linewidth=1)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()

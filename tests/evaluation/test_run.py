@@ -118,3 +118,16 @@ def test_suite_names_are_unique_and_documented():
         assert suite.name in page
         for name in names:
             assert f"`{name}`" in page
+
+
+def test_against_a_table_compares_over_the_scenarios_each_agent_played(quick, tmp_path):
+    from aemadm_arena.evaluation.reference import reference_table
+
+    data = quick.to_json()
+    partial = {**data, "entrant": {**data["entrant"], "label": "duels-only"}, "scenarios": data["scenarios"][:1]}
+    table = reference_table([data, partial], suite="arena-v0", made_by="test")
+    path = tmp_path / "table.json"
+    path.write_text(json.dumps(table))
+    rows = evaluate("epsilon-greedy", quick=True, scenarios=TWO, workers=1, against=path).to_json()["against"]
+    assert [(r["label"], r["scenarios"]) for r in rows] == [("epsilon-greedy", 2), ("duels-only", 1)]
+    assert table["probability_of_improvement"]["matrix"] == [[0.5, 0.5], [0.5, 0.5]]

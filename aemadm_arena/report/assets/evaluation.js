@@ -24,6 +24,6 @@
     ci(s.score_ratio), (100 * s.win_rate).toFixed(0) + "%"]));
   const a = DATA.aggregates;
   fill("aggregates", ["IQM", "mean", "median", "optimality gap (to 0.5)"], [[ci(a.iqm), ci(a.mean), ci(a.median), ci(a.optimality_gap)]]);
-  fill("against", ["agent", "P(this > it) [95% CI]"], DATA.against.map((r) => [r.label, ci(r.probability_of_improvement)]));
+  fill("against", ["agent", "scenarios compared", "P(this > it) [95% CI]"], DATA.against.map((r) => [r.label, String(r.scenarios), ci(r.probability_of_improvement)]));
   document.body.setAttribute("data-ready", "true");
 })();
