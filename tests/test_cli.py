@@ -27,6 +27,13 @@ def test_reproduce_migration_quick(tmp_path, capsys):
     written = capsys.readouterr().out.split()
     assert any(p.endswith("migration.md") for p in written)
     assert (tmp_path / "migration" / "figures").is_dir()
+    # every reproduction writes its page: the report's headings and tables, its figures
+    page = (tmp_path / "migration" / "index.html").read_text()
+    report = (tmp_path / "migration" / "migration.md").read_text()
+    heading = next(line for line in report.splitlines() if line.startswith("## "))
+    assert f"<h2>{heading[3:]}</h2>" in page and "<table>" in page and "<blockquote>" in page
+    for figure in (tmp_path / "migration" / "figures").iterdir():
+        assert f'src="figures/{figure.name}"' in page
 
 
 def test_watch_records_a_gif(tmp_path, capsys, monkeypatch):

@@ -119,13 +119,3 @@ def test_markdown_pages_escape_everything_but_the_reports_own_markup():
     assert "<code>x&lt;y</code>" in page and "<strong>bold</strong>" in page
     assert '<a href="#">link</a>' in page and "javascript" not in page
     assert '<img src="figures/f.png" alt="a figure"' in page
-
-
-def test_every_reproduction_writes_its_page(tmp_path):
-    assert main(["reproduce", "migration", "--quick", "--seeds", "1", "--workers", "1", "--out", str(tmp_path)]) == 0
-    page = (tmp_path / "migration" / "index.html").read_text()
-    report = (tmp_path / "migration" / "migration.md").read_text()
-    heading = next(line for line in report.splitlines() if line.startswith("## "))
-    assert f"<h2>{heading[3:]}</h2>" in page and "<table>" in page and "<blockquote>" in page
-    for figure in (tmp_path / "migration" / "figures").iterdir():
-        assert f'src="figures/{figure.name}"' in page
