@@ -59,6 +59,10 @@ def test_results_sections_are_the_reproductions_own_reports():
                 f"run python docs/make_results.py ({name})"
             )
             assert "Smoke run" not in body, f"docs/results/{name} holds a --quick run"
+    section = maker.reference_section()
+    assert f"<!-- reference-table -->\n{section}\n<!-- /reference-table -->" in results, (
+        "run python docs/make_results.py (the reference table)"
+    )
 
 
 def test_env_pages_carry_no_raw_rest_markup():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aemadm_arena.errors import ArgumentValueError
-from aemadm_arena.evaluation import REFERENCE_POLICIES, SUITES, evaluate, get_suite
+from aemadm_arena.evaluation import REFERENCE_POLICIES, SUITES, evaluate, get_suite, reference_table_path
 from aemadm_arena.evaluation.report import markdown
 from aemadm_arena.evaluation.suite import opponent, reference_path
 from aemadm_arena.tournament.entrants import EntrantError
@@ -131,3 +131,26 @@ def test_against_a_table_compares_over_the_scenarios_each_agent_played(quick, tm
     rows = evaluate("epsilon-greedy", quick=True, scenarios=TWO, workers=1, against=path).to_json()["against"]
     assert [(r["label"], r["scenarios"]) for r in rows] == [("epsilon-greedy", 2), ("duels-only", 1)]
     assert table["probability_of_improvement"]["matrix"] == [[0.5, 0.5], [0.5, 0.5]]
+
+
+def test_the_reference_table_ships_with_every_registered_agent():
+    import aemadm_arena.agents as agents
+
+    table = json.loads(reference_table_path("arena-v0").read_text())
+    labels = [e["entrant"]["label"] for e in table["entries"]]
+    assert set(agents.names()) <= set(labels)
+    assert table["protocol"] == get_suite("arena-v0").protocol.to_dict()
+    assert len(table["probability_of_improvement"]["matrix"]) == len(labels)
+    duels = {s.name for s in get_suite("arena-v0").scenarios if s.team_sizes == (1, 1)}
+    for entry in table["entries"]:
+        played = {s["name"] for s in entry["scenarios"]}
+        assert played == set(get_suite("arena-v0").scenario_names()) or played == duels
+
+
+def test_the_shipped_table_is_what_the_code_plays_now():
+    """One scenario of one bot, rerun at the table's protocol: the shipped numbers are this code's."""
+    table = json.loads(reference_table_path("arena-v0").read_text())
+    entry = next(e for e in table["entries"] if e["entrant"]["label"] == "spinner")
+    shipped = next(s for s in entry["scenarios"] if s["name"] == "duel-sitting-duck")
+    rerun = evaluate("spinner", scenarios=["duel-sitting-duck"], workers=1)
+    assert rerun.scores[:, 0].tolist() == shipped["runs"]
