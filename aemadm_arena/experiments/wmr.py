@@ -273,31 +273,65 @@ def _median_epsilon(trainings: list[list[float | None]], last: int) -> str:
     return f"{np.median(values):.3f}" if values else "-"
 
 
-def markdown(result: WMRResult, command: str) -> str:
-    c, quick = result.config, result.config.quick
-    n = c.seeds * c.tests_per_seed
-    lines = [smoke_banner(command), ""] if quick else []
-    lines += [
+def _intro(config: WMRConfig, command: str) -> list[str]:
+    """The report's heading, what was run and the results table's header."""
+    n = config.seeds * config.tests_per_seed
+    return [
         "## WMR visual servoing, sim to real (Table 3, Fig 10)",
         "",
-        f"Made by `{command}`: {c.seeds} trainings of {c.train_episodes} episodes per learner in WMRServo-v0, "
-        f"each tested {c.tests_per_seed} times per plant from shared seeded start poses ({n} runs per cell). "
-        "Convergence time: control periods until the mean corner error is under 5 px; median [95% bootstrap "
-        "CI over the runs]; 'never' counts runs that lost a corner or hit 400 periods. H_c = 0.02 (Table 1's; "
-        "Table 3 gives none). Mean epsilon: the median over trainings of the epsilon used in the last 20 "
-        "training episodes.",
+        f"Made by `{command}`: {config.seeds} trainings of {config.train_episodes} episodes per learner in "
+        f"WMRServo-v0, each tested {config.tests_per_seed} times per plant from shared seeded start poses ({n} runs "
+        "per cell). Convergence time: control periods until the mean corner error is under 5 px; median [95% "
+        "bootstrap CI over the runs]; 'never' counts runs that lost a corner or hit 400 periods. H_c = 0.02 "
+        "(Table 1's; Table 3 gives none). Mean epsilon: the median over trainings of the epsilon used in the last "
+        "20 training episodes.",
         "",
         '| method | WMRServo-v0 (sim) | converged | WMRServoReal-v0 ("real") | converged | mean epsilon | '
         "paper (real robot) |",
         "|---|---|---|---|---|---|---|",
     ]
-    for method in METHODS:
-        sim = summarize(result.steps[method]["nominal"], seed=c.base_seed)
-        real = summarize(result.steps[method]["real"], seed=c.base_seed)
-        paper = PAPER.get(PAPER_ROW.get(method, ""), "-")
-        eps = _median_epsilon(result.train_epsilons.get(method, []), 20)
-        cells = [sim.format(), f"{sim.n_finite}/{sim.n}", real.format(), f"{real.n_finite}/{real.n}", eps, paper]
-        lines.append(f"| {method} | " + " | ".join(str(x) for x in cells) + " |")
+
+
+def _method_row(result: WMRResult, method: str) -> str:
+    seed = result.config.base_seed
+    sim = summarize(result.steps[method]["nominal"], seed=seed)
+    real = summarize(result.steps[method]["real"], seed=seed)
+    paper = PAPER.get(PAPER_ROW.get(method, ""), "-")
+    eps = _median_epsilon(result.train_epsilons.get(method, []), 20)
+    cells = [sim.format(), f"{sim.n_finite}/{sim.n}", real.format(), f"{real.n_finite}/{real.n}", eps, paper]
+    return f"| {method} | " + " | ".join(str(x) for x in cells) + " |"
+
+
+def _claims(test: Any, quick: bool) -> list[str]:
+    """The paper's claims (Table 3), each a test on the real (perturbed) plant."""
+    pairs = [("AE-MADM converges faster than Softmax-SA", AE_MADM, SOFTMAX_SA)]
+    for eg, reading in ((EG_GREEDY, "0.95 greedy"), (EG_RANDOM, "0.95 random")):
+        pairs += [
+            (f"AE-MADM converges faster than epsilon-greedy ({reading})", AE_MADM, eg),
+            (f"Softmax-SA converges faster than epsilon-greedy ({reading})", SOFTMAX_SA, eg),
+        ]
+    pairs += [
+        ("AE's exploration helps: AE-MADM converges faster than greedy VOWA (epsilon = 0)", AE_MADM, GREEDY_VOWA),
+        ("AE-MADM beats the best fixed gain (beta = 1)", AE_MADM, "fixed beta = 1"),
+    ]
+    return ["- " + claim(text, test(a, b), unit="periods", quick=quick) for text, a, b in pairs]
+
+
+def _normalisation(test: Any, quick: bool) -> list[str]:
+    """AE-MADM with z-score rewards (the default) against scale-only, on both plants (ERRATA 1)."""
+    lines = []
+    for plant in PLANTS:
+        t = test(AE_MADM, SCALE_ONLY, plant)
+        outcome = f"{t.outcome(quick=quick)} ({t.evidence('periods')})"
+        lines.append(f"- {plant}: AE-MADM with z-score rewards (the default) vs scale-only: {outcome}.")
+    return lines
+
+
+def markdown(result: WMRResult, command: str) -> str:
+    quick = result.config.quick
+    lines = [smoke_banner(command), ""] if quick else []
+    lines += _intro(result.config, command)
+    lines += [_method_row(result, method) for method in METHODS]
     tests = result.comparisons()
     by_pair = {(t.a, t.b): t for t in tests}
 
@@ -312,47 +346,11 @@ def markdown(result: WMRResult, command: str) -> str:
         "",
         "The paper's claims (Table 3, on the real robot; here the perturbed plant):",
         "",
-        "- "
-        + claim("AE-MADM converges faster than Softmax-SA", test(AE_MADM, SOFTMAX_SA), unit="periods", quick=quick),
-    ]
-    for eg, reading in ((EG_GREEDY, "0.95 greedy"), (EG_RANDOM, "0.95 random")):
-        lines += [
-            "- "
-            + claim(
-                f"AE-MADM converges faster than epsilon-greedy ({reading})",
-                test(AE_MADM, eg),
-                unit="periods",
-                quick=quick,
-            ),
-            "- "
-            + claim(
-                f"Softmax-SA converges faster than epsilon-greedy ({reading})",
-                test(SOFTMAX_SA, eg),
-                unit="periods",
-                quick=quick,
-            ),
-        ]
-    lines += [
-        "- "
-        + claim(
-            "AE's exploration helps: AE-MADM converges faster than greedy VOWA (epsilon = 0)",
-            test(AE_MADM, GREEDY_VOWA),
-            unit="periods",
-            quick=quick,
-        ),
-        "- "
-        + claim(
-            "AE-MADM beats the best fixed gain (beta = 1)", test(AE_MADM, "fixed beta = 1"), unit="periods", quick=quick
-        ),
+        *_claims(test, quick),
         "",
         "Reward normalisation (the evidence for MADM's default, ERRATA 1), on both plants:",
         "",
-    ]
-    for plant in PLANTS:
-        t = test(AE_MADM, SCALE_ONLY, plant)
-        outcome = f"{t.outcome(quick=quick)} ({t.evidence('periods')})"
-        lines.append(f"- {plant}: AE-MADM with z-score rewards (the default) vs scale-only: {outcome}.")
-    lines += [
+        *_normalisation(test, quick),
         "",
         "![feature errors](figures/wmr_feature_error.png)",
         "",
