@@ -321,11 +321,9 @@ def _paper_value(layers: int, method: Method) -> str:
     return str(PAPER[layers][method.paper_row]) if method.paper_row else "-"
 
 
-def markdown(result: MigrationResult, command: str) -> str:
-    """The RESULTS.md section: tables with the paper's numbers beside ours, tests, and verdicts made from them."""
-    config, quick = result.config, result.config.quick
-    lines = [smoke_banner(command), ""] if quick else []
-    lines += [
+def _intro(config: MigrationConfig, command: str) -> list[str]:
+    """The report's heading and what was run."""
+    return [
         "## Robot migration (Figs 2 and 3)",
         "",
         f"Made by `{command}` ({config.seeds} seeds per method; budgets "
@@ -337,60 +335,56 @@ def markdown(result: MigrationResult, command: str) -> str:
         "comparisons of each tree; the difference is of the medians, with its 95% bootstrap CI.",
         "",
     ]
+
+
+def _methods_table(result: MigrationResult, layers: int) -> list[str]:
+    """One tree's steps and episodes to converge per method, beside the paper's number."""
+    name, _, _ = TRACKED[layers]
+    lines = [
+        f"### {name}, {layers} layers (optimum {optimum(layers):.2f})",
+        "",
+        "| method | steps to converge | episodes to converge | converged | paper |",
+        "|---|---|---|---|---|",
+    ]
+    for method in METHODS:
+        st, ep = result.summary(layers, method.label), result.summary(layers, method.label, "episodes")
+        paper = _paper_value(layers, method)
+        lines.append(f"| {method.label} | {st.format()} | {ep.format()} | {st.n_finite}/{st.n} | {paper} |")
+    return lines
+
+
+def _claims(by_pair: dict[tuple[str, str], Comparison], quick: bool) -> list[str]:
+    """The paper's claims on one tree, each a test."""
+    ae = METHODS[0].label
+    claims = [("AE converges faster than Boltzmann + SA", ae, BOLTZMANN)]
+    for eg, reading in ((EPSILON_GREEDY_RANDOM, "0.9 random"), (EPSILON_GREEDY_GREEDY, "0.9 greedy")):
+        claims += [
+            (f"AE converges faster than epsilon-greedy (exploring rate read as {reading})", ae, eg),
+            (f"Boltzmann + SA converges faster than epsilon-greedy ({reading})", BOLTZMANN, eg),
+        ]
+    claims.append(
+        (
+            "AE's exploration helps: AE converges faster than the same learner with epsilon = 0",
+            ae,
+            "AE ablation: epsilon = 0 (greedy)",
+        )
+    )
+    return ["- " + claim(text, by_pair[a, b], unit="steps", quick=quick) for text, a, b in claims]
+
+
+def markdown(result: MigrationResult, command: str) -> str:
+    """The RESULTS.md section: tables with the paper's numbers beside ours, tests, and verdicts made from them."""
+    config, quick = result.config, result.config.quick
+    lines = [smoke_banner(command), ""] if quick else []
+    lines += _intro(config, command)
     for layers in sorted(result.steps):
         name, _, _ = TRACKED[layers]
-        lines += [
-            f"### {name}, {layers} layers (optimum {optimum(layers):.2f})",
-            "",
-            "| method | steps to converge | episodes to converge | converged | paper |",
-            "|---|---|---|---|---|",
-        ]
-        for method in METHODS:
-            st, ep = result.summary(layers, method.label), result.summary(layers, method.label, "episodes")
-            paper = _paper_value(layers, method)
-            lines.append(f"| {method.label} | {st.format()} | {ep.format()} | {st.n_finite}/{st.n} | {paper} |")
         tests = result.comparisons(layers)
         by_pair = {(c.a, c.b): c for c in tests}
-        ae = METHODS[0].label
+        lines += _methods_table(result, layers)
         lines += ["", *table(tests, unit="steps", quick=quick)]
-        lines += [
-            "",
-            f"The paper's claims on {layers} layers:",
-            "",
-            "- " + claim("AE converges faster than Boltzmann + SA", by_pair[ae, BOLTZMANN], unit="steps", quick=quick),
-        ]
-        for eg, reading in ((EPSILON_GREEDY_RANDOM, "0.9 random"), (EPSILON_GREEDY_GREEDY, "0.9 greedy")):
-            lines.append(
-                "- "
-                + claim(
-                    f"AE converges faster than epsilon-greedy (exploring rate read as {reading})",
-                    by_pair[ae, eg],
-                    unit="steps",
-                    quick=quick,
-                )
-            )
-            lines.append(
-                "- "
-                + claim(
-                    f"Boltzmann + SA converges faster than epsilon-greedy ({reading})",
-                    by_pair[BOLTZMANN, eg],
-                    unit="steps",
-                    quick=quick,
-                )
-            )
-        ablation = by_pair[ae, "AE ablation: epsilon = 0 (greedy)"]
-        lines += [
-            "- "
-            + claim(
-                "AE's exploration helps: AE converges faster than the same learner with epsilon = 0",
-                ablation,
-                unit="steps",
-                quick=quick,
-            ),
-            "",
-            f"![{name}](figures/migration_{layers}_layers_{name.lower()}.png)",
-            "",
-        ]
+        lines += ["", f"The paper's claims on {layers} layers:", "", *_claims(by_pair, quick)]
+        lines += ["", f"![{name}](figures/migration_{layers}_layers_{name.lower()}.png)", ""]
     return "\n".join(lines)
 
 
