@@ -237,10 +237,9 @@ def plot(result: TransferResult, out_dir: Path) -> list[Path]:
     return [path]
 
 
-def markdown(result: TransferResult, command: str) -> str:
-    c, quick = result.config, result.config.quick
-    lines = [smoke_banner(command), ""] if quick else []
-    lines += [
+def _intro(c: TransferConfig, command: str) -> list[str]:
+    """The report's heading and what was run."""
+    return [
         "## Transfer learning against formations (Figs 11 and 12)",
         "",
         f"Made by `{command}`: {c.seeds} seeds; per seed the sub-task tables pre-trained against `tracker`, "
@@ -254,48 +253,63 @@ def markdown(result: TransferResult, command: str) -> str:
         "0.5); Eq 28 as printed (red's team total, an even fight is 1/(1+k)) is shown beside it. Tests: paired "
         "by seed, Wilcoxon signed-rank, Holm-adjusted within each group.",
         "",
+    ]
+
+
+def _score_row(result: TransferResult, group: str, side: str) -> str:
+    """One group and side: the median score ratios of both readings, rounds won, the paper's number."""
+    cell = {
+        (reading, what): f"{np.median(result.values(group, side, reading, what)):.3f}"
+        if result.splits or what == "all"
+        else "-"
+        for reading in ("per_robot", "eq28")
+        for what in ("all", "early", "late")
+    }
+    won = np.median([r["won"] for r in result.runs[group][side]])
+    paper = PAPER.get(group, {}).get(side, "-")
+    return (
+        f"| {group} | {side} | {cell['per_robot', 'all']} | {cell['per_robot', 'early']} | "
+        f"{cell['per_robot', 'late']} | {cell['eq28', 'all']} | {cell['eq28', 'late']} | {won:.3f} | "
+        f"{paper} |"
+    )
+
+
+def _group_section(result: TransferResult, group: str, quick: bool) -> list[str]:
+    """One group's tests and the paper's claims about it."""
+    tests = result.comparisons(group)
+    lines = [
+        "",
+        f"### {group}",
+        "",
+        *table(tests, unit="score ratio", quick=quick, lower="lower", higher="higher", digits=3),
+        "",
+        "- "
+        + claim(
+            f"Against {group[-1]} robots AE-MADM scores higher with transfer",
+            tests[0],
+            unit="",
+            quick=quick,
+            higher_is_better=True,
+            digits=3,
+        ),
+    ]
+    if group == "1 v 4":
+        lines += _phase_claims(result, tests)
+    return lines
+
+
+def markdown(result: TransferResult, command: str) -> str:
+    quick = result.config.quick
+    lines = [smoke_banner(command), ""] if quick else []
+    lines += [
+        *_intro(result.config, command),
         *_pretraining(result),
         "| group | AE-MADM | per robot: all | early | late | Eq 28: all | late | rounds won | paper (late) |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
+    lines += [_score_row(result, group, side) for group in GROUPS for side in ("with TF", "without TF")]
     for group in GROUPS:
-        for side in ("with TF", "without TF"):
-            cell = {
-                (reading, what): f"{np.median(result.values(group, side, reading, what)):.3f}"
-                if result.splits or what == "all"
-                else "-"
-                for reading in ("per_robot", "eq28")
-                for what in ("all", "early", "late")
-            }
-            won = np.median([r["won"] for r in result.runs[group][side]])
-            paper = PAPER.get(group, {}).get(side, "-")
-            lines.append(
-                f"| {group} | {side} | {cell['per_robot', 'all']} | {cell['per_robot', 'early']} | "
-                f"{cell['per_robot', 'late']} | {cell['eq28', 'all']} | {cell['eq28', 'late']} | {won:.3f} | "
-                f"{paper} |"
-            )
-    for group in GROUPS:
-        tests = result.comparisons(group)
-        lines += [
-            "",
-            f"### {group}",
-            "",
-            *table(tests, unit="score ratio", quick=quick, lower="lower", higher="higher", digits=3),
-            "",
-        ]
-        lines.append(
-            "- "
-            + claim(
-                f"Against {group[-1]} robots AE-MADM scores higher with transfer",
-                tests[0],
-                unit="",
-                quick=quick,
-                higher_is_better=True,
-                digits=3,
-            )
-        )
-        if group == "1 v 4":
-            lines += _phase_claims(result, tests)
+        lines += _group_section(result, group, quick)
     lines += ["", "![score ratios](figures/transfer_score_ratio.png)", ""]
     return "\n".join(lines)
 
