@@ -36,6 +36,28 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
 
 
+def _check_outputs(args: argparse.Namespace) -> None:
+    """--out and --record can be written, and a window can open where there is no --out."""
+    if args.out is not None:
+        output_file(args.out, "--out", (".gif", ".mp4"))
+        if args.out.lower().endswith(".mp4") and importlib.util.find_spec("imageio_ffmpeg") is None:
+            raise UsageError(f"--out {args.out!r}: an mp4 needs imageio-ffmpeg: pip install 'aemadm-arena[video]'")
+    if args.record is not None:
+        output_file(args.record, "--record", (".json",))
+
+
+def _outcome(env: Any) -> str:
+    """The round's end in one line: who won with whom alive, and every robot's score."""
+    result = env.round_result()
+    scores = ", ".join(f"{r.robot} {r.total:.1f}" for r in result.robots)
+    alive = [r.robot for r in result.robots if r.survived]
+    if result.winner is not None:
+        outcome = f"{result.winner} wins with {', '.join(alive)} alive"
+    else:
+        outcome = f"no winner: cut off after {env.cycles} steps with {', '.join(alive) or 'nobody'} alive"
+    return f"round over after {env.cycles} steps: {outcome}; scores: {scores}"
+
+
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
@@ -43,13 +65,8 @@ def run(args: argparse.Namespace) -> int:
     from aemadm_arena.envs.tank_arena.replay import Recorder, save_replay
     from aemadm_arena.tournament.entrants import parse_spec
 
-    if args.out is not None:
-        output_file(args.out, "--out", (".gif", ".mp4"))
-        if args.out.lower().endswith(".mp4") and importlib.util.find_spec("imageio_ffmpeg") is None:
-            raise UsageError(f"--out {args.out!r}: an mp4 needs imageio-ffmpeg: pip install 'aemadm-arena[video]'")
     blue, red = entrants_for("--blue", parse_spec, args.blue), entrants_for("--red", parse_spec, args.red)
-    if args.record is not None:
-        output_file(args.record, "--record", (".json",))
+    _check_outputs(args)
     if args.out is None and not _has_display():
         raise UsageError(
             "watch opens a window and there is no display here (no DISPLAY or WAYLAND_DISPLAY, or "
@@ -65,14 +82,14 @@ def run(args: argparse.Namespace) -> int:
         render_mode="rgb_array" if args.out else "human",
     )
     observations, _ = env.reset(seed=args.seed)
+    entrant_of = {a: blue if a.startswith("blue") else red for a in env.possible_agents}
     policies = {
-        a: (blue if a.startswith("blue") else red).build(env.observation_space(a), env.action_space(a), seed=args.seed)
-        for a in env.possible_agents
+        a: e.build(env.observation_space(a), env.action_space(a), seed=args.seed) for a, e in entrant_of.items()
     }
     frames = [env.render()] if args.out else []
     recorder = Recorder("watch") if args.record else None
     if recorder is not None:
-        recorder.start(env, [(blue if a.startswith("blue") else red).label for a in env.possible_agents])
+        recorder.start(env, [e.label for e in entrant_of.values()])
     with tqdm(total=args.max_cycles, desc="watch", unit="step", leave=False, disable=None) as bar:
         while env.agents:
             observations, *_ = env.step({a: policies[a].act(observations[a]) for a in env.agents})
@@ -83,14 +100,7 @@ def run(args: argparse.Namespace) -> int:
             bar.update()
     if args.out and env.cycles % args.every != 0:
         frames.append(env.render())  # the last frame shows the final scores printed below
-    result = env.round_result()
-    scores = ", ".join(f"{r.robot} {r.total:.1f}" for r in result.robots)
-    alive = [r.robot for r in result.robots if r.survived]
-    if result.winner is not None:
-        outcome = f"{result.winner} wins with {', '.join(alive)} alive"
-    else:
-        outcome = f"no winner: cut off after {env.cycles} steps with {', '.join(alive) or 'nobody'} alive"
-    print(f"round over after {env.cycles} steps: {outcome}; scores: {scores}")
+    print(_outcome(env))
     if recorder is not None:
         recorder.finish(0)
         print(save_replay(args.record, [recorder.replay()]))
