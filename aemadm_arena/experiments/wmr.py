@@ -123,18 +123,26 @@ def _test(policy: Any, plant: str, seed_index: int, config: WMRConfig) -> list[d
     return runs
 
 
-def run_one(job: tuple[int, int], config: WMRConfig) -> dict[str, Any]:
+@dataclass(frozen=True)
+class WMRRun:
+    """One job: train (a learner) and test method ``METHODS[method]`` with seed index ``seed``; its key
+    ``(method, seed)`` seeds it."""
+
+    method: int
+    seed: int
+
+
+def run_one(job: WMRRun, config: WMRConfig) -> dict[str, Any]:
     """Train (learners) and test on both plants: one method, one seed."""
-    method_index, seed_index = job
-    method = METHODS[method_index]
+    method = METHODS[job.method]
     if method in LEARNERS:
-        policy, lengths, epsilons = _train(method, job_seed(config.base_seed, (method_index, seed_index)), config)
+        policy, lengths, epsilons = _train(method, job_seed(config.base_seed, (job.method, job.seed)), config)
     else:
         policy, lengths, epsilons = FixedBeta(FIXED_BETAS[method]), [], []
     return {
         "train_lengths": lengths,
         "train_epsilons": epsilons,
-        **{plant: _test(policy, plant, seed_index, config) for plant in PLANTS},
+        **{plant: _test(policy, plant, job.seed, config) for plant in PLANTS},
     }
 
 
@@ -195,15 +203,15 @@ def _pad(curve: np.ndarray, length: int) -> np.ndarray:
 
 def run(config: WMRConfig | None = None) -> WMRResult:
     config = config or WMRConfig()
-    jobs = [(m, s) for m in range(len(METHODS)) for s in range(config.seeds)]
+    jobs = [WMRRun(m, s) for m in range(len(METHODS)) for s in range(config.seeds)]
     results = run_jobs(partial(run_one, config=config), jobs, workers=config.workers, desc="wmr")
     steps: dict[str, dict[str, list[float]]] = {m: {p: [] for p in PLANTS} for m in METHODS}
     curves: dict[str, list[np.ndarray]] = {m: [] for m in METHODS}
     train: dict[str, list[list[int]]] = {m: [] for m in LEARNERS}
     train_eps: dict[str, list[list[float | None]]] = {m: [] for m in LEARNERS}
     length = WMRServoEnv().max_steps + 1
-    for (m, _), out in results:
-        method = METHODS[m]
+    for job, out in results:
+        method = METHODS[job.method]
         for plant in PLANTS:
             steps[method][plant] += [r["steps"] for r in out[plant]]
         curves[method] += [_pad(r["diagonal_error"], length) for r in out["real"]]
