@@ -165,16 +165,32 @@ def _train_deep(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: i
     return {"curve": curve, "wall_s": trained.wall_s, "policy": Entrant.from_agent(label, trained.agent, learn=False)}
 
 
-def _train(job: tuple[str, str, int], config: BaselinesConfig) -> dict[str, Any]:
-    arena_name, label, seed_index = job
-    arena = config.arena(arena_name)
-    seed = job_seed(config.base_seed, (1, list(ARENAS).index(arena_name), seed_index))
-    return (_train_deep if label in DEEP else _train_tabular)(label, arena, config, seed)
+@dataclass(frozen=True)
+class Training:
+    """Stage 1: train one learner (``label``) in one arena with one training seed."""
+
+    arena: str
+    label: str
+    seed: int
 
 
-def _round_robin(job: tuple[str, int], config: BaselinesConfig, policies: dict[Any, Entrant]) -> dict[str, Any]:
+@dataclass(frozen=True)
+class RoundRobin:
+    """Stage 2: one arena's round robin of one training seed's policies and the bots."""
+
+    arena: str
+    seed: int
+
+
+def _train(job: Training, config: BaselinesConfig) -> dict[str, Any]:
+    arena = config.arena(job.arena)
+    seed = job_seed(config.base_seed, (1, list(ARENAS).index(job.arena), job.seed))
+    return (_train_deep if job.label in DEEP else _train_tabular)(job.label, arena, config, seed)
+
+
+def _round_robin(job: RoundRobin, config: BaselinesConfig, policies: dict[Any, Entrant]) -> dict[str, Any]:
     """One tournament: the seed's trained policies and the bots, every ordered pair; its leaderboard."""
-    arena_name, seed_index = job
+    arena_name, seed_index = job.arena, job.seed
     entrants = [policies[arena_name, label, seed_index] for label in [*TABULAR, *DEEP]]
     entrants += [Entrant(bot, bot, (), None, False) for bot in BOTS]
     tournament = TournamentConfig(
@@ -231,23 +247,23 @@ class BaselinesResult:
 
 def run(config: BaselinesConfig | None = None) -> BaselinesResult:
     config = config or BaselinesConfig()
-    jobs = [(a, label, s) for a in config.arenas for label in [*DEEP, *TABULAR] for s in range(config.seeds)]
+    jobs = [Training(a, label, s) for a in config.arenas for label in [*DEEP, *TABULAR] for s in range(config.seeds)]
     training: dict[str, dict[str, list[dict[str, Any]]]] = {
         a: {label: [] for label in [*TABULAR, *DEEP]} for a in config.arenas
     }
     policies: dict[Any, Entrant] = {}
-    for (arena, label, s), out in run_jobs(partial(_train, config=config), jobs, workers=config.workers, desc="train"):
-        policies[arena, label, s] = out["policy"]
-        training[arena][label].append({"seed": s, "curve": out["curve"], "wall_s": out["wall_s"]})
+    for job, out in run_jobs(partial(_train, config=config), jobs, workers=config.workers, desc="train"):
+        policies[job.arena, job.label, job.seed] = out["policy"]
+        training[job.arena][job.label].append({"seed": job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
     for arena in training:
         for label in training[arena]:
             training[arena][label].sort(key=lambda run: run["seed"])
     boards: dict[str, list[dict[str, Any]]] = {a: [] for a in config.arenas}
-    tournaments = [(a, s) for a in config.arenas for s in range(config.seeds)]
+    tournaments = [RoundRobin(a, s) for a in config.arenas for s in range(config.seeds)]
     fn = partial(_round_robin, config=config, policies=policies)
     results = dict(run_jobs(fn, tournaments, workers=config.workers, desc="round robins"))
-    for arena, s in tournaments:
-        boards[arena].append({**results[arena, s]["board"], "wall_s": results[arena, s]["wall_s"]})
+    for robin in tournaments:
+        boards[robin.arena].append({**results[robin]["board"], "wall_s": results[robin]["wall_s"]})
     return BaselinesResult(config, training, boards)
 
 

@@ -31,7 +31,7 @@ def test_every_learner_has_a_curve_and_every_entrant_a_row(result):
 def test_training_is_deterministic_per_seed():
     config = baselines.BaselinesConfig.smoke(**TINY)
     for label in ("AE-MADM", "DQN"):
-        first, second = (baselines._train(("1 v 2", label, 0), config) for _ in range(2))
+        first, second = (baselines._train(baselines.Training("1 v 2", label, 0), config) for _ in range(2))
         assert first["curve"] == second["curve"]
         assert first["policy"].checkpoint_sha256 == second["policy"].checkpoint_sha256
 
