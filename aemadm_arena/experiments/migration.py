@@ -124,10 +124,19 @@ def sampled_steps(budget: int, points: int) -> np.ndarray:
     return np.unique(np.geomspace(1, budget, points).astype(np.int64))
 
 
-def run_one(job: tuple[int, int, int], config: MigrationConfig) -> dict[str, Any]:
+@dataclass(frozen=True)
+class MigrationRun:
+    """One job: method ``METHODS[method]`` on the tree of ``layers`` layers with seed index ``seed``."""
+
+    layers: int
+    method: int
+    seed: int
+
+
+def run_one(job: MigrationRun, config: MigrationConfig) -> dict[str, Any]:
     """Train one method on one tree with one seed; return its convergence point and a sampled curve."""
-    layers, method_index, seed_index = job
-    method = METHODS[method_index]
+    layers, seed_index = job.layers, job.seed
+    method = METHODS[job.method]
     env = MigrationEnv(layers)
     agent = agents.make(
         method.agent,
@@ -230,15 +239,18 @@ def run(config: MigrationConfig | None = None) -> MigrationResult:
     """Run every method on every configured tree for every seed."""
     config = config or MigrationConfig()
     jobs = [
-        (layers, m, s) for layers in sorted(config.budgets) for m in range(len(METHODS)) for s in range(config.seeds)
+        MigrationRun(layers, m, s)
+        for layers in sorted(config.budgets)
+        for m in range(len(METHODS))
+        for s in range(config.seeds)
     ]
     results = run_jobs(partial(run_one, config=config), jobs, workers=config.workers, desc="migration")
     steps: dict[int, dict[str, list[float]]] = {layers: {} for layers in config.budgets}
     episodes: dict[int, dict[str, list[float]]] = {layers: {} for layers in config.budgets}
     curves_raw: dict[int, dict[str, list[np.ndarray]]] = {layers: {} for layers in config.budgets}
     epsilons_raw: dict[int, dict[str, list[np.ndarray]]] = {layers: {} for layers in config.budgets}
-    for (layers, m, _), out in results:
-        label = METHODS[m].label
+    for job, out in results:
+        layers, label = job.layers, METHODS[job.method].label
         steps[layers].setdefault(label, []).append(out["steps"])
         episodes[layers].setdefault(label, []).append(out["episodes"])
         curves_raw[layers].setdefault(label, []).append(out["curve"])

@@ -23,7 +23,7 @@ def test_same_results_on_any_worker_count():
 
 
 def test_convergence_definition_on_a_run():
-    out = migration.run_one((4, 0, 0), migration.MigrationConfig(workers=1, **TINY))
+    out = migration.run_one(migration.MigrationRun(4, 0, 0), migration.MigrationConfig(workers=1, **TINY))
     steps, curve = out["steps"], out["curve"]
     assert np.isfinite(steps) and 1 <= steps <= 400
     assert abs(curve[-1] - 1000.0) <= 50.0
