@@ -56,7 +56,9 @@ def recover(out: Path) -> None:
 
 def write_folder(out: Path, fill: Callable[[Path], T]) -> T:
     """Call ``fill(staged)`` on a fresh staging folder beside ``out``, then put it where ``out`` is; on any
-    failure or termination signal the staging folder is removed and ``out`` is left as it was."""
+    failure or termination signal the staging folder is removed and ``out`` is left as it was. What an
+    earlier killed run left beside ``out`` is undone first (:func:`recover`)."""
+    recover(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     staged = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
     umask = os.umask(0)

@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     from aemadm_arena.cli._args import entrants_for
     from aemadm_arena.evaluation import evaluate
     from aemadm_arena.evaluation.report import markdown, plot
-    from aemadm_arena.outputs import check_output_folder, recover, write_folder
+    from aemadm_arena.outputs import check_output_folder, write_folder
     from aemadm_arena.report import evaluation_page
     from aemadm_arena.tournament.entrants import parse_spec
 
@@ -63,7 +63,6 @@ def run(args: argparse.Namespace) -> int:
     )
     data = result.to_json()
     report = markdown(data)
-    recover(out)
 
     def fill(staged: Path) -> None:
         (staged / "evaluation.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")

@@ -18,6 +18,7 @@ from aemadm_arena.evaluation import aggregate
 from aemadm_arena.evaluation.suite import Protocol, Scenario, Suite
 
 __all__ = [
+    "EVALUATION_SCHEMA",
     "TABLE_SCHEMA",
     "comparisons",
     "improvement_matrix",
@@ -25,6 +26,7 @@ __all__ = [
     "reference_table",
     "reference_table_path",
     "scenario_names",
+    "scores_on",
     "shared",
 ]
 
@@ -59,7 +61,7 @@ def _entries(data: dict[str, Any]) -> list[dict[str, Any]]:
     return list(data.get("entries", [])) if data["schema"] == TABLE_SCHEMA else [data]
 
 
-def _scores(entry: dict[str, Any], names: Sequence[str], flag: str) -> NDArray[np.float64]:
+def scores_on(entry: dict[str, Any], names: Sequence[str], flag: str) -> NDArray[np.float64]:
     """An evaluation's ``(runs, scenarios)`` scores for the scenarios ``names``, in that order."""
     try:
         by_name = {s["name"]: s["runs"] for s in entry["scenarios"]}
@@ -106,7 +108,7 @@ def load_against(
     for entry in _entries(data):
         common = shared(names, entry)
         if common:
-            out.append((str(entry["entrant"]["label"]), common, _scores(entry, common, flag)))
+            out.append((str(entry["entrant"]["label"]), common, scores_on(entry, common, flag)))
     if not out:
         raise ArgumentValueError(f"{flag} {str(path)!r}: no agent in it played any of the scenarios {names}")
     return out
@@ -136,7 +138,7 @@ def improvement_matrix(entries: Sequence[dict[str, Any]]) -> list[list[float]]:
 
     def p(x: dict[str, Any], y: dict[str, Any]) -> float:
         common = shared(scenario_names(x), y)
-        a, b = _scores(x, common, "reference table"), _scores(y, common, "reference table")
+        a, b = scores_on(x, common, "reference table"), scores_on(y, common, "reference table")
         return aggregate.probability_of_improvement(a, b, seed=0, interval=False)["value"]
 
     return [[p(x, y) for y in entries] for x in entries]

@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+
+from aemadm_arena.evaluation.reference import scores_on
 
 __all__ = ["duel_aggregates", "markdown", "plot", "plot_table", "table_markdown"]
 
@@ -98,17 +99,15 @@ def _duels(table: dict[str, Any]) -> list[str]:
     return [s["name"] for s in table["entries"][0]["scenarios"] if s["team_sizes"] == [1, 1]]
 
 
-def _subset(entry: dict[str, Any], names: Sequence[str]) -> NDArray[np.float64]:
-    runs = {s["name"]: s["runs"] for s in entry["scenarios"]}
-    return np.array([runs[n] for n in names], dtype=np.float64).T
-
-
 def duel_aggregates(table: dict[str, Any]) -> dict[str, dict[str, dict[str, float]]]:
     """Every entry's aggregates over the 1 v 1 scenarios (seed 0): the comparison every entry can enter."""
     from aemadm_arena.evaluation import aggregate
 
     names = _duels(table)
-    return {e["entrant"]["label"]: aggregate.aggregates(_subset(e, names), seed=0) for e in table["entries"]}
+    return {
+        e["entrant"]["label"]: aggregate.aggregates(scores_on(e, names, "reference table"), seed=0)
+        for e in table["entries"]
+    }
 
 
 def table_markdown(table: dict[str, Any]) -> str:
@@ -163,7 +162,7 @@ def plot_table(table: dict[str, Any], folder: Path, *, seed: int = 0) -> list[Pa
     plt.close(fig)
 
     taus = np.linspace(0, 1, 41)
-    scores = {e["entrant"]["label"]: _subset(e, names) for e in entries}
+    scores = {e["entrant"]["label"]: scores_on(e, names, "reference table") for e in entries}
     profiles = aggregate.profiles(scores, taus, seed=seed)
     fig, ax = plt.subplots(figsize=(7, 4.5))
     colours = plt.get_cmap("tab20")(np.linspace(0, 1, len(labels)))

@@ -7,7 +7,6 @@ other scenarios selected, nor the order, so the same seed gives the same numbers
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
@@ -17,18 +16,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 import aemadm_arena
-from aemadm_arena.errors import ArenaError
 from aemadm_arena.evaluation import aggregate
+from aemadm_arena.evaluation.reference import EVALUATION_SCHEMA, comparisons, load_against
 from aemadm_arena.evaluation.suite import Protocol, Scenario, Suite, get_suite, opponent
 from aemadm_arena.experiments._common import run_jobs
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive, derive_many, label_key
-from aemadm_arena.tournament.entrants import Entrant, EntrantError, parse_spec
+from aemadm_arena.tournament.entrants import Entrant, check_builds, parse_spec
 from aemadm_arena.tournament.match import ArenaConfig, build_roster, play_rounds
 
 __all__ = ["SCHEMA", "Evaluation", "RunJob", "evaluate", "play_run"]
 
-SCHEMA = "aemadm-arena/evaluation/1"
+SCHEMA = EVALUATION_SCHEMA
 
 
 @dataclass(frozen=True)
@@ -79,11 +78,7 @@ def check_fits(entrant: Entrant, suite: Suite, scenarios: tuple[Scenario, ...], 
     for scenario in scenarios:
         env = _arena(scenario, protocol).make(entrant, opponent(scenario.opponent))
         try:
-            entrant.build(env.observation_space("blue_0"), env.action_space("blue_0"), seed=0)
-        except ArenaError:
-            raise
-        except Exception as exc:
-            raise EntrantError(f"SPEC {entrant.label!r} cannot play {suite.name}/{scenario.name}: {exc}") from None
+            check_builds(entrant, env, "blue_0", f"play {suite.name}/{scenario.name}")
         finally:
             env.close()
 
@@ -149,8 +144,6 @@ def evaluate(
     evaluation file, a reference table, or ``"reference"`` for the shipped one) adds the probability of
     improvement over each agent in it. Everything is checked before a round is played.
     """
-    from aemadm_arena.evaluation.reference import comparisons, load_against
-
     the_suite = get_suite(suite)
     entrant = parse_spec(spec) if isinstance(spec, str) else spec
     chosen = the_suite.select(scenarios)
@@ -167,7 +160,3 @@ def evaluate(
     if previous is not None:
         evaluation = replace(evaluation, against=tuple(comparisons(evaluation, previous)))
     return evaluation
-
-
-def write_json(evaluation: Evaluation, path: Path) -> None:
-    path.write_text(json.dumps(evaluation.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n")

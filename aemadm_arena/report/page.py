@@ -22,7 +22,7 @@ from typing import Any
 
 import aemadm_arena
 from aemadm_arena.envs.tank_arena.replay import load_replay
-from aemadm_arena.outputs import check_output_folder, recover, write_folder
+from aemadm_arena.outputs import check_output_folder, write_folder
 
 __all__ = ["evaluation_page", "replay_page", "reproduction_page", "tournament_page", "versions"]
 
@@ -160,7 +160,6 @@ def tournament_page(db: str | Path, out: str | Path, *, replays: list[Path] | No
         {"board": board, "matches": matches, "versions": made_with},
         "report.js",
     )
-    recover(out)
 
     def fill(staged: Path) -> None:
         (staged / "index.html").write_text(page)
@@ -186,7 +185,6 @@ def replay_page(replay_file: str | Path, out: str | Path) -> Path:
     page = _document(
         title, _replay_body(title).replace("../index.html", "index.html"), "replay-data", replay, "replay.js"
     )
-    recover(out)
     write_folder(out, lambda staged: (staged / "index.html").write_text(page))
     return out / "index.html"
 

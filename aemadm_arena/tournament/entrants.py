@@ -44,7 +44,7 @@ import tomllib
 
 import aemadm_arena.agents as agents
 from aemadm_arena.checkpoint import CheckpointError, load_checkpoint
-from aemadm_arena.errors import ArgumentValueError
+from aemadm_arena.errors import ArenaError, ArgumentValueError
 
 __all__ = ["ARENA_ENV_IDS", "Entrant", "EntrantError", "checkpoint_spaces", "from_toml", "parse_entrants", "parse_spec"]
 
@@ -129,6 +129,17 @@ class Entrant:
                 raise EntrantError(f"entrant {self.label!r}: the checkpoint's {name} is {space}, the arena's {given}")
         agent.reseed(seed)
         return agent
+
+
+def check_builds(entrant: Entrant, env: Any, agent: str, doing: str = "be built") -> None:
+    """Build ``entrant`` once for ``agent``'s spaces in ``env``, so that a checkpoint made for other spaces
+    (or an outside factory that fails) is refused up front, in one line naming the entrant, not in a worker."""
+    try:
+        entrant.build(env.observation_space(agent), env.action_space(agent), seed=0)
+    except ArenaError:
+        raise
+    except Exception as exc:  # an outside agent's factory: say whose, in one line
+        raise EntrantError(f"entrant {entrant.label!r} cannot {doing}: {type(exc).__name__}: {exc}") from None
 
 
 def _fits(arena: Any, policy: Any) -> bool:

@@ -163,9 +163,9 @@ def play_rounds(
             if isinstance(policy, _Watched):
                 policy.round = round_index
         observations, _ = env.reset(seed=env_seed if round_index == 0 else None)
-        recording = recorder is not None and round_index < record
-        if recording:
-            recorder.start(env, [entrant_of[a] for a in env.possible_agents])  # type: ignore[union-attr]
+        recording = recorder if round_index < record else None
+        if recording is not None:
+            recording.start(env, [entrant_of[a] for a in env.possible_agents])
         while env.agents:
             live = list(env.agents)
             actions = {a: policies[a].act(observations[a]) for a in live}
@@ -174,10 +174,10 @@ def play_rounds(
                 if learning[a]:
                     policies[a].learn(observations[a], actions[a], rewards[a], following[a], terminations[a], infos[a])
             observations = following
-            if recording:
-                recorder.step()  # type: ignore[union-attr]
-        if recording:
-            recorder.finish(round_index)  # type: ignore[union-attr]
+            if recording is not None:
+                recording.step()
+        if recording is not None:
+            recording.finish(round_index)
         rows += _round_rows(env, round_index, policies, entrant_of)
         if on_round is not None:
             on_round()

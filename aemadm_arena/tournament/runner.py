@@ -33,7 +33,7 @@ from tqdm import tqdm
 from aemadm_arena._validate import integer
 from aemadm_arena.envs.tank_arena.replay import save_replay
 from aemadm_arena.errors import ArenaError, ArgumentValueError
-from aemadm_arena.tournament.entrants import Entrant, EntrantError, unique_labels
+from aemadm_arena.tournament.entrants import Entrant, EntrantError, check_builds, unique_labels
 from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Store
@@ -117,11 +117,7 @@ def check_entrants(config: TournamentConfig) -> None:
         for entrant in entrants:
             env = config.arena.make(**{side: entrant})
             try:
-                entrant.build(env.observation_space(agent), env.action_space(agent), seed=0)
-            except EntrantError:
-                raise
-            except Exception as exc:  # an outside agent's factory: say whose, in one line
-                raise EntrantError(f"entrant {entrant.label!r} cannot be built: {type(exc).__name__}: {exc}") from None
+                check_builds(entrant, env, agent)
             finally:
                 env.close()
 
