@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import Any, ClassVar, Literal
 
 import numpy as np
@@ -97,16 +98,27 @@ def boltzmann_action(
 def normalized_entropy(counts: ArrayLike) -> float:
     """``Hbar = -sum p log p / log N_A`` of the action counts of one state (Eq 19-20), ``0 log 0 = 0``.
 
-    With a single action the entropy is defined as 1 (nothing is left to explore).
+    With a single action the entropy is defined as 1 (nothing is left to explore). Computed with the C
+    library's log (``math.log``), adding from the first action to the last: numpy's ``np.log`` differs in
+    the last bit between CPUs (its AVX-512 loop is not the C library's), and AE's epsilon should not.
     """
     c = np.asarray(counts, dtype=np.float64)
-    total = c.sum()
+    total = float(c.sum())
     if c.size < 2:
         return 1.0
     if total <= 0:
         return 0.0
-    p = c[c > 0] / total
-    return float(-(p * np.log(p)).sum() / math.log(c.size))
+    return _count_entropy(c.tolist(), total, math.log(c.size))
+
+
+def _count_entropy(counts: Sequence[float], total: float, log_n: float) -> float:
+    """``-sum p log p / log_n`` over the positive ``counts`` (``total`` their positive sum), in Python floats."""
+    acc = 0.0
+    for c in counts:
+        if c > 0:
+            p = c / total
+            acc += p * math.log(p)
+    return -acc / log_n
 
 
 class Exploration(ABC):
@@ -330,6 +342,12 @@ class AdaptiveExploration(_EpsilonBased):
     ``h_c`` is an absolute threshold in the units of the TD error, so what it does depends on the reward
     scale: on rewards of order 1 and counts in the tens, ``x`` falls below 0.02 quickly and epsilon follows
     ``1 - exp(-x)`` toward 0 (``docs/ERRATA.md``, item 2). The reproductions record the epsilon used.
+
+    History: since the release after 0.1.0 the entropy is computed with the C library's log in Python floats
+    (:func:`normalized_entropy`) instead of numpy's ``np.log`` on an array, which made AE-MADM's act +
+    learn 2x slower than MADM's and whose AVX-512 loop differs from the C library's in the last bit of
+    about one log in 300. An epsilon may move by one bit; the tiny reproductions' results and digests
+    (``tests/experiments/recorded.py``) and the quick runs' reports are unchanged byte for byte.
     """
 
     name = "ae"
@@ -349,15 +367,17 @@ class AdaptiveExploration(_EpsilonBased):
         self.scope: Scope = choice(scope, "scope", SCOPES)  # type: ignore[assignment]
         self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
         self.epsilons = np.ones(self.n_states if self.scope == "state" else 1, dtype=np.float64)
+        self._log_n = math.log(self.n_actions)
 
     def epsilon(self, state: int) -> float:
         return float(self.epsilons[state if self.scope == "state" else 0])
 
     def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
-        counts = self.counts[state]
-        counts[action] += 1
-        explore = 1.0 - normalized_entropy(counts)
-        x = abs(td_error) / max(1, int(counts.sum()))
+        self.counts[state, action] += 1
+        row = self.counts[state].tolist()  # Python ints: the sum is exact and positive (a count was just added)
+        total = sum(row)
+        explore = 0.0 if self.n_actions < 2 else 1.0 - _count_entropy(row, total, self._log_n)
+        x = abs(td_error) / max(1, total)
         slot = state if self.scope == "state" else 0
         if self.variant == "repaired" and x >= self.h_c:
             self.epsilons[slot] = explore

@@ -4,7 +4,8 @@
 
 1. Agent decisions: ``act`` + ``learn`` per second of every registered agent on the tank arena's paper
    space (320 states, 4 actions; learners get 3 sub-task rewards in ``info``), beside ``epsilon-greedy``.
-   Goal: ``madm`` (the MADMAgent) at least half epsilon-greedy's rate.
+   Goals: ``madm`` (the MADMAgent) at least half epsilon-greedy's rate (issue 12), ``ae-madm`` at least 0.6x
+   (issue 18).
 2. The arena: agent-steps per second of ``tank_arena_v0`` (paper observations and actions) for 1v1, 1v2
    and 1v4, beside PettingZoo's ``pistonball_v6``, both stepped with actions drawn beforehand. Goals:
    1v1 at least 30x pistonball, 1v4 at least 25x.
@@ -73,9 +74,20 @@ def decision_block(name: str, n: int = 2000) -> Callable[[], int]:
     return block
 
 
+def interleaved_rates(blocks: dict[str, Callable[[], int]], seconds: float, repeat: int) -> dict[str, float]:
+    """Each block's best of ``repeat`` runs, the runs interleaved (a, b, c, a, b, c, ...), so a slow spell
+    of the machine falls on all of them alike."""
+    rates: dict[str, float] = dict.fromkeys(blocks, 0.0)
+    for _ in range(repeat):
+        for name, block in blocks.items():
+            rates[name] = max(rates[name], best_rate(block, seconds, 1))
+    return rates
+
+
 def bench_decisions(seconds: float, repeat: int) -> dict[str, Any]:
-    names = [name for name in agents.names() if name not in ALGORITHMS]
-    rates = {name: best_rate(decision_block(name), seconds, repeat) for name in names}
+    """Every registered agent's act + learn rate, measured interleaved, beside epsilon-greedy's."""
+    blocks = {name: decision_block(name) for name in agents.names() if name not in ALGORITHMS}
+    rates = interleaved_rates(blocks, seconds, repeat)
     anchor = rates["epsilon-greedy"]
     return {
         "act_learn_per_s": rates,
@@ -109,16 +121,12 @@ def env_block(env: Any, seed: int, steps: int = 500) -> Callable[[], int]:
 
 
 def bench_arena(seconds: float, repeat: int) -> dict[str, Any]:
-    """Each env's best of ``repeat`` blocks, the blocks interleaved (pistonball, 1v1, 1v2, 1v4, pistonball,
-    ...), so a slow spell of the machine falls on all of them alike."""
+    """Each env's best of ``repeat`` blocks, interleaved with pistonball's (:func:`interleaved_rates`)."""
     blocks = {"pistonball": env_block(pistonball_v6.parallel_env(), 0, steps=100)}
     for sizes in ((1, 1), (1, 2), (1, 4)):
         env = tank_arena_v0.parallel_env(team_sizes=sizes, formation="wedge" if sizes[1] > 1 else "line")
         blocks[f"{sizes[0]}v{sizes[1]}"] = env_block(env, 0)
-    rates: dict[str, float] = dict.fromkeys(blocks, 0.0)
-    for _ in range(repeat):
-        for name, block in blocks.items():
-            rates[name] = max(rates[name], best_rate(block, seconds, 1))
+    rates = interleaved_rates(blocks, seconds, repeat)
     piston = rates.pop("pistonball")
     arena = rates
     return {
@@ -196,6 +204,7 @@ def main() -> None:
         "match": match,
         "goals": {
             "madm_at_least_half_epsilon_greedy": decisions["ratio_to_epsilon_greedy"]["madm"] >= 0.5,
+            "ae_madm_at_least_0.6x_epsilon_greedy": decisions["ratio_to_epsilon_greedy"]["ae-madm"] >= 0.6,
             "arena_1v1_at_least_30x_pistonball": ratio["1v1"] >= 30,
             "arena_1v4_at_least_25x_pistonball": ratio["1v4"] >= 25,
         },

@@ -121,6 +121,73 @@ def test_normalized_entropy_hand_values():
     assert normalized_entropy([5]) == 1.0
 
 
+def _reference_ae_epsilons(n_actions: int, steps: list[tuple[int, int, float]], **params: object) -> list[float]:
+    """AE's epsilon after each step, computed with normalized_entropy on numpy arrays (the reference)."""
+    counts = np.zeros((3, n_actions), dtype=np.int64)
+    out = []
+    for state, action, td_error in steps:
+        counts[state, action] += 1
+        explore = 1.0 - normalized_entropy(counts[state])
+        x = abs(td_error) / max(1, int(counts[state].sum()))
+        if params.get("variant", "repaired") == "repaired" and x >= 0.02:
+            out.append(explore)
+        else:
+            out.append(explore * (1.0 - math.exp(-x)))
+    return out
+
+
+def _entropy_by_hand(counts: list[int]) -> float:
+    """Eq 19-20 written out: math.log, added from the first action to the last."""
+    total, acc = sum(counts), 0.0
+    for c in counts:
+        if c > 0:
+            acc += c / total * math.log(c / total)
+    return -acc / math.log(len(counts))
+
+
+@settings(max_examples=200, deadline=None)
+@given(counts=st.lists(st.integers(0, 10**7), min_size=2, max_size=12).filter(lambda c: sum(c) > 0))
+def test_normalized_entropy_is_eq_19_20_with_the_c_librarys_log_bit_for_bit(counts):
+    assert normalized_entropy(np.array(counts)).hex() == _entropy_by_hand(counts).hex()
+    p = np.array([c for c in counts if c]) / sum(counts)
+    assert normalized_entropy(counts) == pytest.approx(-(p * np.log(p)).sum() / math.log(len(counts)), abs=1e-12)
+
+
+def test_ae_does_not_use_numpys_log_whose_last_bit_depends_on_the_cpu(monkeypatch):
+    def refuse(*args, **kwargs):
+        raise AssertionError("np.log called")
+
+    monkeypatch.setattr(np, "log", refuse)
+    ae = AdaptiveExploration(2, 4)
+    for action in (0, 1, 1, 3):
+        ae.observe(0, action, 0.5, 0.05)
+    assert ae.epsilon(0) == 1.0 - _entropy_by_hand([1, 2, 0, 1])
+    assert normalized_entropy([1, 2, 0, 1]) == _entropy_by_hand([1, 2, 0, 1])
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n_actions=st.sampled_from([1, 2, 4, 9]),
+    variant=st.sampled_from(["repaired", "paper"]),
+    data=st.data(),
+)
+def test_ae_epsilons_follow_eq_18_21_on_any_action_count(n_actions, variant, data):
+    steps = data.draw(
+        st.lists(
+            st.tuples(st.integers(0, 2), st.integers(0, n_actions - 1), st.floats(-50, 50, allow_nan=False)),
+            min_size=1,
+            max_size=60,
+        )
+    )
+    ae = AdaptiveExploration(3, n_actions, variant=variant)
+    got = []
+    for state, action, td_error in steps:
+        ae.observe(state, action, td_error, 0.1 * td_error)
+        got.append(ae.epsilon(state))
+    expected = _reference_ae_epsilons(n_actions, steps, variant=variant)  # one action: entropy 1, epsilon 0
+    assert [e.hex() for e in got] == [e.hex() for e in expected]
+
+
 def test_ae_repaired_branches():
     ae = AdaptiveExploration(2, 2, h_c=0.02)
     assert ae.epsilon(0) == 1.0  # unvisited

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
@@ -63,9 +63,13 @@ def _compile() -> None:
     _kernels["learn"] = njit(cache=True)(_learn)
 
 
-def state_scores(subtask_q: np.ndarray, q: np.ndarray, state: int, power: int, minmax: bool) -> np.ndarray | None:
-    """VOWA scores (repaired support) of every action in ``state``, or None where the reference must run."""
-    out = np.empty(q.shape[1])
+def state_scores(
+    subtask_q: np.ndarray, q: np.ndarray, state: int, power: int, minmax: bool, out: np.ndarray | None = None
+) -> np.ndarray | None:
+    """VOWA scores (repaired support) of every action in ``state``, or None where the reference must run;
+    written into ``out`` (``(n_actions,)`` floats, reused by a caller that reads them at once) if given."""
+    if out is None:
+        out = np.empty(q.shape[1])
     return out if _kernels["scores"](subtask_q, q, state, power, minmax, VISIBILITY_TOL, out) else None
 
 
@@ -87,41 +91,18 @@ def learn_step(
     step on it; returns the source TD error."""
     s, a, s_next, terminated = transition
     mask = _all_allowed(subtask_q.shape[2]) if next_mask is None else next_mask
-    state, params = standardizer.state_dict(), standardizer.params()  # the arrays themselves: updated in place
+    # the standardizer's own arrays (updated in place), read as attributes: this runs on every step
     if running:
-        count, mean, m2 = state["count"].reshape(1), state["mean"], state["m2"]
-        warmup, floor = params["warmup"], params["sigma_floor"]
+        count, mean, m2 = standardizer.count, standardizer.mean, standardizer.m2
+        warmup, floor = standardizer.warmup, standardizer.sigma_floor
     else:
-        count, mean, m2 = _NO_COUNT, state["scale"], state["scale"]
-        warmup, floor = 0, 1.0
-    step = _LearnStep(subtask_q, q, s, a, s_next, terminated, mask, rewards, alpha, gamma, learn_subtasks, running,
-                      count, mean, m2, warmup, floor)  # fmt: skip
-    return float(_kernels["learn"](*step))
+        count, mean, m2, warmup, floor = _NO_COUNT, standardizer.scale, standardizer.scale, 0, 1.0
+    kernel = _kernels["learn"]
+    return float(kernel(subtask_q, q, s, a, s_next, terminated, mask, rewards, alpha, gamma, learn_subtasks, running,
+                        count, mean, m2, warmup, floor))  # fmt: skip
 
 
-class _LearnStep(NamedTuple):
-    """The learn kernel's arguments, in its order."""
-
-    subtask_q: np.ndarray
-    q: np.ndarray
-    s: int
-    a: int
-    s_next: int
-    terminated: bool
-    mask: np.ndarray
-    rewards: np.ndarray
-    alpha: float
-    gamma: float
-    learn_subtasks: bool
-    running: bool
-    n: np.ndarray  # (1,) view of RunningStandardizer.count (a field named count would hide tuple.count)
-    mean: np.ndarray  # RunningStandardizer.mean, or RunningScale.scale
-    m2: np.ndarray  # RunningStandardizer.m2, or RunningScale.scale (unused)
-    warmup: int
-    floor: float
-
-
-_NO_COUNT = np.zeros(1, dtype=np.int64)
+_NO_COUNT = np.zeros((), dtype=np.int64)
 
 
 @lru_cache(maxsize=16)
@@ -240,8 +221,8 @@ def _learn(
             subtask_q[i, s, a] = old + alpha * ((rewards[i] + bootstrap[i]) - old)
     total = 0.0
     if running:  # RunningStandardizer.update, then the mean across sub-tasks
-        count[0] += 1
-        n = count[0]
+        count[()] += 1
+        n = count[()]
         for i in range(m):
             delta = rewards[i] - mean[i]
             mean[i] += delta / n

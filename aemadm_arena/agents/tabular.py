@@ -144,7 +144,7 @@ class _TDLearner(TabularBase):
             if self.subtasks:
                 raise ArgumentValueError(f"info['reward_components'] with keys {list(self.subtasks)} is required")
             return None
-        if not isinstance(components, Mapping):
+        if type(components) is not dict and not isinstance(components, Mapping):  # a dict skips the ABC check
             raise ArgumentTypeError(f"info['reward_components'] must be a mapping; got {type(components).__name__}")
         if not self.subtasks:
             self._set_subtasks(list(components))
@@ -337,6 +337,7 @@ class MADMAgent(_TDLearner):
         self.use_fast_path = True  # False: always the numpy reference path (the fast one is tested against it)
         self._fast_for: tuple[str, ...] | None = None
         self._fast_ok = False
+        self._scores_out = np.empty(self.n_actions)
         self.subtask_q = np.zeros((0, self.n_states, self.n_actions))
         names = list(subtasks) if subtasks is not None else (list(subtask_tables) if subtask_tables else None)
         if names is not None:
@@ -380,8 +381,9 @@ class MADMAgent(_TDLearner):
         return self.use_fast_path and self._fast_ok
 
     def _values(self, state: int) -> NDArray[np.float64]:
-        if self._fast():
-            scores = _madm_fast.state_scores(self.subtask_q, self.q, state, self.power, self.normalize == "minmax")
+        if self._fast():  # into one buffer: every caller hands the scores to a strategy that reads them at once
+            minmax = self.normalize == "minmax"
+            scores = _madm_fast.state_scores(self.subtask_q, self.q, state, self.power, minmax, self._scores_out)
             if scores is not None:
                 return scores
         return madm._scores(self._matrix(state), self.variant, self.power, self.normalize)
