@@ -146,7 +146,10 @@ def _train_tabular(label: str, arena: ArenaConfig, config: BaselinesConfig, seed
     return {"curve": curve, "wall_s": time.perf_counter() - start - paused, "policy": frozen}
 
 
-def _train_deep(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> dict[str, Any]:
+def _train_deep(
+    label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int, params: tuple[tuple[str, Any], ...] = ()
+) -> dict[str, Any]:
+    """Train ``DEEP[label]`` (SB3 hyperparameters ``params`` over the reviewed file's), scored at the snapshots."""
     from aemadm_arena.training.deep import DeepTrainConfig, train_deep
 
     algorithm, obs_type, action_type = DEEP[label]
@@ -159,8 +162,9 @@ def _train_deep(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: i
                                           job_seed(seed, (steps,)))))  # fmt: skip
 
     run_config = DeepTrainConfig(
-        algorithm, env, team_sizes=arena.team_sizes, steps=config.steps, seed=seed % 2**31, eval_episodes=0
-    )
+        algorithm, env, team_sizes=arena.team_sizes, steps=config.steps, seed=seed % 2**31, eval_episodes=0,
+        params=params,
+    )  # fmt: skip
     trained = train_deep(run_config, snapshots=config.snapshots(), on_snapshot=evaluate)
     return {"curve": curve, "wall_s": trained.wall_s, "policy": Entrant.from_agent(label, trained.agent, learn=False)}
 

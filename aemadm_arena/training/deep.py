@@ -36,23 +36,13 @@ from aemadm_arena.arena_spec import side_types
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.seeding import derive
 from aemadm_arena.tournament.entrants import Entrant, parse_spec, split_spec
+from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
 
 __all__ = ["DEFAULT_HYPERPARAMETERS", "DeepTrainConfig", "DeepTrained", "PolicyView", "parse_env", "train_deep"]
 
 TANK_DUEL, TANK_ARENA = "aemadm_arena/TankDuel-v0", "aemadm_arena/tank_arena-v0"
-DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
-    "ppo": {"n_steps": 512, "batch_size": 64, "learning_rate": 3e-4, "gamma": 0.99, "ent_coef": 0.01},
-    "maskable-ppo": {"n_steps": 512, "batch_size": 64, "learning_rate": 3e-4, "gamma": 0.99, "ent_coef": 0.01},
-    "dqn": {
-        "learning_rate": 1e-4,
-        "buffer_size": 50_000,
-        "learning_starts": 1_000,
-        "train_freq": 4,
-        "target_update_interval": 1_000,
-        "exploration_fraction": 0.3,
-        "gamma": 0.99,
-    },
-}
+# the reviewed file's values (aemadm_arena.training.hyperparameters), as plain dicts
+DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {name: dict(values) for name, values in HYPERPARAMETERS.items()}
 _AGENT_PARAMS = ("net_arch", "activation", "deterministic")
 
 

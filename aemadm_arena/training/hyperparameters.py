@@ -1,0 +1,45 @@
+"""The deep baselines' Stable-Baselines3 hyperparameters: the one reviewed place they are kept.
+
+rl-baselines3-zoo keeps one file per algorithm; this package has three algorithms and one task, so one
+module holds them, each value with where it comes from. ``aemadm-arena train ALGO``, ``reproduce
+baselines`` and the evaluation's reference policies start from these; an AGENT spec overrides any of them
+(``ppo:learning_rate=0.001``). A change here changes every committed deep result: rerun them with it.
+
+The search that tests them is ``python -m aemadm_arena.experiments.search ALGORITHM`` (its grid, budget and
+results: ``docs/results/search/``). What it found, and whether these values are its winners, is said in
+docs/RESULTS.md's search section.
+"""
+
+from __future__ import annotations
+
+from types import MappingProxyType
+from typing import Any
+
+__all__ = ["HYPERPARAMETERS"]
+
+# Set by hand when the baselines were added (before any search): SB3's defaults but where a comment says.
+_PPO: dict[str, Any] = {
+    "n_steps": 512,  # a 30,000-step run is 59 rollouts of 512 (15 of SB3's 2048)
+    "batch_size": 64,  # SB3's default
+    "learning_rate": 3e-4,  # SB3's default
+    "gamma": 0.99,  # SB3's default; a 1 v 1 round lasts up to max_cycles = 1000 steps
+    "ent_coef": 0.01,  # SB3's default is 0
+}
+
+HYPERPARAMETERS: MappingProxyType[str, MappingProxyType[str, Any]] = MappingProxyType(
+    {
+        "ppo": MappingProxyType(_PPO),
+        "maskable-ppo": MappingProxyType(dict(_PPO)),  # the same PPO, reading the env's action masks
+        "dqn": MappingProxyType(
+            {
+                "learning_rate": 1e-4,  # SB3's default
+                "buffer_size": 50_000,  # SB3's 1e6; 50,000 still holds every transition of a 30,000-step run
+                "learning_starts": 1_000,  # SB3's default is 100: a few rounds of random play first
+                "train_freq": 4,  # SB3's default
+                "target_update_interval": 1_000,  # SB3's 10,000 updates the target 3 times in 30,000 steps
+                "exploration_fraction": 0.3,  # SB3's 0.1: epsilon reaches its floor after 9,000 steps
+                "gamma": 0.99,  # SB3's default
+            }
+        ),
+    }
+)

@@ -1,0 +1,56 @@
+import json
+import math
+
+import pytest
+
+from aemadm_arena.errors import ArgumentValueError
+from aemadm_arena.experiments import search
+from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
+
+
+@pytest.fixture(scope="module")
+def result():
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setitem(search.GRIDS, "dqn", {"learning_rate": (1e-4, 5e-4)})
+        return search.run(search.SearchConfig("dqn", steps=150, seeds=2, eval_rounds=1, workers=1))
+
+
+def test_every_point_is_trained_with_every_seed_over_the_reviewed_values(result):
+    assert [row["point"] for row in result["trials"]] == [{"learning_rate": 1e-4}, {"learning_rate": 5e-4}]
+    for row in result["trials"]:
+        assert row["hyperparameters"] == {**HYPERPARAMETERS["dqn"], **row["point"]}
+        assert len(row["score_ratio_per_seed"]) == 2 and row["steps"] == [30, 60, 90, 120, 150]
+        assert all(0.0 <= x <= 1.0 for seed in row["score_ratio_per_seed"] for x in seed)
+    finals = [result["trials"][i]["final_median"] for i in result["ranking"]]
+    assert finals == sorted(finals, reverse=True)
+    assert result["schema"] == search.SCHEMA
+    json.dumps(result, allow_nan=False)
+
+
+def test_the_report_marks_the_reviewed_value_and_says_what_it_cannot_claim(result):
+    text = search.markdown(result, "python -m aemadm_arena.experiments.search dqn")
+    assert "**0.0001**" in text and "| 0.0005 |" in text
+    assert "no point is claimed better than another" in text
+
+
+def test_grids_vary_only_hyperparameters_the_reviewed_file_has():
+    for algorithm, grid in search.GRIDS.items():
+        assert set(grid) <= set(HYPERPARAMETERS[algorithm])
+        assert len(search.grid_points(algorithm)) == math.prod(len(values) for values in grid.values())
+
+
+@pytest.mark.parametrize(("flags", "message"), [(["--steps", "0"], "steps must be an int >= 1"), ([], "is a file")])
+def test_bad_input_is_one_line_and_exit_2_with_nothing_written(flags, message, capsys, tmp_path):
+    taken = tmp_path / "taken"
+    taken.write_text("a file")
+    out = tmp_path / "out" if flags else taken
+    with pytest.raises(SystemExit) as stop:
+        search.main(["ppo", "--out", str(out), *flags])
+    assert stop.value.code == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "out").exists() and taken.read_text() == "a file"
+
+
+def test_unknown_algorithm_is_refused():
+    with pytest.raises(ArgumentValueError, match="algorithm must be one of"):
+        search.SearchConfig("a2c")
