@@ -128,7 +128,7 @@ def evaluate(e: dict) -> str:
 
 
 def speed(d: dict) -> str:
-    """Issue 12's goals: decisions beside epsilon-greedy, the arena beside pistonball, a full match."""
+    """Issues 12 and 18's goals: decisions beside epsilon-greedy, the arena beside pistonball, a full match."""
     dec, arena, match, goals = d["decisions"], d["arena"], d["match"], d["goals"]
     rates, ratios = dec["act_learn_per_s"], dec["ratio_to_epsilon_greedy"]
     lines = ["| agent | act + learn /s | x epsilon-greedy |", "|---|---|---|"]
@@ -144,8 +144,8 @@ def speed(d: dict) -> str:
     lines += [
         "",
         f"- MADM (`madm`) act + learn at {ratios['madm']:.2f}x epsilon-greedy's rate (goal >= 0.5x: "
-        f"{met['madm_at_least_half_epsilon_greedy']}); AE-MADM (`ae-madm`) at {ratios['ae-madm']:.2f}x, bounded by "
-        f"its AE strategy (`ae` alone: {ratios['ae']:.2f}x).",
+        f"{met['madm_at_least_half_epsilon_greedy']}); AE-MADM (`ae-madm`) at {ratios['ae-madm']:.2f}x (goal >= "
+        f"0.6x: {met['ae_madm_at_least_0.6x_epsilon_greedy']}; `ae` alone: {ratios['ae']:.2f}x).",
         f"- The arena, 1v1: {arena['ratio_to_pistonball']['1v1']:.1f}x pistonball (goal >= 30x: "
         f"{met['arena_1v1_at_least_30x_pistonball']}); 1v4: {arena['ratio_to_pistonball']['1v4']:.1f}x (goal >= "
         f"25x: {met['arena_1v4_at_least_25x_pistonball']}).",

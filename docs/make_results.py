@@ -8,6 +8,9 @@ links pointed at docs/results/NAME/figures/; nothing else is touched. Every numb
 sections is the reproduction's own output. Each committed result folder also gets the ``index.html`` that
 ``reproduce`` writes (for results made before it did).
 
+The deep baselines' hyperparameter searches (``python -m aemadm_arena.experiments.search ALGORITHM --out
+docs/results/search``) go between ``<!-- search:ALGORITHM -->`` markers when they have been run.
+
 The evaluation suite's reference table (shipped in the package, made by ``python -m
 aemadm_arena.evaluation.make table``) goes between ``<!-- reference-table -->`` markers, its figures into
 docs/results/evaluation/figures/.
@@ -83,6 +86,11 @@ def main() -> None:
         body = section(name)
         if body is not None:
             text = _replace(text, f"<!-- reproduce:{name} -->", f"<!-- /reproduce:{name} -->", body)
+    for algorithm in ("ppo", "dqn", "maskable-ppo"):
+        report = DOCS / "results" / "search" / algorithm / "search.md"
+        if report.exists():
+            begin, end = f"<!-- search:{algorithm} -->", f"<!-- /search:{algorithm} -->"
+            text = _replace(text, begin, end, report.read_text().strip().replace("## ", "### ", 1))
     path.write_text(text)
 
 

@@ -12,8 +12,10 @@ training seeds. Its frozen policy is scored against ``tracker`` (the score ratio
 sample-efficiency curve. Points are ranked by the median over seeds of the last score ratio.
 
 This is a screening search: two seeds a point tell which settings are worth a longer, many-seed run, not
-that one point is better than another (no test is made or claimed from it). Writes ``OUT/ALGORITHM/search.json`` (schema
-``aemadm-arena/search/1``) and ``search.md``.
+that one point is better than another (no test is made or claimed from it). Finished trials are kept
+beside the output folder until the search is done, so the same command after a stop resumes (as
+``reproduce`` does). Writes ``OUT/ALGORITHM/search.json`` (schema ``aemadm-arena/search/1``) and
+``search.md``.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import shutil
 import time
 from dataclasses import dataclass
 from functools import partial
@@ -30,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.errors import ArenaError, ArgumentValueError
+from aemadm_arena.experiments import _jobcache
 from aemadm_arena.experiments._common import job_seed, run_jobs
 from aemadm_arena.experiments.baselines import DEEP, BaselinesConfig, _train_deep
 from aemadm_arena.outputs import check_output_folder, write_folder
@@ -178,7 +182,10 @@ def main(argv: list[str] | None = None) -> None:
         out = check_output_folder(Path(args.out) / args.algorithm)
     except ArenaError as error:
         parser.exit(2, f"usage error: {error}\n")
-    result = run(config)
+    cache = _jobcache.cache_folder(out, "search", config)  # a stopped search resumes where it was
+    _jobcache.remove_others(out, "search", keep=cache)
+    with _jobcache.job_cache(cache):
+        result = run(config)
     command = "python -m aemadm_arena.experiments.search " + " ".join(argv if argv is not None else _argv())
     report = markdown(result, command)
 
@@ -187,6 +194,7 @@ def main(argv: list[str] | None = None) -> None:
         (folder / "search.md").write_text(report)
 
     write_folder(out, fill)
+    shutil.rmtree(cache, ignore_errors=True)
     print(report)
 
 

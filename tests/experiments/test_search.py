@@ -54,3 +54,26 @@ def test_bad_input_is_one_line_and_exit_2_with_nothing_written(flags, message, c
 def test_unknown_algorithm_is_refused():
     with pytest.raises(ArgumentValueError, match="algorithm must be one of"):
         search.SearchConfig("a2c")
+
+
+def test_a_stopped_search_resumes_with_the_trials_it_finished(monkeypatch, tmp_path, capsys):
+    monkeypatch.setitem(search.GRIDS, "dqn", {"learning_rate": (1e-4, 5e-4)})
+    ran = []
+
+    def fake(trial, config):
+        if trial.point == 1 and not ran.count("stopped"):
+            ran.append("stopped")
+            raise KeyboardInterrupt
+        ran.append(trial)
+        return {"curve": [(config.steps, 0.25 + trial.point / 4)], "wall_s": 1.0}
+
+    monkeypatch.setattr(search, "_run_trial", fake)
+    argv = ["dqn", "--quick", "--workers", "1", "--out", str(tmp_path / "search")]
+    with pytest.raises(KeyboardInterrupt):
+        search.main(argv)
+    search.main(argv)
+    assert ran == [search.Trial(0, 0), "stopped", search.Trial(1, 0)]  # the finished trial is not run again
+    data = json.loads((tmp_path / "search" / "dqn" / "search.json").read_text())
+    assert data["ranking"] == [1, 0] and "Smoke run" in capsys.readouterr().out
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["search"]  # the kept trials are gone with the run
+    assert sorted(p.name for p in (tmp_path / "search").iterdir()) == ["dqn"]
