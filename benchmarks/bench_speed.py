@@ -143,7 +143,7 @@ def match_block(blue: Entrant, red: Entrant, rounds: int = 3, *, count_steps: bo
 
     def block() -> int:
         rows, _ = fight(blue, red, ArenaConfig(), rounds=rounds, env_seed=next(seeds), robot_seeds=[1, 2])
-        return sum(r["length"] for r in rows if r["robot"] == "blue_0") if count_steps else rounds
+        return sum(r.length for r in rows if r.robot == "blue_0") if count_steps else rounds
 
     return block
 

@@ -59,6 +59,12 @@ def test_results_sections_are_the_reproductions_own_reports():
                 f"run python docs/make_results.py ({name})"
             )
             assert "Smoke run" not in body, f"docs/results/{name} holds a --quick run"
+    for report in sorted((DOCS / "results" / "search").glob("*/search.md")):
+        algorithm, body = report.parent.name, report.read_text().strip().replace("## ", "### ", 1)
+        assert f"<!-- search:{algorithm} -->\n{body}\n<!-- /search:{algorithm} -->" in results, (
+            f"run python docs/make_results.py (search {algorithm})"
+        )
+        assert "Smoke run" not in body, f"docs/results/search/{algorithm} holds a --quick run"
     section = maker.reference_section()
     assert f"<!-- reference-table -->\n{section}\n<!-- /reference-table -->" in results, (
         "run python docs/make_results.py (the reference table)"

@@ -1,0 +1,27 @@
+"""The benchmarks' workloads still run on the current API (each block once; nothing is timed here)."""
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
+bench_speed = pytest.importorskip("bench_speed")
+
+
+@pytest.mark.parametrize("name", ["epsilon-greedy", "ae-madm", "tracker"])
+def test_decision_blocks_do_their_steps(name):
+    assert bench_speed.decision_block(name, n=20)() == 20
+
+
+def test_match_blocks_count_rounds_or_steps():
+    from aemadm_arena.tournament.entrants import parse_spec
+
+    blue, red = parse_spec("ae-madm"), parse_spec(bench_speed.ROBOT)
+    assert bench_speed.match_block(blue, red, rounds=1)() == 1
+    assert bench_speed.match_block(blue, red, rounds=1, count_steps=True)() > 0
+
+
+def test_interleaved_rates_give_every_block_a_positive_rate():
+    rates = bench_speed.interleaved_rates({"a": lambda: 1, "b": lambda: 2}, 0.001, 2)
+    assert set(rates) == {"a", "b"} and all(rate > 0 for rate in rates.values())
