@@ -34,6 +34,15 @@ def section(name: str) -> str | None:
     return path.read_text().strip().replace("](figures/", f"](results/{name}/figures/")
 
 
+SEARCHES = ("ppo", "dqn", "maskable-ppo")
+
+
+def search_section(algorithm: str) -> str | None:
+    """The hyperparameter search of ``algorithm`` as it appears in RESULTS.md, or None if it has not been run."""
+    path = DOCS / "results" / "search" / algorithm / "search.md"
+    return path.read_text().strip().replace("## ", "### ", 1) if path.exists() else None
+
+
 def reference_section() -> str:
     """The reference table as it appears in RESULTS.md (its figures are written by :func:`reference_figures`)."""
     from aemadm_arena.evaluation import reference_table_path
@@ -86,11 +95,10 @@ def main() -> None:
         body = section(name)
         if body is not None:
             text = _replace(text, f"<!-- reproduce:{name} -->", f"<!-- /reproduce:{name} -->", body)
-    for algorithm in ("ppo", "dqn", "maskable-ppo"):
-        report = DOCS / "results" / "search" / algorithm / "search.md"
-        if report.exists():
-            begin, end = f"<!-- search:{algorithm} -->", f"<!-- /search:{algorithm} -->"
-            text = _replace(text, begin, end, report.read_text().strip().replace("## ", "### ", 1))
+    for algorithm in SEARCHES:
+        body = search_section(algorithm)
+        if body is not None:
+            text = _replace(text, f"<!-- search:{algorithm} -->", f"<!-- /search:{algorithm} -->", body)
     path.write_text(text)
 
 

@@ -59,8 +59,12 @@ def test_results_sections_are_the_reproductions_own_reports():
                 f"run python docs/make_results.py ({name})"
             )
             assert "Smoke run" not in body, f"docs/results/{name} holds a --quick run"
-    for report in sorted((DOCS / "results" / "search").glob("*/search.md")):
-        algorithm, body = report.parent.name, report.read_text().strip().replace("## ", "### ", 1)
+    searched = {path.parent.name for path in (DOCS / "results" / "search").glob("*/search.md")}
+    assert searched <= set(maker.SEARCHES), f"docs/results/search holds {sorted(searched)}: make_results.py skips some"
+    for algorithm in maker.SEARCHES:
+        body = maker.search_section(algorithm)
+        if body is None:
+            continue
         assert f"<!-- search:{algorithm} -->\n{body}\n<!-- /search:{algorithm} -->" in results, (
             f"run python docs/make_results.py (search {algorithm})"
         )

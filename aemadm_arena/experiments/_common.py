@@ -148,9 +148,7 @@ def reproduce_with(
     config = config_type.smoke() if quick else config_type()
     overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
     config = replace(config, **overrides)
-    cache = _jobcache.cache_folder(out, name, config)
-    _jobcache.remove_others(out, name, keep=cache)
-    with _jobcache.job_cache(cache):
+    with _jobcache.resuming(out, name, config) as cache:
         result = run(config)
     command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
 

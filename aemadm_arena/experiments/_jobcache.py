@@ -32,7 +32,7 @@ from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.training import Pretrained
 
-__all__ = ["TYPES", "cache_folder", "decode", "encode", "job_cache", "load", "load_kept", "save"]
+__all__ = ["TYPES", "cache_folder", "decode", "encode", "job_cache", "load", "load_kept", "resuming", "save"]
 
 TYPES: dict[str, type] = {"Entrant": Entrant, "Pretrained": Pretrained}
 FORMAT = 1
@@ -76,6 +76,17 @@ def job_cache(folder: Path) -> Iterator[Path]:
         yield folder
     finally:
         CURRENT.reset(token)
+
+
+@contextmanager
+def resuming(out: Path, name: str, config: Any) -> Iterator[Path]:
+    """Within this block the jobs of ``name`` run with ``config`` are kept in their cache beside ``out``
+    (caches of other code or configurations removed first); yields that folder, which the caller removes
+    once the results are in place."""
+    cache = cache_folder(out, name, config)
+    remove_others(out, name, keep=cache)
+    with job_cache(cache):
+        yield cache
 
 
 def encode(value: Any, arrays: list[np.ndarray]) -> Any:

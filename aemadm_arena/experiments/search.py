@@ -24,6 +24,7 @@ import argparse
 import itertools
 import json
 import shutil
+import sys
 import time
 from dataclasses import dataclass
 from functools import partial
@@ -182,11 +183,9 @@ def main(argv: list[str] | None = None) -> None:
         out = check_output_folder(Path(args.out) / args.algorithm)
     except ArenaError as error:
         parser.exit(2, f"usage error: {error}\n")
-    cache = _jobcache.cache_folder(out, "search", config)  # a stopped search resumes where it was
-    _jobcache.remove_others(out, "search", keep=cache)
-    with _jobcache.job_cache(cache):
+    with _jobcache.resuming(out, "search", config) as cache:  # a stopped search resumes where it was
         result = run(config)
-    command = "python -m aemadm_arena.experiments.search " + " ".join(argv if argv is not None else _argv())
+    command = "python -m aemadm_arena.experiments.search " + " ".join(sys.argv[1:] if argv is None else argv)
     report = markdown(result, command)
 
     def fill(folder: Path) -> None:
@@ -196,12 +195,6 @@ def main(argv: list[str] | None = None) -> None:
     write_folder(out, fill)
     shutil.rmtree(cache, ignore_errors=True)
     print(report)
-
-
-def _argv() -> list[str]:
-    import sys
-
-    return sys.argv[1:]
 
 
 if __name__ == "__main__":
