@@ -1,7 +1,7 @@
 """A documented hyperparameter search for the deep baselines (issue 18, item 3).
 
     python -m aemadm_arena.experiments.search ALGORITHM [--steps 50000] [--seeds 2] [--eval-rounds 10]
-        [--workers N] [--out docs/results/search] [--quick]
+        [--workers N] [--out docs/results/search] [--quick] [--confirm SEARCH.json [--top 1]]
 
 Each trial is one point of :data:`GRIDS` ``[ALGORITHM]`` laid over the reviewed values of
 :mod:`aemadm_arena.training.hyperparameters`, trained exactly as ``reproduce baselines`` trains that
@@ -16,6 +16,14 @@ that one point is better than another (no test is made or claimed from it). Fini
 beside the output folder until the search is done, so the same command after a stop resumes (as
 ``reproduce`` does). Writes ``OUT/ALGORITHM/search.json`` (schema ``aemadm-arena/search/1``) and
 ``search.md``.
+
+**Confirmation.** ``--confirm SEARCH.json`` reruns the reviewed point and the ``--top`` best other points
+of that screen with ``--seeds`` fresh training seeds (not the screen's: the screen picked its winners on
+those, so they would favour them) and tests them on the last score ratio: each candidate against the
+reviewed values (Mann-Whitney U, independent trainings) and each point against an even fight (Wilcoxon
+signed-rank against 0.5), Holm-adjusted together. A candidate is to be adopted only if it scores
+significantly higher than the reviewed values. Writes ``OUT/ALGORITHM-confirm/confirm.json`` (schema
+``aemadm-arena/search-confirm/1``) and ``confirm.md``.
 """
 
 from __future__ import annotations
@@ -36,13 +44,31 @@ import numpy as np
 from aemadm_arena.errors import ArenaError, ArgumentValueError
 from aemadm_arena.experiments import _jobcache
 from aemadm_arena.experiments._common import job_seed, run_jobs
+from aemadm_arena.experiments._stats import Comparison, compare_paired, compare_unpaired, holm
+from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.experiments.baselines import DEEP, BaselinesConfig, _train_deep
 from aemadm_arena.outputs import check_output_folder, write_folder
 from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
 
-__all__ = ["GRIDS", "SCHEMA", "SearchConfig", "Trial", "grid_points", "main", "markdown", "run"]
+__all__ = [
+    "CONFIRM_SCHEMA",
+    "GRIDS",
+    "SCHEMA",
+    "SearchConfig",
+    "Trial",
+    "adopted",
+    "confirm_markdown",
+    "confirm_points",
+    "grid_points",
+    "main",
+    "markdown",
+    "reviewed_point",
+    "run",
+]
 
 SCHEMA = "aemadm-arena/search/1"
+CONFIRM_SCHEMA = "aemadm-arena/search-confirm/1"
+EVEN = "an even fight (0.5)"
 LABELS = {algorithm: label for label, (algorithm, _, _) in DEEP.items()}
 _PPO_GRID = {"learning_rate": (3e-4, 1e-3), "n_steps": (512, 2048), "ent_coef": (0.0, 0.01)}
 GRIDS: dict[str, dict[str, tuple[Any, ...]]] = {
@@ -58,6 +84,22 @@ def grid_points(algorithm: str) -> list[dict[str, Any]]:
     return [dict(zip(grid, values, strict=True)) for values in itertools.product(*grid.values())]
 
 
+def reviewed_point(algorithm: str) -> int:
+    """The index of the grid point that holds the reviewed file's values."""
+    reviewed = HYPERPARAMETERS[algorithm]
+    return next(i for i, p in enumerate(grid_points(algorithm)) if all(reviewed[k] == v for k, v in p.items()))
+
+
+def confirm_points(screen: dict[str, Any], top: int) -> tuple[int, ...]:
+    """The reviewed point, then the ``top`` best other points of a screen's ranking."""
+    reviewed = reviewed_point(screen["config"]["algorithm"])
+    return (reviewed, *[i for i in screen["ranking"] if i != reviewed][:top])
+
+
+def point_name(point: dict[str, Any]) -> str:
+    return ", ".join(f"{k}={v:g}" for k, v in point.items())
+
+
 @dataclass(frozen=True)
 class SearchConfig:
     algorithm: str
@@ -67,6 +109,7 @@ class SearchConfig:
     base_seed: int = 2020
     workers: int | None = None
     quick: bool = False
+    confirm: tuple[int, ...] = ()  # a confirmation of these grid points (reviewed first); empty: a screen
 
     def __post_init__(self) -> None:
         if self.algorithm not in GRIDS:
@@ -75,6 +118,9 @@ class SearchConfig:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ArgumentValueError(f"{name} must be an int >= 1; got {value!r}")
+        count = len(grid_points(self.algorithm))
+        if any(not 0 <= p < count for p in self.confirm) or len(set(self.confirm)) != len(self.confirm):
+            raise ArgumentValueError(f"confirm must be distinct grid points 0..{count - 1}; got {list(self.confirm)}")
 
     def baselines(self) -> BaselinesConfig:
         """The baselines' 1 v 1 training and scoring at this budget."""
@@ -87,28 +133,32 @@ class Trial:
 
     point: int
     seed: int
+    confirm: bool = False  # a confirmation's trial: another seed stream than the screen's
 
 
 def _run_trial(trial: Trial, config: SearchConfig) -> dict[str, Any]:
     baselines = config.baselines()
     params = tuple(sorted(grid_points(config.algorithm)[trial.point].items()))
-    seed = job_seed(config.base_seed, (3, trial.point, trial.seed))
+    seed = job_seed(config.base_seed, (4 if trial.confirm else 3, trial.point, trial.seed))
     out = _train_deep(LABELS[config.algorithm], baselines.arena("1 v 1"), baselines, seed, params)
     return {"curve": out["curve"], "wall_s": out["wall_s"]}
 
 
 def run(config: SearchConfig) -> dict[str, Any]:
-    """Every trial; the result as the JSON that :func:`markdown` lays out."""
+    """Every trial; the result as the JSON that :func:`markdown` (or :func:`confirm_markdown`) lays out."""
     points = grid_points(config.algorithm)
-    jobs = [Trial(p, s) for p in range(len(points)) for s in range(config.seeds)]
+    indices = list(config.confirm) or list(range(len(points)))
+    jobs = [Trial(p, s, bool(config.confirm)) for p in indices for s in range(config.seeds)]
     start = time.perf_counter()
     done = dict(run_jobs(partial(_run_trial, config=config), jobs, workers=config.workers, desc="trials"))
     rows = []
-    for index, point in enumerate(points):
-        runs = [done[Trial(index, s)] for s in range(config.seeds)]
+    for index in indices:
+        point = points[index]
+        runs = [done[Trial(index, s, bool(config.confirm))] for s in range(config.seeds)]
         curves = np.array([[ratio for _, ratio in r["curve"]] for r in runs])
         rows.append(
             {
+                "index": index,
                 "point": point,
                 "hyperparameters": {**HYPERPARAMETERS[config.algorithm], **point},
                 "steps": [steps for steps, _ in runs[0]["curve"]],
@@ -119,15 +169,44 @@ def run(config: SearchConfig) -> dict[str, Any]:
             }
         )
     order = sorted(range(len(rows)), key=lambda i: (-rows[i]["final_median"], i))
-    return {
-        "schema": SCHEMA,
-        "config": {k: v for k, v in vars(config).items() if k != "workers"},
+    result = {
+        "schema": CONFIRM_SCHEMA if config.confirm else SCHEMA,
+        "config": {k: list(v) if k == "confirm" else v for k, v in vars(config).items() if k != "workers"},
         "grid": {k: list(v) for k, v in GRIDS[config.algorithm].items()},
         "reviewed": dict(HYPERPARAMETERS[config.algorithm]),
         "trials": rows,
         "ranking": order,
         "wall_s": time.perf_counter() - start,
     }
+    if config.confirm:
+        result["tests"] = [c.to_dict() for c in _confirmation_tests(rows)]
+    return result
+
+
+def _confirmation_tests(rows: list[dict[str, Any]]) -> list[Comparison]:
+    """Each candidate against the reviewed point (rows[0]), each point against 0.5; Holm over them all."""
+    finals = [np.array([seed[-1] for seed in row["score_ratio_per_seed"]]) for row in rows]
+    names = [point_name(row["point"]) for row in rows]
+    names[0] = f"reviewed ({names[0]})"
+    tests = [
+        compare_unpaired(finals[i], finals[0], censor_at=0.0, labels=(names[i], "reviewed"), seed=i)
+        for i in range(1, len(rows))
+    ]
+    tests += [
+        compare_paired(x, np.full(x.size, 0.5), censor_at=0.0, labels=(name, EVEN), seed=len(rows) + i)
+        for i, (name, x) in enumerate(zip(names, finals, strict=True))
+    ]
+    return holm(tests)
+
+
+def adopted(result: dict[str, Any]) -> dict[str, Any] | None:
+    """The confirmed point to adopt: the highest-scoring candidate significantly above the reviewed values."""
+    better = [
+        row
+        for row, test in zip(result["trials"][1:], result["tests"], strict=False)
+        if Comparison(**test).better(higher_is_better=True)
+    ]
+    return max(better, key=lambda row: row["final_median"], default=None)
 
 
 def markdown(result: dict[str, Any], command: str) -> str:
@@ -164,6 +243,62 @@ def markdown(result: dict[str, Any], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def confirm_markdown(result: dict[str, Any], command: str) -> str:
+    """A confirmation's report: every point's curve, the Holm-adjusted tests, and what to adopt."""
+    c = result["config"]
+    label = LABELS[c["algorithm"]]
+    checkpoints = " / ".join(f"{s:,}" for s in result["trials"][0]["steps"])
+    lines = [
+        *(["**Smoke run** (`--quick`): too short to adopt anything from.", ""] if c["quick"] else []),
+        f"## Hyperparameter confirmation: {label}",
+        "",
+        f"Made by `{command}`: the reviewed values and the screen's best {len(result['trials']) - 1} other "
+        f"point(s), each trained with {c['seeds']} fresh training seeds (not the screen's) for {c['steps']:,} env "
+        f"steps as `reproduce baselines` trains {label} in 1 v 1; the frozen policy's score ratio per robot "
+        f"against `tracker` over {c['eval_rounds']} round(s) at 5 points (0.5 is an even fight). The tests are "
+        "on the last score ratio of each training seed, Holm-adjusted together.",
+        "",
+        f"| point | score ratio at {checkpoints} (median) | last: median [min, max] | training s (median) |",
+        "|---|---|---|---|",
+    ]
+    for index, row in enumerate(result["trials"]):
+        name = point_name(row["point"]) + (" (reviewed)" if index == 0 else "")
+        last = [seed[-1] for seed in row["score_ratio_per_seed"]]
+        curve = " / ".join(f"{x:.3f}" for x in row["median_curve"])
+        lines.append(
+            f"| {name} | {curve} | {np.median(last):.3f} [{min(last):.3f}, {max(last):.3f}] | "
+            f"{np.median(row['train_wall_s']):.0f} |"
+        )
+    tests = [Comparison(**t) for t in result["tests"]]
+    lines += ["", *comparison_table(tests, unit="score ratio", quick=c["quick"], lower="lower", higher="higher",
+                                    digits=3), ""]  # fmt: skip
+    winner = adopted(result)
+    if c["quick"]:
+        lines.append("- A smoke run adopts nothing.")
+    elif winner is None:
+        lines.append("- **Keep the reviewed values**: no candidate scores significantly higher than them.")
+    else:
+        lines.append(
+            f"- **Adopt {point_name(winner['point'])}**: it scores significantly higher than the reviewed values."
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _read_screen(path: str, algorithm: str) -> dict[str, Any]:
+    """The screen ``--confirm`` names, or an ``ArgumentValueError`` saying why it cannot be confirmed."""
+    try:
+        screen = json.loads(Path(path).read_text())
+    except (OSError, ValueError) as error:
+        raise ArgumentValueError(f"--confirm {path!r}: not a readable search.json ({error})") from None
+    if not isinstance(screen, dict) or screen.get("schema") != SCHEMA:
+        raise ArgumentValueError(f"--confirm {path!r}: not a screen of schema {SCHEMA}")
+    if screen["config"]["algorithm"] != algorithm:
+        raise ArgumentValueError(f"--confirm {path!r} screened {screen['config']['algorithm']}, not {algorithm}")
+    if screen["grid"] != {k: list(v) for k, v in GRIDS[algorithm].items()}:
+        raise ArgumentValueError(f"--confirm {path!r} screened another grid than GRIDS[{algorithm!r}]")
+    return screen
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         prog="python -m aemadm_arena.experiments.search", description=__doc__.splitlines()[0]
@@ -175,22 +310,28 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--out", default="search")
     parser.add_argument("--quick", action="store_true", help="600 steps, 1 seed, 1 round: a smoke run that says so")
+    parser.add_argument("--confirm", metavar="SEARCH.json", help="confirm this screen's best points with new seeds")
+    parser.add_argument("--top", type=int, default=1, help="with --confirm: how many of its best points (default 1)")
     args = parser.parse_args(argv)
     sizes = {"steps": 600, "seeds": 1, "eval_rounds": 1} if args.quick else {
         "steps": args.steps, "seeds": args.seeds, "eval_rounds": args.eval_rounds}  # fmt: skip
+    stage = "confirm" if args.confirm else "search"
     try:
-        config = SearchConfig(args.algorithm, workers=args.workers, quick=args.quick, **sizes)
-        out = check_output_folder(Path(args.out) / args.algorithm)
+        if args.top < 1:
+            raise ArgumentValueError(f"--top must be an int >= 1; got {args.top}")
+        points = confirm_points(_read_screen(args.confirm, args.algorithm), args.top) if args.confirm else ()
+        config = SearchConfig(args.algorithm, workers=args.workers, quick=args.quick, confirm=points, **sizes)
+        out = check_output_folder(Path(args.out) / (f"{args.algorithm}-confirm" if args.confirm else args.algorithm))
     except ArenaError as error:
         parser.exit(2, f"usage error: {error}\n")
-    with _jobcache.resuming(out, "search", config) as cache:  # a stopped search resumes where it was
+    with _jobcache.resuming(out, stage, config) as cache:  # a stopped search resumes where it was
         result = run(config)
     command = "python -m aemadm_arena.experiments.search " + " ".join(sys.argv[1:] if argv is None else argv)
-    report = markdown(result, command)
+    report = (confirm_markdown if args.confirm else markdown)(result, command)
 
     def fill(folder: Path) -> None:
-        (folder / "search.json").write_text(json.dumps(result, indent=2) + "\n")
-        (folder / "search.md").write_text(report)
+        (folder / f"{stage}.json").write_text(json.dumps(result, indent=2) + "\n")
+        (folder / f"{stage}.md").write_text(report)
 
     write_folder(out, fill)
     shutil.rmtree(cache, ignore_errors=True)

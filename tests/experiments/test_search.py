@@ -77,3 +77,62 @@ def test_a_stopped_search_resumes_with_the_trials_it_finished(monkeypatch, tmp_p
     assert data["ranking"] == [1, 0] and "Smoke run" in capsys.readouterr().out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["search"]  # the kept trials are gone with the run
     assert sorted(p.name for p in (tmp_path / "search").iterdir()) == ["dqn"]
+
+
+def test_a_confirmation_reruns_the_reviewed_and_the_best_points_with_fresh_seeds_and_tests_them(monkeypatch):
+    monkeypatch.setitem(search.GRIDS, "dqn", {"learning_rate": (1e-4, 5e-4, 1e-3)})
+    screen = {"config": {"algorithm": "dqn"}, "ranking": [2, 0, 1]}
+    assert search.reviewed_point("dqn") == 0
+    assert search.confirm_points(screen, top=1) == (0, 2)
+    assert search.confirm_points(screen, top=5) == (0, 2, 1)
+    seen = []
+
+    def fake(trial, config):
+        seen.append(trial)
+        last = {0: 0.40, 2: 0.60}[trial.point] + trial.seed / 1000
+        return {"curve": [(config.steps, last)], "wall_s": 1.0}
+
+    monkeypatch.setattr(search, "_run_trial", fake)
+    result = search.run(search.SearchConfig("dqn", steps=10, seeds=8, workers=1, confirm=(0, 2)))
+    assert all(trial.confirm for trial in seen) and {t.point for t in seen} == {0, 2}
+    assert result["schema"] == search.CONFIRM_SCHEMA and [row["index"] for row in result["trials"]] == [0, 2]
+    first, *rest = result["tests"]
+    assert first["b"] == "reviewed" and first["p_holm"] < 0.05 and first["difference"] == pytest.approx(0.2)
+    assert [t["b"] for t in rest] == [search.EVEN] * 2
+    assert search.adopted(result)["index"] == 2
+    assert "**Adopt learning_rate=0.001**" in search.confirm_markdown(result, "cmd")
+
+
+def test_a_confirmation_keeps_the_reviewed_values_when_no_candidate_is_shown_better(monkeypatch):
+    monkeypatch.setitem(search.GRIDS, "dqn", {"learning_rate": (1e-4, 5e-4)})
+    monkeypatch.setattr(
+        search, "_run_trial", lambda t, config: {"curve": [(10, 0.5 + (t.seed % 2) / 10)], "wall_s": 1.0}
+    )
+    result = search.run(search.SearchConfig("dqn", steps=10, seeds=4, workers=1, confirm=(0, 1)))
+    assert search.adopted(result) is None
+    assert "**Keep the reviewed values**" in search.confirm_markdown(result, "cmd")
+
+
+@pytest.mark.parametrize(
+    ("screen", "message"),
+    [
+        ("not json", "not a readable search.json"),
+        ('{"schema": "other"}', "not a screen of schema"),
+        ('{"schema": "aemadm-arena/search/1", "config": {"algorithm": "dqn"}, "grid": {}}', "screened dqn, not ppo"),
+        ('{"schema": "aemadm-arena/search/1", "config": {"algorithm": "ppo"}, "grid": {}}', "another grid"),
+    ],
+)
+def test_a_screen_that_cannot_be_confirmed_is_refused_with_exit_2_and_nothing_written(
+    screen, message, tmp_path, capsys
+):
+    path = tmp_path / "search.json"
+    path.write_text(screen)
+    with pytest.raises(SystemExit) as stop:
+        search.main(["ppo", "--confirm", str(path), "--out", str(tmp_path / "out")])
+    assert stop.value.code == 2 and message in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_confirm_points_must_be_distinct_grid_points():
+    with pytest.raises(ArgumentValueError, match=r"confirm must be distinct grid points 0\.\.7"):
+        search.SearchConfig("ppo", confirm=(0, 8))
