@@ -34,6 +34,7 @@ __all__ = [
     "compare_paired",
     "compare_unpaired",
     "holm",
+    "median_ci",
     "smoke_banner",
     "table",
 ]
@@ -110,6 +111,15 @@ class Comparison:
 
 def _median_ci(resampled: NDArray[np.float64]) -> tuple[float, float]:
     return float(np.quantile(resampled, 0.025, method="lower")), float(np.quantile(resampled, 0.975, method="higher"))
+
+
+def median_ci(values: ArrayLike, *, seed: int = 0) -> tuple[float, float]:
+    """A percentile bootstrap 95% CI of the median of ``values`` (one sample, e.g. one value per training seed)."""
+    x = np.asarray(values, dtype=np.float64)
+    if x.size < 1:
+        raise ArgumentValueError("need at least one value")
+    rng = np.random.default_rng(seed)
+    return _median_ci(np.median(x[rng.integers(0, x.size, (RESAMPLES, x.size))], axis=1))
 
 
 def compare_unpaired(

@@ -20,9 +20,18 @@ and training seed:
    of copies of its entrant. A frozen tabular policy still explores as its strategy says.
 
 The table ranks the entrants by the median over training seeds of their score ratio per robot (the paper's
-measure, read per robot: an even fight is 0.5), and gives the Elo rating (the tournament's order-free fit,
-its side term absorbing the formation's advantage), the win rate and the training wall-clock per policy on
-this machine beside it. Against a formation the formation wins nearly every round whoever plays, so in 1 v 2
+measure, read per robot: an even fight is 0.5; with its 95% bootstrap CI over training seeds), and gives the
+Elo rating (the tournament's order-free fit, its side term absorbing the formation's advantage), the win
+rate and the training wall-clock per policy on this machine beside it.
+
+Every comparison the report claims is a test over training seeds, Holm-adjusted within its arena (as in
+the other reproductions; :mod:`aemadm_arena.experiments._stats`): the leader against the runner-up and the
+best deep policy against the best tabular one (Wilcoxon signed-rank on the per-seed score ratios, paired
+by seed: one round robin per seed), AE-MADM against an even fight, and each deep baseline's last
+evaluation against ``tracker`` against an even fight (Wilcoxon signed-rank against 0.5). The curves get a
+second family: each learner's last evaluation against its first (paired by seed), and where each stops
+improving: the first checkpoint that no later median rises above the upper end of its 95% CI, or "not
+within the budget". Against a formation the formation wins nearly every round whoever plays, so in 1 v 2
 and 1 v 4 win rates say which side an entrant was on more than how well it played (every entrant is on each
 side equally often): they are shown, not ranked by.
 """
@@ -37,13 +46,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
-from aemadm_arena.experiments._stats import smoke_banner
+from aemadm_arena.experiments._stats import Comparison, compare_paired, holm, median_ci, smoke_banner
+from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import words
 from aemadm_arena.tournament.entrants import Entrant
@@ -75,15 +86,16 @@ DEEP: dict[str, tuple[str, str, str]] = {
 }
 BOTS = ("sitting-duck", "spinner", "walls", "tracker", "rammer")
 TRAINER = Entrant("tracker", "tracker")
+EVEN = "an even fight (0.5)"
 
 
 @dataclass(frozen=True)
 class BaselinesConfig:
-    seeds: int = 3
+    seeds: int = 10
     steps: int = 30_000
     checkpoints: int = 5
     eval_rounds: int = 10
-    rounds: int = 3
+    rounds: int = 1  # per ordered pair, so every pair meets twice a seed, once from each side
     max_cycles: int = 1000
     arenas: tuple[str, ...] = tuple(ARENAS)
     base_seed: int = 2020
@@ -218,13 +230,22 @@ class BaselinesResult:
     training: dict[str, dict[str, list[dict[str, Any]]]]  # arena -> label -> per seed {curve, wall_s}
     boards: dict[str, list[dict[str, Any]]]  # arena -> per seed leaderboard
 
+    def ratios(self, arena: str, label: str) -> NDArray[np.float64]:
+        """``label``'s score ratio per robot in each training seed's round robin."""
+        entries = [next(e for e in b["entrants"] if e["label"] == label) for b in self.boards[arena]]
+        return np.array([e["score_ratio_per_robot"]["mean"] for e in entries])
+
+    def evaluations(self, arena: str, label: str) -> NDArray[np.float64]:
+        """``label``'s score ratio against ``tracker`` at each checkpoint: one row per training seed."""
+        return np.array([[ratio for _, ratio in run["curve"]] for run in self.training[arena][label]])
+
     def table(self, arena: str) -> list[dict[str, Any]]:
         """Per entrant, medians over training seeds: score ratio per robot (the ranking), rating, win rate."""
         rows = []
-        for label in [*TABULAR, *DEEP, *BOTS]:
+        for index, label in enumerate([*TABULAR, *DEEP, *BOTS]):
             entries = [next(e for e in b["entrants"] if e["label"] == label) for b in self.boards[arena]]
             elo = [e["rating"]["elo"] for e in entries]
-            ratio = [e["score_ratio_per_robot"]["mean"] for e in entries]
+            ratio = self.ratios(arena, label)
             walls = [run["wall_s"] for run in self.training[arena].get(label, [])]
             rows.append(
                 {
@@ -232,6 +253,7 @@ class BaselinesResult:
                     "kind": "tabular" if label in TABULAR else "deep" if label in DEEP else "scripted",
                     "rating": float(np.median(elo)),
                     "score_ratio": float(np.median(ratio)),
+                    "score_ratio_ci": list(median_ci(ratio, seed=index)),
                     "score_ratio_range": [float(min(ratio)), float(max(ratio))],
                     "win_rate": float(np.median([e["win_rate"] for e in entries])),
                     "train_wall_s": float(np.median(walls)) if walls else None,
@@ -240,13 +262,74 @@ class BaselinesResult:
         rows.sort(key=lambda r: (-r["score_ratio"], r["label"]))  # type: ignore[operator]
         return rows
 
+    def claims(self, arena: str) -> list[Comparison]:
+        """The report's claims for ``arena`` as tests over training seeds, Holm-adjusted together."""
+        table = self.table(arena)
+        leader, runner = table[0]["label"], table[1]["label"]
+        deep, tabular = (next(r["label"] for r in table if r["kind"] == kind) for kind in ("deep", "tabular"))
+        even = np.full(self.config.seeds, 0.5)
+        tests = [
+            compare_paired(self.ratios(arena, leader), self.ratios(arena, runner), censor_at=0.0,
+                           labels=(leader, runner), seed=1),
+            compare_paired(self.ratios(arena, deep), self.ratios(arena, tabular), censor_at=0.0,
+                           labels=(deep, tabular), seed=2),
+            compare_paired(self.ratios(arena, "AE-MADM"), even, censor_at=0.0, labels=("AE-MADM", EVEN), seed=3),
+        ]  # fmt: skip
+        tests += [
+            compare_paired(self.evaluations(arena, label)[:, -1], even, censor_at=0.0,
+                           labels=(f"{label} against tracker", EVEN), seed=4 + i)
+            for i, label in enumerate(DEEP)
+        ]  # fmt: skip
+        return holm(tests)
+
+    def curves(self, arena: str) -> list[dict[str, Any]]:
+        """Per learner: the median curve with its 95% CI per checkpoint, where it stops improving, and the
+        test of its last evaluation against its first (paired by seed; Holm over the arena's learners)."""
+        labels = [*TABULAR, *DEEP]
+        tests = holm(
+            [
+                compare_paired(y[:, -1], y[:, 0], censor_at=0.0, labels=(label, "its first evaluation"), seed=i)
+                for i, (label, y) in enumerate((label, self.evaluations(arena, label)) for label in labels)
+            ]
+        )
+        rows = []
+        for label, test in zip(labels, tests, strict=True):
+            y = self.evaluations(arena, label)
+            steps = [steps for steps, _ in self.training[arena][label][0]["curve"]]
+            median = np.median(y, axis=0)
+            ci = [median_ci(y[:, j], seed=j) for j in range(y.shape[1])]
+            flat = stops_improving(median, [high for _, high in ci])
+            rows.append(
+                {
+                    "label": label,
+                    "steps": steps,
+                    "median": median.tolist(),
+                    "ci": [list(c) for c in ci],
+                    "stops_improving_at": None if flat is None else steps[flat],
+                    "last_vs_first": test.to_dict(),
+                }
+            )
+        return rows
+
     def to_json(self) -> dict[str, Any]:
+        arenas = self.config.arenas
         return {
             "config": asdict(self.config),
             "training": self.training,
             "boards": self.boards,
-            "tables": {arena: self.table(arena) for arena in self.config.arenas},
+            "tables": {arena: self.table(arena) for arena in arenas},
+            "claims": {arena: [c.to_dict() for c in self.claims(arena)] for arena in arenas},
+            "curves": {arena: self.curves(arena) for arena in arenas},
         }
+
+
+def stops_improving(median: Any, upper: list[float]) -> int | None:
+    """The first checkpoint (index) that no later median rises above the upper end of its 95% CI, the last
+    one excepted (nothing comes after it to tell); None if the curve still rose at the end of the budget."""
+    for k in range(len(upper) - 1):
+        if all(later <= upper[k] for later in median[k + 1 :]):
+            return k
+    return None
 
 
 def run(config: BaselinesConfig | None = None) -> BaselinesResult:
@@ -279,17 +362,17 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     arenas = result.config.arenas
+    curves = {arena: {row["label"]: row for row in result.curves(arena)} for arena in arenas}
     fig, grid = plt.subplots(2, len(arenas), figsize=(5 * len(arenas), 8), sharex=True, sharey=True, squeeze=False)
     for col, arena in enumerate(arenas):
         groups: tuple[list[str], list[str]] = (list(TABULAR), list(DEEP))
         for row, group in enumerate(groups):
             ax = grid[row, col]
             for label in group:
-                runs = result.training[arena][label]
-                x = np.array([steps for steps, _ in runs[0]["curve"]])
-                y = np.array([[ratio for _, ratio in run["curve"]] for run in runs])
-                (line,) = ax.plot(x, np.median(y, axis=0), marker=".", label=label)
-                ax.fill_between(x, y.min(axis=0), y.max(axis=0), color=line.get_color(), alpha=0.1)
+                curve = curves[arena][label]
+                x, (low, high) = curve["steps"], zip(*curve["ci"], strict=True)
+                (line,) = ax.plot(x, curve["median"], marker=".", label=label)
+                ax.fill_between(x, low, high, color=line.get_color(), alpha=0.1)
             ax.axhline(0.5, color="k", lw=0.7, ls=":")
             ax.set(title=f"{arena}: {'tabular' if row == 0 else 'deep'} learners against tracker")
             ax.title.set_fontsize(9)
@@ -298,7 +381,7 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
                 ax.set_ylabel("score ratio per robot")
             if row == 1:
                 ax.set_xlabel("env steps of training")
-    fig.suptitle(f"Median and range over {result.config.seeds} training seeds", fontsize=10)
+    fig.suptitle(f"Median and its 95% bootstrap CI over {result.config.seeds} training seeds", fontsize=10)
     fig.tight_layout()
     path = out_dir / "baselines_sample_efficiency.png"
     fig.savefig(path, dpi=100)
@@ -320,7 +403,7 @@ def markdown(result: BaselinesResult, command: str) -> str:
         "learners see the paper's states and moves (MADM kinds learn their sub-task tables online); PPO and "
         "DQN the vector observation with the paper's moves (the shared gunner shoots); MaskablePPO the vector "
         "observation with full, masked actions. Ranked by score ratio per robot (an even fight is 0.5; median "
-        "over training seeds, its range in brackets); rating: the tournament's Elo (a Bradley-Terry fit of "
+        "over training seeds, its 95% bootstrap CI in brackets); rating: the tournament's Elo (a Bradley-Terry fit of "
         "every round's score share with a side term; median over training seeds). Against a formation the "
         "formation wins nearly every round, whoever plays, so in 1 v 2 and 1 v 4 the win rates mostly say "
         "which side an entrant was on: shown, not ranked by. Training wall-clock: seconds per "
@@ -337,15 +420,40 @@ def markdown(result: BaselinesResult, command: str) -> str:
         ]
         table = result.table(arena)
         for rank, row in enumerate(table, 1):
-            low, high = row["score_ratio_range"]
+            low, high = row["score_ratio_ci"]
             wall = "-" if row["train_wall_s"] is None else f"{row['train_wall_s']:.1f}"
             lines.append(
                 f"| {rank} | {row['label']} | {row['kind']} | {row['score_ratio']:.3f} [{low:.3f}, {high:.3f}] | "
                 f"{row['rating']:.1f} | {row['win_rate']:.3f} | {wall} |"
             )
-        lines += ["", *(_smoke_verdict(c, arena) if c.quick else _verdicts(table, arena)), ""]
+        lines += [""]
+        lines += _smoke_verdict(c, arena) if c.quick else _verdicts(result, arena)
+        lines += ["", *_curve_lines(result, arena), ""]
     lines += ["![sample efficiency](figures/baselines_sample_efficiency.png)", ""]
     return "\n".join(lines)
+
+
+def _curve_lines(result: BaselinesResult, arena: str) -> list[str]:
+    """The sample-efficiency table: first and last evaluation, where the curve stops improving, the test."""
+    quick = result.config.quick
+    lines = [
+        f"Sample efficiency in {arena} (score ratio per robot against `tracker`, median over training seeds "
+        "[95% CI]; stops improving: the first checkpoint that no later median rises above the upper end of its "
+        "CI; last vs first: Wilcoxon signed-rank paired by seed, Holm-adjusted over this arena's learners):",
+        "",
+        "| learner | first | last | stops improving at | last vs first | Holm p |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in result.curves(arena):
+        (low0, high0), (low1, high1) = row["ci"][0], row["ci"][-1]
+        test = Comparison(**row["last_vs_first"])
+        flat = "not within the budget" if row["stops_improving_at"] is None else f"{row['stops_improving_at']:,}"
+        outcome = test.outcome(quick=quick, lower="fell", higher="rose").replace(" than its first evaluation", "")
+        lines.append(
+            f"| {row['label']} | {row['median'][0]:.3f} [{low0:.3f}, {high0:.3f}] | {row['median'][-1]:.3f} "
+            f"[{low1:.3f}, {high1:.3f}] | {flat} | {outcome} | {test.p_holm:.3g} |"
+        )
+    return lines
 
 
 def _smoke_verdict(config: BaselinesConfig, arena: str) -> list[str]:
@@ -357,27 +465,42 @@ def _smoke_verdict(config: BaselinesConfig, arena: str) -> list[str]:
     ]
 
 
-def _verdicts(table: list[dict[str, Any]], arena: str) -> list[str]:
-    """Plain sentences from the table: who leads, where AE-MADM and the best deep policy stand."""
+def _verdicts(result: BaselinesResult, arena: str) -> list[str]:
+    """The arena's claims, Holm-adjusted together: a table of the tests and one plain sentence each."""
+    table = result.table(arena)
     rank = {row["label"]: i + 1 for i, row in enumerate(table)}
-    best = {kind: next(r for r in table if r["kind"] == kind) for kind in ("tabular", "deep", "scripted")}
-    deep, tabular, bot = best["deep"]["label"], best["tabular"]["label"], best["scripted"]["label"]
-    order = "above" if rank[deep] < rank[tabular] else "below"
-    ae_madm = next(r for r in table if r["label"] == "AE-MADM")
-    low, high = ae_madm["score_ratio_range"]
-    side = (
-        "above an even fight in every training seed"
-        if low > 0.5
-        else "below an even fight in every training seed"
-        if high < 0.5
-        else "around an even fight (its range over training seeds spans 0.5)"
-    )
+    bot = next(r["label"] for r in table if r["kind"] == "scripted")
+    leader, deep, ae_madm, *against_tracker = result.claims(arena)
     return [
-        f"- {arena}: {table[0]['label']} ({table[0]['kind']}) scores highest; AE-MADM ranks {rank['AE-MADM']} of "
-        f"{len(table)}, {side}"
-        + f"; the best deep policy ({deep}, rank {rank[deep]}) is {order} the best tabular one ({tabular}, rank "
-        f"{rank[tabular]}); the best scripted bot is {bot} (rank {rank[bot]}).",
+        *comparison_table(
+            [leader, deep, ae_madm, *against_tracker], unit="score ratio", lower="lower", higher="higher", digits=3
+        ),
+        "",
+        f"- {arena}: {table[0]['label']} ({table[0]['kind']}) ranks first; {_said(leader)}.",
+        f"- The best deep policy ({deep.a}, rank {rank[deep.a]}) against the best tabular one ({deep.b}, rank "
+        f"{rank[deep.b]}): {_said(deep)}.",
+        f"- AE-MADM ranks {rank['AE-MADM']} of {len(table)}: {_said(ae_madm)}. The best scripted bot is {bot} "
+        f"(rank {rank[bot]}).",
+        *(
+            f"- {test.a.replace(' against tracker', '')} beats `tracker` 1 v 1 at the end of training"
+            + (
+                ": yes"
+                if test.better(higher_is_better=True)
+                else ": not shown"
+                if not test.significant
+                else ": no, it loses"
+            )
+            + f" ({test.evidence('', 3)})."
+            for test in against_tracker
+        ),
     ]
+
+
+def _said(test: Comparison) -> str:
+    """``a`` scores higher / lower than ``b``, or no difference shown, with the evidence."""
+    if not test.significant:
+        return f"no difference from {test.b} shown ({test.evidence('', 3)})"
+    return f"{test.a} scores {'lower' if test.a_is_lower else 'higher'} than {test.b} ({test.evidence('', 3)})"
 
 
 def reproduce(

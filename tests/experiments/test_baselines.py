@@ -6,6 +6,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 from aemadm_arena.experiments import baselines
+from aemadm_arena.experiments._stats import Comparison
 
 TINY = {"seeds": 1, "steps": 400, "checkpoints": 2, "eval_rounds": 1, "rounds": 1, "max_cycles": 60, "workers": 1}
 TINY["arenas"] = tuple(baselines.ARENAS)  # every arena, though the smoke run plays only 1 v 1
@@ -53,3 +54,59 @@ def test_the_arenas_are_named_and_checked():
     for bad in (("1 v 3",), (), ("1 v 1", "1 v 1")):
         with pytest.raises(ValueError, match="arenas must be distinct names"):
             baselines.BaselinesConfig(arenas=bad)
+
+
+def _made_up(seeds=10, steps=(10, 20, 30, 40, 50)):
+    """A result with known numbers: every learner's curve and every entrant's per-seed score ratio."""
+    config = baselines.BaselinesConfig(seeds=seeds, steps=steps[-1], checkpoints=len(steps), arenas=("1 v 1",))
+    learners = [*baselines.TABULAR, *baselines.DEEP]
+    level = {label: 0.30 + 0.02 * i for i, label in enumerate([*learners, *baselines.BOTS])}
+    level.update({"walls": 0.80, "rammer": 0.70, "PPO": 0.65, "AE-MADM": 0.60})
+
+    def curve(label, seed):
+        rise = {"PPO": (0.30, 0.35, 0.60, 0.60, 0.59), "DQN": (0.30, 0.40, 0.50, 0.60, 0.70)}
+        values = rise.get(label, (0.40,) * len(steps))
+        return [(s, v + seed / 1000) for s, v in zip(steps, values, strict=True)]
+
+    training = {"1 v 1": {label: [{"seed": s, "curve": curve(label, s), "wall_s": 1.0} for s in range(seeds)]
+                          for label in learners}}  # fmt: skip
+    boards = {"1 v 1": [{"entrants": [{"label": label, "rating": {"elo": 0.0}, "win_rate": 0.5,
+                                       "score_ratio_per_robot": {"mean": level[label] + s / 1000}}
+                                      for label in level]} for s in range(seeds)]}  # fmt: skip
+    return baselines.BaselinesResult(config, training, boards)
+
+
+def test_every_claim_is_a_holm_adjusted_test_over_training_seeds():
+    result = _made_up()
+    leader, deep, ae_madm, *tracker = result.claims("1 v 1")
+    assert (leader.a, leader.b) == ("walls", "rammer") and leader.better(higher_is_better=True)
+    assert (deep.a, deep.b) == ("PPO", "AE-MADM") and deep.difference == pytest.approx(0.05)
+    assert ae_madm.b == baselines.EVEN and ae_madm.better(higher_is_better=True)
+    assert [t.a for t in tracker] == [f"{label} against tracker" for label in baselines.DEEP]
+    ppo, dqn, maskable = tracker
+    assert ppo.better(higher_is_better=True) and dqn.better(higher_is_better=True)
+    assert maskable.significant and not maskable.better(higher_is_better=True)  # 0.40 < 0.5 in every seed
+    ps = [c.p for c in (leader, deep, ae_madm, *tracker)]
+    smallest = min(range(len(ps)), key=ps.__getitem__)
+    assert [leader, deep, ae_madm, *tracker][smallest].p_holm == pytest.approx(min(1.0, len(ps) * ps[smallest]))
+    text = baselines.markdown(result, "aemadm-arena reproduce baselines")
+    assert "PPO beats `tracker` 1 v 1 at the end of training: yes" in text
+    assert "MaskablePPO beats `tracker` 1 v 1 at the end of training: no, it loses" in text
+    assert "| walls vs rammer |" in text
+
+
+def test_curves_say_where_each_learner_stops_improving():
+    curves = {row["label"]: row for row in _made_up().curves("1 v 1")}
+    assert curves["PPO"]["stops_improving_at"] == 30  # 0.60 and 0.59 stay inside the CI of 0.60
+    assert curves["DQN"]["stops_improving_at"] is None  # still rising at the last checkpoint
+    assert curves["AE"]["stops_improving_at"] == 10
+    assert Comparison(**curves["DQN"]["last_vs_first"]).better(higher_is_better=True)
+    assert not Comparison(**curves["AE"]["last_vs_first"]).significant
+    text = baselines.markdown(_made_up(), "cmd")
+    assert "| DQN | 0.304 [0.302, 0.307] | 0.704 [0.702, 0.707] | not within the budget | rose |" in text
+
+
+def test_stops_improving_reads_the_upper_ends_of_the_intervals():
+    assert baselines.stops_improving([0.1, 0.5, 0.52, 0.51], [0.2, 0.55, 0.6, 0.6]) == 1
+    assert baselines.stops_improving([0.5, 0.4, 0.3], [0.55, 0.45, 0.35]) == 0  # falling is not improving
+    assert baselines.stops_improving([0.1, 0.2, 0.3], [0.15, 0.25, 0.35]) is None

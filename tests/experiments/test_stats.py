@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from aemadm_arena.experiments._stats import Comparison, censor, compare_paired, compare_unpaired, holm
+from aemadm_arena.experiments._stats import Comparison, censor, compare_paired, compare_unpaired, holm, median_ci
 
 
 def test_mann_whitney_hand_example_and_the_median_difference():
@@ -60,3 +60,13 @@ def test_direction_comes_from_the_signed_rank_statistic_not_the_median():
 def test_unpaired_direction_is_u_against_its_mean():
     c = compare_unpaired([1.0, 2.0, 3.0], [4.0, 5.0, 6.0], censor_at=np.inf, labels=("a", "b"))
     assert c.direction == -1 and c.a_is_lower
+
+
+def test_median_ci_brackets_the_median_and_is_seeded():
+    values = [0.1, 0.2, 0.3, 0.4, 0.9]
+    low, high = median_ci(values, seed=3)
+    assert low <= 0.3 <= high and low >= 0.1 and high <= 0.9
+    assert median_ci(values, seed=3) == (low, high)
+    assert median_ci([0.5], seed=0) == (0.5, 0.5)
+    with pytest.raises(ValueError, match="need at least one value"):
+        median_ci([])
