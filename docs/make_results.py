@@ -35,11 +35,17 @@ def section(name: str) -> str | None:
 
 
 SEARCHES = ("ppo", "dqn", "maskable-ppo")
+STAGES = ("search", "confirm")  # a screen, in search/ALGORITHM; its confirmation, in search/ALGORITHM-confirm
 
 
-def search_section(algorithm: str) -> str | None:
-    """The hyperparameter search of ``algorithm`` as it appears in RESULTS.md, or None if it has not been run."""
-    path = DOCS / "results" / "search" / algorithm / "search.md"
+def search_folder(algorithm: str, stage: str = "search") -> Path:
+    return DOCS / "results" / "search" / (algorithm if stage == "search" else f"{algorithm}-{stage}")
+
+
+def search_section(algorithm: str, stage: str = "search") -> str | None:
+    """The hyperparameter screen (or its confirmation) of ``algorithm`` as it appears in RESULTS.md, or None
+    if it has not been run."""
+    path = search_folder(algorithm, stage) / f"{stage}.md"
     return path.read_text().strip().replace("## ", "### ", 1) if path.exists() else None
 
 
@@ -96,9 +102,10 @@ def main() -> None:
         if body is not None:
             text = _replace(text, f"<!-- reproduce:{name} -->", f"<!-- /reproduce:{name} -->", body)
     for algorithm in SEARCHES:
-        body = search_section(algorithm)
-        if body is not None:
-            text = _replace(text, f"<!-- search:{algorithm} -->", f"<!-- /search:{algorithm} -->", body)
+        for stage in STAGES:
+            body = search_section(algorithm, stage)
+            if body is not None:
+                text = _replace(text, f"<!-- {stage}:{algorithm} -->", f"<!-- /{stage}:{algorithm} -->", body)
     path.write_text(text)
 
 

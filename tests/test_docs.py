@@ -59,16 +59,18 @@ def test_results_sections_are_the_reproductions_own_reports():
                 f"run python docs/make_results.py ({name})"
             )
             assert "Smoke run" not in body, f"docs/results/{name} holds a --quick run"
-    searched = {path.parent.name for path in (DOCS / "results" / "search").glob("*/search.md")}
-    assert searched <= set(maker.SEARCHES), f"docs/results/search holds {sorted(searched)}: make_results.py skips some"
+    searched = set((DOCS / "results" / "search").glob("*/*.md"))
+    known = {maker.search_folder(a, stage) / f"{stage}.md" for a in maker.SEARCHES for stage in maker.STAGES}
+    assert searched <= known, f"docs/results/search holds {sorted(map(str, searched - known))}: make_results.py skips"
     for algorithm in maker.SEARCHES:
-        body = maker.search_section(algorithm)
-        if body is None:
-            continue
-        assert f"<!-- search:{algorithm} -->\n{body}\n<!-- /search:{algorithm} -->" in results, (
-            f"run python docs/make_results.py (search {algorithm})"
-        )
-        assert "Smoke run" not in body, f"docs/results/search/{algorithm} holds a --quick run"
+        for stage in maker.STAGES:
+            body = maker.search_section(algorithm, stage)
+            if body is None:
+                continue
+            assert f"<!-- {stage}:{algorithm} -->\n{body}\n<!-- /{stage}:{algorithm} -->" in results, (
+                f"run python docs/make_results.py ({stage} {algorithm})"
+            )
+            assert "Smoke run" not in body, f"{stage} {algorithm}: a --quick run"
     section = maker.reference_section()
     assert f"<!-- reference-table -->\n{section}\n<!-- /reference-table -->" in results, (
         "run python docs/make_results.py (the reference table)"

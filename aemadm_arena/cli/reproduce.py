@@ -17,7 +17,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         type=positive_int,
         default=None,
         help="seeds (trainings) per method; default: migration 30, wmr 20, confrontation 10, transfer 10, "
-        "baselines 3 (--quick: 3, 2, 2, 2, 1); baselines needs the [sb3] extra",
+        "baselines 10 (--quick: 3, 2, 2, 2, 1); baselines needs the [sb3] extra",
     )
     rep.add_argument("--out", default="results", help="folder for JSON, markdown and PNGs (default: results)")
     rep.add_argument("--workers", type=positive_int, default=None, help="worker processes (default: all cores)")
