@@ -285,16 +285,15 @@ class BaselinesResult:
     def curves(self, arena: str) -> list[dict[str, Any]]:
         """Per learner: the median curve with its 95% CI per checkpoint, where it stops improving, and the
         test of its last evaluation against its first (paired by seed; Holm over the arena's learners)."""
-        labels = [*TABULAR, *DEEP]
+        evaluations = {label: self.evaluations(arena, label) for label in [*TABULAR, *DEEP]}
         tests = holm(
             [
                 compare_paired(y[:, -1], y[:, 0], censor_at=0.0, labels=(label, "its first evaluation"), seed=i)
-                for i, (label, y) in enumerate((label, self.evaluations(arena, label)) for label in labels)
+                for i, (label, y) in enumerate(evaluations.items())
             ]
         )
         rows = []
-        for label, test in zip(labels, tests, strict=True):
-            y = self.evaluations(arena, label)
+        for (label, y), test in zip(evaluations.items(), tests, strict=True):
             steps = [steps for steps, _ in self.training[arena][label][0]["curve"]]
             median = np.median(y, axis=0)
             ci = [median_ci(y[:, j], seed=j) for j in range(y.shape[1])]
