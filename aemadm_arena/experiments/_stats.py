@@ -28,10 +28,12 @@ from aemadm_arena.errors import ArgumentValueError
 
 __all__ = [
     "ALPHA",
+    "EVEN",
     "Comparison",
     "censor",
     "claim",
     "compare_paired",
+    "compare_to_even",
     "compare_unpaired",
     "holm",
     "median_ci",
@@ -41,6 +43,7 @@ __all__ = [
 
 ALPHA = 0.05
 RESAMPLES = 4000
+EVEN = "an even fight (0.5)"
 
 
 def censor(values: ArrayLike, at: float) -> NDArray[np.float64]:
@@ -176,6 +179,12 @@ def compare_paired(
     low, high = _median_ci(resampled)
     diff = float(np.median(d))
     return Comparison(labels[0], labels[1], test, int(units.size), diff, low, high, p, direction=_signed_rank(units))
+
+
+def compare_to_even(values: ArrayLike, *, label: str, seed: int = 0) -> Comparison:
+    """Score ratios (one per training seed) against an even fight: Wilcoxon signed-rank on ``values - 0.5``."""
+    x = np.asarray(values, dtype=np.float64)
+    return compare_paired(x, np.full(x.size, 0.5), censor_at=0.0, labels=(label, EVEN), seed=seed)
 
 
 def _signed_rank(d: NDArray[np.float64]) -> int:

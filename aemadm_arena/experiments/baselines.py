@@ -53,7 +53,7 @@ from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
-from aemadm_arena.experiments._stats import Comparison, compare_paired, holm, median_ci, smoke_banner
+from aemadm_arena.experiments._stats import Comparison, compare_paired, compare_to_even, holm, median_ci, smoke_banner
 from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import words
@@ -86,7 +86,6 @@ DEEP: dict[str, tuple[str, str, str]] = {
 }
 BOTS = ("sitting-duck", "spinner", "walls", "tracker", "rammer")
 TRAINER = Entrant("tracker", "tracker")
-EVEN = "an even fight (0.5)"
 
 
 @dataclass(frozen=True)
@@ -267,19 +266,17 @@ class BaselinesResult:
         table = self.table(arena)
         leader, runner = table[0]["label"], table[1]["label"]
         deep, tabular = (next(r["label"] for r in table if r["kind"] == kind) for kind in ("deep", "tabular"))
-        even = np.full(self.config.seeds, 0.5)
         tests = [
             compare_paired(self.ratios(arena, leader), self.ratios(arena, runner), censor_at=0.0,
                            labels=(leader, runner), seed=1),
             compare_paired(self.ratios(arena, deep), self.ratios(arena, tabular), censor_at=0.0,
                            labels=(deep, tabular), seed=2),
-            compare_paired(self.ratios(arena, "AE-MADM"), even, censor_at=0.0, labels=("AE-MADM", EVEN), seed=3),
+            compare_to_even(self.ratios(arena, "AE-MADM"), label="AE-MADM", seed=3),
         ]  # fmt: skip
         tests += [
-            compare_paired(self.evaluations(arena, label)[:, -1], even, censor_at=0.0,
-                           labels=(f"{label} against tracker", EVEN), seed=4 + i)
+            compare_to_even(self.evaluations(arena, label)[:, -1], label=f"{label} against tracker", seed=4 + i)
             for i, label in enumerate(DEEP)
-        ]  # fmt: skip
+        ]
         return holm(tests)
 
     def curves(self, arena: str) -> list[dict[str, Any]]:

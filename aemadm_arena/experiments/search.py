@@ -44,7 +44,7 @@ import numpy as np
 from aemadm_arena.errors import ArenaError, ArgumentValueError
 from aemadm_arena.experiments import _jobcache
 from aemadm_arena.experiments._common import job_seed, run_jobs
-from aemadm_arena.experiments._stats import Comparison, compare_paired, compare_unpaired, holm
+from aemadm_arena.experiments._stats import Comparison, compare_to_even, compare_unpaired, holm
 from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.experiments.baselines import DEEP, BaselinesConfig, _train_deep
 from aemadm_arena.outputs import check_output_folder, write_folder
@@ -68,7 +68,6 @@ __all__ = [
 
 SCHEMA = "aemadm-arena/search/1"
 CONFIRM_SCHEMA = "aemadm-arena/search-confirm/1"
-EVEN = "an even fight (0.5)"
 LABELS = {algorithm: label for label, (algorithm, _, _) in DEEP.items()}
 _PPO_GRID = {"learning_rate": (3e-4, 1e-3), "n_steps": (512, 2048), "ent_coef": (0.0, 0.01)}
 GRIDS: dict[str, dict[str, tuple[Any, ...]]] = {
@@ -193,7 +192,7 @@ def _confirmation_tests(rows: list[dict[str, Any]]) -> list[Comparison]:
         for i in range(1, len(rows))
     ]
     tests += [
-        compare_paired(x, np.full(x.size, 0.5), censor_at=0.0, labels=(name, EVEN), seed=len(rows) + i)
+        compare_to_even(x, label=name, seed=len(rows) + i)
         for i, (name, x) in enumerate(zip(names, finals, strict=True))
     ]
     return holm(tests)

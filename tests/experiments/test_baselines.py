@@ -6,7 +6,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 from aemadm_arena.experiments import baselines
-from aemadm_arena.experiments._stats import Comparison
+from aemadm_arena.experiments._stats import EVEN, Comparison
 
 TINY = {"seeds": 1, "steps": 400, "checkpoints": 2, "eval_rounds": 1, "rounds": 1, "max_cycles": 60, "workers": 1}
 TINY["arenas"] = tuple(baselines.ARENAS)  # every arena, though the smoke run plays only 1 v 1
@@ -81,7 +81,7 @@ def test_every_claim_is_a_holm_adjusted_test_over_training_seeds():
     leader, deep, ae_madm, *tracker = result.claims("1 v 1")
     assert (leader.a, leader.b) == ("walls", "rammer") and leader.better(higher_is_better=True)
     assert (deep.a, deep.b) == ("PPO", "AE-MADM") and deep.difference == pytest.approx(0.05)
-    assert ae_madm.b == baselines.EVEN and ae_madm.better(higher_is_better=True)
+    assert ae_madm.b == EVEN and ae_madm.better(higher_is_better=True)
     assert [t.a for t in tracker] == [f"{label} against tracker" for label in baselines.DEEP]
     ppo, dqn, maskable = tracker
     assert ppo.better(higher_is_better=True) and dqn.better(higher_is_better=True)

@@ -5,6 +5,7 @@ import pytest
 
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments import search
+from aemadm_arena.experiments._stats import EVEN
 from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
 
 
@@ -98,7 +99,7 @@ def test_a_confirmation_reruns_the_reviewed_and_the_best_points_with_fresh_seeds
     assert result["schema"] == search.CONFIRM_SCHEMA and [row["index"] for row in result["trials"]] == [0, 2]
     first, *rest = result["tests"]
     assert first["b"] == "reviewed" and first["p_holm"] < 0.05 and first["difference"] == pytest.approx(0.2)
-    assert [t["b"] for t in rest] == [search.EVEN] * 2
+    assert [t["b"] for t in rest] == [EVEN] * 2
     assert search.adopted(result)["index"] == 2
     assert "**Adopt learning_rate=0.001**" in search.confirm_markdown(result, "cmd")
 

@@ -3,7 +3,16 @@ import math
 import numpy as np
 import pytest
 
-from aemadm_arena.experiments._stats import Comparison, censor, compare_paired, compare_unpaired, holm, median_ci
+from aemadm_arena.experiments._stats import (
+    EVEN,
+    Comparison,
+    censor,
+    compare_paired,
+    compare_to_even,
+    compare_unpaired,
+    holm,
+    median_ci,
+)
 
 
 def test_mann_whitney_hand_example_and_the_median_difference():
@@ -70,3 +79,10 @@ def test_median_ci_brackets_the_median_and_is_seeded():
     assert median_ci([0.5], seed=0) == (0.5, 0.5)
     with pytest.raises(ValueError, match="need at least one value"):
         median_ci([])
+
+
+def test_compare_to_even_tests_score_ratios_against_half():
+    above = compare_to_even([0.6] * 10, label="x")
+    assert (above.a, above.b, above.n) == ("x", EVEN, 10)
+    assert above.difference == pytest.approx(0.1) and above.p == pytest.approx(2 / 2**10)
+    assert not compare_to_even([0.4, 0.6] * 5, label="x").significant
