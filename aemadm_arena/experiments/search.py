@@ -22,8 +22,9 @@ of that screen with ``--seeds`` fresh training seeds (not the screen's: the scre
 those, so they would favour them) and tests them on the last score ratio: each candidate against the
 reviewed values (Mann-Whitney U, independent trainings) and each point against an even fight (Wilcoxon
 signed-rank against 0.5), Holm-adjusted together. A candidate is to be adopted only if it scores
-significantly higher than the reviewed values. Writes ``OUT/ALGORITHM-confirm/confirm.json`` (schema
-``aemadm-arena/search-confirm/1``) and ``confirm.md``.
+significantly higher than the reviewed values. ``--top 0`` reruns the reviewed values alone: with a larger
+``--steps``, a probe of whether their curve still rises past the screen's budget. Writes
+``OUT/ALGORITHM-confirm/confirm.json`` (schema ``aemadm-arena/search-confirm/1``) and ``confirm.md``.
 """
 
 from __future__ import annotations
@@ -251,8 +252,9 @@ def confirm_markdown(result: dict[str, Any], command: str) -> str:
         *(["**Smoke run** (`--quick`): too short to adopt anything from.", ""] if c["quick"] else []),
         f"## Hyperparameter confirmation: {label}",
         "",
-        f"Made by `{command}`: the reviewed values and the screen's best {len(result['trials']) - 1} other "
-        f"point(s), each trained with {c['seeds']} fresh training seeds (not the screen's) for {c['steps']:,} env "
+        f"Made by `{command}`: the reviewed values"
+        + (f" and the screen's best {len(result['trials']) - 1} other point(s)" if len(result["trials"]) > 1 else "")
+        + f", each trained with {c['seeds']} fresh training seeds (not the screen's) for {c['steps']:,} env "
         f"steps as `reproduce baselines` trains {label} in 1 v 1; the frozen policy's score ratio per robot "
         f"against `tracker` over {c['eval_rounds']} round(s) at 5 points (0.5 is an even fight). The tests are "
         "on the last score ratio of each training seed, Holm-adjusted together.",
@@ -274,6 +276,8 @@ def confirm_markdown(result: dict[str, Any], command: str) -> str:
     winner = adopted(result)
     if c["quick"]:
         lines.append("- A smoke run adopts nothing.")
+    elif len(result["trials"]) == 1:
+        lines.append("- The reviewed values alone (`--top 0`): no candidate to adopt.")
     elif winner is None:
         lines.append("- **Keep the reviewed values**: no candidate scores significantly higher than them.")
     else:
@@ -310,14 +314,19 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", default="search")
     parser.add_argument("--quick", action="store_true", help="600 steps, 1 seed, 1 round: a smoke run that says so")
     parser.add_argument("--confirm", metavar="SEARCH.json", help="confirm this screen's best points with new seeds")
-    parser.add_argument("--top", type=int, default=1, help="with --confirm: how many of its best points (default 1)")
+    parser.add_argument(
+        "--top",
+        type=int,
+        default=1,
+        help="with --confirm: how many of its best points (default 1; 0: the reviewed values alone)",
+    )
     args = parser.parse_args(argv)
     sizes = {"steps": 600, "seeds": 1, "eval_rounds": 1} if args.quick else {
         "steps": args.steps, "seeds": args.seeds, "eval_rounds": args.eval_rounds}  # fmt: skip
     stage = "confirm" if args.confirm else "search"
     try:
-        if args.top < 1:
-            raise ArgumentValueError(f"--top must be an int >= 1; got {args.top}")
+        if args.top < 0:
+            raise ArgumentValueError(f"--top must be an int >= 0; got {args.top}")
         points = confirm_points(_read_screen(args.confirm, args.algorithm), args.top) if args.confirm else ()
         config = SearchConfig(args.algorithm, workers=args.workers, quick=args.quick, confirm=points, **sizes)
         out = check_output_folder(Path(args.out) / (f"{args.algorithm}-confirm" if args.confirm else args.algorithm))

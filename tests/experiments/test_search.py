@@ -40,7 +40,14 @@ def test_grids_vary_only_hyperparameters_the_reviewed_file_has():
         assert len(search.grid_points(algorithm)) == math.prod(len(values) for values in grid.values())
 
 
-@pytest.mark.parametrize(("flags", "message"), [(["--steps", "0"], "steps must be an int >= 1"), ([], "is a file")])
+@pytest.mark.parametrize(
+    ("flags", "message"),
+    [
+        (["--steps", "0"], "steps must be an int >= 1"),
+        (["--top", "-1"], "--top must be an int >= 0"),
+        ([], "is a file"),
+    ],
+)
 def test_bad_input_is_one_line_and_exit_2_with_nothing_written(flags, message, capsys, tmp_path):
     taken = tmp_path / "taken"
     taken.write_text("a file")
@@ -137,3 +144,14 @@ def test_a_screen_that_cannot_be_confirmed_is_refused_with_exit_2_and_nothing_wr
 def test_confirm_points_must_be_distinct_grid_points():
     with pytest.raises(ArgumentValueError, match=r"confirm must be distinct grid points 0\.\.7"):
         search.SearchConfig("ppo", confirm=(0, 8))
+
+
+def test_top_0_reruns_the_reviewed_values_alone(monkeypatch):
+    monkeypatch.setitem(search.GRIDS, "dqn", {"learning_rate": (1e-4, 5e-4)})
+    assert search.confirm_points({"config": {"algorithm": "dqn"}, "ranking": [1, 0]}, top=0) == (0,)
+    monkeypatch.setattr(search, "_run_trial", lambda t, config: {"curve": [(10, 0.6)], "wall_s": 1.0})
+    result = search.run(search.SearchConfig("dqn", steps=10, seeds=10, workers=1, confirm=(0,)))
+    (even,) = result["tests"]
+    assert even["b"] == EVEN and even["p_holm"] < 0.05 and search.adopted(result) is None
+    text = search.confirm_markdown(result, "cmd")
+    assert "the reviewed values, each trained with 10 fresh" in text and "no candidate to adopt" in text
