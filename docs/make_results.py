@@ -35,7 +35,11 @@ def section(name: str) -> str | None:
 
 
 SEARCHES = ("ppo", "dqn", "maskable-ppo")
-STAGES = ("search", "confirm")  # a screen, in search/ALGORITHM; its confirmation, in search/ALGORITHM-confirm
+STAGES = (
+    "search",
+    "confirm",
+    "budget",
+)  # a screen in search/ALGORITHM; a confirmation, a budget probe in ALGORITHM-STAGE
 
 
 def search_folder(algorithm: str, stage: str = "search") -> Path:

@@ -24,7 +24,8 @@ reviewed values (Mann-Whitney U, independent trainings) and each point against a
 signed-rank against 0.5), Holm-adjusted together. A candidate is to be adopted only if it scores
 significantly higher than the reviewed values. ``--top 0`` reruns the reviewed values alone: with a larger
 ``--steps``, a probe of whether their curve still rises past the screen's budget. Writes
-``OUT/ALGORITHM-confirm/confirm.json`` (schema ``aemadm-arena/search-confirm/1``) and ``confirm.md``.
+``OUT/ALGORITHM-confirm/confirm.json`` (schema ``aemadm-arena/search-confirm/1``) and ``confirm.md``
+(with ``--top 0``: ``OUT/ALGORITHM-budget/budget.json`` and ``budget.md``).
 """
 
 from __future__ import annotations
@@ -250,7 +251,7 @@ def confirm_markdown(result: dict[str, Any], command: str) -> str:
     checkpoints = " / ".join(f"{s:,}" for s in result["trials"][0]["steps"])
     lines = [
         *(["**Smoke run** (`--quick`): too short to adopt anything from.", ""] if c["quick"] else []),
-        f"## Hyperparameter confirmation: {label}",
+        f"## {'Budget probe' if len(result['trials']) == 1 else 'Hyperparameter confirmation'}: {label}",
         "",
         f"Made by `{command}`: the reviewed values"
         + (f" and the screen's best {len(result['trials']) - 1} other point(s)" if len(result["trials"]) > 1 else "")
@@ -323,13 +324,15 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     sizes = {"steps": 600, "seeds": 1, "eval_rounds": 1} if args.quick else {
         "steps": args.steps, "seeds": args.seeds, "eval_rounds": args.eval_rounds}  # fmt: skip
-    stage = "confirm" if args.confirm else "search"
+    stage = ("budget" if args.top == 0 else "confirm") if args.confirm else "search"
     try:
         if args.top < 0:
             raise ArgumentValueError(f"--top must be an int >= 0; got {args.top}")
         points = confirm_points(_read_screen(args.confirm, args.algorithm), args.top) if args.confirm else ()
         config = SearchConfig(args.algorithm, workers=args.workers, quick=args.quick, confirm=points, **sizes)
-        out = check_output_folder(Path(args.out) / (f"{args.algorithm}-confirm" if args.confirm else args.algorithm))
+        out = check_output_folder(
+            Path(args.out) / (args.algorithm if stage == "search" else f"{args.algorithm}-{stage}")
+        )
     except ArenaError as error:
         parser.exit(2, f"usage error: {error}\n")
     with _jobcache.resuming(out, stage, config) as cache:  # a stopped search resumes where it was

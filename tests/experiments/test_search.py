@@ -155,3 +155,4 @@ def test_top_0_reruns_the_reviewed_values_alone(monkeypatch):
     assert even["b"] == EVEN and even["p_holm"] < 0.05 and search.adopted(result) is None
     text = search.confirm_markdown(result, "cmd")
     assert "the reviewed values, each trained with 10 fresh" in text and "no candidate to adopt" in text
+    assert text.startswith("## Budget probe: DQN")
