@@ -307,6 +307,12 @@ class BaselinesResult:
             )
         return rows
 
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> BaselinesResult:
+        """The result a ``baselines.json`` holds, so its report and figure can be made again without a rerun."""
+        config = BaselinesConfig(**{**data["config"], "arenas": tuple(data["config"]["arenas"])})
+        return cls(config, data["training"], data["boards"])
+
     def to_json(self) -> dict[str, Any]:
         arenas = self.config.arenas
         return {
@@ -478,7 +484,7 @@ def _verdicts(result: BaselinesResult, arena: str) -> list[str]:
         f"- AE-MADM ranks {rank['AE-MADM']} of {len(table)}: {_said(ae_madm)}. The best scripted bot is {bot} "
         f"(rank {rank[bot]}).",
         *(
-            f"- {test.a.replace(' against tracker', '')} beats `tracker` 1 v 1 at the end of training"
+            f"- {test.a.replace(' against tracker', '')} beats `tracker` ({arena}) at the end of training"
             + (
                 ": yes"
                 if test.better(higher_is_better=True)

@@ -90,8 +90,8 @@ def test_every_claim_is_a_holm_adjusted_test_over_training_seeds():
     smallest = min(range(len(ps)), key=ps.__getitem__)
     assert [leader, deep, ae_madm, *tracker][smallest].p_holm == pytest.approx(min(1.0, len(ps) * ps[smallest]))
     text = baselines.markdown(result, "aemadm-arena reproduce baselines")
-    assert "PPO beats `tracker` 1 v 1 at the end of training: yes" in text
-    assert "MaskablePPO beats `tracker` 1 v 1 at the end of training: no, it loses" in text
+    assert "PPO beats `tracker` (1 v 1) at the end of training: yes" in text
+    assert "MaskablePPO beats `tracker` (1 v 1) at the end of training: no, it loses" in text
     assert "| walls vs rammer |" in text
 
 
@@ -110,3 +110,12 @@ def test_stops_improving_reads_the_upper_ends_of_the_intervals():
     assert baselines.stops_improving([0.1, 0.5, 0.52, 0.51], [0.2, 0.55, 0.6, 0.6]) == 1
     assert baselines.stops_improving([0.5, 0.4, 0.3], [0.55, 0.45, 0.35]) == 0  # falling is not improving
     assert baselines.stops_improving([0.1, 0.2, 0.3], [0.15, 0.25, 0.35]) is None
+
+
+def test_a_saved_result_makes_the_same_report_again():
+    result = _made_up()
+    saved = json.loads(json.dumps(result.to_json()))
+    again = baselines.BaselinesResult.from_json(saved)
+    assert again.config == result.config
+    assert baselines.markdown(again, "cmd") == baselines.markdown(result, "cmd")
+    assert json.dumps(again.to_json(), sort_keys=True) == json.dumps(saved, sort_keys=True)
