@@ -1,20 +1,23 @@
 """The baseline table: tabular, scripted and deep policies in one round robin (the package's own experiment).
 
 Not a figure of the paper: how AE-MADM and the strategies it is compared with stand against stronger and
-more common baselines, with the same budget of experience. Per arena (1 v 1 line, 1 v 2 and 1 v 4 wedges)
-and training seed:
+more common baselines. Per arena (1 v 1 line, 1 v 2 and 1 v 4 wedges) and training seed:
 
-1. **Training.** Every learner trains ``steps`` env steps in ``TankDuel-v0`` against the scripted
-   ``tracker`` (one robot, or a formation of them): the tabular learners (Table 2's parameters, as in the
-   confrontation; MADM and AE-MADM learn their sub-task tables online from the sub-task rewards, nothing
-   pre-trained, so every learner gets the same experience) on the paper's states and moves; PPO and DQN
-   (Stable-Baselines3) on the vector observation with the paper's moves; MaskablePPO (sb3-contrib) on the
-   vector observation with the full, masked action space (body, gun and fire power). At ``checkpoints``
+1. **Training.** Every learner trains in ``TankDuel-v0`` against the scripted ``tracker`` (one robot, or a
+   formation of them). The tabular learners (Table 2's parameters, as in the confrontation; MADM and
+   AE-MADM learn their sub-task tables online from the sub-task rewards, nothing pre-trained) train
+   ``steps`` env steps (30,000: their curves are flat from the first checkpoint) on the paper's states and
+   moves. The deep ones train ``deep_steps`` (90,000: PPO's median passes ``tracker``'s between 60,000 and
+   90,000, docs/results/search/ppo-budget), in the arenas of ``deep_arenas`` only (1 v 1: deep training is
+   most of the run's time, and 1 v 1 is where they must beat ``tracker``): PPO and DQN (Stable-Baselines3)
+   on the vector observation with the paper's moves; MaskablePPO (sb3-contrib) on the vector observation
+   with the full, masked action space (body, gun and fire power). Each is trained until its curve is flat,
+   or as long as the time allows, so the budgets differ. At ``checkpoints``
    points of training the policy so far, frozen, fights ``tracker`` for ``eval_rounds`` rounds: its score
    ratio per robot is one point of the sample-efficiency curves. Training wall-clock leaves the
    evaluations out.
 2. **Round robin.** The trained policies of that seed, all frozen (a deep policy cannot learn in a match;
-   the tabular ones are frozen too, so the table compares what each learned with the same budget), and the
+   the tabular ones are frozen too, so the table compares what each learned), and the
    five scripted bots play every ordered pair for ``rounds`` rounds (a tournament of
    :mod:`aemadm_arena.tournament`: Elo ratings with a side term, score ratios with bootstrap CIs); red is a formation
    of copies of its entrant. A frozen tabular policy still explores as its strategy says.
@@ -91,7 +94,9 @@ TRAINER = Entrant("tracker", "tracker")
 @dataclass(frozen=True)
 class BaselinesConfig:
     seeds: int = 10
-    steps: int = 30_000
+    steps: int = 30_000  # the tabular learners': their curves are flat from the first checkpoint
+    deep_steps: int = 90_000  # the deep ones': PPO's median rises past tracker's between 60,000 and 90,000
+    deep_arenas: tuple[str, ...] = ("1 v 1",)  # where the deep baselines train and play (the time budget)
     checkpoints: int = 5
     eval_rounds: int = 10
     rounds: int = 1  # per ordered pair, so every pair meets twice a seed, once from each side
@@ -106,22 +111,38 @@ class BaselinesConfig:
         """The ``--quick`` size, a smoke run of about a minute: the 1 v 1 arena only, 1 seed, 600 steps of
         training, 2 evaluations, 1-round matches of at most 100 cycles."""
         config = cls(
-            seeds=1, steps=600, checkpoints=2, eval_rounds=1, rounds=1, max_cycles=100, arenas=("1 v 1",), quick=True
-        )
+            seeds=1, steps=600, deep_steps=600, checkpoints=2, eval_rounds=1, rounds=1, max_cycles=100,
+            arenas=("1 v 1",), quick=True,
+        )  # fmt: skip
         return replace(config, **overrides)
 
     def __post_init__(self) -> None:
-        at_least_one(self, "seeds", "steps", "checkpoints", "eval_rounds", "rounds", "max_cycles")
+        at_least_one(self, "seeds", "steps", "deep_steps", "checkpoints", "eval_rounds", "rounds", "max_cycles")
         unknown = [a for a in self.arenas if a not in ARENAS]
         if unknown or not self.arenas or len(set(self.arenas)) != len(self.arenas):
             raise ArgumentValueError(f"arenas must be distinct names of {list(ARENAS)}; got {list(self.arenas)}")
+        unknown = [a for a in self.deep_arenas if a not in ARENAS]
+        if unknown or len(set(self.deep_arenas)) != len(self.deep_arenas):
+            raise ArgumentValueError(
+                f"deep_arenas must be distinct names of {list(ARENAS)} (or none); got {list(self.deep_arenas)}"
+            )
 
     def arena(self, name: str) -> ArenaConfig:
         k, formation = ARENAS[name]
         return ArenaConfig(team_sizes=(1, k), formation=formation, max_cycles=self.max_cycles)
 
-    def snapshots(self) -> list[int]:
-        return [round(self.steps * (i + 1) / self.checkpoints) for i in range(self.checkpoints)]
+    def learners(self, arena: str) -> list[str]:
+        """The learners trained in ``arena``: every tabular one, and the deep ones where ``deep_arenas`` says."""
+        return [*TABULAR, *(DEEP if arena in self.deep_arenas else ())]
+
+    def budget(self, label: str) -> int:
+        """Env steps of training of learner ``label``."""
+        return self.deep_steps if label in DEEP else self.steps
+
+    def snapshots(self, label: str) -> list[int]:
+        """The env steps at which ``label``'s policy so far is scored against ``tracker``."""
+        steps = self.budget(label)
+        return [round(steps * (i + 1) / self.checkpoints) for i in range(self.checkpoints)]
 
 
 def _score_ratio(policy: Entrant, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> float:
@@ -143,7 +164,7 @@ def _train_tabular(label: str, arena: ArenaConfig, config: BaselinesConfig, seed
     )
     agent = agents.make(name, env.observation_space, env.action_space, seed=seed, **{**TABLE2, **params})
     curve, paused = [], 0.0
-    pending = config.snapshots()
+    pending = config.snapshots(label)
     start = time.perf_counter()
     for steps, _ in enumerate(transitions(env, agent, words(seed, config.steps)), start=1):
         if steps == pending[0]:
@@ -173,10 +194,10 @@ def _train_deep(
                                           job_seed(seed, (steps,)))))  # fmt: skip
 
     run_config = DeepTrainConfig(
-        algorithm, env, team_sizes=arena.team_sizes, steps=config.steps, seed=seed % 2**31, eval_episodes=0,
+        algorithm, env, team_sizes=arena.team_sizes, steps=config.deep_steps, seed=seed % 2**31, eval_episodes=0,
         params=params,
     )  # fmt: skip
-    trained = train_deep(run_config, snapshots=config.snapshots(), on_snapshot=evaluate)
+    trained = train_deep(run_config, snapshots=config.snapshots(label), on_snapshot=evaluate)
     return {"curve": curve, "wall_s": trained.wall_s, "policy": Entrant.from_agent(label, trained.agent, learn=False)}
 
 
@@ -206,7 +227,7 @@ def _train(job: Training, config: BaselinesConfig) -> dict[str, Any]:
 def _round_robin(job: RoundRobin, config: BaselinesConfig, policies: dict[Any, Entrant]) -> dict[str, Any]:
     """One tournament: the seed's trained policies and the bots, every ordered pair; its leaderboard."""
     arena_name, seed_index = job.arena, job.seed
-    entrants = [policies[arena_name, label, seed_index] for label in [*TABULAR, *DEEP]]
+    entrants = [policies[arena_name, label, seed_index] for label in config.learners(arena_name)]
     entrants += [Entrant(bot, bot, (), None, False) for bot in BOTS]
     tournament = TournamentConfig(
         tuple(entrants),
@@ -241,7 +262,7 @@ class BaselinesResult:
     def table(self, arena: str) -> list[dict[str, Any]]:
         """Per entrant, medians over training seeds: score ratio per robot (the ranking), rating, win rate."""
         rows = []
-        for index, label in enumerate([*TABULAR, *DEEP, *BOTS]):
+        for index, label in enumerate([*self.config.learners(arena), *BOTS]):
             entries = [next(e for e in b["entrants"] if e["label"] == label) for b in self.boards[arena]]
             elo = [e["rating"]["elo"] for e in entries]
             ratio = self.ratios(arena, label)
@@ -265,24 +286,24 @@ class BaselinesResult:
         """The report's claims for ``arena`` as tests over training seeds, Holm-adjusted together."""
         table = self.table(arena)
         leader, runner = table[0]["label"], table[1]["label"]
-        deep, tabular = (next(r["label"] for r in table if r["kind"] == kind) for kind in ("deep", "tabular"))
-        tests = [
-            compare_paired(self.ratios(arena, leader), self.ratios(arena, runner), censor_at=0.0,
-                           labels=(leader, runner), seed=1),
-            compare_paired(self.ratios(arena, deep), self.ratios(arena, tabular), censor_at=0.0,
-                           labels=(deep, tabular), seed=2),
-            compare_to_even(self.ratios(arena, "AE-MADM"), label="AE-MADM", seed=3),
-        ]  # fmt: skip
+        tests = [compare_paired(self.ratios(arena, leader), self.ratios(arena, runner), censor_at=0.0,
+                                labels=(leader, runner), seed=1)]  # fmt: skip
+        deep_learners = [label for label in self.config.learners(arena) if label in DEEP]
+        if deep_learners:
+            deep, tabular = (next(r["label"] for r in table if r["kind"] == kind) for kind in ("deep", "tabular"))
+            tests.append(compare_paired(self.ratios(arena, deep), self.ratios(arena, tabular), censor_at=0.0,
+                                        labels=(deep, tabular), seed=2))  # fmt: skip
+        tests.append(compare_to_even(self.ratios(arena, "AE-MADM"), label="AE-MADM", seed=3))
         tests += [
             compare_to_even(self.evaluations(arena, label)[:, -1], label=f"{label} against tracker", seed=4 + i)
-            for i, label in enumerate(DEEP)
+            for i, label in enumerate(deep_learners)
         ]
         return holm(tests)
 
     def curves(self, arena: str) -> list[dict[str, Any]]:
         """Per learner: the median curve with its 95% CI per checkpoint, where it stops improving, and the
         test of its last evaluation against its first (paired by seed; Holm over the arena's learners)."""
-        evaluations = {label: self.evaluations(arena, label) for label in [*TABULAR, *DEEP]}
+        evaluations = {label: self.evaluations(arena, label) for label in self.config.learners(arena)}
         tests = holm(
             [
                 compare_paired(y[:, -1], y[:, 0], censor_at=0.0, labels=(label, "its first evaluation"), seed=i)
@@ -310,8 +331,11 @@ class BaselinesResult:
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> BaselinesResult:
         """The result a ``baselines.json`` holds, so its report and figure can be made again without a rerun."""
-        config = BaselinesConfig(**{**data["config"], "arenas": tuple(data["config"]["arenas"])})
-        return cls(config, data["training"], data["boards"])
+        saved = data["config"]
+        arenas = tuple(saved["arenas"])
+        # a result saved before deep_steps and deep_arenas: its deep learners trained as long, in every arena
+        settings = {"deep_steps": saved["steps"], **saved, "deep_arenas": tuple(saved.get("deep_arenas", arenas))}
+        return cls(BaselinesConfig(**{**settings, "arenas": arenas}), data["training"], data["boards"])
 
     def to_json(self) -> dict[str, Any]:
         arenas = self.config.arenas
@@ -336,9 +360,11 @@ def stops_improving(median: Any, upper: list[float]) -> int | None:
 
 def run(config: BaselinesConfig | None = None) -> BaselinesResult:
     config = config or BaselinesConfig()
-    jobs = [Training(a, label, s) for a in config.arenas for label in [*DEEP, *TABULAR] for s in range(config.seeds)]
+    jobs = [  # the long ones first, so neither worker is left with one at the end
+        Training(a, label, s) for a in config.arenas for label in config.learners(a)[::-1] for s in range(config.seeds)
+    ]
     training: dict[str, dict[str, list[dict[str, Any]]]] = {
-        a: {label: [] for label in [*TABULAR, *DEEP]} for a in config.arenas
+        a: {label: [] for label in config.learners(a)} for a in config.arenas
     }
     policies: dict[Any, Entrant] = {}
     for job, out in run_jobs(partial(_train, config=config), jobs, workers=config.workers, desc="train"):
@@ -365,11 +391,17 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
 
     arenas = result.config.arenas
     curves = {arena: {row["label"]: row for row in result.curves(arena)} for arena in arenas}
-    fig, grid = plt.subplots(2, len(arenas), figsize=(5 * len(arenas), 8), sharex=True, sharey=True, squeeze=False)
+    rows = 2 if any(a in result.config.deep_arenas for a in arenas) else 1
+    size = (5 * len(arenas), 4 * rows)
+    fig, grid = plt.subplots(rows, len(arenas), figsize=size, sharex="row", sharey=True, squeeze=False)
     for col, arena in enumerate(arenas):
-        groups: tuple[list[str], list[str]] = (list(TABULAR), list(DEEP))
+        groups = [[label for label in group if label in curves[arena]] for group in (TABULAR, DEEP)][:rows]
         for row, group in enumerate(groups):
             ax = grid[row, col]
+            if not group:
+                ax.text(0.5, 0.5, f"no deep baselines in {arena}", ha="center", va="center", transform=ax.transAxes)
+                ax.set_axis_off()
+                continue
             for label in group:
                 curve = curves[arena][label]
                 x, (low, high) = curve["steps"], zip(*curve["ci"], strict=True)
@@ -381,7 +413,7 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
             ax.legend(fontsize=7, ncol=2)
             if col == 0:
                 ax.set_ylabel("score ratio per robot")
-            if row == 1:
+            if row == rows - 1 or not groups[-1]:
                 ax.set_xlabel("env steps of training")
     fig.suptitle(f"Median and its 95% bootstrap CI over {result.config.seeds} training seeds", fontsize=10)
     fig.tight_layout()
@@ -397,9 +429,10 @@ def markdown(result: BaselinesResult, command: str) -> str:
     lines += [
         "## Baselines: tabular, scripted and deep policies in one round robin (the package's own experiment)",
         "",
-        f"Made by `{command}`: {c.seeds} training seed{'s' if c.seeds > 1 else ''}; every learner trained "
-        f"{c.steps:,} env steps in "
-        f"TankDuel against `tracker` (rounds of at most {c.max_cycles} steps), its frozen policy scored against "
+        f"Made by `{command}`: {c.seeds} training seed{'s' if c.seeds > 1 else ''}; every learner trained in "
+        f"TankDuel against `tracker`, the tabular ones {c.steps:,} env steps, the deep ones {c.deep_steps:,} env steps "
+        f"{_deep_where(c)}"
+        f"(rounds of at most {c.max_cycles} steps), its frozen policy scored against "
         f"`tracker` ({c.eval_rounds} rounds) at {c.checkpoints} points; then per seed a round robin of the "
         f"frozen policies and the 5 scripted bots, every ordered pair, {c.rounds} rounds a match. Tabular "
         "learners see the paper's states and moves (MADM kinds learn their sub-task tables online); PPO and "
@@ -435,6 +468,17 @@ def markdown(result: BaselinesResult, command: str) -> str:
     return "\n".join(lines)
 
 
+def _deep_where(config: BaselinesConfig) -> str:
+    """Where the deep baselines train and play, and why only there."""
+    where = [a for a in config.arenas if a in config.deep_arenas]
+    if where == list(config.arenas):
+        return ""
+    if not where:
+        return "(in no arena of this run) "
+    return (f"in {' and '.join(where)} only (deep training is most of the run's time, so they train where "
+            "they are asked to beat `tracker`) ")  # fmt: skip
+
+
 def _curve_lines(result: BaselinesResult, arena: str) -> list[str]:
     """The sample-efficiency table: first and last evaluation, where the curve stops improving, the test."""
     quick = result.config.quick
@@ -462,7 +506,8 @@ def _smoke_verdict(config: BaselinesConfig, arena: str) -> list[str]:
     """A smoke run ranks nothing: its policies are barely trained and its matches too short to order them."""
     return [
         f"- {arena}: who leads, and where AE-MADM and the best deep policy stand, is not tested in a smoke run "
-        f"({config.seeds} training seed(s) of {config.steps:,} steps, {config.rounds}-round matches); the table "
+        f"({config.seeds} training seed(s) of {config.steps:,} / {config.deep_steps:,} steps, {config.rounds}-round "
+        "matches); the table "
         "shows that every entrant ran."
     ]
 
@@ -472,15 +517,19 @@ def _verdicts(result: BaselinesResult, arena: str) -> list[str]:
     table = result.table(arena)
     rank = {row["label"]: i + 1 for i, row in enumerate(table)}
     bot = next(r["label"] for r in table if r["kind"] == "scripted")
-    leader, deep, ae_madm, *against_tracker = result.claims(arena)
+    claims = result.claims(arena)
+    leader = claims[0]
+    deep = [claims[1]] if arena in result.config.deep_arenas else []
+    ae_madm, *against_tracker = claims[1 + len(deep) :]
     return [
-        *comparison_table(
-            [leader, deep, ae_madm, *against_tracker], unit="score ratio", lower="lower", higher="higher", digits=3
-        ),
+        *comparison_table(claims, unit="score ratio", lower="lower", higher="higher", digits=3),
         "",
         f"- {arena}: {table[0]['label']} ({table[0]['kind']}) ranks first; {_said(leader)}.",
-        f"- The best deep policy ({deep.a}, rank {rank[deep.a]}) against the best tabular one ({deep.b}, rank "
-        f"{rank[deep.b]}): {_said(deep)}.",
+        *(
+            f"- The best deep policy ({test.a}, rank {rank[test.a]}) against the best tabular one ({test.b}, rank "
+            f"{rank[test.b]}): {_said(test)}."
+            for test in deep
+        ),
         f"- AE-MADM ranks {rank['AE-MADM']} of {len(table)}: {_said(ae_madm)}. The best scripted bot is {bot} "
         f"(rank {rank[bot]}).",
         *(

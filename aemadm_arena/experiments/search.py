@@ -125,7 +125,9 @@ class SearchConfig:
 
     def baselines(self) -> BaselinesConfig:
         """The baselines' 1 v 1 training and scoring at this budget."""
-        return BaselinesConfig(seeds=self.seeds, steps=self.steps, eval_rounds=self.eval_rounds, arenas=("1 v 1",))
+        return BaselinesConfig(
+            seeds=self.seeds, steps=self.steps, deep_steps=self.steps, eval_rounds=self.eval_rounds, arenas=("1 v 1",)
+        )
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ __all__ = ["HYPERPARAMETERS"]
 
 # Set by hand when the baselines were added (before any search): SB3's defaults but where a comment says.
 _PPO: dict[str, Any] = {
-    "n_steps": 512,  # a 30,000-step run is 59 rollouts of 512 (15 of SB3's 2048)
+    "n_steps": 512,  # a 30,000-step search run is 59 rollouts of 512 (15 of SB3's 2048); 90,000 is 176
     "batch_size": 64,  # SB3's default
     "learning_rate": 3e-4,  # SB3's default
     "gamma": 0.99,  # SB3's default; a 1 v 1 round lasts up to max_cycles = 1000 steps
@@ -33,10 +33,10 @@ HYPERPARAMETERS: MappingProxyType[str, MappingProxyType[str, Any]] = MappingProx
         "dqn": MappingProxyType(
             {
                 "learning_rate": 1e-4,  # SB3's default
-                "buffer_size": 50_000,  # SB3's 1e6; 50,000 still holds every transition of a 30,000-step run
+                "buffer_size": 50_000,  # SB3's 1e6; every transition of a 30,000-step run, the last 55% of 90,000
                 "learning_starts": 1_000,  # SB3's default is 100: a few rounds of random play first
                 "train_freq": 4,  # SB3's default
-                "target_update_interval": 1_000,  # SB3's 10,000 updates the target 3 times in 30,000 steps
+                "target_update_interval": 1_000,  # SB3's 10,000 would update the target 3 times in 30,000 steps
                 "exploration_fraction": 0.3,  # SB3's 0.1: epsilon reaches its floor after 9,000 steps
                 "gamma": 0.99,  # SB3's default
             }

@@ -18,13 +18,16 @@ def result():
 
 
 def test_every_learner_has_a_curve_and_every_entrant_a_row(result):
+    assert result.config.deep_arenas == ("1 v 1",)
     for arena in baselines.ARENAS:
-        for label in [*baselines.TABULAR, *baselines.DEEP]:
+        deep = list(baselines.DEEP) if arena == "1 v 1" else []
+        assert list(result.training[arena]) == [*baselines.TABULAR, *deep]
+        for label in result.training[arena]:
             (run,) = result.training[arena][label]
-            assert [steps for steps, _ in run["curve"]] == [200, 400]
+            assert [steps for steps, _ in run["curve"]] == ([300, 600] if label in deep else [200, 400])
             assert all(0 <= ratio <= 1 for _, ratio in run["curve"]) and run["wall_s"] > 0
         table = result.table(arena)
-        assert sorted(r["label"] for r in table) == sorted([*baselines.TABULAR, *baselines.DEEP, *baselines.BOTS])
+        assert sorted(r["label"] for r in table) == sorted([*baselines.TABULAR, *deep, *baselines.BOTS])
         n = len(table)
         assert all(b["entrants"][0]["matches"] == 2 * (n - 1) for b in result.boards[arena])  # every ordered pair
 
@@ -41,8 +44,12 @@ def test_report_json_and_plot(result, tmp_path):
     text = baselines.markdown(result, "aemadm-arena reproduce baselines --quick")
     assert text.startswith("> **Smoke run**") and "### 1 v 4 (wedge)" in text
     assert text.count("is not tested in a smoke run") == 3 and "AE-MADM ranks" not in text
+    assert "the deep ones 600 env steps in 1 v 1 only" in text
     full = dataclasses.replace(result, config=dataclasses.replace(result.config, quick=False))
-    assert "AE-MADM ranks" in baselines.markdown(full, "aemadm-arena reproduce baselines")
+    text = baselines.markdown(full, "aemadm-arena reproduce baselines")
+    assert text.count("AE-MADM ranks") == 3 and text.count("The best deep policy") == 1
+    assert text.count("beats `tracker` (1 v 1) at the end of training") == len(baselines.DEEP)
+    assert "beats `tracker` (1 v 2)" not in text
     json.dumps(result.to_json(), allow_nan=False)
     (path,) = baselines.plot(result, tmp_path)
     assert path.stat().st_size > 10_000
@@ -54,11 +61,29 @@ def test_the_arenas_are_named_and_checked():
     for bad in (("1 v 3",), (), ("1 v 1", "1 v 1")):
         with pytest.raises(ValueError, match="arenas must be distinct names"):
             baselines.BaselinesConfig(arenas=bad)
+    for bad in (("1 v 3",), ("1 v 1", "1 v 1")):
+        with pytest.raises(ValueError, match="deep_arenas must be distinct names"):
+            baselines.BaselinesConfig(deep_arenas=bad)
+    with pytest.raises(ValueError, match="deep_steps"):
+        baselines.BaselinesConfig(deep_steps=0)
+
+
+def test_each_kind_of_learner_has_its_budget_and_the_deep_ones_train_where_told():
+    config = baselines.BaselinesConfig()
+    assert (config.steps, config.deep_steps) == (30_000, 90_000)
+    assert config.snapshots("PPO") == [18_000, 36_000, 54_000, 72_000, 90_000]
+    assert config.snapshots("AE-MADM") == [6_000, 12_000, 18_000, 24_000, 30_000]
+    assert config.learners("1 v 1") == [*baselines.TABULAR, *baselines.DEEP]
+    assert config.learners("1 v 4") == list(baselines.TABULAR)
+    everywhere = baselines.BaselinesConfig(deep_arenas=tuple(baselines.ARENAS))
+    assert everywhere.learners("1 v 4") == [*baselines.TABULAR, *baselines.DEEP]
 
 
 def _made_up(seeds=10, steps=(10, 20, 30, 40, 50)):
     """A result with known numbers: every learner's curve and every entrant's per-seed score ratio."""
-    config = baselines.BaselinesConfig(seeds=seeds, steps=steps[-1], checkpoints=len(steps), arenas=("1 v 1",))
+    config = baselines.BaselinesConfig(
+        seeds=seeds, steps=steps[-1], deep_steps=steps[-1], checkpoints=len(steps), arenas=("1 v 1",)
+    )
     learners = [*baselines.TABULAR, *baselines.DEEP]
     level = {label: 0.30 + 0.02 * i for i, label in enumerate([*learners, *baselines.BOTS])}
     level.update({"walls": 0.80, "rammer": 0.70, "PPO": 0.65, "AE-MADM": 0.60})
@@ -119,3 +144,11 @@ def test_a_saved_result_makes_the_same_report_again():
     assert again.config == result.config
     assert baselines.markdown(again, "cmd") == baselines.markdown(result, "cmd")
     assert json.dumps(again.to_json(), sort_keys=True) == json.dumps(saved, sort_keys=True)
+
+
+def test_a_result_saved_before_deep_arenas_reads_as_deep_learners_everywhere_at_the_same_budget():
+    saved = json.loads(json.dumps(_made_up().to_json()))
+    for key in ("deep_steps", "deep_arenas"):
+        del saved["config"][key]
+    again = baselines.BaselinesResult.from_json(saved)
+    assert again.config.deep_arenas == ("1 v 1",) and again.config.deep_steps == again.config.steps == 50
