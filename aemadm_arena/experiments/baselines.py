@@ -430,12 +430,12 @@ def markdown(result: BaselinesResult, command: str) -> str:
         "## Baselines: tabular, scripted and deep policies in one round robin (the package's own experiment)",
         "",
         f"Made by `{command}`: {c.seeds} training seed{'s' if c.seeds > 1 else ''}; every learner trained in "
-        f"TankDuel against `tracker`, the tabular ones {c.steps:,} env steps, the deep ones {c.deep_steps:,} env steps "
-        f"{_deep_where(c)}"
-        f"(rounds of at most {c.max_cycles} steps), its frozen policy scored against "
+        f"TankDuel against `tracker`, the tabular ones {c.steps:,} env steps, the deep ones {c.deep_steps:,} "
+        f"env steps {_deep_where(c)}in rounds of at most {c.max_cycles} steps, its frozen policy scored against "
         f"`tracker` ({c.eval_rounds} rounds) at {c.checkpoints} points; then per seed a round robin of the "
-        f"frozen policies and the 5 scripted bots, every ordered pair, {c.rounds} rounds a match. Tabular "
-        "learners see the paper's states and moves (MADM kinds learn their sub-task tables online); PPO and "
+        f"frozen policies and the 5 scripted bots, every ordered pair, {c.rounds} round{'s' * (c.rounds > 1)} "
+        "a match. Tabular learners see the paper's states and moves (MADM kinds learn their sub-task tables "
+        "online); PPO and "
         "DQN the vector observation with the paper's moves (the shared gunner shoots); MaskablePPO the vector "
         "observation with full, masked actions. Ranked by score ratio per robot (an even fight is 0.5; median "
         "over training seeds, its 95% bootstrap CI in brackets); rating: the tournament's Elo (a Bradley-Terry fit of "
@@ -474,9 +474,9 @@ def _deep_where(config: BaselinesConfig) -> str:
     if where == list(config.arenas):
         return ""
     if not where:
-        return "(in no arena of this run) "
+        return "(in no arena of this run), "
     return (f"in {' and '.join(where)} only (deep training is most of the run's time, so they train where "
-            "they are asked to beat `tracker`) ")  # fmt: skip
+            "they are asked to beat `tracker`), ")  # fmt: skip
 
 
 def _curve_lines(result: BaselinesResult, arena: str) -> list[str]:
