@@ -29,6 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import action_mask as checked_mask
 from aemadm_arena.agents.base import Seeded, _is_masked, save_agent
+from aemadm_arena.agents.features import check_features, network_observation, network_space
 from aemadm_arena.errors import (
     ArgumentTypeError,
     ArgumentValueError,
@@ -107,8 +108,10 @@ class DeepAgent(Seeded):
 
     Parameters: ``net_arch`` (hidden layer widths, default ``[64, 64]``, for both heads of PPO),
     ``activation`` (``"tanh"``, SB3's PPO default, or ``"relu"``, DQN's), ``deterministic`` (greedy
-    ``act``, default True) and ``hyperparameters`` (how it was trained: kept in its checkpoint, not used
-    to act).
+    ``act``, default True), ``features`` (what the network reads of the tank arena's vector observation:
+    ``"raw"``, the default, or ``"aim"``, which adds the gun-to-enemy angles; see
+    :mod:`aemadm_arena.agents.features`) and ``hyperparameters`` (how it was trained: kept in its
+    checkpoint, not used to act).
     """
 
     def __init__(
@@ -121,6 +124,7 @@ class DeepAgent(Seeded):
         net_arch: Sequence[int] = (64, 64),
         activation: str | None = None,
         deterministic: bool = True,
+        features: str = "raw",
         hyperparameters: Mapping[str, Any] | None = None,
     ) -> None:
         if name not in ALGORITHMS:
@@ -132,8 +136,12 @@ class DeepAgent(Seeded):
         inner = observation_space["observation"] if self.masked else observation_space  # type: ignore[index]
         if not isinstance(inner, (spaces.Box, spaces.Discrete)):
             raise ArgumentTypeError(f"{name} takes a Box or Discrete observation_space; got {inner!r}")
+        self.features = check_features(features)
         # SB3 one-hot encodes Discrete(n) as 0..n-1: the network sees observation - start
-        self.policy_observation_space = spaces.Discrete(int(inner.n)) if isinstance(inner, spaces.Discrete) else inner
+        if isinstance(inner, spaces.Discrete) and self.features == "raw":
+            self.policy_observation_space: spaces.Space[Any] = spaces.Discrete(int(inner.n))
+        else:
+            self.policy_observation_space = network_space(inner, features)
         if not isinstance(action_space, spaces.Discrete) and not (
             name == "ppo" and isinstance(action_space, spaces.Box)
         ):
@@ -242,12 +250,13 @@ class DeepAgent(Seeded):
             if not given.contains(np.int64(observation)):
                 raise ArgumentValueError(f"observation {observation} is outside {given}")
             return np.int64(int(observation) - int(given.start))
+        given = self.observation_space["observation"] if self.masked else self.observation_space  # type: ignore[index]
         array = np.asarray(observation, dtype=space.dtype)
-        if array.shape != space.shape:
-            raise ArgumentValueError(f"observation must have shape {space.shape}; got {array.shape}")
+        if array.shape != given.shape:
+            raise ArgumentValueError(f"observation must have shape {given.shape}; got {array.shape}")
         if not np.all(np.isfinite(array)):
             raise ArgumentValueError("observation holds NaN or infinite values")
-        return array
+        return network_observation(array, self.features)
 
     def _scores(self, tensor: Any) -> NDArray[np.float64]:
         if self.name == "dqn":
@@ -262,6 +271,7 @@ class DeepAgent(Seeded):
             "net_arch": list(self.net_arch),
             "activation": self.activation,
             "deterministic": self.deterministic,
+            **({"features": self.features} if self.features != "raw" else {}),  # a raw checkpoint is as before
             "hyperparameters": dict(self.hyperparameters),
         }
 
@@ -316,11 +326,13 @@ def from_model(
     seed: int | None = None,
     env_id: str | None = None,
     hyperparameters: Mapping[str, Any] | None = None,
+    features: str = "raw",
 ) -> DeepAgent:
     """A :class:`DeepAgent` with the weights of a trained SB3 ``model`` (PPO, DQN or MaskablePPO).
 
     ``observation_space`` is what the agent will be given (default: the model's); it may be the masked
-    ``{"observation", "action_mask"}`` dict around the model's own space.
+    ``{"observation", "action_mask"}`` dict around the model's own space. ``features="aim"``: the model
+    was trained on :func:`~aemadm_arena.agents.features.network_observation` of that space.
     """
     name = _algorithm_of(model)
     kwargs = dict(model.policy_kwargs or {})
@@ -337,10 +349,14 @@ def from_model(
     activation = {None: None, "Tanh": "tanh", "ReLU": "relu"}.get(getattr(activation_fn, "__name__", None), "?")
     if activation == "?":
         raise ArgumentValueError(f"cannot convert activation_fn {activation_fn!r}; only Tanh and ReLU")
+    if check_features(features) != "raw" and observation_space is None:
+        raise ArgumentValueError(f"features={features!r}: pass observation_space, the env's (the model's is wider)")
     space = model.observation_space if observation_space is None else observation_space
     inner = space["observation"] if _is_masked(space) else space  # type: ignore[index]
-    if isinstance(inner, spaces.Discrete):
+    if isinstance(inner, spaces.Discrete) and features == "raw":
         inner = spaces.Discrete(int(inner.n))  # models see Discrete observations from 0 (see DeepAgent)
+    else:
+        inner = network_space(inner, features)
     if inner != model.observation_space:
         raise ArgumentValueError(f"observation_space {space} does not fit the model's {model.observation_space}")
     default_arch = [64, 64]
@@ -351,6 +367,7 @@ def from_model(
         seed=seed,
         net_arch=default_arch if arch is None else arch,
         activation=activation,
+        features=features,
         hyperparameters=hyperparameters,
     )
     agent.load_weights_from(model.policy)

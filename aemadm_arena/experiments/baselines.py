@@ -11,7 +11,9 @@ more common baselines. Per arena (1 v 1 line, 1 v 2 and 1 v 4 wedges) and traini
    90,000, docs/results/search/ppo-budget), in the arenas of ``deep_arenas`` only (1 v 1: deep training is
    most of the run's time, and 1 v 1 is where they must beat ``tracker``): PPO and DQN (Stable-Baselines3)
    on the vector observation with the paper's moves; MaskablePPO (sb3-contrib) on the vector observation
-   with the full, masked action space (body, gun and fire power). Each is trained until its curve is flat,
+   with the full, masked action space (body, gun and fire power), its network also reading the angles from
+   its gun to each enemy (``maskable_ppo_features="aim"``); DQN's rewards are normalized
+   (``dqn_normalize_reward``). Each is trained until its curve is flat,
    or as long as the time allows, so the budgets differ. At ``checkpoints``
    points of training the policy so far, frozen, fights ``tracker`` for ``eval_rounds`` rounds: its score
    ratio per robot is one point of the sample-efficiency curves. Training wall-clock leaves the
@@ -52,6 +54,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import aemadm_arena.agents as agents
+from aemadm_arena.agents.features import check_features
 from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
@@ -97,6 +100,12 @@ class BaselinesConfig:
     steps: int = 30_000  # the tabular learners': their curves are flat from the first checkpoint
     deep_steps: int = 90_000  # the deep ones': PPO's median rises past tracker's between 60,000 and 90,000
     deep_arenas: tuple[str, ...] = ("1 v 1",)  # where the deep baselines train and play (the time budget)
+    # MaskablePPO turns its own gun: without the gun-to-enemy angles it does not learn to aim
+    # (docs/results/evaluation/maskable_ppo_probe.txt)
+    maskable_ppo_features: str = "aim"
+    # unscaled, a round's score (hits of 4 to 16 points, bonuses of 50 and more) left DQN even with tracker
+    # at any budget (docs/results/search/dqn-budget before this setting)
+    dqn_normalize_reward: bool = True
     checkpoints: int = 5
     eval_rounds: int = 10
     rounds: int = 1  # per ordered pair, so every pair meets twice a seed, once from each side
@@ -126,6 +135,9 @@ class BaselinesConfig:
             raise ArgumentValueError(
                 f"deep_arenas must be distinct names of {list(ARENAS)} (or none); got {list(self.deep_arenas)}"
             )
+        check_features(self.maskable_ppo_features)
+        if not isinstance(self.dqn_normalize_reward, bool):
+            raise ArgumentValueError(f"dqn_normalize_reward must be True or False; got {self.dqn_normalize_reward!r}")
 
     def arena(self, name: str) -> ArenaConfig:
         k, formation = ARENAS[name]
@@ -138,6 +150,12 @@ class BaselinesConfig:
     def budget(self, label: str) -> int:
         """Env steps of training of learner ``label``."""
         return self.deep_steps if label in DEEP else self.steps
+
+    def agent_params(self, label: str) -> tuple[tuple[str, Any], ...]:
+        """The agent parameters deep learner ``label`` trains with (a search's points go on top)."""
+        if label == "MaskablePPO":
+            return (("features", self.maskable_ppo_features),)
+        return (("normalize_reward", self.dqn_normalize_reward),) if label == "DQN" else ()
 
     def snapshots(self, label: str) -> list[int]:
         """The env steps at which ``label``'s policy so far is scored against ``tracker``."""
@@ -195,7 +213,7 @@ def _train_deep(
 
     run_config = DeepTrainConfig(
         algorithm, env, team_sizes=arena.team_sizes, steps=config.deep_steps, seed=seed % 2**31, eval_episodes=0,
-        params=params,
+        params=(*config.agent_params(label), *params),
     )  # fmt: skip
     trained = train_deep(run_config, snapshots=config.snapshots(label), on_snapshot=evaluate)
     return {"curve": curve, "wall_s": trained.wall_s, "policy": Entrant.from_agent(label, trained.agent, learn=False)}
@@ -335,6 +353,8 @@ class BaselinesResult:
         arenas = tuple(saved["arenas"])
         # a result saved before deep_steps and deep_arenas: its deep learners trained as long, in every arena
         settings = {"deep_steps": saved["steps"], **saved, "deep_arenas": tuple(saved.get("deep_arenas", arenas))}
+        settings.setdefault("maskable_ppo_features", "raw")  # saved before MaskablePPO read the aim features
+        settings.setdefault("dqn_normalize_reward", False)  # and before DQN's rewards were normalized
         return cls(BaselinesConfig(**{**settings, "arenas": arenas}), data["training"], data["boards"])
 
     def to_json(self) -> dict[str, Any]:
@@ -436,8 +456,9 @@ def markdown(result: BaselinesResult, command: str) -> str:
         f"frozen policies and the 5 scripted bots, every ordered pair, {c.rounds} round{'s' * (c.rounds > 1)} "
         "a match. Tabular learners see the paper's states and moves (MADM kinds learn their sub-task tables "
         "online); PPO and "
-        "DQN the vector observation with the paper's moves (the shared gunner shoots); MaskablePPO the vector "
-        "observation with full, masked actions. Ranked by score ratio per robot (an even fight is 0.5; median "
+        f"DQN the vector observation with the paper's moves (the shared gunner shoots){_dqn(c)}; MaskablePPO "
+        f"the vector observation{_aim(c)} with full, masked actions. Ranked by score ratio per robot (an even fight is "
+        "0.5; median "
         "over training seeds, its 95% bootstrap CI in brackets); rating: the tournament's Elo (a Bradley-Terry fit of "
         "every round's score share with a side term; median over training seeds). Against a formation the "
         "formation wins nearly every round, whoever plays, so in 1 v 2 and 1 v 4 the win rates mostly say "
@@ -466,6 +487,14 @@ def markdown(result: BaselinesResult, command: str) -> str:
         lines += ["", *_curve_lines(result, arena), ""]
     lines += ["![sample efficiency](figures/baselines_sample_efficiency.png)", ""]
     return "\n".join(lines)
+
+
+def _dqn(config: BaselinesConfig) -> str:
+    return ", DQN on normalized rewards (`normalize_reward=true`)" if config.dqn_normalize_reward else ""
+
+
+def _aim(config: BaselinesConfig) -> str:
+    return " and its gun-to-enemy angles (`features=aim`)" if config.maskable_ppo_features == "aim" else ""
 
 
 def _deep_where(config: BaselinesConfig) -> str:

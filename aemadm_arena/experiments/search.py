@@ -152,6 +152,7 @@ def run(config: SearchConfig) -> dict[str, Any]:
     points = grid_points(config.algorithm)
     indices = list(config.confirm) or list(range(len(points)))
     jobs = [Trial(p, s, bool(config.confirm)) for p in indices for s in range(config.seeds)]
+    settings = dict(config.baselines().agent_params(LABELS[config.algorithm]))
     start = time.perf_counter()
     done = dict(run_jobs(partial(_run_trial, config=config), jobs, workers=config.workers, desc="trials"))
     rows = []
@@ -163,7 +164,7 @@ def run(config: SearchConfig) -> dict[str, Any]:
             {
                 "index": index,
                 "point": point,
-                "hyperparameters": {**HYPERPARAMETERS[config.algorithm], **point},
+                "hyperparameters": {**HYPERPARAMETERS[config.algorithm], **settings, **point},
                 "steps": [steps for steps, _ in runs[0]["curve"]],
                 "score_ratio_per_seed": curves.tolist(),
                 "median_curve": np.median(curves, axis=0).tolist(),
@@ -177,6 +178,7 @@ def run(config: SearchConfig) -> dict[str, Any]:
         "config": {k: list(v) if k == "confirm" else v for k, v in vars(config).items() if k != "workers"},
         "grid": {k: list(v) for k, v in GRIDS[config.algorithm].items()},
         "reviewed": dict(HYPERPARAMETERS[config.algorithm]),
+        "settings": settings,  # the baselines' settings of this algorithm (BaselinesConfig.agent_params)
         "trials": rows,
         "ranking": order,
         "wall_s": time.perf_counter() - start,
@@ -221,7 +223,8 @@ def markdown(result: dict[str, Any], command: str) -> str:
         f"## Hyperparameter search: {label}",
         "",
         f"Made by `{command}`: {len(result['trials'])} grid points x {c['seeds']} training seed(s), each trained "
-        f"{c['steps']:,} env steps in TankDuel 1 v 1 against `tracker` as `reproduce baselines` trains {label}; "
+        f"{c['steps']:,} env steps in TankDuel 1 v 1 against `tracker` as `reproduce baselines` trains {label}"
+        f"{_with_settings(result)}; "
         f"the frozen policy's score ratio per robot against `tracker` over {c['eval_rounds']} round(s) at 5 points "
         "of training (0.5 is an even fight). Ranked by the median over seeds of the last one. A screening "
         "search: no point is claimed better than another from it.",
@@ -246,6 +249,12 @@ def markdown(result: dict[str, Any], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _with_settings(result: dict[str, Any]) -> str:
+    """The baselines' settings the trials trained with (none in a result saved before there were any)."""
+    settings = result.get("settings") or {}
+    return f" (with {', '.join(f'{k}={v}' for k, v in settings.items())})" if settings else ""
+
+
 def confirm_markdown(result: dict[str, Any], command: str) -> str:
     """A confirmation's report: every point's curve, the Holm-adjusted tests, and what to adopt."""
     c = result["config"]
@@ -258,9 +267,9 @@ def confirm_markdown(result: dict[str, Any], command: str) -> str:
         f"Made by `{command}`: the reviewed values"
         + (f" and the screen's best {len(result['trials']) - 1} other point(s)" if len(result["trials"]) > 1 else "")
         + f", each trained with {c['seeds']} fresh training seeds (not the screen's) for {c['steps']:,} env "
-        f"steps as `reproduce baselines` trains {label} in 1 v 1; the frozen policy's score ratio per robot "
-        f"against `tracker` over {c['eval_rounds']} round(s) at 5 points (0.5 is an even fight). The tests are "
-        "on the last score ratio of each training seed, Holm-adjusted together.",
+        f"steps as `reproduce baselines` trains {label} in 1 v 1{_with_settings(result)}; the frozen policy's "
+        f"score ratio per robot against `tracker` over {c['eval_rounds']} round(s) at 5 points (0.5 is an even "
+        "fight). The tests are on the last score ratio of each training seed, Holm-adjusted together.",
         "",
         f"| point | score ratio at {checkpoints} (median) | last: median [min, max] | training s (median) |",
         "|---|---|---|---|",

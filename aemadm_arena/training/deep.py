@@ -11,8 +11,9 @@
 
 with the env's keyword arguments in the entrant syntax: ``aemadm_arena/TankDuel-v0:obs_type=vector``.
 The network sees the env's observation (the ``"observation"`` of a masked dict; Discrete observations from
-0); ``maskable-ppo`` reads the env's ``action_masks()``. Progress is a tqdm bar; an SB3 ``EvalCallback``
-(sb3-contrib's maskable one for MaskablePPO) scores the policy every ``eval_every`` steps on a copy of the
+0; with ``features=aim`` the tank arena's vector and its gun-to-enemy angles); ``maskable-ppo`` reads the
+env's ``action_masks()``. Progress is a tqdm bar; an SB3 ``EvalCallback`` (sb3-contrib's maskable one for
+MaskablePPO) scores the policy every ``eval_every`` steps on a copy of the
 env (TankDuel against ``opponent`` for self-play). Training runs on one torch thread, so the same seed gives
 the same policy whatever the cores or the load (multi-threaded matrix products add up in another order).
 """
@@ -32,6 +33,7 @@ from gymnasium import spaces
 
 from aemadm_arena.agents.base import _is_masked
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
+from aemadm_arena.agents.features import check_features, network_observation, network_space
 from aemadm_arena.arena_spec import side_types
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.seeding import derive
@@ -43,7 +45,12 @@ __all__ = ["DEFAULT_HYPERPARAMETERS", "DeepTrainConfig", "DeepTrained", "PolicyV
 TANK_DUEL, TANK_ARENA = "aemadm_arena/TankDuel-v0", "aemadm_arena/tank_arena-v0"
 # the reviewed file's values (aemadm_arena.training.hyperparameters), as plain dicts
 DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {name: dict(values) for name, values in HYPERPARAMETERS.items()}
-_AGENT_PARAMS = ("net_arch", "activation", "deterministic")
+_AGENT_PARAMS = ("net_arch", "activation", "deterministic", "features")
+# how it is trained, kept with the SB3 hyperparameters in the checkpoint's record but not passed to SB3:
+# normalize_reward wraps the training env in SB3's VecNormalize(norm_obs=False, norm_reward=True), as
+# rl-baselines3-zoo's ``normalize`` does (rewards scaled by a running std of the discounted return, clipped
+# at 10 as SB3 does); evaluations and matches see the env's own rewards
+_TRAINING_PARAMS = ("normalize_reward",)
 
 
 def parse_env(text: str) -> tuple[str, dict[str, Any]]:
@@ -61,22 +68,28 @@ def parse_env(text: str) -> tuple[str, dict[str, Any]]:
 
 
 class PolicyView(gym.ObservationWrapper[Any, Any, Any]):
-    """What the network sees: a masked dict's ``"observation"``, a Discrete observation shifted to start at 0.
+    """What the network sees: a masked dict's ``"observation"``, a Discrete observation shifted to start at 0,
+    a vector with the ``features`` of :mod:`aemadm_arena.agents.features` (``"raw"``: as it is).
 
     ``action_masks()`` (sb3-contrib's convention) is passed through from the env.
     """
 
-    def __init__(self, env: gym.Env[Any, Any]) -> None:
+    def __init__(self, env: gym.Env[Any, Any], features: str = "raw") -> None:
         super().__init__(env)
         space = env.observation_space
         self.masked = _is_masked(space)
         inner = space["observation"] if self.masked else space  # type: ignore[index]
-        self.start = int(inner.start) if isinstance(inner, spaces.Discrete) else 0
-        self.observation_space = spaces.Discrete(int(inner.n)) if isinstance(inner, spaces.Discrete) else inner
+        self.features = check_features(features)
+        if isinstance(inner, spaces.Discrete) and self.features == "raw":
+            self.start, self.observation_space = int(inner.start), spaces.Discrete(int(inner.n))
+        else:
+            self.start, self.observation_space = 0, network_space(inner, self.features)
 
     def observation(self, observation: Any) -> Any:
         if self.masked:
             observation = observation["observation"]
+        if self.features != "raw":
+            return network_observation(observation, self.features)
         return np.int64(int(observation) - self.start) if self.start else observation
 
     def action_masks(self) -> np.ndarray:
@@ -86,7 +99,7 @@ class PolicyView(gym.ObservationWrapper[Any, Any, Any]):
 @dataclass(frozen=True)
 class DeepTrainConfig:
     """One deep training run; ``params`` are the AGENT spec's: network (``net_arch``, ``activation``,
-    ``deterministic``) and SB3 hyperparameters over :data:`DEFAULT_HYPERPARAMETERS`."""
+    ``deterministic``, ``features``) and SB3 hyperparameters over :data:`DEFAULT_HYPERPARAMETERS`."""
 
     algorithm: str
     env: str = TANK_DUEL + ":obs_type=vector"
@@ -166,12 +179,16 @@ def _agent_and_hyperparameters(algorithm: str, params: dict[str, Any]) -> tuple[
     accepted = set(inspect.signature(sb3_class(algorithm).__init__).parameters) - {"self", "policy", "env"}
     accepted -= {"policy_kwargs", "seed", "device", "verbose", "tensorboard_log", "_init_setup_model"}
     accepted = {k for k in accepted if not k.endswith(("_class", "_kwargs"))}  # classes: not from a spec
+    accepted |= set(_TRAINING_PARAMS)
     unknown = sorted(set(hyper) - accepted)
     if unknown:
         names = ", ".join(map(repr, unknown))
         raise ArgumentValueError(
             f"{algorithm} takes no hyperparameter {names} (it takes: {', '.join(sorted(accepted))})"
         )
+    for key, value in hyper.items():
+        if key in _TRAINING_PARAMS and not isinstance(value, bool):
+            raise ArgumentValueError(f"{key} must be true or false; got {value!r}")
     return agent_params, hyper
 
 
@@ -263,7 +280,10 @@ def train_deep(
     arena_env = env_id in (TANK_DUEL, TANK_ARENA)
     if not arena_env and (config.team_sizes is not None or config.opponent != "tracker"):
         raise ArgumentValueError(f"--team-sizes and --opponent are for the tank arena; {env_id} takes neither")
+    features = check_features(agent_params.get("features", "raw"))
     if env_id == TANK_ARENA:
+        if features != "raw":
+            raise ArgumentValueError(f"features={features!r} is for TankDuel and other Gymnasium envs, not self-play")
         if config.algorithm == "maskable-ppo":
             raise ArgumentValueError(
                 "maskable-ppo cannot self-play through SuperSuit (its vector env has no action_masks())"
@@ -279,7 +299,12 @@ def train_deep(
         raw = gym.make(env_id, **kwargs)
         _check_fit(config.algorithm, raw)
         obs_space, act_space = raw.observation_space, raw.action_space
-        train_env, eval_id, eval_kwargs = PolicyView(raw), env_id, kwargs
+        train_env, eval_id, eval_kwargs = PolicyView(raw, features), env_id, kwargs
+        if config.algorithm == "dqn" and hyper.get("normalize_reward") and isinstance(obs_space, spaces.Discrete):
+            raise ArgumentValueError(
+                "dqn:normalize_reward=true needs a Box observation: SB3's DQN cannot normalize the rewards of an "
+                f"env with {obs_space} observations (its replay buffer indexes them as vectors)"
+            )
     agent = DeepAgent(config.algorithm, obs_space, act_space, seed=config.seed, **agent_params, hyperparameters=hyper)
     agent.env_id = env_id
     with _one_thread():
@@ -312,14 +337,19 @@ def _learn(
     snapshots: list[int] | None,
 ) -> DeepTrained:
     start = time.perf_counter()
+    sb3_hyper = {k: v for k, v in hyper.items() if k not in _TRAINING_PARAMS}
+    if hyper.get("normalize_reward"):
+        train_env = _normalized(train_env, gamma=float(hyper.get("gamma", 0.99)))
     model = sb3_class(config.algorithm)(
-        "MlpPolicy", train_env, seed=config.seed, device="cpu", policy_kwargs=agent.policy_kwargs(), verbose=0, **hyper
-    )
+        "MlpPolicy", train_env, seed=config.seed, device="cpu", policy_kwargs=agent.policy_kwargs(), verbose=0,
+        **sb3_hyper,
+    )  # fmt: skip
     evaluations: list[tuple[int, float]] = []
     paused: list[float] = []
     callbacks = [_progress(config.steps, agent, list(snapshots or []), on_snapshot, paused)]
     if config.eval_episodes:
-        callbacks.append(_evaluation(config, eval_id, eval_kwargs, evaluations, model.n_envs, paused))
+        normalized = train_env if hyper.get("normalize_reward") else None
+        callbacks.append(_evaluation(config, eval_id, eval_kwargs, evaluations, model.n_envs, paused, normalized))
     with warnings.catch_warnings():  # self-play trains on SuperSuit's vector env and evaluates on TankDuel
         warnings.filterwarnings("ignore", "Training and eval env are not of the same type")
         model.learn(total_timesteps=config.steps, callback=callbacks)
@@ -327,6 +357,23 @@ def _learn(
     agent.load_weights_from(model.policy)
     train_env.close()
     return DeepTrained(agent, evaluations, wall_s, notes)
+
+
+def _normalized(env: Any, *, gamma: float, like: Any = None) -> Any:
+    """SB3's ``VecNormalize`` of rewards only; ``like`` (the training env): a pass-through for the eval env,
+    wrapped as deep as the training env (SB3's ``EvalCallback`` syncs their wrappers level by level)."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor, VecNormalize
+
+    vec = env if isinstance(env, VecEnv) else DummyVecEnv([lambda: env])
+    with warnings.catch_warnings():  # SuperSuit's vector env has no render_mode; the eval env has a Monitor
+        warnings.filterwarnings("ignore", "The `render_mode` attribute is not defined")
+        warnings.filterwarnings("ignore", "The environment is already wrapped with a `Monitor`")
+        if like is None:
+            return VecNormalize(vec, norm_obs=False, norm_reward=True, gamma=gamma)
+        inner = like.venv
+        while isinstance(inner, VecEnvWrapper):  # self-play: SuperSuit's wrapper below the training VecNormalize
+            vec, inner = VecMonitor(vec), inner.venv
+        return VecNormalize(vec, training=False, norm_obs=False, norm_reward=False)
 
 
 def _hold_fire(algorithm: str, env_id: str, kwargs: dict[str, Any]) -> tuple[str, ...]:
@@ -347,9 +394,11 @@ def _evaluation(
     evaluations: list[tuple[int, float]],
     n_envs: int,
     paused: list[float],
+    training_env: Any = None,
 ) -> Any:
     """SB3's EvalCallback (the maskable one for MaskablePPO) on a fresh copy of the env, seeded; every
-    ``eval_every`` env steps (SB3 counts vector steps: one per ``n_envs`` env steps)."""
+    ``eval_every`` env steps (SB3 counts vector steps: one per ``n_envs`` env steps); it scores the env's
+    own rewards (``training_env``: the reward-normalized one it must mirror)."""
     from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
     from stable_baselines3.common.monitor import Monitor
 
@@ -359,8 +408,11 @@ def _evaluation(
 
         callback = MaskableEvalCallback
     every = max(1, (config.eval_every or max(1, config.steps // 5)) // n_envs)
-    eval_env = Monitor(PolicyView(gym.make(env_id, **kwargs)))
+    features = dict(config.params).get("features", "raw")
+    eval_env: Any = Monitor(PolicyView(gym.make(env_id, **kwargs), features))
     eval_env.reset(seed=derive(config.seed, (1,)))
+    if training_env is not None:
+        eval_env = _normalized(eval_env, gamma=0.99, like=training_env)
 
     class Record(BaseCallback):
         def _on_step(self) -> bool:

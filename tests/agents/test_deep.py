@@ -166,3 +166,21 @@ def test_from_model_refuses_what_it_cannot_rebuild():
     model = PPO("MlpPolicy", gym.make("CartPole-v1"), policy_kwargs={"net_arch": {"pi": [8], "vf": [16]}})
     with pytest.raises(ValueError, match="pi and vf"):
         from_model(model)
+
+
+def test_features_are_kept_in_the_checkpoint_and_raw_ones_write_as_before(tmp_path):
+    from aemadm_arena.arena_spec import vector_size
+
+    vector = spaces.Box(-2.0, 2.0, (vector_size(2),), np.float32)
+    aim = agents.make("dqn", vector, spaces.Discrete(4), seed=0, features="aim")
+    raw = agents.make("dqn", vector, spaces.Discrete(4), seed=0)
+    assert aim.policy_observation_space.shape == (vector_size(2) + 4,) and aim._params()["features"] == "aim"
+    assert "features" not in raw._params()  # a checkpoint without features reads as raw
+    aim.save(tmp_path / "aim.npz")
+    loaded = agents.load(tmp_path / "aim.npz")
+    observations = np.random.default_rng(1).uniform(-1, 1, (20, vector_size(2))).astype(np.float32)
+    assert loaded.features == "aim" and [loaded.act(x) for x in observations] == [aim.act(x) for x in observations]
+    with pytest.raises(ValueError, match="observation must have shape"):
+        aim.act(observations[0, :-1])
+    with pytest.raises(ValueError, match="features must be one of"):
+        agents.make("dqn", vector, spaces.Discrete(4), features="gun")

@@ -152,3 +152,24 @@ def test_a_result_saved_before_deep_arenas_reads_as_deep_learners_everywhere_at_
         del saved["config"][key]
     again = baselines.BaselinesResult.from_json(saved)
     assert again.config.deep_arenas == ("1 v 1",) and again.config.deep_steps == again.config.steps == 50
+
+
+def test_the_deep_learners_train_with_their_tank_duel_settings_and_a_result_says_which():
+    config = baselines.BaselinesConfig()
+    assert config.agent_params("MaskablePPO") == (("features", "aim"),)
+    assert config.agent_params("DQN") == (("normalize_reward", True),)
+    assert config.agent_params("PPO") == () and config.agent_params("AE-MADM") == ()
+    text = baselines.markdown(_made_up(), "cmd")
+    assert "DQN on normalized rewards (`normalize_reward=true`)" in text
+    assert "MaskablePPO the vector observation and its gun-to-enemy angles (`features=aim`)" in text
+    saved = json.loads(json.dumps(_made_up().to_json()))
+    for key in ("maskable_ppo_features", "dqn_normalize_reward"):  # a result saved before the settings
+        del saved["config"][key]
+    older = baselines.BaselinesResult.from_json(saved).config
+    assert (older.maskable_ppo_features, older.dqn_normalize_reward) == ("raw", False)
+    text = baselines.markdown(baselines.BaselinesResult.from_json(saved), "cmd")
+    assert "normalize_reward" not in text and "features=aim" not in text
+    with pytest.raises(ValueError, match="features must be one of"):
+        baselines.BaselinesConfig(maskable_ppo_features="gun")
+    with pytest.raises(ValueError, match="dqn_normalize_reward must be True or False"):
+        baselines.BaselinesConfig(dqn_normalize_reward="yes")

@@ -19,9 +19,11 @@ def result():
 def test_every_point_is_trained_with_every_seed_over_the_reviewed_values(result):
     assert [row["point"] for row in result["trials"]] == [{"learning_rate": 1e-4}, {"learning_rate": 5e-4}]
     for row in result["trials"]:
-        assert row["hyperparameters"] == {**HYPERPARAMETERS["dqn"], **row["point"]}
+        # the reviewed values, the baselines' DQN setting, the point
+        assert row["hyperparameters"] == {**HYPERPARAMETERS["dqn"], "normalize_reward": True, **row["point"]}
         assert len(row["score_ratio_per_seed"]) == 2 and row["steps"] == [30, 60, 90, 120, 150]
         assert all(0.0 <= x <= 1.0 for seed in row["score_ratio_per_seed"] for x in seed)
+    assert result["settings"] == {"normalize_reward": True}
     finals = [result["trials"][i]["final_median"] for i in result["ranking"]]
     assert finals == sorted(finals, reverse=True)
     assert result["schema"] == search.SCHEMA
@@ -32,6 +34,7 @@ def test_the_report_marks_the_reviewed_value_and_says_what_it_cannot_claim(resul
     text = search.markdown(result, "python -m aemadm_arena.experiments.search dqn")
     assert "**0.0001**" in text and "| 0.0005 |" in text
     assert "no point is claimed better than another" in text
+    assert "as `reproduce baselines` trains DQN (with normalize_reward=True);" in text
 
 
 def test_grids_vary_only_hyperparameters_the_reviewed_file_has():

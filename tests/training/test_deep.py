@@ -72,11 +72,56 @@ def test_the_policy_fits_the_env_it_was_trained_on():
         (DeepTrainConfig("ppo", params=(("net_arch", "64xx"),)), "widths joined by x"),
         (DeepTrainConfig("ppo", "NoSuchEnv-v9"), "not a registered Gymnasium id"),
         (DeepTrainConfig("ppo", "aemadm_arena/TankDuel-v0:opponent=rammer"), "--opponent"),
+        (DeepTrainConfig("ppo", "aemadm_arena/tank_arena-v0", params=(("features", "aim"),)), "not self-play"),
+        (DeepTrainConfig("ppo", "CartPole-v1", params=(("features", "aim"),)), "the tank arena's vector"),
+        (DeepTrainConfig("ppo", params=(("features", "gun"),)), "features must be one of 'raw', 'aim'"),
+        (DeepTrainConfig("dqn", params=(("normalize_reward", "yes"),)), "normalize_reward must be true or false"),
+        (
+            DeepTrainConfig("dqn", "aemadm_arena/Migration-v0", params=(("normalize_reward", True),)),
+            "needs a Box observation",
+        ),
     ],
 )
 def test_bad_configs_are_refused_before_training(config, message):
     with pytest.raises(ValueError, match=message):
         train_deep(config)
+
+
+def test_aim_features_train_a_policy_that_plays_the_raw_observation(tmp_path):
+    import gymnasium as gym
+
+    import aemadm_arena.agents as agents
+
+    config = DeepTrainConfig("maskable-ppo", DUEL + ":action_type=full", steps=256, eval_episodes=1,
+                             params=(("n_steps", 128), ("features", "aim")))  # fmt: skip
+    first, second = train_deep(config), train_deep(config)
+    assert _same(first, second) and first.agent.features == "aim"
+    assert first.agent.policy_observation_space.shape == (19,)  # 9 own + 8 enemy fields + 2 aim
+    first.agent.save(tmp_path / "aim.npz")
+    loaded = agents.load(tmp_path / "aim.npz")
+    env = gym.make("aemadm_arena/TankDuel-v0", obs_type="vector", action_type="full", max_cycles=50)
+    observation, _ = env.reset(seed=0)
+    done = False
+    while not done:
+        action = first.agent.act(observation)
+        assert loaded.act(observation) == action
+        observation, _, terminated, truncated, _ = env.step(action)
+        done = terminated or truncated
+
+
+@pytest.mark.parametrize("env", [DUEL, "aemadm_arena/tank_arena-v0:obs_type=vector:max_cycles=200"])
+def test_normalize_reward_trains_on_scaled_rewards_and_is_scored_on_the_envs_own(env):
+    def run(normalize, learning_rate):
+        params = (("learning_starts", 100), ("learning_rate", learning_rate), ("normalize_reward", normalize))
+        return train_deep(DeepTrainConfig("dqn", env, steps=400, eval_every=200, eval_episodes=1, params=params))
+
+    frozen_plain, frozen_normalized = run(False, 0.0), run(True, 0.0)  # lr 0: the same network either way
+    assert _same(frozen_plain, frozen_normalized)
+    scores = [np.array(run.evaluations) for run in (frozen_plain, frozen_normalized)]
+    assert np.allclose(*scores, rtol=1e-6)  # so the scores are the env's own rewards (float32 in VecNormalize)
+    first, again, plain = run(True, 1e-3), run(True, 1e-3), run(False, 1e-3)
+    assert _same(first, again) and not _same(first, plain)  # trained on other (scaled) rewards
+    assert first.agent.hyperparameters["normalize_reward"] is True  # the checkpoint's record says so
 
 
 def test_parse_env_reads_kwargs_like_entrant_specs():
