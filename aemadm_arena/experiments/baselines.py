@@ -12,8 +12,8 @@ more common baselines. Per arena (1 v 1 line, 1 v 2 and 1 v 4 wedges) and traini
    most of the run's time, and 1 v 1 is where they must beat ``tracker``): PPO and DQN (Stable-Baselines3)
    on the vector observation with the paper's moves; MaskablePPO (sb3-contrib) on the vector observation
    with the full, masked action space (body, gun and fire power), its network also reading the angles from
-   its gun to each enemy (``maskable_ppo_features="aim"``); DQN's rewards are normalized
-   (``dqn_normalize_reward``). Each is trained until its curve is flat,
+   its gun to each enemy (``maskable_ppo_features="aim"``); ``dqn_normalize_reward=True`` trains DQN
+   on normalized rewards (off: it did not move DQN past ``tracker``). Each is trained until its curve is flat,
    or as long as the time allows, so the budgets differ. At ``checkpoints``
    points of training the policy so far, frozen, fights ``tracker`` for ``eval_rounds`` rounds: its score
    ratio per robot is one point of the sample-efficiency curves. Training wall-clock leaves the
@@ -103,9 +103,9 @@ class BaselinesConfig:
     # MaskablePPO turns its own gun: without the gun-to-enemy angles it does not learn to aim
     # (docs/results/evaluation/maskable_ppo_probe.txt)
     maskable_ppo_features: str = "aim"
-    # unscaled, a round's score (hits of 4 to 16 points, bonuses of 50 and more) left DQN even with tracker
-    # at any budget (docs/results/search/dqn-budget before this setting)
-    dqn_normalize_reward: bool = True
+    # DQN on normalized rewards: above tracker in a 4-seed screen, even with it on 10 seeds (median 0.506,
+    # docs/results/deep-fixes/dqn-budget): off, as the committed table trained it
+    dqn_normalize_reward: bool = False
     checkpoints: int = 5
     eval_rounds: int = 10
     rounds: int = 1  # per ordered pair, so every pair meets twice a seed, once from each side
@@ -155,7 +155,7 @@ class BaselinesConfig:
         """The agent parameters deep learner ``label`` trains with (a search's points go on top)."""
         if label == "MaskablePPO":
             return (("features", self.maskable_ppo_features),)
-        return (("normalize_reward", self.dqn_normalize_reward),) if label == "DQN" else ()
+        return (("normalize_reward", True),) if label == "DQN" and self.dqn_normalize_reward else ()
 
     def snapshots(self, label: str) -> list[int]:
         """The env steps at which ``label``'s policy so far is scored against ``tracker``."""

@@ -7,11 +7,12 @@ baselines`` and the evaluation's reference policies start from these; an AGENT s
 
 Two settings of the tank duel's training live beside the protocol that uses them,
 :class:`~aemadm_arena.experiments.baselines.BaselinesConfig` (``reproduce baselines`` and the search; the
-evaluation's reference policies were trained before them): DQN trains with ``normalize_reward`` (SB3's
-``VecNormalize`` of rewards only, as the zoo's ``normalize``), MaskablePPO reads ``features="aim"`` (the
-gun-to-enemy angles). They are options of ``aemadm-arena train`` too (``dqn:normalize_reward=true``,
-``maskable-ppo:features=aim``), off by default: not every env has the arena's vector observation, and
-SB3's DQN cannot normalize a Discrete-observation env's rewards.
+evaluation's reference policies were trained before them): MaskablePPO reads ``features="aim"`` (the
+gun-to-enemy angles), and DQN can train with ``normalize_reward`` (SB3's ``VecNormalize`` of rewards only,
+as the zoo's ``normalize``; off: it did not move DQN past ``tracker``). They are options of
+``aemadm-arena train`` too (``dqn:normalize_reward=true``, ``maskable-ppo:features=aim``), off by default:
+not every env has the arena's vector observation, and SB3's DQN cannot normalize a Discrete-observation
+env's rewards.
 
 The search that tests them is ``python -m aemadm_arena.experiments.search ALGORITHM`` (its grid, budget and
 results: ``docs/results/search/``). What it found, and whether these values are its winners, is said in

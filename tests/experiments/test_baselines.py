@@ -157,11 +157,16 @@ def test_a_result_saved_before_deep_arenas_reads_as_deep_learners_everywhere_at_
 def test_the_deep_learners_train_with_their_tank_duel_settings_and_a_result_says_which():
     config = baselines.BaselinesConfig()
     assert config.agent_params("MaskablePPO") == (("features", "aim"),)
-    assert config.agent_params("DQN") == (("normalize_reward", True),)
+    assert config.agent_params("DQN") == () and not config.dqn_normalize_reward
+    assert baselines.BaselinesConfig(dqn_normalize_reward=True).agent_params("DQN") == (("normalize_reward", True),)
     assert config.agent_params("PPO") == () and config.agent_params("AE-MADM") == ()
     text = baselines.markdown(_made_up(), "cmd")
-    assert "DQN on normalized rewards (`normalize_reward=true`)" in text
     assert "MaskablePPO the vector observation and its gun-to-enemy angles (`features=aim`)" in text
+    assert "normalize_reward" not in text
+    normalized = _made_up()
+    normalized = baselines.BaselinesResult(dataclasses.replace(normalized.config, dqn_normalize_reward=True),
+                                           normalized.training, normalized.boards)  # fmt: skip
+    assert "DQN on normalized rewards (`normalize_reward=true`)" in baselines.markdown(normalized, "cmd")
     saved = json.loads(json.dumps(_made_up().to_json()))
     for key in ("maskable_ppo_features", "dqn_normalize_reward"):  # a result saved before the settings
         del saved["config"][key]

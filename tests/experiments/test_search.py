@@ -19,11 +19,10 @@ def result():
 def test_every_point_is_trained_with_every_seed_over_the_reviewed_values(result):
     assert [row["point"] for row in result["trials"]] == [{"learning_rate": 1e-4}, {"learning_rate": 5e-4}]
     for row in result["trials"]:
-        # the reviewed values, the baselines' DQN setting, the point
-        assert row["hyperparameters"] == {**HYPERPARAMETERS["dqn"], "normalize_reward": True, **row["point"]}
+        assert row["hyperparameters"] == {**HYPERPARAMETERS["dqn"], **row["point"]}
         assert len(row["score_ratio_per_seed"]) == 2 and row["steps"] == [30, 60, 90, 120, 150]
         assert all(0.0 <= x <= 1.0 for seed in row["score_ratio_per_seed"] for x in seed)
-    assert result["settings"] == {"normalize_reward": True}
+    assert result["settings"] == {}  # the baselines train DQN with no setting of their own
     finals = [result["trials"][i]["final_median"] for i in result["ranking"]]
     assert finals == sorted(finals, reverse=True)
     assert result["schema"] == search.SCHEMA
@@ -34,7 +33,7 @@ def test_the_report_marks_the_reviewed_value_and_says_what_it_cannot_claim(resul
     text = search.markdown(result, "python -m aemadm_arena.experiments.search dqn")
     assert "**0.0001**" in text and "| 0.0005 |" in text
     assert "no point is claimed better than another" in text
-    assert "as `reproduce baselines` trains DQN (with normalize_reward=True);" in text
+    assert "as `reproduce baselines` trains DQN;" in text
 
 
 def test_grids_vary_only_hyperparameters_the_reviewed_file_has():
@@ -159,3 +158,8 @@ def test_top_0_reruns_the_reviewed_values_alone(monkeypatch):
     text = search.confirm_markdown(result, "cmd")
     assert "the reviewed values, each trained with 10 fresh" in text and "no candidate to adopt" in text
     assert text.startswith("## Budget probe: DQN")
+
+
+def test_a_report_names_the_baselines_settings_its_trials_trained_with():
+    assert search._with_settings({"settings": {"features": "aim"}}) == " (with features=aim)"
+    assert search._with_settings({"settings": {}}) == search._with_settings({}) == ""  # or saved before them
