@@ -1,6 +1,11 @@
 """Why MaskablePPO scores 0.10: does it fire, and where does it aim? (issue 18, item 3: the evidence)
 
     python docs/results/evaluation/maskable_ppo_probe.py > docs/results/evaluation/maskable_ppo_probe.txt
+    python docs/results/evaluation/maskable_ppo_probe.py docs/results/deep-fixes/maskable-ppo-aim.npz \
+        > docs/results/deep-fixes/maskable_ppo_probe_aim.txt
+
+The second probes a policy trained with the aim features (``aemadm-arena train maskable-ppo:features=aim
+--env aemadm_arena/TankDuel-v0:obs_type=vector:action_type=full --opponent tracker --steps 90000 --seed 0``).
 
 Plays the reference table's MaskablePPO (docs/results/evaluation/policies/maskable-ppo.npz, 30,000 steps
 against tracker) for 10 rounds in ``TankDuel-v0`` (vector observation, full actions) against ``tracker`` and
@@ -18,6 +23,8 @@ turns would have left. The drift is taken as what it was, whatever the turn (a t
 robot moves, slightly): an estimate. A shot hits only within about atan(18 / distance) of the enemy's centre
 (a robot is 36 units wide), the "needed" column.
 """
+
+import sys
 
 import gymnasium as gym
 import numpy as np
@@ -56,7 +63,7 @@ def best_offset(before: np.ndarray, now: np.ndarray, chosen: tuple[BodyAction, G
 
 
 def main() -> None:
-    agent = agents.load(POLICY)
+    agent = agents.load(sys.argv[1] if len(sys.argv) > 1 else POLICY)
     env = gym.make("aemadm_arena/TankDuel-v0", obs_type="vector", action_type="full", opponent="tracker")
     steps = could_fire = fired = 0
     powers: list[float] = []
