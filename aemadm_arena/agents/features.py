@@ -6,8 +6,9 @@
 ``"aim"``: the same, then for each enemy slot the sine and cosine of the angle from the gun to that enemy
 (its bearing minus the gun's angle, both relative to the body). The observation holds both angles, but
 an MLP has to learn their difference as a product of four inputs (``sin(b - g) = sin b cos g - cos b sin g``);
-MaskablePPO, which turns its own gun, did not learn it in 150,000 steps (docs/results/evaluation/
-maskable_ppo_probe.txt: it fires 12.5 degrees off the enemy where 8.3 would hit). The features are
+MaskablePPO, which turns its own gun, did not learn it (its 30,000-step policy fires 12.5 degrees off the
+enemy where 8.3 would hit: docs/results/evaluation/maskable_ppo_probe.txt; at 150,000 steps it still lost
+to ``tracker``). The features are
 computed from the observation alone, so the env and its spaces stay as they are. An empty or dead slot
 (all zeros) gives zeros.
 """

@@ -15,6 +15,7 @@ from dataclasses import MISSING, dataclass, field, fields
 from typing import Any, get_args
 
 from aemadm_arena import exploration, madm
+from aemadm_arena.agents.features import FEATURES
 from aemadm_arena.agents.tabular import REWARD_SIGNALS, RULES, STANDARDIZATIONS
 
 __all__ = ["AGENT_PARAMS", "Declared", "NoParams", "param", "table"]
@@ -142,7 +143,7 @@ class _Deep(Declared):
                                    choices=("relu", "tanh"))  # fmt: skip
     deterministic: bool = param(True, "act greedily (False: sample the policy)")
     features: str = param("raw", "what the network reads of the arena's vector (aim: adds gun-to-enemy angles)",
-                          choices=("raw", "aim"))  # fmt: skip
+                          choices=FEATURES)  # fmt: skip
     hyperparameters: dict[str, Any] | None = param(None, "the SB3 hyperparameters it was trained with (a record)")
 
 
