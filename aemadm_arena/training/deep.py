@@ -349,7 +349,9 @@ def _learn(
     callbacks = [_progress(config.steps, agent, list(snapshots or []), on_snapshot, paused)]
     if config.eval_episodes:
         normalized = train_env if hyper.get("normalize_reward") else None
-        callbacks.append(_evaluation(config, eval_id, eval_kwargs, evaluations, model.n_envs, paused, normalized))
+        callbacks.append(
+            _evaluation(config, eval_id, eval_kwargs, evaluations, model.n_envs, paused, agent.features, normalized)
+        )
     with warnings.catch_warnings():  # self-play trains on SuperSuit's vector env and evaluates on TankDuel
         warnings.filterwarnings("ignore", "Training and eval env are not of the same type")
         model.learn(total_timesteps=config.steps, callback=callbacks)
@@ -359,7 +361,7 @@ def _learn(
     return DeepTrained(agent, evaluations, wall_s, notes)
 
 
-def _normalized(env: Any, *, gamma: float, like: Any = None) -> Any:
+def _normalized(env: Any, *, gamma: float = 0.99, like: Any = None) -> Any:
     """SB3's ``VecNormalize`` of rewards only; ``like`` (the training env): a pass-through for the eval env,
     wrapped as deep as the training env (SB3's ``EvalCallback`` syncs their wrappers level by level)."""
     from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor, VecNormalize
@@ -394,6 +396,7 @@ def _evaluation(
     evaluations: list[tuple[int, float]],
     n_envs: int,
     paused: list[float],
+    features: str = "raw",
     training_env: Any = None,
 ) -> Any:
     """SB3's EvalCallback (the maskable one for MaskablePPO) on a fresh copy of the env, seeded; every
@@ -408,11 +411,10 @@ def _evaluation(
 
         callback = MaskableEvalCallback
     every = max(1, (config.eval_every or max(1, config.steps // 5)) // n_envs)
-    features = dict(config.params).get("features", "raw")
     eval_env: Any = Monitor(PolicyView(gym.make(env_id, **kwargs), features))
     eval_env.reset(seed=derive(config.seed, (1,)))
     if training_env is not None:
-        eval_env = _normalized(eval_env, gamma=0.99, like=training_env)
+        eval_env = _normalized(eval_env, like=training_env)
 
     class Record(BaseCallback):
         def _on_step(self) -> bool:
