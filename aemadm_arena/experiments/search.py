@@ -214,12 +214,19 @@ def adopted(result: dict[str, Any]) -> dict[str, Any] | None:
     return max(better, key=lambda row: row["final_median"], default=None)
 
 
-def markdown(result: dict[str, Any], command: str) -> str:
+def _opening(result: dict[str, Any], too_short_to: str) -> tuple[dict[str, Any], str, str, list[str]]:
+    """A report's config, learner label, checkpoint list and (in a smoke run) the line saying so."""
     c = result["config"]
-    label = LABELS[c["algorithm"]]
     checkpoints = " / ".join(f"{s:,}" for s in result["trials"][0]["steps"])
+    smoke = [f"**Smoke run** (`--quick`): too short to {too_short_to}.", ""] if c["quick"] else []
+    return c, LABELS[c["algorithm"]], checkpoints, smoke
+
+
+def markdown(result: dict[str, Any], command: str) -> str:
+    """A screen's report: every grid point's curve, ranked by its median last score ratio."""
+    c, label, checkpoints, smoke = _opening(result, "choose anything from")
     lines = [
-        *(["**Smoke run** (`--quick`): too short to choose anything from.", ""] if c["quick"] else []),
+        *smoke,
         f"## Hyperparameter search: {label}",
         "",
         f"Made by `{command}`: {len(result['trials'])} grid points x {c['seeds']} training seed(s), each trained "
@@ -257,11 +264,9 @@ def _with_settings(result: dict[str, Any]) -> str:
 
 def confirm_markdown(result: dict[str, Any], command: str) -> str:
     """A confirmation's report: every point's curve, the Holm-adjusted tests, and what to adopt."""
-    c = result["config"]
-    label = LABELS[c["algorithm"]]
-    checkpoints = " / ".join(f"{s:,}" for s in result["trials"][0]["steps"])
+    c, label, checkpoints, smoke = _opening(result, "adopt anything from")
     lines = [
-        *(["**Smoke run** (`--quick`): too short to adopt anything from.", ""] if c["quick"] else []),
+        *smoke,
         f"## {'Budget probe' if len(result['trials']) == 1 else 'Hyperparameter confirmation'}: {label}",
         "",
         f"Made by `{command}`: the reviewed values"
