@@ -10,30 +10,20 @@ from outside (wall clock, and the CPU time of the process and its workers). Prin
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import resource
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+from _common import emit, timed_run
 
 NAMES = ("migration", "wmr", "confrontation", "transfer", "baselines")
 GOAL_S = 60.0
 
 
 def _timed(name: str, folder: Path) -> dict[str, float]:
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
     command = [sys.executable, "-m", "aemadm_arena", "reproduce", name, "--quick", "--workers", "2"]
-    subprocess.run(
-        [*command, "--out", str(folder)], check=True, capture_output=True, env=os.environ | {"TQDM_DISABLE": "1"}
-    )
-    wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return {"wall_s": round(wall, 1), "cpu_s": round(cpu, 1)}
+    return timed_run([*command, "--out", str(folder)])
 
 
 def main() -> None:
@@ -57,9 +47,7 @@ def main() -> None:
         "load_average_at_end": round(os.getloadavg()[0], 2),
         "conditions": args.conditions,
     }
-    print(json.dumps(result, indent=2))
-    if args.out:
-        Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
+    emit(result, args.out)
 
 
 if __name__ == "__main__":

@@ -25,3 +25,14 @@ def test_match_blocks_count_rounds_or_steps():
 def test_interleaved_rates_give_every_block_a_positive_rate():
     rates = bench_speed.interleaved_rates({"a": lambda: 1, "b": lambda: 2}, 0.001, 2)
     assert set(rates) == {"a", "b"} and all(rate > 0 for rate in rates.values())
+
+
+def test_timed_run_times_a_command_and_fails_loudly():
+    import subprocess
+
+    from _common import timed_run
+
+    timing = timed_run([sys.executable, "-c", "sum(range(10**6))"])
+    assert set(timing) == {"wall_s", "cpu_s"} and timing["wall_s"] >= 0 and timing["cpu_s"] >= 0
+    with pytest.raises(subprocess.CalledProcessError):
+        timed_run([sys.executable, "-c", "raise SystemExit(3)"])
