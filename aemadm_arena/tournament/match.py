@@ -133,10 +133,10 @@ def build_roster(
     for agent, seed in zip(env.possible_agents, robot_seeds, strict=True):
         entrant = roster[agent]
         policy = entrant.build(env.observation_space(agent), env.action_space(agent), seed=seed)
+        learning[agent] = entrant.learn and callable(getattr(policy, "learn", None))  # asked before the wrapper
         if entrant.external:
             policy = _Watched(policy, entrant.label, agent, env.action_space(agent))
         policies[agent] = policy
-        learning[agent] = entrant.learn and callable(getattr(policy, "learn", None))
         entrant_of[agent] = entrant.label
     return policies, learning, entrant_of
 

@@ -43,6 +43,16 @@ class Cheater(Cycler):
         return 99 if self.t > 400 else 0
 
 
+class Statue:
+    """A frozen agent: ``act`` only, no ``learn``."""
+
+    def __init__(self, observation_space, action_space, *, seed=None):
+        pass
+
+    def act(self, observation, action_mask=None):
+        return 0
+
+
 class Crasher(Cycler):
     def learn(self, *transition):
         if self.t > 300:
@@ -68,6 +78,13 @@ def test_an_import_path_with_parameters_plays_a_tournament(yours, tmp_path):
     stored, _, rounds = read_store(tmp_path / "t.sqlite")
     assert {r["entrant"] for r in rounds} == {e.label for e in entrants}
     assert [e["agent"] for e in stored["entrants"]] == ["tracker", "yours:Cycler", "yours:make_cycler"]  # by label
+
+
+def test_an_agent_without_learn_plays_though_entered_as_learning(yours, tmp_path):
+    (entrant,) = parse_entrants("yours:Statue")
+    assert entrant.learn  # the default: it learns if it can
+    config = TournamentConfig((entrant,), tuple(parse_entrants("tracker")), rounds=2)
+    assert run_tournament(config, tmp_path / "s.sqlite", progress=False) == (1, 1)
 
 
 @pytest.mark.parametrize(
