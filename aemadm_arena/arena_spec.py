@@ -25,6 +25,7 @@ from aemadm_arena._validate import choice, integer
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = [
+    "DEFAULT_TYPES",
     "ENEMY_FIELDS",
     "FIRE_POWERS",
     "FORMATIONS",
@@ -213,6 +214,9 @@ class MaskIn(_Choice):
 FORMATIONS = Formation.values()  # the arena's starting formations
 MAX_TEAM = 8  # robots per team at most
 MAX_CYCLES = 2000  # env steps per round, by default
+#: (obs_type, action_type) of a side whose entrant needs none (a scripted bot): the arena's defaults, in a
+#: tournament, the evaluation suite and TankDuel training alike, so a policy meets the bot it is scored against
+DEFAULT_TYPES = ("paper", "paper")
 
 _C = TypeVar("_C", bound=_Choice)
 #: one type for both teams, or a (blue, red) pair

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from aemadm_arena.arena_spec import MAX_CYCLES, ArenaOptions, side_types
+from aemadm_arena.arena_spec import DEFAULT_TYPES, MAX_CYCLES, ArenaOptions, side_types
 from aemadm_arena.envs import tank_arena_v0
 from aemadm_arena.envs.tank_arena.replay import Recorder
 from aemadm_arena.scoring import score_ratio
@@ -51,8 +51,8 @@ class ArenaConfig:
 
     team_sizes: tuple[int, int] = (1, 1)
     formation: str = "line"
-    obs_type: str = "paper"
-    action_type: str = "paper"
+    obs_type: str = DEFAULT_TYPES[0]
+    action_type: str = DEFAULT_TYPES[1]
     max_cycles: int = MAX_CYCLES
 
     def __post_init__(self) -> None:

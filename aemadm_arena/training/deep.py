@@ -4,7 +4,9 @@
 
 * ``aemadm_arena/TankDuel-v0`` (``blue_0`` against ``opponent``, an entrant: a scripted bot, a registry
   learner or a checkpoint; red plays with the observation and action types it needs, so a vector-observing
-  PPO meets a tabular robot that sees paper states),
+  PPO meets a tabular robot that sees paper states, and a scripted bot, which needs none, with the arena's
+  defaults (``DEFAULT_TYPES``, the paper's), as it plays in a tournament and in the evaluation suite: the
+  policy trains against the bot that scores it),
 * ``aemadm_arena/tank_arena-v0``: parameter-shared self-play, one policy for every robot of both teams
   through SuperSuit (``dead_agents="keep"``, which SuperSuit's vector env needs),
 * any other Gymnasium id (``aemadm_arena/Migration-v0``, ``aemadm_arena/WMRServo-v0``, ``CartPole-v1``),
@@ -34,7 +36,7 @@ from gymnasium import spaces
 from aemadm_arena.agents.base import _is_masked
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
 from aemadm_arena.agents.features import check_features, network_observation, network_space
-from aemadm_arena.arena_spec import side_types
+from aemadm_arena.arena_spec import DEFAULT_TYPES, side_types
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.seeding import derive
 from aemadm_arena.tournament.entrants import Entrant, parse_spec, split_spec
@@ -131,11 +133,12 @@ def _duel_kwargs(kwargs: dict[str, Any], opponent: Entrant, team_sizes: tuple[in
         if "team_sizes" in out:
             raise ArgumentValueError("--team-sizes is given twice (flag and --env keyword)")
         out["team_sizes"] = tuple(team_sizes)
-    own = tuple(out.get(key, "paper") for key in ("obs_type", "action_type"))
+    own = (out.get("obs_type", DEFAULT_TYPES[0]), out.get("action_type", DEFAULT_TYPES[1]))
     for key, value in zip(("obs_type", "action_type"), own, strict=True):
         if not isinstance(value, str):
             raise ArgumentValueError(f"--env {key} must be one type for the learner; got {value!r}")
-    out["obs_type"], out["action_type"] = side_types(own, (None, None), opponent.needs())
+    # red gets what its entrant needs, else the arena's defaults, as in the tournaments that score the policy
+    out["obs_type"], out["action_type"] = side_types(DEFAULT_TYPES, own, opponent.needs())
 
     def factory(name: str, observation_space: Any, action_space: Any, *, seed: int) -> Any:
         return opponent.build(observation_space, action_space, seed=seed)

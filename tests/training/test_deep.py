@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import importlib
+import sys
+
 import numpy as np
 import pytest
 
@@ -154,3 +157,50 @@ def test_the_policy_does_not_depend_on_torchs_thread_count():
     finally:
         torch.set_num_threads(before)
     assert _same(one, two) and torch.get_num_threads() == before
+
+
+OPPONENT = '''
+SEEN = []
+
+
+class Witness:
+    """A red robot that notes the spaces it is built with, and always drives ahead."""
+
+    def __init__(self, observation_space, action_space, *, seed=None):
+        SEEN.append((observation_space, action_space))
+
+    def act(self, observation, action_mask=None):
+        return 0
+'''
+
+
+@pytest.mark.parametrize(
+    ("env", "trains_in"),
+    [
+        (DUEL + ":action_type=full", None),  # MaskablePPO's own arena
+        ("aemadm_arena/tank_arena-v0:obs_type=vector:max_cycles=200", "self-play"),  # its TankDuel evaluations
+    ],
+)
+def test_a_bot_that_needs_no_types_meets_the_learner_as_it_would_in_a_tournament(env, trains_in, tmp_path,
+                                                                                  monkeypatch):  # fmt: skip
+    from gymnasium import spaces
+
+    from aemadm_arena.arena_spec import DEFAULT_TYPES, N_PAPER_STATES
+    from aemadm_arena.tournament.entrants import parse_spec
+    from aemadm_arena.tournament.match import ArenaConfig
+
+    (tmp_path / "witness.py").write_text(OPPONENT)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "witness", raising=False)  # each case its own, forgotten after it
+    witness = importlib.import_module("witness")
+    monkeypatch.setitem(sys.modules, "witness", witness)
+
+    algorithm = "ppo" if trains_in else "maskable-ppo"
+    n_steps = 64 if trains_in else 128
+    train_deep(DeepTrainConfig(algorithm, env, opponent="witness:Witness", steps=n_steps, eval_every=n_steps,
+                               eval_episodes=1, params=(("n_steps", n_steps),)))  # fmt: skip
+    assert witness.SEEN and all(
+        obs == spaces.Discrete(N_PAPER_STATES) and act == spaces.Discrete(4) for obs, act in witness.SEEN
+    )
+    assert (ArenaConfig.obs_type, ArenaConfig.action_type) == DEFAULT_TYPES  # what a tournament gives them
+    assert parse_spec("tracker").needs() == (None, None)  # so the scripted tracker trains as it is scored
