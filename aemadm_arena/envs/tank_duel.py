@@ -36,7 +36,12 @@ env = gym.make("aemadm_arena/TankDuel-v0", opponent="tracker", team_sizes=(1, 2)
 - ``make_policy``: ``(name, observation_space, action_space, *, seed) -> policy``, or a
   ``"module:function"`` string naming one; registered as ``"aemadm_arena.agents:make"``. This env imports
   no agents: the factory is configuration.
-- ``team_sizes``: ``(1, red)``; the other keyword arguments are the tank arena's.
+- ``team_sizes``: ``(1, red)``; the other keyword arguments are the tank arena's. Its ``obs_type`` and
+  ``action_type`` apply to both teams unless given as a ``(blue, red)`` pair, and a scripted bot steers
+  by what it observes, so it plays differently on ``vector`` and ``paper`` observations. Tournaments,
+  ``reproduce baselines``, the evaluation suite and ``aemadm-arena train`` field a scripted opponent
+  with the paper's types; to train against the bot that scores you, give them per team:
+  ``obs_type=("vector", "paper"), action_type=("full", "paper")``.
 
 ## Version History
 
