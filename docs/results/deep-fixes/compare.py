@@ -1,0 +1,81 @@
+"""The tests that RESULTS' sections after the baseline table claim, recomputed from the committed JSONs.
+
+Nothing is trained: each sample is the last score ratio against `tracker` of each training seed (10
+rounds at 90,000 steps), from the baseline table made at 2d7b29d (``table-2d7b29d.json``: its deep
+learners' last evaluations, taken from `docs/results/baselines/baselines.json` of 5fcb0e0, so these tests
+stay as they are when the table is rerun) and from the budget probes in this folder. A probe and the
+table train on other seed streams (Mann-Whitney U); two probes of one algorithm share theirs (the search's
+confirmation seeds), so they are paired by seed (Wilcoxon signed-rank). Holm's adjustment runs within
+each family.
+
+    python docs/results/deep-fixes/compare.py > docs/results/deep-fixes/compare.md
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from aemadm_arena.experiments._stats import compare_paired, compare_to_even, compare_unpaired, holm, table
+
+HERE = Path(__file__).parent
+TABLE = json.loads((HERE / "table-2d7b29d.json").read_text())
+LABELS = {"ppo": "PPO", "dqn": "DQN", "maskable-ppo": "MaskablePPO"}
+
+
+def table_last(algorithm: str) -> np.ndarray:
+    """The baseline table's last evaluation against `tracker`, one per training seed."""
+    return np.array(TABLE["last"][LABELS[algorithm]])
+
+
+def probe_last(folder: str, algorithm: str) -> np.ndarray:
+    """A budget probe's last evaluation against `tracker`, one per training seed (in seed order)."""
+    probe = json.loads((HERE / folder / f"{algorithm}-budget" / "budget.json").read_text())
+    (trial,) = probe["trials"]
+    return np.array([seed[-1] for seed in trial["score_ratio_per_seed"]])
+
+
+def unpaired(a: np.ndarray, b: np.ndarray, labels: tuple[str, str]):
+    return compare_unpaired(a, b, censor_at=0.0, labels=labels)
+
+
+def families() -> dict[str, list]:
+    fixes = [
+        unpaired(probe_last(".", "dqn"), table_last("dqn"), ("DQN, normalized rewards", "DQN of the table")),
+        unpaired(
+            probe_last(".", "maskable-ppo"),
+            table_last("maskable-ppo"),
+            ("MaskablePPO, aim features", "MaskablePPO of the table (raw)"),
+        ),
+    ]
+    out = {"The two fixes of 4e504dc, against the table": fixes}
+    after = HERE / "opponent-types"
+    if after.exists():
+        fixed = {a: probe_last("opponent-types", a) for a in LABELS}
+        out["Training against the tracker that scores (d898213)"] = [
+            unpaired(fixed["ppo"], table_last("ppo"), ("PPO, after", "PPO of the table (before)")),
+            unpaired(fixed["dqn"], table_last("dqn"), ("DQN, after", "DQN of the table (before)")),
+            compare_paired(
+                fixed["maskable-ppo"],
+                probe_last(".", "maskable-ppo"),
+                censor_at=0.0,
+                labels=("MaskablePPO aim, after", "MaskablePPO aim, before (same seeds)"),
+            ),
+            *(compare_to_even(fixed[a], label=f"{LABELS[a]}, after, against tracker") for a in LABELS),
+        ]
+    return out
+
+
+def report() -> str:
+    """Every family's table, Holm-adjusted within it, as markdown."""
+    lines = []
+    for title, comparisons in families().items():
+        rows = table(holm(comparisons), unit="score ratio", quick=False, lower="lower", higher="higher", digits=3)
+        lines += [f"### {title}", "", *rows, ""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    print(report(), end="")
