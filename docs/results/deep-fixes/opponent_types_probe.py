@@ -14,8 +14,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aemadm_arena.experiments._arena import ArenaConfig, fight
-from aemadm_arena.scoring import score_ratio
+from aemadm_arena.experiments._arena import ArenaConfig
+from aemadm_arena.experiments.baselines import BaselinesConfig, _score_ratio
 from aemadm_arena.tournament.entrants import Entrant, parse_spec
 
 DOCS = Path(__file__).parents[2]
@@ -24,15 +24,12 @@ POLICIES = {  # label -> (checkpoint, the action type it plays with)
     "DQN (reference table, 30,000 steps)": ("results/evaluation/policies/dqn.npz", "paper"),
     "MaskablePPO, aim features (90,000 steps)": ("results/deep-fixes/maskable-ppo-aim.npz", "full"),
 }
-TRACKER = Entrant("tracker", "tracker")
 ROUNDS, SEED, MAX_CYCLES = 20, 7, 1000
+SCORING = BaselinesConfig(eval_rounds=ROUNDS)  # scored as reproduce baselines scores against tracker
 
 
 def ratio(policy: Entrant, arena: ArenaConfig) -> float:
-    rows, _ = fight(policy, TRACKER, arena, rounds=ROUNDS, seed=SEED)
-    blue = sum(r.total for r in rows if r.side == "blue")
-    red = sum(r.total for r in rows if r.side == "red")
-    return float(score_ratio(blue, red))
+    return _score_ratio(policy, arena, SCORING, SEED)
 
 
 def main() -> None:
