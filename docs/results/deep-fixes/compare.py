@@ -50,22 +50,22 @@ def families() -> dict[str, list]:
             ("MaskablePPO, aim features", "MaskablePPO of the table (raw)"),
         ),
     ]
-    out = {"The two fixes of 4e504dc, against the table": fixes}
-    after = HERE / "opponent-types"
-    if after.exists():
-        fixed = {a: probe_last("opponent-types", a) for a in LABELS}
-        out["Training against the tracker that scores (d898213)"] = [
-            unpaired(fixed["ppo"], table_last("ppo"), ("PPO, after", "PPO of the table (before)")),
-            unpaired(fixed["dqn"], table_last("dqn"), ("DQN, after", "DQN of the table (before)")),
-            compare_paired(
-                fixed["maskable-ppo"],
-                probe_last(".", "maskable-ppo"),
-                censor_at=0.0,
-                labels=("MaskablePPO aim, after", "MaskablePPO aim, before (same seeds)"),
-            ),
-            *(compare_to_even(fixed[a], label=f"{LABELS[a]}, after, against tracker") for a in LABELS),
-        ]
-    return out
+    fixed = {a: probe_last("opponent-types", a) for a in LABELS}
+    opponent_types = [
+        unpaired(fixed["ppo"], table_last("ppo"), ("PPO, after", "PPO of the table (before)")),
+        unpaired(fixed["dqn"], table_last("dqn"), ("DQN, after", "DQN of the table (before)")),
+        compare_paired(
+            fixed["maskable-ppo"],
+            probe_last(".", "maskable-ppo"),
+            censor_at=0.0,
+            labels=("MaskablePPO aim, after", "MaskablePPO aim, before (same seeds)"),
+        ),
+        *(compare_to_even(fixed[a], label=f"{LABELS[a]}, after, against tracker") for a in LABELS),
+    ]
+    return {
+        "The two fixes of 4e504dc, against the table": fixes,
+        "Training against the tracker that scores (d898213)": opponent_types,
+    }
 
 
 def report() -> str:
