@@ -1,7 +1,7 @@
 """A documented hyperparameter search for the deep baselines (issue 18, item 3).
 
     python -m aemadm_arena.experiments.search ALGORITHM [--steps 50000] [--seeds 2] [--eval-rounds 10]
-        [--workers N] [--out docs/results/search] [--quick] [--confirm SEARCH.json [--top 1]]
+        [--workers N] [--out docs/results/search] [--quick] [--confirm SEARCH.json [--top 1]] [--with KEY=VALUE]
 
 Each trial is one point of :data:`GRIDS` ``[ALGORITHM]`` laid over the reviewed values of
 :mod:`aemadm_arena.training.hyperparameters`, trained exactly as ``reproduce baselines`` trains that
@@ -26,6 +26,11 @@ significantly higher than the reviewed values. ``--top 0`` reruns the reviewed v
 ``--steps``, a probe of whether their curve still rises past the screen's budget. Writes
 ``OUT/ALGORITHM-confirm/confirm.json`` (schema ``aemadm-arena/search-confirm/1``) and ``confirm.md``
 (with ``--top 0``: ``OUT/ALGORITHM-budget/budget.json`` and ``budget.md``).
+
+**A setting off the grid.** ``--with KEY=VALUE`` (repeatable) trains every trial with that SB3
+hyperparameter on top, one the grid does not vary (``dqn --confirm ... --top 0 --with n_steps=3``: the
+reviewed values with 3-step returns, on the same confirmation seeds as the plain probe, so the two pair by
+seed). The setting is in the result's ``settings`` and its report's first line.
 """
 
 from __future__ import annotations
@@ -50,6 +55,7 @@ from aemadm_arena.experiments._stats import Comparison, compare_to_even, compare
 from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.experiments.baselines import DEEP, BaselinesConfig, _train_deep
 from aemadm_arena.outputs import check_output_folder, write_folder
+from aemadm_arena.tournament.entrants import split_spec
 from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
 
 __all__ = [
@@ -111,6 +117,7 @@ class SearchConfig:
     workers: int | None = None
     quick: bool = False
     confirm: tuple[int, ...] = ()  # a confirmation of these grid points (reviewed first); empty: a screen
+    extra: tuple[tuple[str, Any], ...] = ()  # SB3 hyperparameters off the grid, on top of every trial (--with)
 
     def __post_init__(self) -> None:
         if self.algorithm not in GRIDS:
@@ -122,6 +129,21 @@ class SearchConfig:
         count = len(grid_points(self.algorithm))
         if any(not 0 <= p < count for p in self.confirm) or len(set(self.confirm)) != len(self.confirm):
             raise ArgumentValueError(f"confirm must be distinct grid points 0..{count - 1}; got {list(self.confirm)}")
+        keys = [key for key, _ in self.extra]
+        on_grid = sorted(set(keys) & set(GRIDS[self.algorithm]))
+        if on_grid or len(set(keys)) != len(keys):
+            raise ArgumentValueError(
+                f"--with sets each hyperparameter once and none the grid varies ({', '.join(GRIDS[self.algorithm])}); "
+                f"got {keys}"
+            )
+        if self.extra:
+            from aemadm_arena.training.deep import _agent_and_hyperparameters
+
+            _agent_and_hyperparameters(self.algorithm, dict(self.extra))  # an unknown name fails here, not in a worker
+
+    def settings(self) -> dict[str, Any]:
+        """What every trial trains with beyond its grid point: the baselines' settings, then ``--with``'s."""
+        return {**dict(self.baselines().agent_params(LABELS[self.algorithm])), **dict(self.extra)}
 
     def baselines(self) -> BaselinesConfig:
         """The baselines' 1 v 1 training and scoring at this budget."""
@@ -141,7 +163,7 @@ class Trial:
 
 def _run_trial(trial: Trial, config: SearchConfig) -> dict[str, Any]:
     baselines = config.baselines()
-    params = tuple(sorted(grid_points(config.algorithm)[trial.point].items()))
+    params = tuple(sorted({**grid_points(config.algorithm)[trial.point], **dict(config.extra)}.items()))
     seed = job_seed(config.base_seed, (4 if trial.confirm else 3, trial.point, trial.seed))
     out = _train_deep(LABELS[config.algorithm], baselines.arena("1 v 1"), baselines, seed, params)
     return {"curve": out["curve"], "wall_s": out["wall_s"]}
@@ -152,7 +174,7 @@ def run(config: SearchConfig) -> dict[str, Any]:
     points = grid_points(config.algorithm)
     indices = list(config.confirm) or list(range(len(points)))
     jobs = [Trial(p, s, bool(config.confirm)) for p in indices for s in range(config.seeds)]
-    settings = dict(config.baselines().agent_params(LABELS[config.algorithm]))
+    settings = config.settings()
     start = time.perf_counter()
     done = dict(run_jobs(partial(_run_trial, config=config), jobs, workers=config.workers, desc="trials"))
     rows = []
@@ -175,10 +197,10 @@ def run(config: SearchConfig) -> dict[str, Any]:
     order = sorted(range(len(rows)), key=lambda i: (-rows[i]["final_median"], i))
     result = {
         "schema": CONFIRM_SCHEMA if config.confirm else SCHEMA,
-        "config": {k: list(v) if k == "confirm" else v for k, v in vars(config).items() if k != "workers"},
+        "config": {k: _plain(v) for k, v in vars(config).items() if k != "workers"},
         "grid": {k: list(v) for k, v in GRIDS[config.algorithm].items()},
         "reviewed": dict(HYPERPARAMETERS[config.algorithm]),
-        "settings": settings,  # the baselines' settings of this algorithm (BaselinesConfig.agent_params)
+        "settings": settings,  # the baselines' settings of this algorithm (BaselinesConfig.agent_params), --with's
         "trials": rows,
         "ranking": order,
         "wall_s": time.perf_counter() - start,
@@ -186,6 +208,11 @@ def run(config: SearchConfig) -> dict[str, Any]:
     if config.confirm:
         result["tests"] = [c.to_dict() for c in _confirmation_tests(rows)]
     return result
+
+
+def _plain(value: Any) -> Any:
+    """A config value as JSON has it: tuples as lists."""
+    return [_plain(v) for v in value] if isinstance(value, tuple) else value
 
 
 def _confirmation_tests(rows: list[dict[str, Any]]) -> list[Comparison]:
@@ -337,6 +364,14 @@ def main(argv: list[str] | None = None) -> None:
         default=1,
         help="with --confirm: how many of its best points (default 1; 0: the reviewed values alone)",
     )
+    parser.add_argument(
+        "--with",
+        dest="extra",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="an SB3 hyperparameter the grid does not vary, on top of every trial (repeatable)",
+    )
     args = parser.parse_args(argv)
     sizes = {"steps": 600, "seeds": 1, "eval_rounds": 1} if args.quick else {
         "steps": args.steps, "seeds": args.seeds, "eval_rounds": args.eval_rounds}  # fmt: skip
@@ -345,7 +380,10 @@ def main(argv: list[str] | None = None) -> None:
         if args.top < 0:
             raise ArgumentValueError(f"--top must be an int >= 0; got {args.top}")
         points = confirm_points(_read_screen(args.confirm, args.algorithm), args.top) if args.confirm else ()
-        config = SearchConfig(args.algorithm, workers=args.workers, quick=args.quick, confirm=points, **sizes)
+        extra = tuple(item for text in args.extra for item in split_spec(f"--with:{text}", "--with")[1].items())
+        config = SearchConfig(
+            args.algorithm, workers=args.workers, quick=args.quick, confirm=points, extra=extra, **sizes
+        )
         out = check_output_folder(
             Path(args.out) / (args.algorithm if stage == "search" else f"{args.algorithm}-{stage}")
         )

@@ -163,3 +163,46 @@ def test_top_0_reruns_the_reviewed_values_alone(monkeypatch):
 def test_a_report_names_the_baselines_settings_its_trials_trained_with():
     assert search._with_settings({"settings": {"features": "aim"}}) == " (with features=aim)"
     assert search._with_settings({"settings": {}}) == search._with_settings({}) == ""  # or saved before them
+
+
+def test_with_trains_every_trial_with_a_setting_off_the_grid_on_the_same_seeds(monkeypatch):
+    monkeypatch.setitem(search.GRIDS, "dqn", {"learning_rate": (1e-4, 5e-4)})
+    trained = []
+
+    def fake_train(label, arena, baselines, seed, params):
+        trained.append((seed, dict(params)))
+        return {"curve": [(10, 0.5)], "wall_s": 1.0}
+
+    monkeypatch.setattr(search, "_train_deep", fake_train)
+    plain = search.run(search.SearchConfig("dqn", steps=10, seeds=2, workers=1, confirm=(0,)))
+    with_ = search.run(search.SearchConfig("dqn", steps=10, seeds=2, workers=1, confirm=(0,), extra=(("n_steps", 3),)))
+    (first, second), (third, fourth) = trained[:2], trained[2:]
+    assert [first[0], second[0]] == [third[0], fourth[0]]  # the same confirmation seeds: they pair
+    assert first[1] == {"learning_rate": 1e-4} and third[1] == {"learning_rate": 1e-4, "n_steps": 3}
+    assert plain["settings"] == {} and with_["settings"] == {"n_steps": 3}
+    assert with_["trials"][0]["hyperparameters"]["n_steps"] == 3 and with_["config"]["extra"] == [["n_steps", 3]]
+    assert "as `reproduce baselines` trains DQN in 1 v 1 (with n_steps=3);" in search.confirm_markdown(with_, "cmd")
+    json.dumps(with_, allow_nan=False)
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        ((("learning_rate", 1e-3),), "none the grid varies"),
+        ((("n_steps", 3), ("n_steps", 5)), "each hyperparameter once"),
+        ((("n_stepz", 3),), "dqn takes no hyperparameter 'n_stepz'"),
+    ],
+)
+def test_with_refuses_a_grid_setting_a_repeat_or_an_unknown_name(extra, message):
+    with pytest.raises(ArgumentValueError, match=message):
+        search.SearchConfig("dqn", extra=extra)
+
+
+def test_with_on_the_command_line_is_read_as_typed_values_and_bad_ones_exit_2(capsys, tmp_path):
+    with pytest.raises(SystemExit) as stop:
+        search.main(["dqn", "--with", "n_steps", "--out", str(tmp_path / "out")])
+    assert stop.value.code == 2 and "written key=value" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        search.main(["dqn", "--with", "learning_rate=0.001", "--out", str(tmp_path / "out")])
+    assert stop.value.code == 2 and "none the grid varies" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
