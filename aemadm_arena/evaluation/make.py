@@ -31,14 +31,19 @@ from aemadm_arena.training.arena import train_agent
 __all__ = ["DEEP_TRAINING", "main", "make_policies", "make_table"]
 
 POLICY_ROUNDS = 300
-#: how each deep policy of the table was trained (run from the repository root)
+#: how each deep policy of the table was trained (run from the repository root): as ``reproduce baselines``
+#: trains them (its budget, round length and MaskablePPO's aim features), one training seed
+_TRAIN = (
+    "aemadm-arena train {agent} --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type={actions}:max_cycles=1000"
+    " --opponent tracker --steps 90000 --seed 0 --out DIR/{name}.npz"
+)
 DEEP_TRAINING = {
-    "ppo": "aemadm-arena train ppo --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type=paper "
-    "--opponent tracker --steps 30000 --seed 0 --out DIR/ppo.npz",
-    "dqn": "aemadm-arena train dqn --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type=paper "
-    "--opponent tracker --steps 30000 --seed 0 --out DIR/dqn.npz",
-    "maskable-ppo": "aemadm-arena train maskable-ppo --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type=full "
-    "--opponent tracker --steps 30000 --seed 0 --out DIR/maskable-ppo.npz",
+    name: _TRAIN.format(agent=agent, actions=actions, name=name)
+    for name, agent, actions in (
+        ("ppo", "ppo", "paper"),
+        ("dqn", "dqn", "paper"),
+        ("maskable-ppo", "maskable-ppo:features=aim", "full"),
+    )
 }
 
 

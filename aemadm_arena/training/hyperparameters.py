@@ -6,8 +6,8 @@ baselines`` and the evaluation's reference policies start from these; an AGENT s
 (``ppo:learning_rate=0.001``). A change here changes every committed deep result: rerun them with it.
 
 Two settings of the tank duel's training live beside the protocol that uses them,
-:class:`~aemadm_arena.experiments.baselines.BaselinesConfig` (``reproduce baselines`` and the search; the
-evaluation's reference policies were trained before them): MaskablePPO reads ``features="aim"`` (the
+:class:`~aemadm_arena.experiments.baselines.BaselinesConfig` (``reproduce baselines``, the search, and the
+evaluation's reference policies, whose commands say so): MaskablePPO reads ``features="aim"`` (the
 gun-to-enemy angles), and DQN can train with ``normalize_reward`` (SB3's ``VecNormalize`` of rewards only,
 as the zoo's ``normalize``; off: it did not move DQN past ``tracker``). They are options of
 ``aemadm-arena train`` too (``dqn:normalize_reward=true``, ``maskable-ppo:features=aim``), off by default:

@@ -7,12 +7,12 @@
 The second probes a policy trained with the aim features (``aemadm-arena train maskable-ppo:features=aim
 --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type=full --opponent tracker --steps 90000 --seed 0``).
 
-Plays the reference table's MaskablePPO (docs/results/evaluation/policies/maskable-ppo.npz, 30,000 steps
-against tracker) for 10 rounds in ``TankDuel-v0`` (vector observation, full actions) against ``tracker`` and
-counts: how often the mask allows a shot (the gun is cool), how often the policy takes it and at which power,
-and how far its gun points from the enemy when it fires (the vector observation gives the gun's angle and
-the enemy's bearing, each relative to the body, as two sin/cos pairs: the angle between them is not a
-feature), and its bullet damage per round.
+Plays the reference table's first MaskablePPO (docs/results/evaluation/policies-30k/maskable-ppo.npz, 30,000
+steps against tracker, before d898213; the table's policies are retrained since) for 10 rounds in
+``TankDuel-v0`` (vector observation, full actions) against ``tracker`` and counts: how often the mask allows a
+shot (the gun is cool), how often the policy takes it and at which power, and how far its gun points from the
+enemy when it fires (the vector observation gives the gun's angle and the enemy's bearing, each relative to
+the body, as two sin/cos pairs: the angle between them is not a feature), and its bullet damage per round.
 
 Then whether the action space could have aimed better: the full action turns the gun by Robocode's whole
 gun turn rate (20 deg a tick) or not at all, and the body by its whole turn rate (10 - 0.75 |v| deg) or not
@@ -34,7 +34,7 @@ import aemadm_arena.agents as agents
 from aemadm_arena.arena_spec import FIRE_POWERS, BodyAction, GunAction, decode_full_action
 from aemadm_arena.envs.tank_arena.rules import Rules
 
-POLICY = "docs/results/evaluation/policies/maskable-ppo.npz"
+POLICY = "docs/results/evaluation/policies-30k/maskable-ppo.npz"
 ROUNDS = 10
 RULES = Rules()
 TURN = {BodyAction.TURN_CW: 1, BodyAction.TURN_CCW: -1, GunAction.TURN_CW: 1, GunAction.TURN_CCW: -1}
