@@ -47,6 +47,25 @@ def test_watch_records_a_gif(tmp_path, capsys, monkeypatch):
     assert "blue_0" in capsys.readouterr().out
 
 
+def test_watch_fields_a_bot_with_the_types_a_tournament_gives_it(tmp_path):
+    import argparse
+
+    import aemadm_arena.agents as agents
+    from aemadm_arena.cli.watch import _arena_types
+    from aemadm_arena.envs import tank_arena_v0
+    from aemadm_arena.tournament.entrants import parse_spec
+
+    def types(blue, red, obs_type=None, action_type=None):
+        args = argparse.Namespace(obs_type=obs_type, action_type=action_type)
+        return _arena_types(args, parse_spec(blue), parse_spec(red))
+
+    assert types("tracker", "rammer") == ("paper", "paper")  # ArenaConfig's defaults: the bots that score
+    assert types("tracker", "rammer", obs_type="vector") == ("vector", "paper")
+    env = tank_arena_v0.parallel_env(action_type="full")
+    agents.make("ae", env.observation_space("blue_0"), env.action_space("blue_0"), seed=0).save(tmp_path / "ae.npz")
+    assert types(str(tmp_path / "ae.npz"), "tracker") == ("paper", ("full", "paper"))  # the bot keeps its own
+
+
 def test_watch_refuses_other_video_formats(capsys):
     assert main(["watch", "--out", "match.avi"]) == 2
     assert "--out must name a .gif or .mp4 file" in capsys.readouterr().err

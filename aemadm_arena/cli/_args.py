@@ -70,14 +70,14 @@ def add_arena_arguments(
         default=obs_type,
         choices=ObsType.values(),
         help="paper: Discrete(320) heading/bearing/distance bins; vector: floats for deep RL "
-        f"(default: {obs_type or 'what the agents need, else vector'})",
+        f"(default: {obs_type or 'what each side needs, else paper, as in a tournament'})",
     )
     parser.add_argument(
         "--action-type",
         default=action_type,
         choices=ActionType.values(),
         help="paper: 4 moves, scripted gunner; full: body x gun x fire power, masked "
-        f"(default: {action_type or 'what the agents need, else full'})",
+        f"(default: {action_type or 'what each side needs, else paper, as in a tournament'})",
     )
     parser.add_argument(
         "--max-cycles",

@@ -113,15 +113,17 @@ def run(args: argparse.Namespace) -> int:
 
 def _arena_types(args: argparse.Namespace, blue: Entrant, red: Entrant) -> tuple[Any, Any]:
     """--obs-type / --action-type as given (every entrant with its own needs must agree), else each side's
-    needs (vector/full for bots): one type, or a (blue, red) pair where the sides differ."""
+    needs; a side that needs none (a bot) plays with the arena's defaults, as in a tournament and in the
+    evaluation, so a watched bot is the one that scores: one type, or a (blue, red) pair where they differ."""
     for flag, given, index in (("--obs-type", args.obs_type, 0), ("--action-type", args.action_type, 1)):
         needs = {side: e.needs()[index] for side, e in (("--blue", blue), ("--red", red))}
         clash = [side for side, v in needs.items() if given is not None and v is not None and v != given]
         if clash:
             raise UsageError(f"{clash[0]} needs {flag} {needs[clash[0]]}; got {flag} {given}")
-    from aemadm_arena.arena_spec import side_types
+    from aemadm_arena.arena_spec import DEFAULT_TYPES, side_types
 
-    return side_types((args.obs_type or "vector", args.action_type or "full"), blue.needs(), red.needs())
+    given = (args.obs_type or DEFAULT_TYPES[0], args.action_type or DEFAULT_TYPES[1])
+    return side_types(given, blue.needs(), red.needs())
 
 
 def _write_video(path: str, frames: list[Any], fps: float) -> None:
