@@ -3,7 +3,8 @@
     python examples/maskable_ppo_duel.py [--steps 20000] [--out maskable_ppo.zip]
 
 The learner drives body, gun and fire power (``action_type="full"``); firing is masked while the gun is
-hot. MaskablePPO reads the mask from ``action_masks()``, so no wrapper is needed. The recipe prints the
+hot. MaskablePPO reads the mask from ``action_masks()``, so no wrapper is needed. ``tracker`` plays with
+the paper's observation and moves, the tracker that tournaments and the evaluation suite field. The recipe prints the
 policy's per-robot score ratio against ``tracker`` (0.5 is an even fight) on fixed evaluation rounds,
 before and after training.
 """
@@ -19,8 +20,14 @@ import aemadm_arena  # noqa: F401  (registers the env ids)
 
 
 def make_env() -> gym.Env:
+    # per team (blue, red): the learner's vector and full actions, tracker on the paper's types, as it plays
+    # in a tournament and in the evaluation suite (a scripted bot steers by what it observes)
     return gym.make(
-        "aemadm_arena/TankDuel-v0", opponent="tracker", action_type="full", obs_type="vector", max_cycles=500
+        "aemadm_arena/TankDuel-v0",
+        opponent="tracker",
+        obs_type=("vector", "paper"),
+        action_type=("full", "paper"),
+        max_cycles=500,
     )
 
 
