@@ -1,9 +1,10 @@
 """The tests that RESULTS' sections after the baseline table claim, recomputed from the committed JSONs.
 
 Nothing is trained: each sample is the last score ratio against `tracker` of each training seed (10
-rounds at 90,000 steps), from the baseline table made at 2d7b29d (``table-2d7b29d.json``: its deep
-learners' last evaluations, taken from `docs/results/baselines/baselines.json` of 5fcb0e0, so these tests
-stay as they are when the table is rerun) and from the budget probes in this folder. A probe and the
+rounds at 90,000 steps), from the baseline tables made at 2d7b29d (before both fixes) and at 3341bfc
+(after them): ``table-2d7b29d.json`` and ``table-3341bfc.json`` hold their deep learners' last
+evaluations, taken from `docs/results/baselines/baselines.json` of 5fcb0e0 and of 8b25376, so these tests
+stay as they are when the table is rerun; and from the budget probes in this folder. A probe and the
 table train on other seed streams (Mann-Whitney U); two probes of one algorithm share theirs (the search's
 confirmation seeds), so they are paired by seed (Wilcoxon signed-rank). Holm's adjustment runs within
 each family.
@@ -21,13 +22,13 @@ import numpy as np
 from aemadm_arena.experiments._stats import compare_paired, compare_to_even, compare_unpaired, holm, table
 
 HERE = Path(__file__).parent
-TABLE = json.loads((HERE / "table-2d7b29d.json").read_text())
+TABLES = {made: json.loads((HERE / f"table-{made}.json").read_text()) for made in ("2d7b29d", "3341bfc")}
 LABELS = {"ppo": "PPO", "dqn": "DQN", "maskable-ppo": "MaskablePPO"}
 
 
-def table_last(algorithm: str) -> np.ndarray:
-    """The baseline table's last evaluation against `tracker`, one per training seed."""
-    return np.array(TABLE["last"][LABELS[algorithm]])
+def table_last(algorithm: str, made: str = "2d7b29d") -> np.ndarray:
+    """A baseline table's last evaluation against `tracker`, one per training seed."""
+    return np.array(TABLES[made]["last"][LABELS[algorithm]])
 
 
 def probe_last(folder: str, algorithm: str) -> np.ndarray:
@@ -62,9 +63,20 @@ def families() -> dict[str, list]:
         ),
         *(compare_to_even(fixed[a], label=f"{LABELS[a]}, after, against tracker") for a in LABELS),
     ]
+    rerun = [
+        *(
+            unpaired(table_last(a, "3341bfc"), table_last(a), (f"{LABELS[a]}, table of 3341bfc", "table of 2d7b29d"))
+            for a in LABELS
+        ),
+        *(
+            unpaired(table_last(a, "3341bfc"), fixed[a], (f"{LABELS[a]}, table of 3341bfc", "probe after d898213"))
+            for a in LABELS
+        ),
+    ]
     return {
         "The two fixes of 4e504dc, against the table": fixes,
         "Training against the tracker that scores (d898213)": opponent_types,
+        "The table rerun at 3341bfc, against the table before and the probes after the fix": rerun,
     }
 
 
