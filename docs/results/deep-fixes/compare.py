@@ -73,10 +73,21 @@ def families() -> dict[str, list]:
             for a in LABELS
         ),
     ]
+    longer = probe_last("opponent-types-120k", "maskable-ppo")
+    budget = [
+        compare_paired(
+            longer,
+            fixed["maskable-ppo"],
+            censor_at=0.0,
+            labels=("MaskablePPO aim, 120,000 steps", "the same seeds at 90,000"),
+        ),
+        compare_to_even(longer, label="MaskablePPO aim, 120,000 steps, against tracker"),
+    ]
     return {
         "The two fixes of 4e504dc, against the table": fixes,
         "Training against the tracker that scores (d898213)": opponent_types,
         "The table rerun at 3341bfc, against the table before and the probes after the fix": rerun,
+        "MaskablePPO's budget after the fix: 120,000 steps on the probe's seeds": budget,
     }
 
 
