@@ -24,6 +24,7 @@ import aemadm_arena.agents as agents
 from aemadm_arena.evaluation.reference import reference_table, reference_table_path
 from aemadm_arena.evaluation.run import evaluate
 from aemadm_arena.evaluation.suite import REFERENCE_POLICIES, get_suite, reference_path
+from aemadm_arena.experiments.baselines import DEEP, BaselinesConfig
 from aemadm_arena.tournament.entrants import Entrant, parse_spec
 from aemadm_arena.tournament.match import ArenaConfig
 from aemadm_arena.training.arena import train_agent
@@ -31,20 +32,23 @@ from aemadm_arena.training.arena import train_agent
 __all__ = ["DEEP_TRAINING", "main", "make_policies", "make_table"]
 
 POLICY_ROUNDS = 300
-#: how each deep policy of the table was trained (run from the repository root): as ``reproduce baselines``
-#: trains them (its budget, round length and MaskablePPO's aim features), one training seed
-_TRAIN = (
-    "aemadm-arena train {agent} --env aemadm_arena/TankDuel-v0:obs_type=vector:action_type={actions}:max_cycles=1000"
-    " --opponent tracker --steps 90000 --seed 0 --out DIR/{name}.npz"
-)
-DEEP_TRAINING = {
-    name: _TRAIN.format(agent=agent, actions=actions, name=name)
-    for name, agent, actions in (
-        ("ppo", "ppo", "paper"),
-        ("dqn", "dqn", "paper"),
-        ("maskable-ppo", "maskable-ppo:features=aim", "full"),
+
+
+def _training_command(label: str) -> str:
+    """How the table's deep policy ``label`` is trained: as ``reproduce baselines`` trains it (its budget,
+    round length and agent settings), with one training seed."""
+    algorithm, obs_type, action_type = DEEP[label]
+    config = BaselinesConfig()
+    spec = ":".join([algorithm, *(f"{key}={value}" for key, value in config.agent_params(label))])
+    env = f"aemadm_arena/TankDuel-v0:obs_type={obs_type}:action_type={action_type}:max_cycles={config.max_cycles}"
+    return (
+        f"aemadm-arena train {spec} --env {env} --opponent tracker --steps {config.deep_steps} --seed 0 "
+        f"--out DIR/{algorithm}.npz"
     )
-}
+
+
+#: how each deep policy of the table was trained (run from the repository root)
+DEEP_TRAINING = {algorithm: _training_command(label) for label, (algorithm, _, _) in DEEP.items()}
 
 
 def make_policies() -> list[Path]:
