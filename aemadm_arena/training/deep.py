@@ -42,7 +42,15 @@ from aemadm_arena.seeding import derive
 from aemadm_arena.tournament.entrants import Entrant, parse_spec, split_spec
 from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
 
-__all__ = ["DEFAULT_HYPERPARAMETERS", "DeepTrainConfig", "DeepTrained", "PolicyView", "parse_env", "train_deep"]
+__all__ = [
+    "DEFAULT_HYPERPARAMETERS",
+    "DeepTrainConfig",
+    "DeepTrained",
+    "PolicyView",
+    "RelativeReward",
+    "parse_env",
+    "train_deep",
+]
 
 TANK_DUEL, TANK_ARENA = "aemadm_arena/TankDuel-v0", "aemadm_arena/tank_arena-v0"
 # the reviewed file's values (aemadm_arena.training.hyperparameters), as plain dicts
@@ -51,8 +59,9 @@ _AGENT_PARAMS = ("net_arch", "activation", "deterministic", "features")
 # how it is trained, kept with the SB3 hyperparameters in the checkpoint's record but not passed to SB3:
 # normalize_reward wraps the training env in SB3's VecNormalize(norm_obs=False, norm_reward=True), as
 # rl-baselines3-zoo's ``normalize`` does (rewards scaled by a running std of the discounted return, clipped
-# at 10 as SB3 does); evaluations and matches see the env's own rewards
-_TRAINING_PARAMS = ("normalize_reward",)
+# at 10 as SB3 does); relative_reward trains TankDuel's learner on its score gain minus the opponents' mean
+# robot's (:class:`RelativeReward`); evaluations and matches see the env's own rewards either way
+_TRAINING_PARAMS = ("normalize_reward", "relative_reward")
 
 
 def parse_env(text: str) -> tuple[str, dict[str, Any]]:
@@ -96,6 +105,37 @@ class PolicyView(gym.ObservationWrapper[Any, Any, Any]):
 
     def action_masks(self) -> np.ndarray:
         return np.asarray(self.env.get_wrapper_attr("action_masks")(), dtype=bool)
+
+
+class RelativeReward(gym.Wrapper[Any, Any, Any, Any]):
+    """A zero-sum training reward for TankDuel: ``blue_0``'s score gain in the step minus the opponents' mean
+    robot's (from ``info["opponents_score"]``), the difference whose share the per-robot score ratio measures.
+
+    The env's own reward is ``blue_0``'s gain alone: it pays for a hit but charges nothing for being hit, so
+    a policy that trades hits evenly with a better-aiming opponent still collects reward while losing the
+    fight.
+    """
+
+    def __init__(self, env: gym.Env[Any, Any]) -> None:
+        super().__init__(env)
+        from aemadm_arena.envs.tank_duel import TankDuelEnv
+
+        duel = env.unwrapped
+        if not isinstance(duel, TankDuelEnv):
+            raise ArgumentValueError(f"relative_reward is for {TANK_DUEL} (it reads opponents_score); got {duel}")
+        self.reds = len(duel.arena.possible_agents) - 1
+        self.opponents_before = 0.0
+
+    def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
+        observation, info = self.env.reset(**kwargs)
+        self.opponents_before = float(info["opponents_score"])
+        return observation, info
+
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        observation, reward, terminated, truncated, info = self.env.step(action)
+        opponents = float(info["opponents_score"])
+        gained, self.opponents_before = opponents - self.opponents_before, opponents
+        return observation, float(reward) - gained / self.reds, terminated, truncated, info
 
 
 @dataclass(frozen=True)
@@ -284,6 +324,8 @@ def train_deep(
     if not arena_env and (config.team_sizes is not None or config.opponent != "tracker"):
         raise ArgumentValueError(f"--team-sizes and --opponent are for the tank arena; {env_id} takes neither")
     features = check_features(agent_params.get("features", "raw"))
+    if hyper.get("relative_reward") and env_id != TANK_DUEL:
+        raise ArgumentValueError(f"relative_reward is for {TANK_DUEL} (it reads opponents_score); not {env_id}")
     if env_id == TANK_ARENA:
         if features != "raw":
             raise ArgumentValueError(f"features={features!r} is for TankDuel and other Gymnasium envs, not self-play")
@@ -302,6 +344,8 @@ def train_deep(
         raw = gym.make(env_id, **kwargs)
         _check_fit(config.algorithm, raw)
         obs_space, act_space = raw.observation_space, raw.action_space
+        if hyper.get("relative_reward"):
+            raw = RelativeReward(raw)
         train_env, eval_id, eval_kwargs = PolicyView(raw, features), env_id, kwargs
         if config.algorithm == "dqn" and hyper.get("normalize_reward") and isinstance(obs_space, spaces.Discrete):
             raise ArgumentValueError(

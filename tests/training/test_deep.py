@@ -83,6 +83,12 @@ def test_the_policy_fits_the_env_it_was_trained_on():
             DeepTrainConfig("dqn", "aemadm_arena/Migration-v0", params=(("normalize_reward", True),)),
             "needs a Box observation",
         ),
+        (DeepTrainConfig("ppo", params=(("relative_reward", 1),)), "relative_reward must be true or false"),
+        (
+            DeepTrainConfig("ppo", "aemadm_arena/tank_arena-v0", params=(("relative_reward", True),)),
+            "relative_reward is for aemadm_arena/TankDuel-v0",
+        ),
+        (DeepTrainConfig("ppo", "CartPole-v1", params=(("relative_reward", True),)), "reads opponents_score"),
     ],
 )
 def test_bad_configs_are_refused_before_training(config, message):
@@ -125,6 +131,45 @@ def test_normalize_reward_trains_on_scaled_rewards_and_is_scored_on_the_envs_own
     first, again, plain = run(True, 1e-3), run(True, 1e-3), run(False, 1e-3)
     assert _same(first, again) and not _same(first, plain)  # trained on other (scaled) rewards
     assert first.agent.hyperparameters["normalize_reward"] is True  # the checkpoint's record says so
+
+
+def test_relative_reward_is_the_score_difference_per_robot_and_leaves_the_env_reward_alone():
+    import gymnasium as gym
+
+    from aemadm_arena.training.deep import RelativeReward
+
+    for sizes in ((1, 1), (1, 2)):
+        plain = gym.make("aemadm_arena/TankDuel-v0", obs_type="vector", team_sizes=sizes, max_cycles=300)
+        relative = RelativeReward(gym.make("aemadm_arena/TankDuel-v0", obs_type="vector", team_sizes=sizes,
+                                           max_cycles=300))  # fmt: skip
+        plain.reset(seed=5)
+        relative.reset(seed=5)
+        total, own, done, k = 0.0, 0.0, False, 0
+        while not done:
+            action = k % 4
+            _, reward, *_, plain_info = plain.step(action)
+            _, shaped, terminated, truncated, info = relative.step(action)
+            assert info == plain_info  # the same round underneath
+            total, own, done, k = total + shaped, own + reward, terminated or truncated, k + 1
+        # summed over the round: own score minus the opponents' mean robot's; the env's reward: own score
+        assert total == pytest.approx(info["score"] - info["opponents_score"] / sizes[1])
+        assert own == pytest.approx(info["score"])
+        assert info["opponents_score"] > 0  # the opponents scored, so the shaping did something
+    with pytest.raises(ValueError, match="reads opponents_score"):
+        RelativeReward(gym.make("CartPole-v1"))
+
+
+def test_relative_reward_trains_on_other_rewards_and_is_scored_on_the_envs_own():
+    def run(relative, learning_rate):
+        params = (("n_steps", 128), ("learning_rate", learning_rate), ("relative_reward", relative))
+        return train_deep(DeepTrainConfig("ppo", DUEL, steps=256, eval_every=128, eval_episodes=1, params=params))
+
+    frozen_plain, frozen_relative = run(False, 0.0), run(True, 0.0)
+    assert _same(frozen_plain, frozen_relative)
+    assert frozen_plain.evaluations == frozen_relative.evaluations  # scored on the env's own rewards
+    trained, plain = run(True, 1e-3), run(False, 1e-3)
+    assert not _same(trained, plain)  # the gradient saw the shaped rewards
+    assert trained.agent.hyperparameters["relative_reward"] is True  # the checkpoint's record says so
 
 
 def test_parse_env_reads_kwargs_like_entrant_specs():
