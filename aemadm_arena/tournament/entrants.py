@@ -126,7 +126,10 @@ class Entrant:
             ("action_space", agent.action_space, action_space),  # type: ignore[attr-defined]
         ):
             if not _fits(given, space):
-                raise EntrantError(f"entrant {self.label!r}: the checkpoint's {name} is {space}, the arena's {given}")
+                raise EntrantError(
+                    f"entrant {self.label!r}: the checkpoint's {name} is {describe_space(space)}, "
+                    f"the arena's {describe_space(given)}"
+                )
         agent.reseed(seed)
         return agent
 
@@ -136,10 +139,24 @@ def check_builds(entrant: Entrant, env: Any, agent: str, doing: str = "be built"
     (or an outside factory that fails) is refused up front, in one line naming the entrant, not in a worker."""
     try:
         entrant.build(env.observation_space(agent), env.action_space(agent), seed=0)
+    except EntrantError as exc:  # say where it was to play
+        raise EntrantError(f"{exc}; so it cannot {doing}") from None
     except ArenaError:
         raise
     except Exception as exc:  # an outside agent's factory: say whose, in one line
         raise EntrantError(f"entrant {entrant.label!r} cannot {doing}: {type(exc).__name__}: {exc}") from None
+
+
+def describe_space(space: Any) -> str:
+    """A space on one line, short enough for an error message: a Box by its shape and dtype (its bounds
+    would take lines), a Dict by its parts, anything else as gymnasium writes it."""
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.Box):
+        return f"Box(shape={space.shape}, dtype={space.dtype})"
+    if isinstance(space, spaces.Dict):
+        return "Dict(" + ", ".join(f"{key}: {describe_space(part)}" for key, part in space.spaces.items()) + ")"
+    return " ".join(str(space).split())
 
 
 def _fits(arena: Any, policy: Any) -> bool:

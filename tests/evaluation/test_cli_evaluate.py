@@ -42,3 +42,26 @@ def test_an_output_folder_that_cannot_be_written_is_refused_first(tmp_path, caps
     blocker.write_text("x")
     assert main(["evaluate", "tracker", "--quick", "--out", str(blocker / "eval")]) == 2
     assert "is a file, not a folder" in capsys.readouterr().err
+
+
+def test_a_vector_policy_for_one_enemy_is_refused_in_one_whole_line(tmp_path, monkeypatch, capsys):
+    """A vector observation grows with the enemies: the line names the scenario and both spaces in full
+    (a Box's bounds span lines when printed, and only the first line reaches the user)."""
+    import gymnasium as gym
+
+    import aemadm_arena.agents as agents
+
+    monkeypatch.chdir(tmp_path)
+    env = gym.make("aemadm_arena/TankDuel-v0", obs_type="vector", action_type="full")
+    agents.make("tracker", env.observation_space, env.action_space, seed=0).save(tmp_path / "duel.npz")
+    out = tmp_path / "eval"
+    assert (
+        main(["evaluate", "duel.npz", "--quick", "--scenarios", "duel-tracker,wedge2-tracker", "--out", str(out)]) == 2
+    )
+    error = capsys.readouterr().err.strip().splitlines()[-1]
+    assert (
+        "the checkpoint's observation_space is Dict(action_mask: Box(shape=(60,), dtype=int8), observation: "
+        "Box(shape=(17,), dtype=float32))" in error
+    )
+    assert "the arena's Dict(action_mask: Box(shape=(60,), dtype=int8), observation: Box(shape=(25,)" in error
+    assert error.endswith("so it cannot play arena-v0/wedge2-tracker") and not out.exists()
