@@ -14,7 +14,8 @@
 with the env's keyword arguments in the entrant syntax: ``aemadm_arena/TankDuel-v0:obs_type=vector``.
 The network sees the env's observation (the ``"observation"`` of a masked dict; Discrete observations from
 0; with ``features=aim`` the tank arena's vector and its gun-to-enemy angles); ``maskable-ppo`` reads the
-env's ``action_masks()``. Progress is a tqdm bar; an SB3 ``EvalCallback`` (sb3-contrib's maskable one for
+env's ``action_masks()``. ``relative_reward=true`` trains TankDuel's learner on a zero-sum reward
+(:class:`RelativeReward`). Progress is a tqdm bar; an SB3 ``EvalCallback`` (sb3-contrib's maskable one for
 MaskablePPO) scores the policy every ``eval_every`` steps on a copy of the
 env (TankDuel against ``opponent`` for self-play). Training runs on one torch thread, so the same seed gives
 the same policy whatever the cores or the load (multi-threaded matrix products add up in another order).

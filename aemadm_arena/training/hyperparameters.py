@@ -12,7 +12,8 @@ gun-to-enemy angles), and DQN can train with ``normalize_reward`` (SB3's ``VecNo
 as the zoo's ``normalize``; off: it did not move DQN past ``tracker``). They are options of
 ``aemadm-arena train`` too (``dqn:normalize_reward=true``, ``maskable-ppo:features=aim``), off by default:
 not every env has the arena's vector observation, and SB3's DQN cannot normalize a Discrete-observation
-env's rewards.
+env's rewards. ``relative_reward`` (TankDuel's zero-sum training reward) is an option of training only:
+tried on MaskablePPO it scored lower (docs/RESULTS.md, "Why MaskablePPO stays below tracker").
 
 The search that tests them is ``python -m aemadm_arena.experiments.search ALGORITHM`` (its grid, budget and
 results: ``docs/results/search/``). What it found, and whether these values are its winners, is said in

@@ -83,11 +83,25 @@ def families() -> dict[str, list]:
         ),
         compare_to_even(longer, label="MaskablePPO aim, 120,000 steps, against tracker"),
     ]
+    relative = probe_last("relative-reward", "maskable-ppo")
+    reward = [
+        compare_paired(
+            relative,
+            fixed["maskable-ppo"],
+            censor_at=0.0,
+            labels=("MaskablePPO aim, relative reward", "the same seeds on the env's reward"),
+        ),
+        unpaired(
+            relative, table_last("maskable-ppo", "3341bfc"), ("MaskablePPO aim, relative reward", "table of 3341bfc")
+        ),
+        compare_to_even(relative, label="MaskablePPO aim, relative reward, against tracker"),
+    ]
     return {
         "The two fixes of 4e504dc, against the table": fixes,
         "Training against the tracker that scores (d898213)": opponent_types,
         "The table rerun at 3341bfc, against the table before and the probes after the fix": rerun,
         "MaskablePPO's budget after the fix: 120,000 steps on the probe's seeds": budget,
+        "MaskablePPO on a zero-sum reward (relative_reward=true, 90,000 steps, the probe's seeds)": reward,
     }
 
 
