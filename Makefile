@@ -20,16 +20,23 @@ $(STAMP): pyproject.toml | $(BIN)/python
 	touch $(RUNTIME) $@
 
 # RLlib in an environment of its own: ray[rllib] 2.61.0 requires gymnasium==1.2.2 (this package takes
-# gymnasium>=1.0; the main environment resolves 1.4). `make rllib` builds it and runs the RLlib recipe's test.
+# gymnasium>=1.0; the main environment resolves 1.4). `make rllib` builds it and runs the RLlib recipe's test,
+# which must run there, not skip (AEMADM_REQUIRE_RLLIB=1); .ci/run calls it after `make test`.
 RLLIB_VENV := .venv-rllib
-$(RLLIB_VENV)/.installed: pyproject.toml
+# .deps touches nothing in the source tree (the editable install writes its egg-info here), so .ci/run
+# builds it while the main environment installs
+$(RLLIB_VENV)/.deps:
 	python3 -m venv $(RLLIB_VENV)
-	$(RLLIB_VENV)/bin/python -m pip install --quiet torch==2.13.0 pytest
-	$(RLLIB_VENV)/bin/python -m pip install --quiet -e . 'ray[rllib]==2.61.0'
+	$(RLLIB_VENV)/bin/python -m pip install --quiet torch==2.13.0 pytest 'ray[rllib]==2.61.0'
+	touch $@
+
+$(RLLIB_VENV)/.installed: pyproject.toml $(RLLIB_VENV)/.deps
+	$(RLLIB_VENV)/bin/python -m pip install --quiet -e .
 	touch $@
 
 rllib: $(RLLIB_VENV)/.installed
-	SDL_VIDEODRIVER=dummy $(RLLIB_VENV)/bin/python -m pytest -q -p no:cacheprovider tests/test_examples.py -k rllib
+	SDL_VIDEODRIVER=dummy AEMADM_REQUIRE_RLLIB=1 $(RLLIB_VENV)/bin/python -m pytest -q -p no:cacheprovider \
+		tests/test_examples.py -k rllib
 
 DEMO_DB ?= results/demo.sqlite
 

@@ -14,7 +14,10 @@ Where RLlib and the arena meet awkwardly, and what to do:
   ``FlattenObservations`` connector (one-hot), so this recipe uses ``obs_type="vector"``;
 * action masks: RLlib's action-masking RLModule example reads a Dict observation with the keys
   ``"action_mask"`` and ``"observations"`` (plural), PettingZoo's placement is ``"observation"``: rename the
-  key in an observation wrapper, or keep ``action_type="paper"`` (no mask), as here.
+  key in an observation wrapper, or keep ``action_type="paper"`` (no mask), as here;
+* rendering: ``ParallelPettingZooEnv.render()`` calls the env's ``render(self.render_mode)``, and a PettingZoo
+  env's ``render()`` takes no argument (the mode is fixed at construction), so it raises ``TypeError``:
+  build the env with ``render_mode="rgb_array"`` and call ``wrapper.par_env.render()``.
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
 """The recipes under examples/ run a few thousand steps each (or skip, saying which library is missing)."""
 
 import importlib.util
+import os
 import sys
 from pathlib import Path
 
@@ -46,9 +47,13 @@ def test_torchrl_reinforce_through_its_pettingzoo_wrapper_reports_before_and_aft
 
 
 def test_rllib_ppo_on_the_parallel_env():
+    """Skipped in the main environment; run in RLlib's own by ``make rllib`` (which ``.ci/run`` calls, with
+    ``AEMADM_REQUIRE_RLLIB=1``: there a missing RLlib fails the test instead of skipping it)."""
     try:
         import ray.rllib  # noqa: F401
     except ImportError as exc:
+        if os.environ.get("AEMADM_REQUIRE_RLLIB") == "1":
+            raise RuntimeError(f"AEMADM_REQUIRE_RLLIB=1 but ray[rllib] cannot be imported: {exc}") from exc
         pytest.skip(
             f"ray[rllib] is not installed here ({exc}): ray[rllib] 2.61.0 requires gymnasium==1.2.2, so it has an "
             "environment of its own: make rllib"
