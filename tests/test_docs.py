@@ -89,3 +89,14 @@ def test_the_agent_page_lists_every_agent_with_its_parameters():
     spec.loader.exec_module(maker)
     assert (DOCS / "agents.md").read_text() == maker.page(), "run python docs/make_agent_page.py"
     assert "`h_c=0.02`" in maker.page() and "| `tracker` | scripted bot |" in maker.page()
+
+
+def test_the_deep_fixes_comparisons_are_what_compare_py_prints():
+    """compare.py recomputes RESULTS' tests across deep runs from committed JSONs; its output is committed."""
+    folder = DOCS / "results" / "deep-fixes"
+    spec = importlib.util.spec_from_file_location("compare", folder / "compare.py")
+    compare = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(compare)
+    assert compare.report() == (folder / "compare.md").read_text(), (
+        "run python docs/results/deep-fixes/compare.py > docs/results/deep-fixes/compare.md"
+    )

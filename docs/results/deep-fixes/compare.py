@@ -42,6 +42,14 @@ def unpaired(a: np.ndarray, b: np.ndarray, labels: tuple[str, str]):
     return compare_unpaired(a, b, censor_at=0.0, labels=labels)
 
 
+def on_the_probes_seeds(sample: np.ndarray, probe: np.ndarray, label: str, probe_label: str) -> list:
+    """A variant trained on the probe's seeds: paired against the probe by seed, and against an even fight."""
+    return [
+        compare_paired(sample, probe, censor_at=0.0, labels=(label, f"the same seeds {probe_label}")),
+        compare_to_even(sample, label=f"{label}, against tracker"),
+    ]
+
+
 def families() -> dict[str, list]:
     fixes = [
         unpaired(probe_last(".", "dqn"), table_last("dqn"), ("DQN, normalized rewards", "DQN of the table")),
@@ -74,27 +82,15 @@ def families() -> dict[str, list]:
         ),
     ]
     longer = probe_last("opponent-types-120k", "maskable-ppo")
-    budget = [
-        compare_paired(
-            longer,
-            fixed["maskable-ppo"],
-            censor_at=0.0,
-            labels=("MaskablePPO aim, 120,000 steps", "the same seeds at 90,000"),
-        ),
-        compare_to_even(longer, label="MaskablePPO aim, 120,000 steps, against tracker"),
-    ]
+    budget = on_the_probes_seeds(longer, fixed["maskable-ppo"], "MaskablePPO aim, 120,000 steps", "at 90,000")
     relative = probe_last("relative-reward", "maskable-ppo")
     reward = [
-        compare_paired(
-            relative,
-            fixed["maskable-ppo"],
-            censor_at=0.0,
-            labels=("MaskablePPO aim, relative reward", "the same seeds on the env's reward"),
+        *on_the_probes_seeds(
+            relative, fixed["maskable-ppo"], "MaskablePPO aim, relative reward", "on the env's reward"
         ),
         unpaired(
             relative, table_last("maskable-ppo", "3341bfc"), ("MaskablePPO aim, relative reward", "table of 3341bfc")
         ),
-        compare_to_even(relative, label="MaskablePPO aim, relative reward, against tracker"),
     ]
     return {
         "The two fixes of 4e504dc, against the table": fixes,
