@@ -23,12 +23,12 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.evaluation import evaluate
+from aemadm_arena.evaluation.reference import reference_table_path
 from aemadm_arena.experiments._stats import compare_paired, compare_to_even, holm, table
 
 HERE = Path(__file__).parent
 DUELS = ["duel-sitting-duck", "duel-spinner", "duel-walls", "duel-tracker", "duel-rammer"]
 TABLE = json.loads((HERE / "table-3341bfc.json").read_text())["last"]["MaskablePPO"]
-REFERENCE = Path(__file__).parents[3] / "aemadm_arena" / "evaluation" / "data" / "arena-v0-reference.json"
 
 
 def tracker_scores(action_type: str, folder: Path) -> np.ndarray:
@@ -40,7 +40,7 @@ def tracker_scores(action_type: str, folder: Path) -> np.ndarray:
 
 
 def reference_duel_tracker(label: str) -> float:
-    entries = json.loads(REFERENCE.read_text())["entries"]
+    entries = json.loads(reference_table_path().read_text())["entries"]
     (entry,) = (e for e in entries if e["entrant"]["label"] == label)
     (scenario,) = (s for s in entry["scenarios"] if s["name"] == "duel-tracker")
     return float(scenario["score_ratio"]["value"])
