@@ -1,23 +1,65 @@
-# `make demo` and `make test` do all set-up themselves (a virtual environment in .venv). The demo needs
-# only the package and its runtime dependencies; the tests add the [dev] extra (torch, SB3, Ray, linters).
+# `make demo` and `make test` do all set-up themselves (a virtual environment in .venv), from the lock
+# requirements/dev.txt: the demo takes the package's runtime dependencies at the locked versions, the tests the
+# whole locked environment (the [dev] extra: torch, SB3, Ray, ...; pytest and its plugins; the linters).
+# `make lint` has an environment of its own with the linters and the package's runtime dependencies only.
+# `make lock` refreshes the lock on purpose; `make test-latest` runs the suite on the newest allowed versions.
 VENV ?= .venv
 BIN := $(VENV)/bin
 RUNTIME := $(VENV)/.installed
 STAMP := $(VENV)/.installed-dev
+LOCK := requirements/dev.txt
 
-.PHONY: demo test lint bench clean rllib
+.PHONY: demo test test-latest lint lock bench clean rllib
 
 $(BIN)/python:
 	python3 -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
-$(RUNTIME): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e .
+$(RUNTIME): pyproject.toml $(LOCK) | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -c $(LOCK) -e .
 	touch $@
 
-$(STAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+# exactly the lock (pip-sync's effect with plain pip: what the lock names, at its versions), then the package
+$(STAMP): pyproject.toml $(LOCK) | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -r $(LOCK)
+	$(BIN)/python -m pip install --quiet --no-deps -e .
 	touch $(RUNTIME) $@
+
+# The linters judge the code with the package's runtime dependencies installed (mypy reads their types), at
+# the lock's versions; nothing of [dev] (torch, Ray, ...), so a fresh clone lints in about a minute.
+LINT_VENV := .venv-lint
+$(LINT_VENV)/.installed: pyproject.toml $(LOCK) requirements/lint.in
+	python3 -m venv $(LINT_VENV)
+	$(LINT_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(LINT_VENV)/bin/python -m pip install --quiet -c $(LOCK) -r requirements/lint.in -e .
+	touch $@
+
+lint: $(LINT_VENV)/.installed
+	$(LINT_VENV)/bin/ruff check .
+	$(LINT_VENV)/bin/ruff format --check .
+	$(LINT_VENV)/bin/lint-imports
+	$(LINT_VENV)/bin/mypy
+
+# The lock, refreshed on purpose: the newest versions the package's ranges and the pins of requirements/*.in
+# allow, resolved by pip-tools (itself pinned). Review the diff, run `make lint test`, commit it with what it bumps.
+PIP_TOOLS := pip-tools==7.7.0
+LOCK_VENV := .venv-lock
+lock:
+	[ -x $(LOCK_VENV)/bin/pip-compile ] || { python3 -m venv $(LOCK_VENV) \
+		&& $(LOCK_VENV)/bin/python -m pip install --quiet --upgrade pip $(PIP_TOOLS); }
+	CUSTOM_COMPILE_COMMAND="make lock" $(LOCK_VENV)/bin/pip-compile --quiet --upgrade --extra dev --strip-extras \
+		--allow-unsafe --no-emit-index-url --no-emit-find-links --output-file $(LOCK) \
+		pyproject.toml requirements/lint.in requirements/test.in
+
+# The suite on the newest versions the ranges allow (no lock; the judges keep their pins): what `make lock`
+# would bring, tried before it is taken. Its own environment, so .venv stays on the lock.
+LATEST_VENV := .venv-latest
+test-latest:
+	rm -rf $(LATEST_VENV)
+	python3 -m venv $(LATEST_VENV)
+	$(LATEST_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(LATEST_VENV)/bin/python -m pip install --quiet --upgrade --upgrade-strategy eager -r requirements/test.in -e '.[dev]'
+	SDL_VIDEODRIVER=dummy $(LATEST_VENV)/bin/python -m pytest -n auto -p no:cacheprovider
 
 # RLlib in an environment of its own: ray[rllib] 2.61.0 requires gymnasium==1.2.2 (this package takes
 # gymnasium>=1.0; the main environment resolves 1.4). `make rllib` builds it and runs the RLlib recipe's test,
@@ -27,7 +69,7 @@ RLLIB_VENV := .venv-rllib
 # builds it while the main environment installs
 $(RLLIB_VENV)/.deps:
 	python3 -m venv $(RLLIB_VENV)
-	$(RLLIB_VENV)/bin/python -m pip install --quiet torch==2.13.0 pytest 'ray[rllib]==2.61.0'
+	$(RLLIB_VENV)/bin/python -m pip install --quiet -c requirements/test.in torch==2.13.0 pytest 'ray[rllib]==2.61.0'
 	touch $@
 
 $(RLLIB_VENV)/.installed: pyproject.toml $(RLLIB_VENV)/.deps
@@ -50,12 +92,6 @@ demo: $(RUNTIME)
 test: $(STAMP)
 	SDL_VIDEODRIVER=dummy $(BIN)/python -m pytest -n auto --durations=25
 
-lint: $(STAMP)
-	$(BIN)/ruff check .
-	$(BIN)/ruff format --check .
-	$(BIN)/lint-imports
-	$(BIN)/mypy
-
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py --out docs/benchmarks/core.json
 	SDL_VIDEODRIVER=dummy $(BIN)/python benchmarks/bench_tank_arena.py --out docs/benchmarks/tank_arena.json
@@ -65,4 +101,4 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_leaderboard.py --out docs/benchmarks/leaderboard.json
 
 clean:
-	rm -rf $(VENV) results .pytest_cache .hypothesis
+	rm -rf $(VENV) $(LINT_VENV) $(LOCK_VENV) $(LATEST_VENV) results .pytest_cache .hypothesis

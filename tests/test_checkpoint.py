@@ -28,19 +28,6 @@ def test_round_trip(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["ck.npz"]  # no temp file left behind
 
 
-def test_the_old_module_name_still_works_one_release_with_a_warning(tmp_path):
-    import importlib
-    import sys
-
-    sys.modules.pop("aemadm_arena.qtable", None)
-    with pytest.warns(DeprecationWarning, match="aemadm_arena.checkpoint"):
-        qtable = importlib.import_module("aemadm_arena.qtable")
-    assert qtable.load_checkpoint is load_checkpoint and qtable.CheckpointError is CheckpointError
-    table = qtable.QTable(np.eye(3))
-    table.save(tmp_path / "q.npz", env_id="x")
-    np.testing.assert_array_equal(qtable.QTable.load(tmp_path / "q.npz").values, np.eye(3))
-
-
 def test_a_checkpoint_written_to_memory_is_the_bytes_a_file_gets_and_loads_from_them(tmp_path):
     import io
 

@@ -59,7 +59,6 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from aemadm_arena._validate import integer
 from aemadm_arena.agents.base import Agent, TabularBase, restore_agent, space_from_json
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, import_sb3
 from aemadm_arena.agents.params import AGENT_PARAMS, Declared, NoParams
@@ -358,30 +357,3 @@ for _bot, _cls in BOTS.items():
 _deep.__qualname__ = "DeepAgent"
 for _algorithm in ALGORITHMS:
     register(_algorithm, _deep, params=AGENT_PARAMS[_algorithm], kind="deep policy (frozen)")
-
-
-def _pretrain_subtasks(
-    env: Any, subtasks: Any, *, episodes: int, seed: int, strategy: str = "epsilon-greedy", **params: Any
-) -> dict[str, np.ndarray]:
-    """Deprecated: :func:`aemadm_arena.training.pretrain_subtasks` for ``episodes`` episodes per sub-task."""
-    import importlib
-    import warnings
-
-    warnings.warn(
-        "aemadm_arena.agents.pretrain_subtasks moved to aemadm_arena.training.pretrain_subtasks (blocks until "
-        "converged; seeds per sub-task); this alias goes in 0.3",
-        DeprecationWarning,
-        stacklevel=2,
-    )
-    training = importlib.import_module("aemadm_arena.training")  # a layer above: imported only on this call
-    episodes = integer(episodes, "episodes", minimum=1)
-    pretrained = training.pretrain_subtasks(
-        env, subtasks, seed=seed, block=episodes, max_blocks=1, tolerance=float("inf"), learner=(strategy, params)
-    )
-    return pretrained.tables
-
-
-def __getattr__(name: str) -> Any:
-    if name == "pretrain_subtasks":
-        return _pretrain_subtasks
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -24,7 +24,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from aemadm_arena.experiments._common import check_output_folder
+    from aemadm_arena.outputs import check_output_folder
 
     names = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
     for name in names:  # every output folder is checked before any work

@@ -19,7 +19,7 @@ import aemadm_arena
 from aemadm_arena.evaluation import aggregate
 from aemadm_arena.evaluation.reference import EVALUATION_SCHEMA, comparisons, load_against
 from aemadm_arena.evaluation.suite import Protocol, Scenario, Suite, get_suite, opponent
-from aemadm_arena.experiments._common import run_jobs
+from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive, derive_many, label_key
 from aemadm_arena.tournament.entrants import Entrant, check_builds, parse_spec

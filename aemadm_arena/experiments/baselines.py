@@ -58,9 +58,10 @@ from aemadm_arena.agents.features import check_features
 from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
-from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
+from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
 from aemadm_arena.experiments._stats import Comparison, compare_paired, compare_to_even, holm, median_ci, smoke_banner
 from aemadm_arena.experiments._stats import table as comparison_table
+from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import words
 from aemadm_arena.tournament.entrants import Entrant

@@ -55,8 +55,9 @@ from aemadm_arena.experiments._arena import (
     ratios,
     stage1_jobs,
 )
-from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, run_jobs
+from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
 from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
+from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import fluctuation, fluctuation_spread, score_ratio
 from aemadm_arena.tournament.match import ArenaConfig
 

@@ -49,11 +49,12 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.errors import ArenaError, ArgumentValueError
-from aemadm_arena.experiments import _jobcache
-from aemadm_arena.experiments._common import job_seed, run_jobs
+from aemadm_arena.experiments._common import job_seed
 from aemadm_arena.experiments._stats import Comparison, compare_to_even, compare_unpaired, holm
 from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.experiments.baselines import DEEP, BaselinesConfig, _train_deep
+from aemadm_arena.jobs import cache as jobcache
+from aemadm_arena.jobs import run_jobs
 from aemadm_arena.outputs import check_output_folder, write_folder
 from aemadm_arena.tournament.entrants import split_spec
 from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
@@ -389,7 +390,7 @@ def main(argv: list[str] | None = None) -> None:
         )
     except ArenaError as error:
         parser.exit(2, f"usage error: {error}\n")
-    with _jobcache.resuming(out, stage, config) as cache:  # a stopped search resumes where it was
+    with jobcache.resuming(out, stage, config) as cache:  # a stopped search resumes where it was
         result = run(config)
     command = "python -m aemadm_arena.experiments.search " + " ".join(sys.argv[1:] if argv is None else argv)
     report = (confirm_markdown if args.confirm else markdown)(result, command)

@@ -510,7 +510,11 @@ class Store:
     ) -> None:
         """Store one finished match and all its rounds, with their count and digest, in one transaction."""
         ordered = sorted(({"match_key": key} | row.as_dict() for row in rows), key=lambda r: (r["round"], r["robot"]))
-        digest = match_digest(*([r[c] for r in ordered] for c in DIGESTED[1:]))
+
+        def column(name: str) -> list[Any]:
+            return [r[name] for r in ordered]
+
+        digest = match_digest(*map(column, DIGESTED[1:]))
         count = len({r["round"] for r in ordered})
         with self.transaction():
             self.con.execute(

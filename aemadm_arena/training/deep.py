@@ -165,7 +165,7 @@ class DeepTrained:
     notes: tuple[str, ...] = ()
 
 
-def _duel_kwargs(kwargs: dict[str, Any], opponent: Entrant, team_sizes: tuple[int, int] | None) -> dict[str, Any]:
+def _duel_kwargs(kwargs: dict[str, Any], opponent: Entrant, team_sizes: tuple[int, ...] | None) -> dict[str, Any]:
     """TankDuel's kwargs: red's types from what ``opponent`` needs, its robots built from the entrant."""
     if "opponent" in kwargs or "make_policy" in kwargs:
         raise ArgumentValueError("--env: give the opponent with --opponent, not as an env keyword")
@@ -236,7 +236,7 @@ def _agent_and_hyperparameters(algorithm: str, params: dict[str, Any]) -> tuple[
     return agent_params, hyper
 
 
-def _self_play_env(kwargs: dict[str, Any], sizes: tuple[int, int]) -> tuple[Any, Any, Any]:
+def _self_play_env(kwargs: dict[str, Any], sizes: tuple[int, ...]) -> tuple[Any, Any, Any]:
     """A SuperSuit vector env with every robot of both teams, and the agent's spaces (blue_0's)."""
     import supersuit as ss
 
@@ -334,7 +334,7 @@ def train_deep(
             raise ArgumentValueError(
                 "maskable-ppo cannot self-play through SuperSuit (its vector env has no action_masks())"
             )
-        sizes: tuple[int, int] = tuple(config.team_sizes or kwargs.get("team_sizes", (1, 1)))
+        sizes = tuple(config.team_sizes or kwargs.get("team_sizes", (1, 1)))  # the arena checks them
         others = {k: v for k, v in kwargs.items() if k != "team_sizes"}
         train_env, obs_space, act_space = _self_play_env(others, sizes)
         eval_kwargs = {k: v for k, v in others.items() if k != "dead_agents"}

@@ -49,24 +49,3 @@ def test_bad_arguments_are_named(kwargs, message):
     kwargs = {"subtasks": NAMES, "block": 1, "max_blocks": 1} | kwargs
     with pytest.raises(ValueError, match=message):
         pretrain_subtasks(_wmr(), seed=0, **kwargs)
-
-
-def test_the_old_name_in_agents_still_works_one_release_and_says_where_it_went():
-    env = _wmr()
-    with pytest.warns(DeprecationWarning, match="aemadm_arena.training.pretrain_subtasks"):
-        tables = agents.pretrain_subtasks(env, NAMES, episodes=2, seed=0, alpha=0.15, epsilon=0.1)
-    new = pretrain_subtasks(
-        env, NAMES, seed=0, block=2, max_blocks=1, tolerance=float("inf"),
-        learner=("epsilon-greedy", {"alpha": 0.15, "epsilon": 0.1}),
-    )  # fmt: skip
-    assert all(np.array_equal(tables[k], new.tables[k]) for k in NAMES)
-
-
-def test_the_old_tournament_modules_forward_with_a_warning():
-    import aemadm_arena.training as training
-    from aemadm_arena.tournament import train
-
-    with pytest.warns(DeprecationWarning, match="moved to aemadm_arena.training.train_agent"):
-        assert train.train_agent is training.train_agent
-    with pytest.raises(AttributeError):
-        train.nothing_here  # noqa: B018

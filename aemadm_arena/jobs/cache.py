@@ -69,7 +69,7 @@ def _remove_tree(folder: Path) -> None:
 
 @contextmanager
 def job_cache(folder: Path) -> Iterator[Path]:
-    """Within this block, :func:`aemadm_arena.experiments._common.run_jobs` keeps finished jobs in ``folder``."""
+    """Within this block, :func:`aemadm_arena.jobs.run_jobs` keeps finished jobs in ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
     token = CURRENT.set(folder)
     try:

@@ -4,8 +4,9 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from aemadm_arena.experiments import _jobcache
-from aemadm_arena.experiments._common import reproduce_with, run_jobs
+from aemadm_arena.experiments._common import reproduce_with
+from aemadm_arena.jobs import cache as jobcache
+from aemadm_arena.jobs import run_jobs
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.training import Pretrained
 
@@ -20,8 +21,8 @@ def test_results_round_trip_exactly_without_pickle(tmp_path):
         "robot": Entrant("r", "epsilon-greedy", (("subtask_tables", {"attack": np.eye(2)}),), "r.npz", False, b"\x00z"),
         "tables": Pretrained({"attack": np.ones((2, 2))}, {"attack": 40}, {"attack": False}, {"attack": 0.25}),
     }
-    _jobcache.save(tmp_path / "x.npz", value)
-    back = _jobcache.load(tmp_path / "x.npz")
+    jobcache.save(tmp_path / "x.npz", value)
+    back = jobcache.load(tmp_path / "x.npz")
     assert back["ratio"] == 0.1 + 0.2 and back["none"] is None and back["flags"] == (True, False)
     assert back["odd"] == [math.inf, 2.5, 3]
     np.testing.assert_array_equal(back["sessions"], value["sessions"])
@@ -35,7 +36,7 @@ def test_results_round_trip_exactly_without_pickle(tmp_path):
 
 def test_anything_else_is_refused_by_name():
     with pytest.raises(TypeError, match="cannot hold a object"):
-        _jobcache.encode({"x": object()}, [])
+        jobcache.encode({"x": object()}, [])
 
 
 def _square(job):
@@ -44,14 +45,14 @@ def _square(job):
 
 def test_run_jobs_reads_finished_jobs_back_instead_of_running_them(tmp_path):
     jobs = [(k,) for k in range(4)]
-    with _jobcache.job_cache(tmp_path / "cache"):
+    with jobcache.job_cache(tmp_path / "cache"):
         first = run_jobs(_square, jobs, workers=1, desc="demo")
     assert len(list((tmp_path / "cache").glob("demo-*.npz"))) == 4
 
     def must_not_run(job):
         raise AssertionError(f"{job} ran again")
 
-    with _jobcache.job_cache(tmp_path / "cache"):
+    with jobcache.job_cache(tmp_path / "cache"):
         again = run_jobs(must_not_run, jobs, workers=1, desc="demo")
     assert again == first
 
@@ -102,9 +103,9 @@ def test_a_stopped_reproduction_resumes_and_its_cache_goes_when_it_is_done(tmp_p
 
 def test_a_damaged_cache_file_is_run_again(tmp_path):
     jobs = [(k,) for k in range(2)]
-    with _jobcache.job_cache(tmp_path / "cache"):
+    with jobcache.job_cache(tmp_path / "cache"):
         run_jobs(_square, jobs, workers=1, desc="demo")
     victim = sorted((tmp_path / "cache").glob("demo-*.npz"))[0]
     victim.write_bytes(b"not a zip")
-    with _jobcache.job_cache(tmp_path / "cache"):
+    with jobcache.job_cache(tmp_path / "cache"):
         assert run_jobs(_square, jobs, workers=1, desc="demo") == [((0,), {"value": 0}), ((1,), {"value": 1})]
