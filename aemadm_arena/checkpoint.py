@@ -112,8 +112,10 @@ def load_checkpoint(
         data: Any = io.BytesIO(bytes(source))
     else:
         path = Path(name) if name is not None else Path(source)
-        if not Path(source).is_file():
+        if not Path(source).exists():
             raise MissingFileError(f"checkpoint {str(path)!r} does not exist")
+        if not Path(source).is_file():  # a folder, a device (/dev/zero) or a FIFO: never opened, it may not end
+            raise CheckpointError(f"checkpoint {str(path)!r} is not a regular file; a checkpoint is an .npz file")
         data = Path(source)
     if not zipfile.is_zipfile(data):
         raise CheckpointError(f"{path}: not an .npz archive (not a zip file, or truncated); not a checkpoint")

@@ -11,7 +11,7 @@ from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import in_range, real
-from aemadm_arena.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from aemadm_arena.checkpoint import MAX_ARRAY_BYTES, CheckpointError, load_checkpoint, save_checkpoint
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.seeding import np_random
 
@@ -225,6 +225,8 @@ def _check_values(path: str | os.PathLike[str], arrays: dict[str, NDArray[Any]])
     """Values, not only shapes: finite numbers, counts >= 0, probabilities in [0, 1], scales >= 0."""
     for key, value in arrays.items():
         name = key.rsplit("__", 1)[-1]
+        if value.dtype.kind not in "biuf":
+            continue  # not numbers: the agent's restore refuses the dtype, naming the one it needs
         if value.dtype.kind == "f" and not np.all(np.isfinite(value)):
             raise CheckpointError(f"{path}: array {key!r} holds NaN or infinite values")
         if name in ("counts", "steps", "count", "m2", "scale", "epsilon_used") and np.any(value < 0):
@@ -242,6 +244,7 @@ def restore_agent(source: str | os.PathLike[str] | bytes, factory: Any, *, name:
     try:
         obs_space = space_from_json(meta["observation_space"])
         act_space = space_from_json(meta["action_space"])
+        _check_table_size(obs_space, act_space)
         if not isinstance(meta["params"], dict):
             raise ArgumentTypeError(f"params must be a JSON object; got {type(meta['params']).__name__}")
         agent = factory(meta["agent"], obs_space, act_space, seed=meta["seed"], **meta["params"])
@@ -251,6 +254,17 @@ def restore_agent(source: str | os.PathLike[str] | bytes, factory: Any, *, name:
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise CheckpointError(f"{path}: does not describe a valid {meta.get('agent')!r} agent ({exc})") from None
     return agent
+
+
+def _check_table_size(obs_space: spaces.Space[Any], act_space: spaces.Space[Any]) -> None:
+    """Refuse spaces whose action-value table could not have been saved, before the agent allocates it."""
+    if isinstance(obs_space, spaces.Discrete) and isinstance(act_space, spaces.Discrete):
+        size = int(obs_space.n) * int(act_space.n) * 8
+        if size > MAX_ARRAY_BYTES:
+            raise ArgumentValueError(
+                f"spaces Discrete({obs_space.n}) x Discrete({act_space.n}) need a table of {size / 2**20:.0f} MiB, "
+                f"more than a checkpoint holds ({MAX_ARRAY_BYTES // 2**20} MiB)"
+            )
 
 
 def _rng_state(state: Any, rng: np.random.Generator) -> dict[str, Any]:

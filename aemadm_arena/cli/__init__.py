@@ -3,12 +3,16 @@
 The command is also ``python -m aemadm_arena``; one module per subcommand.
 
 Every bad argument is answered with the usage line and one line naming the flag and what is allowed,
-exit status 2, no traceback; Ctrl-C with a line saying what was kept, exit status 130.
+exit status 2, no traceback; Ctrl-C with a line saying what was kept, exit status 130. A failure of the machine
+rather than of the package (no space left, no permission, a read-only file system, a folder that vanished) is one
+line naming the path and what to do, exit status 2; only the package's own bugs show a traceback.
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
+import sqlite3
 import sys
 from collections.abc import Sequence
 
@@ -66,12 +70,46 @@ def _missing_extra(exc: BaseException) -> str | None:
     return None
 
 
+#: what to do about each failure of the machine (an OSError's errno)
+ENVIRONMENT = {
+    errno.ENOSPC: "no space left on the device: free some space or write elsewhere",
+    errno.EDQUOT: "the disk quota is exceeded: free some space or write elsewhere",
+    errno.EACCES: "permission denied: fix the permissions or write elsewhere",
+    errno.EPERM: "operation not permitted: fix the permissions or write elsewhere",
+    errno.EROFS: "the file system is read-only: write elsewhere",
+    errno.ENOENT: "a folder it was using vanished: check the path and run the command again",
+    errno.EIO: "an input/output error of the device: check the disk",
+}
+#: the same failures as SQLite words them
+SQLITE_ENVIRONMENT = {
+    "database or disk is full": ENVIRONMENT[errno.ENOSPC],
+    "disk i/o error": "the store's disk failed to read or write (often: no space left): free space or use another --db",
+    "attempt to write a readonly database": "the store cannot be written: fix its permissions or use another --db",
+    "unable to open database file": "the store cannot be opened: check --db's folder and its permissions",
+}
+
+
+def _environment_failure(exc: BaseException, args: argparse.Namespace) -> str | None:
+    """One line for a failure of the machine (naming the path and what to do); None for anything else."""
+    if isinstance(exc, sqlite3.OperationalError):
+        advice = SQLITE_ENVIRONMENT.get(str(exc).lower())
+        store = getattr(args, "db", None)
+        return None if advice is None else f"{store or 'the store'}: {advice} ({exc}); nothing stored before was lost"
+    if isinstance(exc, OSError) and exc.errno in ENVIRONMENT:
+        path = exc.filename if exc.filename is not None else "a file it writes"
+        return f"{path}: {ENVIRONMENT[exc.errno]} ({exc.strerror}); what was there before is kept"
+    return None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    from aemadm_arena.outputs import keeping_other_files
+
     parser, subparsers = _parser()
     args = parser.parse_args(argv)
     command = subparsers[args.command]
     try:
-        return COMMANDS[args.command].run(args)
+        with keeping_other_files(getattr(args, "keep_other_files", False)):
+            return COMMANDS[args.command].run(args)
     except KeyboardInterrupt:
         print(
             f"\naemadm-arena {args.command}: interrupted; {KEPT.get(args.command, 'nothing more was done')}",
@@ -85,6 +123,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if message is None:
             raise
         return _usage_error(command, message)
+    except (OSError, sqlite3.OperationalError) as exc:
+        message = _environment_failure(exc, args)
+        if message is None:
+            raise
+        print(f"{command.prog}: error: {message}", file=sys.stderr)
+        return 2
 
 
 def _usage_error(command: argparse.ArgumentParser, message: str) -> int:

@@ -124,3 +124,13 @@ def entrants_for(flag: str, parse: Any, *args: Any) -> Any:
         return parse(*args)
     except EntrantError as exc:
         raise UsageError(f"{flag}: {exc}") from None
+
+
+def add_keep_other_files(parser: argparse.ArgumentParser) -> None:
+    """``--keep-other-files``: write into an output folder that holds files the package did not write."""
+    parser.add_argument(
+        "--keep-other-files",
+        action="store_true",
+        help="--out may hold files aemadm-arena did not write: they stay as they are, the results go beside them "
+        "(without it such a folder is refused; the package's own earlier results are always replaced)",
+    )

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from aemadm_arena.cli._args import non_negative_int, positive_int
+from aemadm_arena.cli._args import add_keep_other_files, non_negative_int, positive_int
 
 DEFAULT_OUT = "results/evaluation"
 
@@ -37,6 +37,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=DEFAULT_OUT,
         help=f"folder for evaluation.json, .md, .png and index.html (default: {DEFAULT_OUT})",
     )
+    add_keep_other_files(e)
 
 
 def run(args: argparse.Namespace) -> int:

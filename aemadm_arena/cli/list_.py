@@ -4,6 +4,7 @@ one agent's declared parameters (type, default, help)."""
 from __future__ import annotations
 
 import argparse
+import sys
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -26,14 +27,22 @@ def run(args: argparse.Namespace) -> int:
     for env_id in PETTINGZOO_IDS:
         print(f"  {env_id}  (pettingzoo: parallel and aec)")
     print("agents (name: kind, parameters with their defaults; set them as name:key=value):")
+    broken = []
     for name in agents.names():
-        info = agents.describe(name)
+        try:
+            info = agents.describe(name)
+        except ValueError as exc:  # a plugin that does not load: the others are still listed
+            broken.append(name)
+            print(f"  {name}: BROKEN plugin, not usable: {str(exc).splitlines()[0]}")
+            continue
         params = ", ".join(f"{k}={v!r}" for k, v in info["params"].items()) or "no parameters"
         print(f"  {name}: {info['kind']}; {params}")
     print("experiments:")
     for name in EXPERIMENTS:
         print(f"  {name}")
     _suites()
+    if broken:
+        print(f"aemadm-arena list: {len(broken)} plugin(s) failed to load: {', '.join(broken)}", file=sys.stderr)
     return 0
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from aemadm_arena.cli._args import add_keep_other_files
 from aemadm_arena.paths import DEFAULT_DB
 
 DEFAULT_OUT = "results/report"
@@ -17,6 +18,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--db", default=None, help=f"the tournament's SQLite store (default: {DEFAULT_DB})")
     r.add_argument("--replay", default=None, help="instead of --db: one replay file written by watch --record")
     r.add_argument("--out", default=DEFAULT_OUT, help=f"folder for index.html and its files (default: {DEFAULT_OUT})")
+    add_keep_other_files(r)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from aemadm_arena.cli._args import UsageError, positive_int
+from aemadm_arena.cli._args import UsageError, add_keep_other_files, positive_int
 from aemadm_arena.experiments import EXPERIMENTS
 
 
@@ -20,6 +20,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "baselines 10 (--quick: 3, 2, 2, 2, 1); baselines needs the [sb3] extra",
     )
     rep.add_argument("--out", default="results", help="folder for JSON, markdown and PNGs (default: results)")
+    add_keep_other_files(rep)
     rep.add_argument("--workers", type=positive_int, default=None, help="worker processes (default: all cores)")
 
 

@@ -63,18 +63,19 @@ def _config_section(config: dict[str, Any], made_with: dict[str, str]) -> str:
     )
 
 
-def _tournament_body(title: str, config: dict[str, Any], made_with: dict[str, str]) -> str:
+def _tournament_body(title: str, config: dict[str, Any], made_with: dict[str, str], notes: list[str]) -> str:
+    shown = "".join(f'<p class="note" data-role="comparability">{html.escape(note)}</p>\n' for note in notes)
     return f"""<header>
 <h1>{html.escape(title)}</h1>
 <p class="note">Every number on this page is the leaderboard JSON's (<a href="leaderboard.json">leaderboard.json</a>,
 the same as <code>aemadm-arena leaderboard --format json</code>). Ratings: Elo from a Bradley-Terry fit of every
-round's score share per robot, with a side term, mean 0, 95% bootstrap intervals. Score ratio per robot: 0.5 is
-an even fight.</p>
+round's score share per robot, with a side term, mean 0 in each connected group, 95% bootstrap intervals. Score
+ratio per robot: 0.5 is an even fight.</p>
 </header>
 <main>
 <h2 id="leaderboard-title">Leaderboard</h2>
 <p class="note">Sort by any column with its button (Enter or Space on the focused header).</p>
-<div class="scroll"><table id="leaderboard" aria-labelledby="leaderboard-title"></table></div>
+{shown}<div class="scroll"><table id="leaderboard" aria-labelledby="leaderboard-title"></table></div>
 <h2 id="cross-title">Cross table</h2>
 <p class="note">The row's score ratio per robot against the column (both sides pooled); orange: the row scored
 less, blue: more; hover a cell for its interval and rounds.</p>
@@ -128,7 +129,7 @@ def tournament_page(db: str | Path, out: str | Path, *, replays: list[Path] | No
     """Write ``out/index.html`` (and ``leaderboard.json``, ``replays/*.html``) for the store at ``db``;
     ``replays`` defaults to the store's ``DB.replays/*.json``. Returns the page's path."""
     from aemadm_arena.tournament import leaderboard, read_store
-    from aemadm_arena.tournament.leaderboard import NEEDED
+    from aemadm_arena.tournament.leaderboard import NEEDED, comparability_notes
     from aemadm_arena.tournament.runner import replays_folder
 
     out = check_output_folder(out)
@@ -155,7 +156,7 @@ def tournament_page(db: str | Path, out: str | Path, *, replays: list[Path] | No
     title = f"Tournament: {Path(db).name}"
     page = _document(
         title,
-        _tournament_body(title, stored.config, made_with),
+        _tournament_body(title, stored.config, made_with, comparability_notes(board)),
         "report-data",
         {"board": board, "matches": matches, "versions": made_with},
         "report.js",

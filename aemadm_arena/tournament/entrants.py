@@ -346,6 +346,12 @@ def from_toml(path: str | Path) -> list[Entrant]:
             raise EntrantError(f"--entrants-file {str(path)!r}: [{label}] must be a table of agent and parameters")
         params = dict(table)
         agent, checkpoint = params.pop("agent", None), params.pop("checkpoint", None)
+        where = f"--entrants-file {str(path)!r}: [{label}]"
+        for key, value in (("agent", agent), ("checkpoint", checkpoint)):
+            if value is not None and not isinstance(value, str):
+                raise EntrantError(f"{where} {key} must be a string (a registry name or a file); got {value!r}")
+        if agent is not None and checkpoint is not None:
+            raise EntrantError(f"{where} gives both agent and checkpoint; a checkpoint knows its agent: give one")
         if checkpoint is not None:
             checkpoint = str((path.parent / checkpoint) if not Path(checkpoint).is_absolute() else checkpoint)
         entrants.append(_entrant(label, agent, params, checkpoint, f"{path}[{label}]"))

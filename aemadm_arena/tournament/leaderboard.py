@@ -32,6 +32,7 @@ import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from itertools import groupby
 from pathlib import Path
 from typing import Any
 
@@ -265,17 +266,18 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
     matches = _matches(rounds)
     labels = sorted({e["label"] for e in config["entrants"] + config["opponents"]})
     fit = fit_ratings(labels, _pairings(matches), seed=BOOTSTRAP_SEED)
-    rating = dict(zip(fit.labels, zip(fit.elo, fit.interval, strict=True), strict=True))
+    rating = dict(zip(fit.labels, zip(fit.elo, fit.interval, fit.group, strict=True), strict=True))
     rows = []
     for label in labels:
         appearances = _appearances(matches, label)
         results = np.concatenate([m.view(side)[2] for side, _, m in appearances]) if appearances else np.array([])
-        elo, interval = rating[label]
+        elo, interval, group = rating[label]
         sessions = _mean_sessions(appearances)
         rows.append(
             {
                 "label": label,
                 "rating": {"elo": elo, "low": interval and interval[0], "high": interval and interval[1]},
+                "group": group,
                 "matches": len(appearances),
                 "rounds": int(results.size),
                 **_record(results),
@@ -292,9 +294,13 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
     opponents = {e["label"] for e in config["opponents"]} if fit.side_advantage is None else set()
     for row in rows:
         row["pool"] = "opponents" if row["label"] in opponents else "entrants"
-    rows.sort(key=lambda r: (r["pool"] == "opponents", -r["rating"]["elo"], r["label"]))
-    for pool in ("entrants", "opponents"):
-        for rank, row in enumerate((r for r in rows if r["pool"] == pool), start=1):
+    # Ratings compare only within a connected group: each pool and group is ranked on its own; an entrant with
+    # no match yet has no rank.
+    rows.sort(key=_standing)
+    for row in rows:
+        row["rank"] = None
+    for _, ranked in groupby((r for r in rows if r["group"] is not None), key=lambda r: (r["pool"], r["group"])):
+        for rank, row in enumerate(ranked, start=1):
             row["rank"] = rank
     side = None
     if fit.side_advantage is not None:
@@ -305,7 +311,7 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
         "session_rounds": SESSION,
         "rating_model": {
             "model": "Bradley-Terry on the score share per robot, with a side term (aemadm_arena.tournament.ratings)",
-            "scale": "Elo, mean 0 over the entrants",
+            "scale": "Elo, mean 0 over the entrants of each connected group (entrants linked by played matches)",
             "prior_draws_per_pairing": PRIOR_DRAWS,
             "bootstrap_resamples": RESAMPLES,
             "side_advantage": side,
@@ -314,6 +320,13 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
         "cross_table": _cross(matches, labels),
         "sprt": _sprt(config, matches),
     }
+
+
+def _standing(row: dict[str, Any]) -> tuple[Any, ...]:
+    """Where a row stands: entrants before opponents, then by group (no match yet last), rating, label."""
+    unplayed = row["group"] is None
+    return (row["pool"] == "opponents", unplayed, row["group"] or 0, 0.0 if unplayed else -row["rating"]["elo"],
+            row["label"])  # fmt: skip
 
 
 COLUMNS = (
@@ -350,12 +363,33 @@ def _ci(stat: dict[str, Any] | None, digits: int = 3) -> str:
     return f"[{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
 
 
-def _cells(row: dict[str, Any]) -> list[str]:
+def _group_name(group: int) -> str:
+    """Groups as letters, A the largest: A..Z, then AA, AB, ..."""
+    name = ""
+    group += 1
+    while group:
+        group, digit = divmod(group - 1, 26)
+        name = chr(ord("A") + digit) + name
+    return name
+
+
+def _rank_text(row: dict[str, Any], several_groups: bool) -> str:
+    if row["rank"] is None:
+        return "-"
+    rank = f"{_group_name(row['group'])}{row['rank']}" if several_groups else str(row["rank"])
+    return rank if row.get("pool", "entrants") == "entrants" else f"opp. {rank}"
+
+
+def _several_groups(board: dict[str, Any]) -> bool:
+    return any(row.get("group") for row in board["entrants"])
+
+
+def _cells(row: dict[str, Any], several_groups: bool = False) -> list[str]:
     per_robot, ratio = row["score_ratio_per_robot"], row["score_ratio"]
     return [
-        str(row["rank"]) if row.get("pool", "entrants") == "entrants" else f"opp. {row['rank']}",
+        _rank_text(row, several_groups),
         row["label"],
-        f"{row['rating']['elo']:.1f}",
+        _num(row["rating"]["elo"], 1),
         _ci(row["rating"], 1),
         _num(per_robot and per_robot["mean"]),
         _ci(per_robot),
@@ -387,7 +421,7 @@ def _csv(board: dict[str, Any]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(COLUMNS)
-    writer.writerows(_cells(row) for row in board["entrants"])
+    writer.writerows(_cells(row, _several_groups(board)) for row in board["entrants"])
     writer.writerow([])
     writer.writerow(CROSS_COLUMNS)
     writer.writerows(_cross_cells(cell) for cell in board["cross_table"])
@@ -403,13 +437,34 @@ def _title(board: dict[str, Any]) -> str:
     )
 
 
+def comparability_notes(board: dict[str, Any]) -> list[str]:
+    """What cannot be compared yet: several connected groups, entrants with no match."""
+    rows = board["entrants"]
+    lines = []
+    if _several_groups(board):
+        groups = sorted({row["group"] for row in rows if row["group"] is not None})
+        listed = "; ".join(
+            f"{_group_name(g)}: {', '.join(r['label'] for r in rows if r['group'] == g)}" for g in groups
+        )
+        lines.append(
+            f"not comparable yet: no played match links these groups, so ratings (mean 0 in each) and ranks "
+            f"compare only within a group ({listed})"
+        )
+    unplayed = [row["label"] for row in rows if row["group"] is None]
+    if unplayed:
+        lines.append(f"no match yet, so no rating: {', '.join(unplayed)}")
+    return lines
+
+
 def _side_line(board: dict[str, Any]) -> str:
     side = board["rating_model"]["side_advantage"]
     if side is None:
-        return (
-            "side advantage: not fitted (every entrant played one side only): entrants and opponents are ranked "
-            "apart, entrants first; compare entrants with entrants"
+        line = (
+            "side advantage: not fitted (the pairings cannot tell it from the ratings: every entrant played one "
+            "side only, or too few pairings yet)"
         )
+        pools = "; entrants and opponents are ranked apart, entrants first; compare entrants with entrants"
+        return line + (pools if board["config"]["opponents"] else "")
     interval = "" if side["low"] is None else f" [{side['low']:.1f}, {side['high']:.1f}]"
     return f"side advantage (blue over red, Elo): {side['elo']:.1f}{interval}"
 
@@ -453,15 +508,22 @@ def render(board: dict[str, Any], fmt: str) -> str:
     from rich.console import Console
     from rich.table import Table
 
+    console = Console(file=io.StringIO(), width=160, force_terminal=False)
+    if all(row["group"] is None for row in board["entrants"]):
+        labels = ", ".join(row["label"] for row in board["entrants"])
+        console.print(_plain(f"{_title(board)}: no match played yet ({len(board['entrants'])} entrants: {labels})"))
+        return console.file.getvalue()  # type: ignore[attr-defined]
     table = Table(title=_title(board), caption=CAPTION)
     for column in COLUMNS:
         table.add_column(column, justify="left" if column == "entrant" else "right")
+    several = _several_groups(board)
     for row in board["entrants"]:
-        cells = _cells(row)
+        cells = _cells(row, several)
         cells[1] = _plain(cells[1])
         table.add_row(*cells)
-    console = Console(file=io.StringIO(), width=160, force_terminal=False)
     console.print(table)
+    for line in comparability_notes(board):
+        console.print(_plain(line))
     console.print(_side_line(board))
     if board["cross_table"]:
         console.print(_matrix(board))
@@ -482,6 +544,8 @@ def plot(board: dict[str, Any], out_dir: str | Path) -> list[Path]:
 
     Raises ``ValueError`` when no entrant has two sessions (``SESSION`` rounds each) to draw.
     """
+    if Path(out_dir).exists() and not Path(out_dir).is_dir():
+        raise ArgumentValueError(f"--plot {str(out_dir)!r} is a file; name a folder for the plots")
     if not any(len(row["sessions"]) >= 2 for row in board["entrants"]):
         rounds = board["config"]["rounds"]
         raise ArgumentValueError(

@@ -21,11 +21,17 @@ Why this model:
   information about the entrants.
 * *A side term.* As chess models the first move's advantage (BayesElo, ordo), ``h`` absorbs the arena's
   asymmetry (blue's solo robot against red's formation), so playing in a formation does not inflate a
-  rating. It is fitted where some entrant played both sides (a round robin); with ``--opponents`` every
-  entrant plays one side only, ``h`` cannot be told apart from the two pools' means and is fixed at 0 (the
-  opponents' ratings then include the formation's advantage: compare entrants with entrants).
+  rating. It is fitted where the pairings identify it (a round robin: every pair from both sides); with
+  ``--opponents`` every entrant plays one side only, ``h`` cannot be told apart from the two pools' means and
+  is fixed at 0 (the opponents' ratings then include the formation's advantage: compare entrants with
+  entrants).
 * *One virtual draw per pairing* (BayesElo's prior, weaker: BayesElo adds two) keeps the ratings finite
   when an entrant scored everything or nothing against someone.
+
+* *What the data identify, and no more.* Ratings are only comparable between entrants linked by a chain of
+  played pairings. Each connected group of the comparison graph is rated on its own (mean 0 in each group),
+  and an entrant with no match yet has no rating (``None``), where a joint fit would be singular: a store
+  read while a run writes, left by a kill, or a ladder whose new entrant has not played yet.
 
 Uncertainty: a bootstrap over matches, stratified by pairing (blue entrant, red entrant), refitted each
 time; a pairing of a single match is resampled by its sessions of 10 rounds instead (rounds of one match are
@@ -42,7 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ELO_PER_UNIT", "PRIOR_DRAWS", "RESAMPLES", "Pairing", "RatingFit", "fit_ratings"]
+__all__ = ["ELO_PER_UNIT", "PRIOR_DRAWS", "RESAMPLES", "Pairing", "RatingFit", "connected_groups", "fit_ratings"]
 
 ELO_PER_UNIT = 400.0 / np.log(10.0)
 PRIOR_DRAWS = 1.0
@@ -63,13 +69,35 @@ class Pairing:
 
 @dataclass(frozen=True)
 class RatingFit:
-    """Elo ratings (mean 0), their 95% bootstrap intervals (None: too few units), and blue's side advantage."""
+    """Elo ratings (mean 0 in each group), their 95% bootstrap intervals (None: too few units), each label's
+    connected group (0 the largest; None and no rating: no match yet), and blue's side advantage."""
 
     labels: tuple[str, ...]
-    elo: tuple[float, ...]
+    elo: tuple[float | None, ...]
     interval: tuple[tuple[float, float] | None, ...]
     side_advantage: float | None  # Elo; None where it cannot be identified (every entrant on one side)
     side_interval: tuple[float, float] | None
+    group: tuple[int | None, ...]
+
+
+def connected_groups(labels: Sequence[str], pairings: Sequence[Pairing]) -> list[list[str]]:
+    """The labels linked by a chain of pairings, each group sorted, largest first (ties: by first label);
+    labels in no pairing are in none."""
+    parent = {label: label for label in labels}
+
+    def root(label: str) -> str:
+        while parent[label] != label:
+            parent[label] = parent[parent[label]]
+            label = parent[label]
+        return label
+
+    for p in pairings:
+        parent[root(p.blue)] = root(p.red)
+    played = {label for p in pairings for label in (p.blue, p.red)}
+    groups: dict[str, list[str]] = {}
+    for label in sorted(played):
+        groups.setdefault(root(label), []).append(label)
+    return sorted(groups.values(), key=lambda g: (-len(g), g[0]))
 
 
 def _design(blue: NDArray[np.intp], red: NDArray[np.intp], k: int, side: bool) -> NDArray[np.float64]:
@@ -83,22 +111,40 @@ def _design(blue: NDArray[np.intp], red: NDArray[np.intp], k: int, side: bool) -
     return design
 
 
+def _identified(
+    blue: NDArray[np.intp], red: NDArray[np.intp], group: list[int], groups: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The design and the gauge (a row per connected group) of what the pairings identify: every strength, and
+    the side term where it can be told apart from them. It needs an entrant on both sides, and more: the
+    pairings of a tree (a beat b, c beat a) fit any side term with other strengths."""
+    k = len(group)
+    gauge = np.zeros((groups, k))
+    gauge[group, np.arange(k)] = 1.0
+    if set(blue.tolist()) & set(red.tolist()):
+        design = _design(blue, red, k, True)
+        with_side = np.c_[gauge, np.zeros(groups)]
+        if np.linalg.matrix_rank(np.r_[design, with_side]) == k + 1:
+            return design, with_side
+    return _design(blue, red, k, False), gauge
+
+
 def _objective(
     x: NDArray[np.float64], design: NDArray[np.float64], gauge: NDArray[np.float64], n: NDArray[np.float64],
     s: NDArray[np.float64],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:  # fmt: skip
     """Negative log-likelihood, gradient and Hessian for a batch of parameter vectors ``x`` (B, P).
 
-    The likelihood is unchanged by a common shift of the strengths, so ``(gauge . x)^2 / 2`` pins their
-    sum at 0 (its minimum is there, the rest of the fit is untouched).
+    The likelihood is unchanged by a common shift of the strengths of one connected group, so
+    ``|gauge x|^2 / 2`` (a row of ``gauge`` per group) pins each group's sum at 0 (its minimum is there, the
+    rest of the fit is untouched).
     """
     z = x @ design.T
     log_p, log_q = -np.logaddexp(0.0, -z), -np.logaddexp(0.0, z)
     p = np.exp(log_p)
-    total = x @ gauge
-    value = -np.sum(s * log_p + (n - s) * log_q, axis=-1) + 0.5 * total**2
-    gradient = (n * p - s) @ design + total[:, None] * gauge
-    hessian = (design.T[None, :, :] * (n * p * (1.0 - p))[:, None, :]) @ design + np.outer(gauge, gauge)
+    totals = x @ gauge.T
+    value = -np.sum(s * log_p + (n - s) * log_q, axis=-1) + 0.5 * np.sum(totals**2, axis=-1)
+    gradient = (n * p - s) @ design + totals @ gauge
+    hessian = (design.T[None, :, :] * (n * p * (1.0 - p))[:, None, :]) @ design + gauge.T @ gauge
     return value, gradient, hessian
 
 
@@ -146,16 +192,19 @@ def _refit(
 def fit_ratings(labels: Sequence[str], pairings: Sequence[Pairing], *, seed: int = 0) -> RatingFit:
     """The ratings of ``labels`` from their pairings; the same for any order of ``pairings`` and units."""
     labels = tuple(sorted(labels))
-    k = len(labels)
-    index = {label: i for i, label in enumerate(labels)}
     pairings = sorted((p for p in pairings if p.units), key=lambda p: (p.blue, p.red))
+    groups = connected_groups(labels, pairings)
+    group_of = {label: g for g, members in enumerate(groups) for label in members}
+    group = tuple(group_of.get(label) for label in labels)
     if not pairings:
-        return RatingFit(labels, (0.0,) * k, (None,) * k, None, None)
+        return RatingFit(labels, (None,) * len(labels), (None,) * len(labels), None, None, group)
+    played = [label for label in labels if label in group_of]
+    k = len(played)
+    index = {label: i for i, label in enumerate(played)}
     blue = np.array([index[p.blue] for p in pairings], dtype=np.intp)
     red = np.array([index[p.red] for p in pairings], dtype=np.intp)
-    side = bool(set(blue.tolist()) & set(red.tolist()))
-    design = _design(blue, red, k, side)
-    gauge = np.r_[np.ones(k), np.zeros(design.shape[1] - k)]
+    design, gauge = _identified(blue, red, [group_of[label] for label in played], len(groups))
+    side = design.shape[1] > k
     units = [np.array(sorted(p.units), dtype=np.float64).reshape(-1, 2) for p in pairings]
     n = np.array([u[:, 0].sum() for u in units]) + PRIOR_DRAWS
     s = np.array([u[:, 1].sum() for u in units]) + 0.5 * PRIOR_DRAWS
@@ -172,11 +221,13 @@ def fit_ratings(labels: Sequence[str], pairings: Sequence[Pairing], *, seed: int
             resampled[blue[j]] = resampled[red[j]] = True
     low, high = np.quantile(replicates, [0.025, 0.975], axis=0) * ELO_PER_UNIT
     resampled &= (high - low)[:k] > 1e-9  # units all alike: a zero-width interval would claim certainty
-    interval = tuple((float(low[i]), float(high[i])) if resampled[i] else None for i in range(k))
+    elo = {label: float(point[i] * ELO_PER_UNIT) for label, i in index.items()}
+    interval = {label: (float(low[i]), float(high[i])) for label, i in index.items() if resampled[i]}
     return RatingFit(
         labels,
-        tuple(float(x) for x in point[:k] * ELO_PER_UNIT),
-        interval,
+        tuple(elo.get(label) for label in labels),
+        tuple(interval.get(label) for label in labels),
         float(point[-1] * ELO_PER_UNIT) if side else None,
         (float(low[-1]), float(high[-1])) if side and resampled.any() else None,
+        group,
     )

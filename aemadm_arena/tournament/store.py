@@ -9,9 +9,13 @@ transaction, so a run killed at any moment leaves every finished match whole and
 command skips the finished matches.
 
 Every read checks each match against its digest and the configuration (its rounds numbered 0.. in order,
-as many as the configuration says, every robot in every round; the packed numbers where it reads only
-those, as the leaderboard does, else the rows; the tournament's own open checks both) and refuses a
-store whose rounds were edited, deleted or added, with one line naming the match. The tournament
+as many as the configuration says, every robot in every round; the rows always, and the packed numbers too
+where it reads those, as the leaderboard does) and refuses a store whose rounds were edited, deleted or
+added, with one line naming the match.
+
+The digest is an integrity check, not a security boundary: an unkeyed SHA-256 catches damage, a truncated
+write and a hand edit of a row, but not a forger who edits a match and recomputes its digest. A store is as
+trustworthy as whoever could write it. The tournament
 command replays such matches instead (it says how many). A file whose creation did not finish (an
 SQLite file with no tables, as a full disk leaves) is made anew by the next run.
 
@@ -393,7 +397,7 @@ class Store:
         self.added: list[str] = []
         wanted = json.loads(canonical(config))
         if existing:
-            stored = json.loads(_read_meta(self.path)["config"])
+            stored = _config_of(self.path, _read_meta(self.path))
             if stored != wanted:
                 self.added, diff = _ladder(stored, wanted)
                 if diff:
@@ -632,20 +636,19 @@ def read_store(path: str | os.PathLike[str], *, columns: Sequence[str] = ROUND_C
         matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in con.execute(
             f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches ORDER BY match_key")]  # fmt: skip
         packs = _read_packed(con, meta) if set(columns) <= set(DIGESTED) else None
-        table = _read_compact(con) if set(columns) <= set(DIGESTED) and packs is None else None
-        if table is None and packs is None:
+        table = _read_compact(con) if set(columns) <= set(DIGESTED) else None
+        if table is None:
             listed = ", ".join(columns)
             rows = con.execute(f"SELECT {listed} FROM rounds ORDER BY match_key, round, robot").fetchall()
             table = Rounds(rows, columns)
     finally:
         con.close()
     config = _config_of(path, meta)
+    # the rows are checked even where the packed numbers are what is read: a user's SQL reads the rows
+    problems = _problems(config, matches, {c: table.column(c) for c in DIGESTED})
     if packs is not None:
-        problems = _packed_problems(config, matches, packs)
+        problems |= _packed_problems(config, matches, packs)
         table = Rounds.from_packed([p for m in matches if (p := packs.get(m["match_key"])) is not None])
-    else:
-        assert table is not None
-        problems = _problems(config, matches, {c: table.column(c) for c in DIGESTED})
     if problems:
         key, what = next(iter(sorted(problems.items())))
         more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""

@@ -33,6 +33,8 @@ def tampered(path, out, arrays=None, **meta_changes):
         ({"q": np.full((5, 3), complex("nan"))}, "'q' must have dtype float64; got complex128"),
         ({"strategy__counts": np.full((5, 3), 2**64 - 1, dtype=np.uint64)}, "'counts' must have dtype int64"),
         ({"q": np.zeros((5, 3), dtype=np.float32)}, "'q' must have dtype float64; got float32"),
+        ({"strategy__counts": np.full((5, 3), "2")}, "'counts' must have dtype int64; got <U1"),
+        ({"strategy__epsilons": np.full(5, "one")}, "'epsilons' must have dtype float64; got <U3"),
     ],
 )
 def test_values_of_another_dtype_are_refused_not_cast(tmp_path, arrays, message):
@@ -104,3 +106,23 @@ def test_bytes_load_like_the_file(tmp_path):
     assert np.array_equal(from_bytes.q, agents.load(path).q)
     with pytest.raises(CheckpointError, match=r"^given\.npz: not an \.npz archive"):
         agents.load(b"not a zip", name="given.npz")
+
+
+def test_spaces_whose_table_a_checkpoint_cannot_hold_are_refused_before_allocating(tmp_path):
+    path = saved(tmp_path)
+    _, meta = load_checkpoint(path)
+    space = {**meta["observation_space"], "n": 10**9}
+    bad = tampered(path, tmp_path / "big.npz", observation_space=space)
+    with pytest.raises(CheckpointError, match=r"Discrete\(1000000000\) x Discrete\(3\) need a table of 22888 MiB"):
+        agents.load(bad)
+
+
+@pytest.mark.parametrize("special", ["/dev/zero", "fifo", "folder"])
+def test_a_device_fifo_or_folder_is_not_a_checkpoint_and_is_never_opened(tmp_path, special):
+    import os
+
+    path = {"/dev/zero": "/dev/zero", "fifo": str(tmp_path / "ck.npz"), "folder": str(tmp_path)}[special]
+    if special == "fifo":
+        os.mkfifo(path)  # opening it for reading would block until a writer comes
+    with pytest.raises(CheckpointError, match="is not a regular file"):
+        agents.load(path)

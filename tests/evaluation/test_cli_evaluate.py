@@ -5,13 +5,16 @@ import json
 import pytest
 
 from aemadm_arena.cli import main
+from aemadm_arena.outputs import MANIFEST
 
 
 def test_evaluate_writes_json_markdown_and_figure(tmp_path, capsys):
     out = tmp_path / "eval"
     args = ["evaluate", "tracker", "--quick", "--scenarios", "duel-spinner", "--workers", "1", "--out", str(out)]
     assert main(args) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["evaluation.json", "evaluation.md", "evaluation.png", "index.html"]
+    written = ["evaluation.json", "evaluation.md", "evaluation.png", "index.html"]
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, *written]
+    assert json.loads((out / MANIFEST).read_text())["files"] == written
     data = json.loads((out / "evaluation.json").read_text())
     assert data["entrant"]["label"] == "tracker" and data["quick"]
     printed = capsys.readouterr().out

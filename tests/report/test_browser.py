@@ -32,14 +32,21 @@ FLAGS = (
 )
 
 
-@pytest.fixture(scope="module")
-def browser():
+def new_browser(timeout=30):
     options = webdriver.ChromeOptions()
     options.binary_location = CHROMIUM
     for flag in FLAGS.split():
         options.add_argument(flag)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
     driver = webdriver.Chrome(service=webdriver.ChromeService(DRIVER), options=options)
+    driver.set_page_load_timeout(timeout)  # a page that hangs fails its test instead of hanging the suite
+    driver.set_script_timeout(timeout)
+    return driver
+
+
+@pytest.fixture(scope="module")
+def browser():
+    driver = new_browser()
     yield driver
     driver.quit()
 
@@ -145,3 +152,35 @@ def test_the_evaluation_page_opens_clean(browser, tmp_path):
     data = json.loads((out / "evaluation.json").read_text())
     row = browser.find_element(By.CSS_SELECTOR, "#scenarios tr:nth-child(2)").text
     assert row.startswith("duel-spinner") and f"{data['scenarios'][0]['score_ratio']['value']:.3f}" in row
+
+
+def test_a_store_with_an_entrant_yet_to_play_opens_clean(browser, recorded, tmp_path):
+    import sqlite3
+
+    from aemadm_arena.report import tournament_page
+
+    db, _ = recorded
+    partial = tmp_path / "partial.sqlite"
+    shutil.copy(db, partial)
+    with sqlite3.connect(partial) as con:  # keep one match: the third entrant has not played yet
+        (keep,) = con.execute("SELECT match_key FROM matches ORDER BY rowid LIMIT 1").fetchone()
+        for table in ("rounds", "packed", "matches"):
+            con.execute(f"DELETE FROM {table} WHERE match_key != ?", (keep,))
+    page = tournament_page(partial, tmp_path / "page")
+    _open(browser, page)
+    rows = _board_rows(browser)
+    assert len(rows) == 3 and rows[-1][0] == "-" and rows[-1][2].startswith("-")
+    assert "no match yet, so no rating" in browser.find_element(By.CSS_SELECTOR, "[data-role=comparability]").text
+
+
+def test_a_page_that_never_finishes_loading_fails_instead_of_hanging(tmp_path):
+    from selenium.common.exceptions import TimeoutException
+
+    hang = tmp_path / "hang.html"
+    hang.write_text("<!doctype html><script>for (;;) {}</script>")
+    driver = new_browser(timeout=3)  # its own browser: the hung page's renderer goes with it
+    try:
+        with pytest.raises(TimeoutException):
+            driver.get(hang.as_uri())
+    finally:
+        driver.quit()

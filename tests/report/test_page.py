@@ -70,7 +70,8 @@ def test_a_hostile_replay_is_refused_field_by_field(recorded, tmp_path):
     replay = load_replay(next(replays_folder(db).glob("*.json")))
     frame = replay["rounds"][0]["frames"][1]
     for broken, message in [
-        ({**frame, "robots": [["<script>", 0, 0, 0, 0, 0, 0]] * 2}, "must be a finite number"),
+        ({**frame, "robots": [["<script>", 0, 0, 0, 0, 0, 0]] * 2}, "must be a number"),
+        ({**frame, "robots": [[10**400, 0, 0, 0, 0, 0, 0]] * 2}, "within .* got a 401-digit number"),
         ({**frame, "bullets": [[0, 0, 1, 9]]}, "must be a robot index"),
         ({**frame, "events": {"eval": []}}, "events are some of"),
     ]:
@@ -79,6 +80,36 @@ def test_a_hostile_replay_is_refused_field_by_field(recorded, tmp_path):
         path.write_text(json.dumps({**replay, "rounds": rounds}))
         with pytest.raises(ReplayError, match=message):
             load_replay(path)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"arena": {"width": 1e12}}, "arena width must be a finite number within"),
+        ({"arena": {"height": 1e308}}, "arena height must be a finite number within"),
+        ({"arena": {"width": 10**400}}, "got a 401-digit number"),
+        ({"rounds": []}, "rounds must not be empty"),
+    ],
+)
+def test_a_replay_beyond_what_an_arena_holds_is_refused(recorded, tmp_path, capsys, change, message):
+    db, _ = recorded
+    replay = load_replay(next(replays_folder(db).glob("*.json")))
+    changed = {**replay, **change}
+    if "arena" in change:
+        changed["arena"] = {**replay["arena"], **change["arena"]}
+    path = tmp_path / "big.json"
+    path.write_text(json.dumps(changed))
+    with pytest.raises(ReplayError, match=message):
+        load_replay(path)
+    assert main(["report", "--replay", str(path), "--out", str(tmp_path / "page")]) == 2
+    assert "Traceback" not in capsys.readouterr().err and not (tmp_path / "page").exists()
+
+
+def test_an_integer_beyond_python_s_digit_limit_is_not_a_replay(tmp_path):
+    path = tmp_path / "huge.json"
+    path.write_text('{"format": "aemadm-arena/replay", "version": 1, "n": ' + "9" * 5000 + "}")
+    with pytest.raises(ReplayError, match="not a replay file"):
+        load_replay(path)
 
 
 def test_report_refuses_what_is_not_a_store_and_writes_nothing(tmp_path, capsys):

@@ -152,3 +152,19 @@ def test_a_plugin_is_listed_and_plays_like_a_built_in_name(yours, tmp_path, caps
         assert run_tournament(config, tmp_path / "p.sqlite", progress=False) == (1, 1)
     finally:
         agents._plugins.cache_clear()
+
+
+def test_a_plugin_that_raises_at_load_is_marked_and_the_others_are_listed(yours, capsys):
+    dist = yours / "broken-1.0.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: broken\nVersion: 1.0\n")
+    (dist / "entry_points.txt").write_text("[aemadm_arena.agents]\nbroken = no_such_module_here:Agent\n")
+    agents._plugins.cache_clear()
+    try:
+        assert main(["list"]) == 0
+        captured = capsys.readouterr()
+        assert "broken: BROKEN plugin, not usable: agent 'broken': the plugin" in captured.out
+        assert "experiments:" in captured.out and "tracker: scripted bot" in captured.out  # the rest is there
+        assert "1 plugin(s) failed to load: broken" in captured.err
+    finally:
+        agents._plugins.cache_clear()

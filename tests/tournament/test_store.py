@@ -252,3 +252,18 @@ def test_read_store_names_what_it_reads(tmp_path):
     stored = read_store(db)
     assert stored.config == config and [m["match_key"] for m in stored.matches] == ["m1", "m2"]
     assert len(stored.rounds) == 8 and stored.rounds[0]["entrant"] == "a"
+
+
+def test_an_edited_round_row_is_refused_where_the_leaderboard_reads_the_packed_numbers(tmp_path, capsys):
+    from aemadm_arena.cli import main
+    from aemadm_arena.tournament.leaderboard import NEEDED
+
+    db = _two_v_two(tmp_path)
+    con = sqlite3.connect(db)
+    con.execute("UPDATE rounds SET total = total + 1 WHERE match_key = 'm1' AND round = 0")
+    con.commit()
+    con.close()
+    with pytest.raises(StoreError, match="is damaged: match m1 does not match its digest"):
+        read_store(db, columns=NEEDED)
+    assert main(["leaderboard", "--db", str(db)]) == 2
+    assert "m1 does not match its digest (its rounds were edited)" in capsys.readouterr().err

@@ -34,6 +34,11 @@ __all__ = ["FORMAT", "MAX_BYTES", "VERSION", "Recorder", "ReplayError", "load_re
 FORMAT = "aemadm-arena/replay"
 VERSION = 1
 MAX_BYTES = 200_000_000
+#: the largest battlefield side a replay may give (Robocode's own limit is 5000 x 5000 pixels): a page draws
+#: the arena's grid and canvas from it, so a width of 1e12 would hang the browser
+MAX_ARENA_SIDE = 5000.0
+#: the largest magnitude of any other number in a replay (positions, energies, scores); far beyond any round
+MAX_MAGNITUDE = 1e9
 _ROBOT_FIELDS = 7
 #: each event's fields: "i" a robot index, "n" a number ("deaths" are bare robot indices)
 _EVENT_FIELDS = {"fired": "in", "hits": "iin", "rams": "ii", "deaths": "i"}
@@ -150,15 +155,19 @@ def load_replay(path: str | os.PathLike[str]) -> dict[str, Any]:
         raise ReplayError(f"replay {name!r}: {size} bytes, more than a replay file holds ({MAX_BYTES})")
     try:
         data = json.loads(Path(path).read_bytes())
-    except (json.JSONDecodeError, UnicodeDecodeError, RecursionError) as exc:
-        raise ReplayError(f"replay {name!r}: not a replay file (not JSON: {exc})") from None
+    except (ValueError, RecursionError) as exc:  # not JSON, not UTF-8, or an integer of over 4300 digits
+        raise ReplayError(f"replay {name!r}: not a replay file (not JSON: {str(exc)[:120]})") from None
     check_replay(data, name)
     return data
 
 
-def _number(value: Any, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ReplayError(f"{what} must be a finite number; got {value!r}"[:200])
+def _number(value: Any, what: str, limit: float = MAX_MAGNITUDE) -> float:
+    """``value`` as a float, if it is a number within ``[-limit, limit]``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ReplayError(f"{what} must be a number; got {repr(value)[:80]}")
+    if (isinstance(value, float) and not math.isfinite(value)) or abs(value) > limit:
+        shown = repr(value) if len(repr(value)) <= 40 else f"a {len(str(abs(value)))}-digit number"
+        raise ReplayError(f"{what} must be a finite number within +-{limit:g}; got {shown}")
     return float(value)
 
 
@@ -187,7 +196,8 @@ def check_replay(data: Any, name: str) -> None:
     if not isinstance(arena, dict) or set(arena) != {"width", "height", "robot_size", "initial_energy"}:
         raise ReplayError(f"{where}: arena must give width, height, robot_size and initial_energy")
     for key, value in arena.items():
-        if _number(value, f"{where}: arena {key}") <= 0:
+        limit = MAX_ARENA_SIDE if key in ("width", "height", "robot_size") else MAX_MAGNITUDE
+        if _number(value, f"{where}: arena {key}", limit) <= 0:
             raise ReplayError(f"{where}: arena {key} must be positive")
     robots = _list(data.get("robots"), f"{where}: robots")
     if not robots:
@@ -198,7 +208,10 @@ def check_replay(data: Any, name: str) -> None:
         if robot["side"] not in ("blue", "red") or not all(isinstance(robot[k], str) for k in ("name", "entrant")):
             raise ReplayError(f"{where}: a robot's side is blue or red, its name and entrant text")
     n = len(robots)
-    for i, replay_round in enumerate(_list(data.get("rounds"), f"{where}: rounds")):
+    rounds = _list(data.get("rounds"), f"{where}: rounds")
+    if not rounds:
+        raise ReplayError(f"{where}: rounds must not be empty (a replay holds at least one recorded round)")
+    for i, replay_round in enumerate(rounds):
         _check_round(replay_round, n, f"{where} round entry {i}")
     extra = set(data) - {"format", "version", "arena", "robots", "rounds"}
     if extra:

@@ -27,12 +27,18 @@
   }
 
   // -- leaderboard ---------------------------------------------------------------------------------
+  // ratings compare within a connected group only: with several groups a rank carries its group's letter;
+  // an entrant with no match yet has no rank, rating or score ratio (shown "-", sorted last)
+  const severalGroups = board.entrants.some((e) => e.group);
+  function groupName(g) { let name = ""; for (g += 1; g; g = Math.floor((g - 1) / 26)) name = String.fromCharCode(65 + ((g - 1) % 26)) + name; return name; }
+  function rankText(e) { return e.rank === null || e.rank === undefined ? "-" : (severalGroups ? groupName(e.group) : "") + e.rank; }
+  function mean(stat) { return stat ? stat.mean : null; }
   const COLUMNS = [
-    { key: "rank", title: "rank", value: (e) => e.rank, text: (e) => String(e.rank) },
+    { key: "rank", title: "rank", value: (e) => e.rank, text: rankText },
     { key: "label", title: "entrant", value: (e) => e.label, text: (e) => e.label },
     { key: "rating", title: "rating (Elo)", value: (e) => e.rating.elo, text: (e) => ci(e.rating, 0), bar: true },
-    { key: "per_robot", title: "score ratio per robot", value: (e) => e.score_ratio_per_robot.mean, text: (e) => ci(e.score_ratio_per_robot, 3) },
-    { key: "eq28", title: "score ratio (Eq 28)", value: (e) => e.score_ratio.mean, text: (e) => fmt(e.score_ratio.mean, 3) },
+    { key: "per_robot", title: "score ratio per robot", value: (e) => mean(e.score_ratio_per_robot), text: (e) => ci(e.score_ratio_per_robot, 3) },
+    { key: "eq28", title: "score ratio (Eq 28)", value: (e) => mean(e.score_ratio), text: (e) => fmt(mean(e.score_ratio), 3) },
     { key: "wins", title: "wins", value: (e) => e.wins, text: (e) => String(e.wins) },
     { key: "draws", title: "draws", value: (e) => e.draws, text: (e) => String(e.draws) },
     { key: "losses", title: "losses", value: (e) => e.losses, text: (e) => String(e.losses) },
@@ -44,6 +50,7 @@
   const lo = Math.min(...ratings, 0), hi = Math.max(...ratings, 0);
 
   function ratingBar(e) {
+    if (e.rating.elo === null) return document.createTextNode("");
     const w = 120, h = 14, x = (v) => ((v - lo) / (hi - lo || 1)) * (w - 8) + 4;
     const s = svg("svg", { width: w, height: h, class: "bar", role: "img", "aria-label": "rating interval " + ci(e.rating, 0) });
     s.appendChild(svg("line", { x1: x(0), x2: x(0), y1: 0, y2: h, stroke: "#bbbbbb" }));
@@ -67,9 +74,11 @@
     }
     const thead = el("thead"); thead.appendChild(head); table.appendChild(thead);
     const column = COLUMNS.find((c) => c.key === sortKey);
+    const order = new Map(board.entrants.map((e, i) => [e, i]));  // the board's own standing breaks ties
     const rows = board.entrants.slice().sort((a, b) => {
       const x = column.value(a), y = column.value(b);
-      return (x < y ? -1 : x > y ? 1 : 0) * sortDir || a.rank - b.rank;
+      if ((x === null) !== (y === null)) return x === null ? 1 : -1;  // nothing to show: last either way
+      return (x < y ? -1 : x > y ? 1 : 0) * sortDir || order.get(a) - order.get(b);
     });
     const tbody = el("tbody");
     for (const e of rows) {
