@@ -6,7 +6,14 @@ import argparse
 import sys
 from typing import TYPE_CHECKING
 
-from aemadm_arena.cli._args import UsageError, add_arena_arguments, entrants_for, non_negative_int, positive_int
+from aemadm_arena.cli._args import (
+    UsageError,
+    add_arena_arguments,
+    entrants_for,
+    non_negative_int,
+    positive_int,
+    seconds,
+)
 from aemadm_arena.paths import DEFAULT_DB
 
 if TYPE_CHECKING:
@@ -56,6 +63,21 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="one entrant against one opponent: play rounds until a sequential probability ratio test decides "
         "(H0: at most elo0 Elo stronger; H1: at least elo1) or --rounds runs out; alpha and beta default to 0.05",
     )
+    t.add_argument(
+        "--move-time-limit",
+        type=seconds,
+        default=10.0,
+        metavar="SECONDS",
+        help="the most one act or learn of an outside entrant (import path, plugin) may take; past it the "
+        "tournament stops with a line naming the entrant, finished matches kept (default: 10; 0: no limit)",
+    )
+    t.add_argument(
+        "--match-time-limit",
+        type=seconds,
+        default=None,
+        metavar="SECONDS",
+        help="the most one match may take (default: 60 s a round, e.g. 30000 for 500 rounds; 0: no limit)",
+    )
 
 
 ENTRANTS_FILE_HELP = """\
@@ -99,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--address is for --backend ray")
     from aemadm_arena.tournament import leaderboard, read_store, render, run_tournament
     from aemadm_arena.tournament.leaderboard import NEEDED
+    from aemadm_arena.tournament.match import TimeLimits
 
     config = config_from(args)
     played, total = run_tournament(
@@ -109,6 +132,7 @@ def run(args: argparse.Namespace) -> int:
         address=args.address,
         log=lambda line: print(line, file=sys.stderr),
         record=args.record,
+        limits=TimeLimits(args.move_time_limit, args.match_time_limit),
     )
     print(f"{played} matches played now, {total - played} found in {args.db}, {total} in all")
     stored, _, rounds = read_store(args.db, columns=NEEDED)

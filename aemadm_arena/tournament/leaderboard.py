@@ -172,10 +172,14 @@ def _record(results: NDArray[np.int8]) -> dict[str, int]:
     }
 
 
-def _appearances(matches: Sequence[_Match], label: str) -> list[tuple[int, str, _Match]]:
-    """``(side, opponent, match)`` for every match ``label`` played, blue side first, then by key."""
-    found = [(side, m.labels[1 - side], m) for m in matches for side in (0, 1) if m.labels[side] == label]
-    return sorted(found, key=lambda t: (t[0], t[1], t[2].key))
+def _appearances(matches: Sequence[_Match]) -> dict[str, list[tuple[int, str, _Match]]]:
+    """Per label, ``(side, opponent, match)`` for every match it played, blue side first, then by key (one
+    pass over the matches, so a board of many entrants does not read them once per entrant)."""
+    found: dict[str, list[tuple[int, str, _Match]]] = {}
+    for m in matches:
+        for side in (0, 1):
+            found.setdefault(m.labels[side], []).append((side, m.labels[1 - side], m))
+    return {label: sorted(rows, key=lambda t: (t[0], t[1], t[2].key)) for label, rows in found.items()}
 
 
 def _strata(appearances: Sequence[tuple[int, str, _Match]], per_robot: bool) -> list[list[NDArray[np.float64]]]:
@@ -229,11 +233,11 @@ def _pairings(matches: Sequence[_Match]) -> list[Pairing]:
     return pairings
 
 
-def _cross(matches: Sequence[_Match], labels: Sequence[str]) -> list[dict[str, Any]]:
+def _cross(played: dict[str, list[tuple[int, str, _Match]]], labels: Sequence[str]) -> list[dict[str, Any]]:
     cells = []
     for row in labels:
         met: dict[str, list[tuple[int, str, _Match]]] = {}
-        for appearance in _appearances(matches, row):
+        for appearance in played.get(row, []):
             met.setdefault(appearance[1], []).append(appearance)
         for column in sorted(met):
             appearances = met[column]
@@ -267,9 +271,10 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
     labels = sorted({e["label"] for e in config["entrants"] + config["opponents"]})
     fit = fit_ratings(labels, _pairings(matches), seed=BOOTSTRAP_SEED)
     rating = dict(zip(fit.labels, zip(fit.elo, fit.interval, fit.group, strict=True), strict=True))
+    played = _appearances(matches)
     rows = []
     for label in labels:
-        appearances = _appearances(matches, label)
+        appearances = played.get(label, [])
         results = np.concatenate([m.view(side)[2] for side, _, m in appearances]) if appearances else np.array([])
         elo, interval, group = rating[label]
         sessions = _mean_sessions(appearances)
@@ -317,7 +322,7 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
             "side_advantage": side,
         },
         "entrants": rows,
-        "cross_table": _cross(matches, labels),
+        "cross_table": _cross(played, labels),
         "sprt": _sprt(config, matches),
     }
 
@@ -469,6 +474,10 @@ def _side_line(board: dict[str, Any]) -> str:
     return f"side advantage (blue over red, Elo): {side['elo']:.1f}{interval}"
 
 
+#: the most entrants whose cross table is drawn as a matrix on a terminal (160 columns wide)
+MATRIX_MAX = 12
+
+
 def _matrix(board: dict[str, Any]) -> Any:
     from rich.table import Table
 
@@ -525,8 +534,13 @@ def render(board: dict[str, Any], fmt: str) -> str:
     for line in comparability_notes(board):
         console.print(_plain(line))
     console.print(_side_line(board))
-    if board["cross_table"]:
+    if board["cross_table"] and len(board["entrants"]) <= MATRIX_MAX:
         console.print(_matrix(board))
+    elif board["cross_table"]:
+        console.print(
+            f"cross table: {len(board['entrants'])} entrants are too many columns for a terminal (at most "
+            f"{MATRIX_MAX}); --format csv lists every pairing, report draws it as a heat map"
+        )
     if board.get("sprt"):
         s = board["sprt"]
         console.print(

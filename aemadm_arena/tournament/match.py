@@ -10,6 +10,12 @@ Entrants from outside the package (an import path or a plugin) are watched: an e
 ``act``/``learn`` or an action outside the action space or its mask stops the match with an
 :class:`~aemadm_arena.tournament.entrants.EntrantError` naming the entrant, the robot and the round.
 
+Time limits (:class:`TimeLimits`), as RoboRumble and cutechess keep them: an outside entrant's ``act`` or
+``learn`` may take ``move`` seconds (10 by default; a move that blocks forever is stopped by a timer signal where
+the match runs on a process's main thread, as every tournament worker does), and a whole match ``match``
+seconds (by default 60 s a round). Passing either stops the match with a :class:`TimeLimitError` naming the
+entrant (or the match) and the setting to change; 0 turns a limit off.
+
 Per round and robot it records Robocode's score by category, the damage dealt, whether the robot survived,
 whether its team won the round (its team is the last standing; a round cut off at ``max_cycles`` has no
 winner), the round length in env steps and, for epsilon-based learners, the mean epsilon used.
@@ -18,9 +24,12 @@ winner), the round length in env steps and, for epsilon-based learners, the mean
 from __future__ import annotations
 
 import json
+import signal
+import threading
 import time
-from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
@@ -37,6 +46,8 @@ from aemadm_arena.tournament.store import RoundRow
 __all__ = [
     "ArenaConfig",
     "MatchSpec",
+    "TimeLimitError",
+    "TimeLimits",
     "build_policies",
     "build_roster",
     "fight",
@@ -89,6 +100,32 @@ class ArenaConfig:
         return {**asdict(self), "team_sizes": list(self.team_sizes)}
 
 
+class TimeLimitError(EntrantError):
+    """An entrant's move, or a whole match, took longer than its time limit."""
+
+
+@dataclass(frozen=True)
+class TimeLimits:
+    """Seconds an outside entrant's ``act`` or ``learn`` may take (``move``) and a whole match (``match``;
+    None: 60 s a round); 0 turns a limit off. Limits never change what is played, only whether it finishes."""
+
+    move: float = 10.0
+    match: float | None = None
+
+    PER_ROUND = 60.0
+
+    def __post_init__(self) -> None:
+        for name in ("move", "match"):
+            value = getattr(self, name)
+            if value is not None and (isinstance(value, bool) or not isinstance(value, int | float) or value < 0):
+                raise EntrantError(f"the {name} time limit must be a number of seconds >= 0; got {value!r}")
+
+    def match_seconds(self, rounds: int) -> float | None:
+        """The match limit for a match of ``rounds`` rounds; None: no limit."""
+        seconds = self.PER_ROUND * rounds if self.match is None else float(self.match)
+        return seconds or None
+
+
 @dataclass(frozen=True)
 class MatchSpec:
     """What a worker needs to play one match; ``key`` orders matches, ``spawn_key`` seeds them."""
@@ -101,6 +138,7 @@ class MatchSpec:
     tournament_seed: int
     sprt: SPRT | None = None
     record: int = 0  # rounds to record as a replay (changes nothing played)
+    limits: TimeLimits = field(default_factory=TimeLimits)  # changes nothing played either
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -117,25 +155,26 @@ class MatchSpec:
 
 
 def build_policies(
-    env: Any, blue: Entrant, red: Entrant, robot_seeds: list[int]
+    env: Any, blue: Entrant, red: Entrant, robot_seeds: list[int], move_limit: float = TimeLimits.move
 ) -> tuple[dict[str, Any], dict[str, bool], dict[str, str]]:
     """One agent per robot (its entrant's initial state, its own seed); who learns; each robot's entrant."""
     roster = {agent: blue if agent.startswith("blue") else red for agent in env.possible_agents}
-    return build_roster(env, roster, robot_seeds)
+    return build_roster(env, roster, robot_seeds, move_limit)
 
 
 def build_roster(
-    env: Any, roster: dict[str, Entrant], robot_seeds: list[int]
+    env: Any, roster: dict[str, Entrant], robot_seeds: list[int], move_limit: float = TimeLimits.move
 ) -> tuple[dict[str, Any], dict[str, bool], dict[str, str]]:
     """As :func:`build_policies`, with each robot's entrant given (``roster``: robot -> entrant), so that
-    one side may mix entrants (an evaluated agent beside a scripted teammate)."""
+    one side may mix entrants (an evaluated agent beside a scripted teammate); an outside entrant's moves
+    may take ``move_limit`` seconds each (0: no limit)."""
     policies, learning, entrant_of = {}, {}, {}
     for agent, seed in zip(env.possible_agents, robot_seeds, strict=True):
         entrant = roster[agent]
         policy = entrant.build(env.observation_space(agent), env.action_space(agent), seed=seed)
         learning[agent] = entrant.learn and callable(getattr(policy, "learn", None))  # asked before the wrapper
         if entrant.external:
-            policy = _Watched(policy, entrant.label, agent, env.action_space(agent))
+            policy = _Watched(policy, entrant.label, agent, env.action_space(agent), move_limit)
         policies[agent] = policy
         entrant_of[agent] = entrant.label
     return policies, learning, entrant_of
@@ -153,11 +192,13 @@ def play_rounds(
     until: Callable[[list[RoundRow]], bool] | None = None,
     recorder: Recorder | None = None,
     record: int = 0,
+    match_limit: float | None = None,
 ) -> list[RoundRow]:
     """Play ``rounds`` rounds (fewer if ``until(rows)`` says stop after a round), learners learning online
     after every step; one row per round and robot. ``recorder`` records the first ``record`` rounds (it only
-    reads the env: nothing played changes)."""
+    reads the env: nothing played changes). Past ``match_limit`` seconds a :class:`TimeLimitError` stops it."""
     rows: list[RoundRow] = []
+    deadline = None if match_limit is None else time.monotonic() + match_limit
     for round_index in range(rounds):
         for policy in policies.values():
             if isinstance(policy, _Watched):
@@ -176,6 +217,12 @@ def play_rounds(
             observations = following
             if recording is not None:
                 recording.step()
+            if deadline is not None and time.monotonic() > deadline:
+                players = " vs ".join(dict.fromkeys(entrant_of.values()))
+                raise TimeLimitError(
+                    f"match {players} passed its time limit of {match_limit:g} s in round {round_index}; "
+                    "raise it with --match-time-limit SECONDS (0: none)"
+                )
         if recording is not None:
             recording.finish(round_index)
         rows += _round_rows(env, round_index, policies, entrant_of)
@@ -186,19 +233,59 @@ def play_rounds(
     return rows
 
 
-class _Watched:
-    """An outside entrant's agent: its failures and illegal actions become one line naming it."""
+class _TimeUp(BaseException):
+    """Raised by the timer inside a move that ran too long; a BaseException, so the agent's own
+    ``except Exception`` cannot swallow it."""
 
-    def __init__(self, agent: Any, label: str, robot: str, action_space: Any) -> None:
+
+@contextmanager
+def _move_timer(seconds: float) -> Iterator[None]:
+    """Raise :class:`_TimeUp` in the running code after ``seconds`` (0: never). Timer signals reach only a
+    process's main thread; elsewhere (a thread of the user's) the move is not timed."""
+    if not seconds or threading.current_thread() is not threading.main_thread() or not hasattr(signal, "setitimer"):
+        yield
+        return
+
+    def expire(_signum: int, _frame: Any) -> None:
+        raise _TimeUp
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+class _Watched:
+    """An outside entrant's agent: its failures, illegal actions and moves past the time limit become one line
+    naming it."""
+
+    def __init__(
+        self, agent: Any, label: str, robot: str, action_space: Any, move_limit: float = TimeLimits.move
+    ) -> None:
         self.agent, self.label, self.robot, self.action_space = agent, label, robot, action_space
+        self.move_limit = move_limit
         self.round = 0
 
     def _fail(self, what: str) -> EntrantError:
         return EntrantError(f"entrant {self.label!r} ({self.robot}, round {self.round}) {what}")
 
+    def _too_slow(self, method: str) -> TimeLimitError:
+        return TimeLimitError(
+            f"entrant {self.label!r} ({self.robot}, round {self.round}) took longer than the move time limit "
+            f"({self.move_limit:g} s) in {method}; raise it with --move-time-limit SECONDS (0: none)"
+        )
+
     def act(self, observation: Any, action_mask: Any = None) -> Any:
         try:
-            action = self.agent.act(observation) if action_mask is None else self.agent.act(observation, action_mask)
+            with _move_timer(self.move_limit):
+                action = (
+                    self.agent.act(observation) if action_mask is None else self.agent.act(observation, action_mask)
+                )
+        except _TimeUp:
+            raise self._too_slow("act") from None
         except Exception as exc:
             raise self._fail(f"raised {type(exc).__name__} in act: {exc}") from None
         try:
@@ -214,7 +301,10 @@ class _Watched:
 
     def learn(self, *transition: Any) -> None:
         try:
-            self.agent.learn(*transition)
+            with _move_timer(self.move_limit):
+                self.agent.learn(*transition)
+        except _TimeUp:
+            raise self._too_slow("learn") from None
         except Exception as exc:
             raise self._fail(f"raised {type(exc).__name__} in learn: {exc}") from None
 
@@ -234,11 +324,14 @@ def fight(
     until: Callable[[list[RoundRow]], bool] | None = None,
     recorder: Recorder | None = None,
     record: int = 0,
+    limits: TimeLimits | None = None,
 ) -> tuple[list[RoundRow], dict[str, Any]]:
     """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent;
-    ``recorder`` records the first ``record`` rounds."""
+    ``recorder`` records the first ``record`` rounds. ``limits``: the time limits (default: a move's only,
+    as the reproductions play; a tournament's matches have both)."""
+    limits = limits if limits is not None else TimeLimits(match=0)
     env = arena.make(blue, red)
-    policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds)
+    policies, learning, entrant_of = build_policies(env, blue, red, robot_seeds, limits.move)
     rows = play_rounds(
         env,
         policies,
@@ -250,6 +343,7 @@ def fight(
         until=until,
         recorder=recorder,
         record=record,
+        match_limit=limits.match_seconds(rounds),
     )
     env.close()
     return rows, policies
@@ -272,6 +366,7 @@ def play_match(spec: MatchSpec) -> dict[str, Any]:
         until=until,
         recorder=recorder,
         record=spec.record,
+        limits=spec.limits,
     )
     result: dict[str, Any] = {"key": spec.key_text, "rows": rows, "wall_s": time.perf_counter() - start}
     if recorder is not None:

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -100,92 +101,142 @@ def connected_groups(labels: Sequence[str], pairings: Sequence[Pairing]) -> list
     return sorted(groups.values(), key=lambda g: (-len(g), g[0]))
 
 
-def _design(blue: NDArray[np.intp], red: NDArray[np.intp], k: int, side: bool) -> NDArray[np.float64]:
-    """Each pairing's row: +1 for blue's strength, -1 for red's, +1 for the side term."""
-    design = np.zeros((blue.size, k + (1 if side else 0)))
-    rows = np.arange(blue.size)
-    design[rows, blue] += 1.0
-    design[rows, red] -= 1.0
-    if side:
-        design[:, -1] = 1.0
-    return design
+def _design(blue: NDArray[np.intp], red: NDArray[np.intp], k: int, side: bool) -> Any:
+    """Each pairing's row (a sparse matrix): +1 for blue's strength, -1 for red's, +1 for the side term."""
+    from scipy import sparse
+
+    m = blue.size
+    rows = np.r_[np.arange(m), np.arange(m), np.arange(m) if side else np.arange(0)]
+    columns = np.r_[blue, red, np.full(m if side else 0, k)]
+    values = np.r_[np.ones(m), -np.ones(m), np.ones(m if side else 0)]
+    return sparse.csr_matrix((values, (rows, columns)), shape=(m, k + (1 if side else 0)))
 
 
-def _identified(
-    blue: NDArray[np.intp], red: NDArray[np.intp], group: list[int], groups: int
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _side_identified(blue: NDArray[np.intp], red: NDArray[np.intp], k: int) -> bool:
+    """Whether the pairings tell the side term apart from the strengths. They do not where strengths can absorb
+    it: where each red entrant can be given one more than its blue opponent, pairing by pairing (a tree of
+    pairings; every entrant on one side). A round robin's pairing from both sides rules that out."""
+    neighbours: list[list[tuple[int, int]]] = [[] for _ in range(k)]
+    for b, r in zip(blue.tolist(), red.tolist(), strict=True):
+        neighbours[b].append((r, 1))
+        neighbours[r].append((b, -1))
+    level: list[int | None] = [None] * k
+    for root in range(k):
+        if level[root] is not None:
+            continue
+        level[root], todo = 0, [root]
+        while todo:
+            here = todo.pop()
+            for there, rise in neighbours[here]:
+                wanted = level[here] + rise  # type: ignore[operator]
+                if level[there] is None:
+                    level[there] = wanted
+                    todo.append(there)
+                elif level[there] != wanted:
+                    return True
+    return False
+
+
+def _identified(blue: NDArray[np.intp], red: NDArray[np.intp], group: list[int], groups: int) -> tuple[Any, Any]:
     """The design and the gauge (a row per connected group) of what the pairings identify: every strength, and
-    the side term where it can be told apart from them. It needs an entrant on both sides, and more: the
-    pairings of a tree (a beat b, c beat a) fit any side term with other strengths."""
+    the side term where :func:`_side_identified`."""
     k = len(group)
-    gauge = np.zeros((groups, k))
+    side = _side_identified(blue, red, k)
+    gauge = np.zeros((groups, k + (1 if side else 0)))
     gauge[group, np.arange(k)] = 1.0
-    if set(blue.tolist()) & set(red.tolist()):
-        design = _design(blue, red, k, True)
-        with_side = np.c_[gauge, np.zeros(groups)]
-        if np.linalg.matrix_rank(np.r_[design, with_side]) == k + 1:
-            return design, with_side
-    return _design(blue, red, k, False), gauge
+    return _design(blue, red, k, side), gauge
 
 
 def _objective(
-    x: NDArray[np.float64], design: NDArray[np.float64], gauge: NDArray[np.float64], n: NDArray[np.float64],
-    s: NDArray[np.float64],
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:  # fmt: skip
-    """Negative log-likelihood, gradient and Hessian for a batch of parameter vectors ``x`` (B, P).
+    x: NDArray[np.float64], design: Any, gauge: NDArray[np.float64], n: NDArray[np.float64], s: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Negative log-likelihood, its gradient and the pairings' weights ``n p (1 - p)`` (the Hessian is
+    ``design^T diag(weights) design + gauge^T gauge``) for a batch of parameter vectors ``x`` (B, P).
 
     The likelihood is unchanged by a common shift of the strengths of one connected group, so
     ``|gauge x|^2 / 2`` (a row of ``gauge`` per group) pins each group's sum at 0 (its minimum is there, the
     rest of the fit is untouched).
     """
-    z = x @ design.T
+    z = np.asarray(design @ x.T).T
     log_p, log_q = -np.logaddexp(0.0, -z), -np.logaddexp(0.0, z)
     p = np.exp(log_p)
     totals = x @ gauge.T
     value = -np.sum(s * log_p + (n - s) * log_q, axis=-1) + 0.5 * np.sum(totals**2, axis=-1)
-    gradient = (n * p - s) @ design + totals @ gauge
-    hessian = (design.T[None, :, :] * (n * p * (1.0 - p))[:, None, :]) @ design + gauge.T @ gauge
-    return value, gradient, hessian
+    gradient = np.asarray(design.T @ (n * p - s).T).T + totals @ gauge
+    return value, gradient, n * p * (1.0 - p)
+
+
+def _hessian(design: Any, gauge: NDArray[np.float64], weights: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``design^T diag(weights) design + gauge^T gauge`` for one weight vector, dense (P, P)."""
+    return np.asarray((design.T @ design.multiply(weights[:, None])).todense()) + gauge.T @ gauge
 
 
 def _fit(
-    design: NDArray[np.float64], gauge: NDArray[np.float64], n: NDArray[np.float64], s: NDArray[np.float64]
+    design: Any, gauge: NDArray[np.float64], n: NDArray[np.float64], s: NDArray[np.float64]
 ) -> NDArray[np.float64]:
     """The maximum-likelihood parameters, by scipy's trust-region Newton method."""
     from scipy.optimize import minimize
 
     def one(x: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        value, gradient, hessian = _objective(x[None, :], design, gauge, n[None, :], s[None, :])
-        return value[0], gradient[0], hessian[0]
+        value, gradient, weights = _objective(x[None, :], design, gauge, n[None, :], s[None, :])
+        return value[0], gradient[0], weights[0]
 
     result = minimize(
-        lambda x: one(x)[:2], np.zeros(design.shape[1]), jac=True, hess=lambda x: one(x)[2], method="trust-exact",
-        options={"gtol": 1e-10},
+        lambda x: one(x)[:2], np.zeros(design.shape[1]), jac=True,
+        hess=lambda x: _hessian(design, gauge, one(x)[2]), method="trust-exact", options={"gtol": 1e-10},
     )  # fmt: skip
     return np.asarray(result.x, dtype=np.float64)
 
 
-def _refit(
-    start: NDArray[np.float64], design: NDArray[np.float64], gauge: NDArray[np.float64], n: NDArray[np.float64],
-    s: NDArray[np.float64],
-) -> NDArray[np.float64]:  # fmt: skip
-    """All bootstrap replicates (rows of ``n``, ``s``) at once: Newton's method from the point estimate, each
-    step halved until the replicate's objective does not rise (the objective is convex, so this converges)."""
-    x = np.repeat(start[None, :], n.shape[0], axis=0)
-    value, gradient, hessian = _objective(x, design, gauge, n, s)
-    for _ in range(100):
-        step = np.linalg.solve(hessian, gradient[..., None])[..., 0]
+def _descend(
+    x: NDArray[np.float64], design: Any, gauge: NDArray[np.float64], n: NDArray[np.float64], s: NDArray[np.float64],
+    solve: Any, iterations: int,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:  # fmt: skip
+    """Steps ``-solve(x, gradient, weights)`` from ``x`` for every replicate (rows of ``n``, ``s``), each halved
+    until the replicate's objective does not rise; the result and which replicates converged (a step under
+    1e-10). The objective is convex, so any positive-definite ``solve`` descends."""
+    value, gradient, weights = _objective(x, design, gauge, n, s)
+    converged = np.zeros(x.shape[0], dtype=bool)
+    for _ in range(iterations):
+        step = solve(gradient, weights)
         scale = np.ones(x.shape[0])
         for _ in range(30):
             trial = x - scale[:, None] * step
-            trial_value, trial_gradient, trial_hessian = _objective(trial, design, gauge, n, s)
+            trial_value, trial_gradient, trial_weights = _objective(trial, design, gauge, n, s)
             worse = trial_value > value + 1e-12 * np.abs(value)
             if not worse.any():
                 break
             scale[worse] *= 0.5
-        x, value, gradient, hessian = trial, trial_value, trial_gradient, trial_hessian
-        if np.max(np.abs(scale[:, None] * step)) < 1e-10:
+        x, value, gradient, weights = trial, trial_value, trial_gradient, trial_weights
+        converged = np.max(np.abs(scale[:, None] * step), axis=1) < 1e-10
+        if converged.all():
             break
+    return x, converged
+
+
+def _refit(
+    start: NDArray[np.float64], design: Any, gauge: NDArray[np.float64], n: NDArray[np.float64],
+    s: NDArray[np.float64],
+) -> NDArray[np.float64]:  # fmt: skip
+    """All bootstrap replicates (rows of ``n``, ``s``) at once, from the point estimate ``start``.
+
+    First the chord method: every replicate steps by one Hessian, the one at ``start`` with the replicates'
+    mean round counts, factored once (memory and time grow as P^2 and B P^2, not B P^3: a leaderboard of
+    1,000 entrants fits in seconds). A replicate that has not converged after 200 steps (its Hessian far
+    from the shared one) finishes with Newton's method on its own Hessian.
+    """
+    from scipy.linalg import cho_factor, cho_solve
+
+    x = np.repeat(start[None, :], n.shape[0], axis=0)
+    _, _, weights = _objective(start[None, :], design, gauge, n.mean(axis=0)[None, :], s.mean(axis=0)[None, :])
+    factor = cho_factor(_hessian(design, gauge, weights[0]))
+    x, converged = _descend(x, design, gauge, n, s, lambda g, _w: cho_solve(factor, g.T).T, 200)
+
+    def newton(gradient: NDArray[np.float64], weights: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.linalg.solve(_hessian(design, gauge, weights[0]), gradient[0])[None, :]
+
+    for b in np.flatnonzero(~converged):
+        x[b : b + 1], _ = _descend(x[b : b + 1], design, gauge, n[b : b + 1], s[b : b + 1], newton, 100)
     return x
 
 

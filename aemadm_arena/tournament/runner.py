@@ -17,7 +17,9 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import itertools
 import os
+import shutil
 import signal
 import sys
 import time
@@ -34,7 +36,7 @@ from aemadm_arena._validate import integer
 from aemadm_arena.envs.tank_arena.replay import save_replay
 from aemadm_arena.errors import ArenaError, ArgumentValueError
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, check_builds, unique_labels
-from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
+from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, TimeLimits, play_match
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Store
 
@@ -59,6 +61,11 @@ class TournamentConfig:
 
     def __post_init__(self) -> None:
         integer(self.rounds, "rounds", minimum=1)
+        if self.rounds > MAX_ROUNDS:
+            raise ArgumentValueError(
+                f"rounds must be at most {MAX_ROUNDS:,} a match (a match's rounds are held in memory until it is "
+                f"stored; the paper plays 500); got {self.rounds:,}"
+            )
         integer(self.seeds, "seeds", minimum=1)
         integer(self.seed, "seed", minimum=0)
         if not self.entrants:
@@ -168,9 +175,18 @@ def _local(specs: Sequence[MatchSpec], workers: int, inherited: tuple[int, ...] 
         return
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker, initargs=(os.getpid(), inherited))
     finished = False
+    waiting = iter(specs)
+    key_of: dict[Future[dict[str, Any]], tuple[str, str, int]] = {}
+    pending: set[Future[dict[str, Any]]] = set()
+
+    def submit() -> None:  # a few matches ahead of the workers, not the whole schedule at once
+        for spec in itertools.islice(waiting, max(0, 4 * workers - len(pending))):
+            future = pool.submit(play_match, spec)
+            key_of[future] = spec.key
+            pending.add(future)
+
     try:
-        key_of = {pool.submit(play_match, spec): spec.key for spec in specs}
-        pending: set[Future[dict[str, Any]]] = set(key_of)
+        submit()
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             failed = None
@@ -186,6 +202,7 @@ def _local(specs: Sequence[MatchSpec], workers: int, inherited: tuple[int, ...] 
                     failed = future.exception()
             if failed is not None:
                 raise failed
+            submit()
         finished = True
     finally:
         if not finished:  # interrupted: the matches in flight are lost anyway, so do not wait for them
@@ -287,6 +304,66 @@ def _reaper(ray: Any) -> Any:
     )
 
 
+#: the most rounds one match may have: its rows are held in memory until the match is stored
+MAX_ROUNDS = 100_000
+#: a rough speed for the plan's estimate: robot-rounds per worker-second of tabular learners in 1 v 1 matches
+#: of 500-step rounds (benchmarks/bench_tournament.py measured 22 rounds/s of two robots on one worker; deep
+#: policies and larger formations are slower, so the estimate is a floor)
+ROBOT_ROUNDS_PER_WORKER_S = 40.0
+#: the store's size per robot-round (a round row and its packed numbers), measured on synthetic stores
+STORE_BYTES_PER_ROBOT_ROUND = 180
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What a tournament will play, known before anything is scheduled: matches, rounds, and rough cost."""
+
+    matches: int
+    rounds: int
+    robots: int
+    workers: int
+
+    @classmethod
+    def of(cls, config: TournamentConfig, workers: int) -> Plan:
+        n, m = len(config.entrants), len(config.opponents)
+        pairings = n * m if m else n * (n - 1)
+        return cls(pairings * config.seeds, config.rounds, sum(config.arena.team_sizes), workers)
+
+    @property
+    def robot_rounds(self) -> int:
+        return self.matches * self.rounds * self.robots
+
+    def seconds(self) -> float:
+        return self.robot_rounds / (ROBOT_ROUNDS_PER_WORKER_S * self.workers)
+
+    def line(self) -> str:
+        return (
+            f"plan: {self.matches:,} matches of {self.rounds:,} rounds ({self.matches * self.rounds:,} rounds); "
+            f"at least about {_duration(self.seconds())} on {self.workers} worker(s), a store of about "
+            f"{_size(self.robot_rounds * STORE_BYTES_PER_ROBOT_ROUND)}"
+        )
+
+    def check_room(self, db: Path) -> None:
+        """Refuse a plan whose store cannot fit on the disk that holds ``db`` (it could never finish)."""
+        folder = db.parent
+        while not folder.exists():
+            folder = folder.parent
+        needed, free = self.robot_rounds * STORE_BYTES_PER_ROBOT_ROUND, shutil.disk_usage(folder).free
+        if needed > free:
+            raise ArgumentValueError(
+                f"this tournament cannot finish on this disk: its store needs about {_size(needed)}, "
+                f"{_size(free)} are free at {str(folder)!r}; play fewer matches, rounds or seeds, or use another --db"
+            )
+
+
+def _size(n: float) -> str:
+    for unit in ("bytes", "KB", "MB", "GB", "TB"):
+        if n < 1000 or unit == "TB":
+            return f"{n:,.0f} {unit}" if unit == "bytes" else f"{n:,.1f} {unit}"
+        n /= 1000
+    raise AssertionError
+
+
 def run_tournament(
     config: TournamentConfig,
     db: str | os.PathLike[str] = DEFAULT_DB,
@@ -298,6 +375,7 @@ def run_tournament(
     on_match: Callable[[dict[str, Any]], None] | None = None,
     log: Callable[[str], None] | None = None,
     record: int = 0,
+    limits: TimeLimits | None = None,
 ) -> tuple[int, int]:
     """Play every match the store at ``db`` lacks; returns ``(played now, total)``.
 
@@ -308,17 +386,24 @@ def run_tournament(
     entrant; every match finished before is kept.
 
     ``record`` keeps the first ``record`` rounds of every match played now as a replay file in
-    :func:`replays_folder` (one per match); recording changes no result.
+    :func:`replays_folder` (one per match); recording changes no result. ``limits``: the moves' and matches'
+    time limits (:class:`~aemadm_arena.tournament.match.TimeLimits`; default 10 s a move of an outside
+    entrant, 60 s a round of a match); a limit changes no result, it only stops a match that passes it.
     """
     workers = integer(workers, "workers", minimum=1)
     record = integer(record, "record", minimum=0)
     if backend not in BACKENDS:
         raise ArgumentValueError(f"backend must be one of {', '.join(BACKENDS)}; got {backend!r}")
+    plan = Plan.of(config, workers)
+    if log is not None:
+        log(plan.line())  # at once, before the schedule of a large tournament is built
+    plan.check_room(Path(db))
     matches = schedule(config)
     check_entrants(config)
     with Store(db, config.describe()) as store:
         done = store.finished()
-        todo = [replace(m, record=record) for m in matches if m.key_text not in done]
+        limits = limits if limits is not None else TimeLimits()
+        todo = [replace(m, record=record, limits=limits) for m in matches if m.key_text not in done]
         by_key = {m.key_text: m for m in todo}
         if store.replayed and log is not None:
             key, what = next(iter(sorted(store.replayed.items())))
@@ -381,7 +466,13 @@ class _Lines:
 def _duration(seconds: float) -> str:
     if seconds == float("inf"):
         return "? s"
-    minutes, secs = divmod(round(seconds), 60)
+    if seconds >= 86_400:
+        days = seconds / 86_400
+        return f"{days / 365.25:,.1f} years" if days >= 365.25 else f"{days:,.1f} days"
+    hours, rest = divmod(round(seconds), 3600)
+    minutes, secs = divmod(rest, 60)
+    if hours:
+        return f"{hours} h {minutes} min"
     return f"{minutes} min {secs} s" if minutes else f"{secs} s"
 
 

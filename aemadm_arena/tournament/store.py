@@ -194,7 +194,7 @@ def _check_path(path: Path) -> None:
 def _read_meta(path: Path) -> dict[str, str]:
     """The ``meta`` table of an existing file, opened read-only, or a StoreError saying it is not ours."""
     try:
-        con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        con = connect_readonly(path)
         try:
             meta = dict(con.execute("SELECT key, value FROM meta").fetchall())
         finally:
@@ -374,10 +374,38 @@ def _problems(
     return problems
 
 
+def connect_readonly(path: Path) -> sqlite3.Connection:
+    """A read-only connection to the store at ``path``, also on read-only media.
+
+    A store is in WAL mode, and SQLite reads a WAL file through its ``-shm`` index, which it must create
+    beside the file when it is absent: on a read-only file system (a DVD, a read-only mount, a folder of
+    another user) that fails. There nothing can write the store, so it is opened as immutable instead
+    (no locks, no ``-shm``): the same snapshot a writable folder gives.
+    """
+    uri = Path(path).absolute().as_uri()
+    con = sqlite3.connect(f"{uri}?mode=ro", uri=True)
+    try:
+        con.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()
+        return con
+    except sqlite3.OperationalError:
+        con.close()
+        if os.access(Path(path).absolute().parent, os.W_OK) and not _read_only_media(Path(path)):
+            raise
+    return sqlite3.connect(f"{uri}?mode=ro&immutable=1", uri=True)
+
+
+def _read_only_media(path: Path) -> bool:
+    """Whether the file system holding ``path`` is mounted read-only (root may write anywhere else)."""
+    try:
+        return bool(os.statvfs(path).f_flag & os.ST_RDONLY)
+    except OSError:
+        return False
+
+
 def _empty_sqlite(path: Path) -> bool:
     """An SQLite file without a single table: a store whose creation did not finish."""
     try:
-        con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        con = connect_readonly(path)
         try:
             return con.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()[0] == 0
         finally:
@@ -630,7 +658,7 @@ def read_store(path: str | os.PathLike[str], *, columns: Sequence[str] = ROUND_C
     if _empty_sqlite(path):
         raise StoreError(f"--db {str(path)!r} holds no tournament (its creation did not finish); run one")
     meta = _read_meta(path)
-    con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+    con = connect_readonly(path)
     try:
         con.execute("BEGIN")  # one snapshot for both tables, even while a tournament writes
         matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in con.execute(

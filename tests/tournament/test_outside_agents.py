@@ -57,6 +57,22 @@ class Crasher(Cycler):
     def learn(self, *transition):
         if self.t > 300:
             raise RuntimeError("my table overflowed")
+
+
+class Sleeper(Cycler):
+    """Blocks forever in its 50th move, and swallows what it can."""
+
+    def act(self, observation, action_mask=None):
+        self.t += 1
+        if self.t == 50:
+            import time
+
+            while True:
+                try:
+                    time.sleep(1000)
+                except Exception:
+                    pass
+        return 0
 '''
 
 
@@ -168,3 +184,41 @@ def test_a_plugin_that_raises_at_load_is_marked_and_the_others_are_listed(yours,
         assert "1 plugin(s) failed to load: broken" in captured.err
     finally:
         agents._plugins.cache_clear()
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_move_that_blocks_forever_stops_the_tournament_in_one_line(yours, tmp_path, workers):
+    from aemadm_arena.tournament.match import TimeLimitError, TimeLimits
+
+    config = TournamentConfig(tuple(parse_entrants("yours:Sleeper")), tuple(parse_entrants("tracker,walls")), rounds=2)
+    db = tmp_path / "t.sqlite"
+    with pytest.raises(TimeLimitError, match=r"entrant 'yours:Sleeper' \(blue_0, round 0\) took longer than the move "
+                       r"time limit \(0.5 s\) in act; raise it with --move-time-limit"):  # fmt: skip
+        run_tournament(config, db, workers=workers, progress=False, limits=TimeLimits(move=0.5))
+
+
+def test_the_cli_names_the_slow_entrant_and_the_flag(yours, tmp_path):
+    argv = [sys.executable, "-m", "aemadm_arena", "tournament", "--entrants", "yours:Sleeper", "--opponents",
+            "tracker", "--rounds", "2", "--move-time-limit", "0.5", "--db", str(tmp_path / "t.sqlite")]  # fmt: skip
+    done = subprocess.run(
+        argv, capture_output=True, text=True, timeout=120, env=os.environ | {"SDL_VIDEODRIVER": "dummy"}
+    )
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "took longer than the move time limit (0.5 s) in act" in done.stderr
+
+
+def test_a_match_past_its_time_limit_stops_naming_the_match(tmp_path):
+    from aemadm_arena.tournament.match import TimeLimitError, TimeLimits
+
+    config = TournamentConfig(tuple(parse_entrants("walls,tracker")), rounds=3)
+    with pytest.raises(TimeLimitError, match=r"match tracker vs walls passed its time limit of 0.001 s in round 0"):
+        run_tournament(config, tmp_path / "t.sqlite", progress=False, limits=TimeLimits(match=0.001))
+    assert run_tournament(config, tmp_path / "t.sqlite", progress=False, limits=TimeLimits(match=0)) == (2, 2)
+
+
+@pytest.mark.parametrize("value", ["-1", "inf", "soon"])
+def test_a_bad_time_limit_is_one_line(value, capsys):
+    assert_exit = pytest.raises(SystemExit)
+    with assert_exit as exc:
+        main(["tournament", "--entrants", "walls,tracker", "--move-time-limit", value])
+    assert exc.value.code == 2 and "expected seconds (a number >= 0; 0: no limit)" in capsys.readouterr().err

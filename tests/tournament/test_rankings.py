@@ -85,7 +85,8 @@ def test_a_ladder_plays_only_the_new_pairings_and_equals_a_fresh_run(bots, tmp_p
     played, total = run_tournament(config("sitting-duck,walls,spinner,rammer,tracker"), db, progress=False,
                                    log=lines.append)  # fmt: skip
     assert (played, total) == (28, 40)
-    assert "'sitting-duck', 'spinner' added" in lines[0] and "12 of 40 matches were already played" in lines[0]
+    assert lines[0].startswith("plan: 40 matches of 6 rounds")
+    assert "'sitting-duck', 'spinner' added" in lines[1] and "12 of 40 matches were already played" in lines[1]
     assert render(board(db), "json") == render(board(bots / "forward.sqlite"), "json")
 
 

@@ -270,3 +270,37 @@ def test_killing_a_ray_driver_takes_its_local_ray_with_it(tmp_path):
             break
         time.sleep(0.1)
     assert not set(_processes_naming("raylet")) & started, "the local Ray outlived its driver"
+
+
+def test_the_plan_is_said_at_once_with_its_rough_cost(tmp_path, capsys):
+    from aemadm_arena.cli import main
+
+    assert main(["tournament", "--entrants", "walls,tracker,spinner", "--rounds", "2", "--seeds", "2",
+                 "--db", str(tmp_path / "t.sqlite")]) == 0  # fmt: skip
+    first = capsys.readouterr().err.splitlines()[0]
+    assert first.startswith("plan: 12 matches of 2 rounds (24 rounds); at least about ")
+    assert "on 1 worker(s), a store of about 8.6 KB" in first
+
+
+def test_a_match_too_long_to_hold_is_refused_in_one_line(capsys):
+    from aemadm_arena.cli import main
+
+    assert main(["tournament", "--entrants", "walls,tracker", "--rounds", str(10**9)]) == 2
+    assert "rounds must be at most 100,000 a match" in capsys.readouterr().err
+
+
+def test_a_tournament_whose_store_cannot_fit_is_refused_before_anything_is_written(tmp_path, monkeypatch):
+    import shutil
+    from collections import namedtuple
+
+    from aemadm_arena.tournament.runner import Plan
+
+    specs = ",".join(f"epsilon-greedy:epsilon={0.01 + i / 1e4:.4f}" for i in range(1000))
+    config = TournamentConfig(tuple(parse_entrants(specs)), rounds=500)
+    plan = Plan.of(config, workers=2)
+    assert plan.matches == 999_000 and "at least about 144.5 days on 2 worker(s)" in plan.line()
+    usage = namedtuple("usage", "total used free")
+    monkeypatch.setattr(shutil, "disk_usage", lambda _: usage(10**12, 0, 10**9))
+    with pytest.raises(ValueError, match=r"cannot finish on this disk: its store needs about 179.8 GB, 1.0 GB"):
+        run_tournament(config, tmp_path / "t.sqlite", progress=False)
+    assert not (tmp_path / "t.sqlite").exists()

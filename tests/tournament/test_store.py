@@ -267,3 +267,29 @@ def test_an_edited_round_row_is_refused_where_the_leaderboard_reads_the_packed_n
         read_store(db, columns=NEEDED)
     assert main(["leaderboard", "--db", str(db)]) == 2
     assert "m1 does not match its digest (its rounds were edited)" in capsys.readouterr().err
+
+
+@pytest.fixture
+def read_only_copy(tmp_path):
+    """A finished store, alone (no -wal, no -shm), on a read-only bind mount of its folder."""
+    import shutil
+    import subprocess
+
+    source, mount = tmp_path / "source", tmp_path / "mount"
+    source.mkdir()
+    mount.mkdir()
+    db, _ = _stored(tmp_path)
+    shutil.copy(db, source / "t.sqlite")
+    if subprocess.run(["mount", "--bind", "-o", "ro", str(source), str(mount)], capture_output=True).returncode:
+        pytest.skip("a read-only bind mount needs root and mount(8)")
+    yield mount / "t.sqlite"
+    subprocess.run(["umount", str(mount)], check=True)
+
+
+def test_a_store_on_read_only_media_is_readable(read_only_copy, capsys):
+    from aemadm_arena.cli import main
+
+    assert not (read_only_copy.parent / "t.sqlite-shm").exists()
+    assert len(read_store(read_only_copy).matches) == 2
+    assert main(["leaderboard", "--db", str(read_only_copy), "--format", "json"]) == 0
+    assert '"cross_table"' in capsys.readouterr().out
