@@ -15,7 +15,6 @@ import io
 import json
 import math
 import os
-import tempfile
 import zipfile
 from collections.abc import Mapping
 from pathlib import Path
@@ -24,6 +23,7 @@ from typing import Any, BinaryIO
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from aemadm_arena._files import replacing
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError, MissingFileError
 
 __all__ = ["MAX_ARRAY_BYTES", "SCHEMA_VERSION", "CheckpointError", "load_checkpoint", "save_checkpoint"]
@@ -51,21 +51,8 @@ def save_checkpoint(
     path.parent.mkdir(parents=True, exist_ok=True)
     for stale in path.parent.glob(f".{path.name}.*.tmp"):  # left by a save that was killed
         stale.unlink(missing_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    dir_fd = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
+    with replacing(path, durable=True) as temporary:
+        temporary.write_bytes(data)
 
 
 def _encoded(arrays: Mapping[str, ArrayLike], metadata: Mapping[str, Any]) -> bytes:

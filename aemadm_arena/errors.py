@@ -15,6 +15,7 @@ __all__ = [
     "MissingExtraError",
     "MissingFileError",
     "NotWritableError",
+    "PlayError",
 ]
 
 
@@ -40,3 +41,8 @@ class MissingFileError(ArenaError, FileNotFoundError):
 
 class NotWritableError(ArenaError, PermissionError):
     """A file or folder named by the caller that this process may not write (or, for a trusted load, read)."""
+
+
+class PlayError(ArenaError):
+    """Something failed while it played (an outside agent raised, broke the rules or took too long): no argument
+    was wrong, so the command line shows its one line without the usage."""

@@ -24,6 +24,7 @@ from contextvars import ContextVar
 from pathlib import Path
 from typing import Any, TypeVar
 
+from aemadm_arena._files import current_umask
 from aemadm_arena.errors import ArgumentValueError, NotWritableError
 
 __all__ = ["MANIFEST", "check_output_folder", "keeping_other_files", "recover", "write_folder"]
@@ -128,9 +129,7 @@ def write_folder(out: Path, fill: Callable[[Path], T]) -> T:
     recover(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     staged = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    staged.chmod(0o777 & ~umask)  # mkdtemp's folder is private; the results are not
+    staged.chmod(0o777 & ~current_umask())  # mkdtemp's folder is private; the results are not
     restore = _exit_on_termination()
     try:
         value = fill(staged)

@@ -4,8 +4,12 @@
 from aemadm_arena.testing import check_agent
 
 check_agent("my_package.agents:MyAgent")          # an import path, a plugin's name or a registry name
+check_agent("epsilon-greedy:epsilon=0.1")          # any entrant spec a tournament takes, parameters too
+check_agent("runs/ae.npz")                         # a checkpoint (it plays with the spaces it was made for)
 check_agent(MyAgent, obs_type="vector", action_type="full", params={"depth": 3})
 ```
+
+From the command line: ``aemadm-arena check SPEC [--obs-type T] [--action-type T]``.
 
 :func:`check_agent` builds the agent for the tank arena's spaces, plays short rounds against
 ``sitting-duck`` and checks what a tournament relies on:
@@ -25,6 +29,7 @@ from __future__ import annotations
 
 import tempfile
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -32,8 +37,8 @@ import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena.envs import tank_arena_v0
-from aemadm_arena.errors import ArgumentTypeError
-from aemadm_arena.tournament.entrants import EntrantError
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
+from aemadm_arena.tournament.entrants import Entrant, EntrantError, parse_spec
 from aemadm_arena.tournament.match import _Watched, play_rounds
 
 __all__ = ["AgentCheckError", "check_agent"]
@@ -58,9 +63,22 @@ class _Recorder:
         self.agent.learn(*transition)
 
 
+def _entrant(spec: str, params: Mapping[str, Any]) -> Entrant:
+    """The entrant of ``spec`` (what a tournament's ``--entrants`` takes), with ``params`` added to its own."""
+    entrant = parse_spec(spec)
+    clash = sorted(set(params) & {k for k, _ in entrant.params})
+    if clash:
+        raise ArgumentValueError(f"params: {clash[0]!r} is set in the spec {spec!r} too; give it once")
+    if params and entrant.checkpoint is not None:
+        raise ArgumentValueError(f"params: a checkpoint ({spec!r}) takes no parameters")
+    merged = tuple(sorted({**dict(entrant.params), **params}.items()))
+    return replace(entrant, params=merged)
+
+
 def _builder(agent: str | Callable[..., Any], params: Mapping[str, Any]) -> Callable[[Any, Any, int], Any]:
     if isinstance(agent, str):
-        return lambda obs, act, seed: agents.make(agent, obs, act, seed=seed, **params)
+        entrant = _entrant(agent, params)
+        return lambda obs, act, seed: entrant.build(obs, act, seed=seed)
     if not callable(agent):
         raise ArgumentTypeError(
             f"agent must be a name, an import path or a callable factory; got {type(agent).__name__}"
@@ -88,16 +106,24 @@ def _reload(agent: Any, folder: str) -> Any:
 def check_agent(
     agent: str | Callable[..., Any],
     *,
-    obs_type: str = "paper",
-    action_type: str = "paper",
+    obs_type: str | None = None,
+    action_type: str | None = None,
     team_sizes: tuple[int, int] = (1, 1),
     params: Mapping[str, Any] | None = None,
     rounds: int = 2,
     max_cycles: int = 300,
     seed: int = 0,
 ) -> list[str]:
-    """Check ``agent`` (a name, import path or factory) in the arena; the checks passed, or AgentCheckError."""
+    """Check ``agent`` (an entrant spec: a name with ``:key=value`` parameters, an import path, a plugin's name
+    or a checkpoint; or a factory) in the arena; the checks passed, or AgentCheckError.
+
+    ``obs_type`` and ``action_type`` default to the types the agent needs (a checkpoint's own, a tabular
+    learner's ``paper``), else ``paper``."""
     build = _builder(agent, dict(params or {}))
+    if isinstance(agent, str):
+        needed_obs, needed_act = _entrant(agent, dict(params or {})).needs()
+        obs_type, action_type = obs_type or needed_obs, action_type or needed_act
+    obs_type, action_type = obs_type or "paper", action_type or "paper"
     env = tank_arena_v0.parallel_env(
         team_sizes=team_sizes, obs_type=obs_type, action_type=action_type, max_cycles=max_cycles
     )

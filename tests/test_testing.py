@@ -69,3 +69,28 @@ def test_a_sound_agent_and_the_built_in_learners_pass_every_check():
 def test_each_broken_rule_is_named(factory, kw, message):
     with pytest.raises(AgentCheckError, match=message):
         check_agent(factory, **kw)
+
+
+def test_every_spec_an_entrant_takes_is_checked(tmp_path):
+    from gymnasium import spaces
+
+    import aemadm_arena.agents as agents
+
+    assert "determinism" in check_agent("epsilon-greedy:epsilon=0.1:alpha=0.2")
+    assert "determinism" in check_agent("epsilon-greedy:epsilon=0.1", params={"alpha": 0.2})
+    agents.make("ae", spaces.Discrete(320), spaces.Discrete(4), seed=0).save(tmp_path / "ae.npz")
+    assert "save/load" in check_agent(str(tmp_path / "ae.npz"))
+    with pytest.raises(ValueError, match=r"'epsilon' is set in the spec 'epsilon-greedy:epsilon=0\.1' too"):
+        check_agent("epsilon-greedy:epsilon=0.1", params={"epsilon": 0.2})
+    with pytest.raises(ValueError, match="unknown agent 'nope'"):
+        check_agent("nope:x=1")
+
+
+def test_the_check_command_says_what_passed_and_what_failed(capsys):
+    from aemadm_arena.cli import main
+
+    assert main(["check", "ucb:c=2"]) == 0
+    assert "passed determinism" in capsys.readouterr().out
+    assert main(["check", "tracker", "--obs-type", "vector", "--action-type", "full"]) == 0
+    assert main(["check", "no-such-agent"]) == 2
+    assert "unknown agent 'no-such-agent'" in capsys.readouterr().err

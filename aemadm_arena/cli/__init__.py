@@ -17,8 +17,8 @@ import sys
 from collections.abc import Sequence
 
 import aemadm_arena
-from aemadm_arena.cli import evaluate, leaderboard_, list_, report, reproduce, tournament, train, watch
-from aemadm_arena.errors import ArenaError
+from aemadm_arena.cli import check, evaluate, leaderboard_, list_, report, reproduce, tournament, train, watch
+from aemadm_arena.errors import ArenaError, PlayError
 
 __all__ = ["main"]
 
@@ -31,6 +31,7 @@ COMMANDS = {
     "train": train,
     "evaluate": evaluate,
     "report": report,
+    "check": check,
 }
 KEPT = {
     "tournament": "every finished match is kept in the store; rerun the same command to resume",
@@ -117,17 +118,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 130
     except ArenaError as exc:  # bad input, found after parsing (anything else is a bug: its traceback shows)
-        return _usage_error(command, str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
+        line = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if isinstance(exc, PlayError):  # something failed while it played: no argument was wrong
+            print(f"{command.prog}: error: {line}", file=sys.stderr)
+            return 2
+        return _usage_error(command, line)
     except ModuleNotFoundError as exc:
-        message = _missing_extra(exc)
-        if message is None:
+        extra = _missing_extra(exc)
+        if extra is None:
             raise
-        return _usage_error(command, message)
+        return _usage_error(command, extra)
     except (OSError, sqlite3.OperationalError) as exc:
-        message = _environment_failure(exc, args)
-        if message is None:
+        failure = _environment_failure(exc, args)
+        if failure is None:
             raise
-        print(f"{command.prog}: error: {message}", file=sys.stderr)
+        print(f"{command.prog}: error: {failure}", file=sys.stderr)
         return 2
 
 

@@ -134,7 +134,8 @@ def entrants_for(flag: str, parse: Any, *args: Any) -> Any:
     try:
         return parse(*args)
     except EntrantError as exc:
-        raise UsageError(f"{flag}: {exc}") from None
+        message = str(exc)
+        raise UsageError(message if message.startswith(f"{flag} ") else f"{flag}: {message}") from None
 
 
 def add_keep_other_files(parser: argparse.ArgumentParser) -> None:

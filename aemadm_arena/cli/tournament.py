@@ -64,6 +64,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "(H0: at most elo0 Elo stronger; H1: at least elo1) or --rounds runs out; alpha and beta default to 0.05",
     )
     t.add_argument(
+        "--drop",
+        default=None,
+        metavar="LABEL[,LABEL...]",
+        help="remove these entrants from the --db store first, with every match they played (the rest stay): "
+        "the way on after an entrant broke a run; leave them out of --entrants/--opponents too",
+    )
+    t.add_argument(
         "--move-time-limit",
         type=seconds,
         default=10.0,
@@ -133,6 +140,7 @@ def run(args: argparse.Namespace) -> int:
         log=lambda line: print(line, file=sys.stderr),
         record=args.record,
         limits=TimeLimits(args.move_time_limit, args.match_time_limit),
+        drop=[label.strip() for label in args.drop.split(",") if label.strip()] if args.drop else (),
     )
     print(f"{played} matches played now, {total - played} found in {args.db}, {total} in all")
     stored, _, rounds = read_store(args.db, columns=NEEDED)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Mapping
+from typing import Any
 
 from aemadm_arena.cli._args import (
     UsageError,
@@ -74,8 +75,6 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--team-sizes must be 1,k for train (one learner on blue); got {args.team_sizes}")
     entrant = entrants_for("AGENT", parse_spec, args.agent)
     opponent = entrants_for("--opponent", parse_spec, args.opponent)
-    if not entrant.learn:
-        raise UsageError(f"{args.agent!r} is frozen (learn=false): nothing to train")
     if entrant.checkpoint is None and not entrant.external:
         import aemadm_arena.agents as agents
 
@@ -83,7 +82,10 @@ def run(args: argparse.Namespace) -> int:
         if kind != "learner":
             learners = [n for n in agents.names() if _is_learner(n)]
             raise UsageError(f"AGENT {args.agent!r} is a {kind}: it does not learn (learners: {', '.join(learners)})")
+    if not entrant.learn:
+        raise UsageError(f"{args.agent!r} is frozen (learn=false): nothing to train")
     arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles)
+    rows: list[Any] = []
     with tqdm(total=args.rounds, desc="train", unit="round", disable=None) as bar:
         agent, pretrained = train_agent(
             entrant,
@@ -94,6 +96,7 @@ def run(args: argparse.Namespace) -> int:
             subtasks=args.subtasks,
             workers=args.workers,
             progress=bar.update,
+            rows=rows,
         )
     if pretrained is not None:
         for name in pretrained.tables:
@@ -103,9 +106,29 @@ def run(args: argparse.Namespace) -> int:
                 f"sub-task {name}: {pretrained.episodes[name]} episodes, {state} (last block's largest change: "
                 f"{change:.1%} of the table's largest value)"
             )
+    print(_summary(args.agent, args.opponent, rows, agent))
     agent.save(out)
     print(out)
     return 0
+
+
+def _summary(learner: str, opponent: str, rows: list[Any], agent: Any) -> str:
+    """What the training did: the learner's score ratio per robot early and late, the states it visited."""
+    import numpy as np
+
+    from aemadm_arena.tournament.match import round_shares
+
+    shares = round_shares(rows)
+    tenth = max(1, len(shares) // 10)
+    first, last = float(np.mean(shares[:tenth])), float(np.mean(shares[-tenth:]))
+    text = (
+        f"trained {learner} for {len(shares)} rounds against {opponent}: score ratio per robot {first:.3f} in the "
+        f"first {tenth} round(s), {last:.3f} in the last {tenth} (0.5 is an even fight)"
+    )
+    q = getattr(agent, "q", None)
+    if isinstance(q, np.ndarray) and q.ndim == 2:
+        text += f"; {int(np.any(q != 0, axis=1).sum())} of {q.shape[0]} states have learned values"
+    return text
 
 
 def _run_deep(args: argparse.Namespace, out: object) -> int:

@@ -43,7 +43,11 @@ def _read(path: Path, flag: str) -> dict[str, Any]:
     try:
         data = json.loads(path.read_text())
     except FileNotFoundError:
-        raise MissingFileError(f"{flag} {str(path)!r} does not exist") from None
+        import difflib
+
+        hint = " (did you mean 'reference', the shipped table?)" if difflib.get_close_matches(
+            str(path), ["reference"], n=1, cutoff=0.6) else ""  # fmt: skip
+        raise MissingFileError(f"{flag} {str(path)!r} does not exist{hint}") from None
     except OSError as exc:
         raise ArgumentValueError(f"{flag} {str(path)!r}: cannot be read ({exc.strerror or exc})") from None
     except (json.JSONDecodeError, UnicodeDecodeError, RecursionError) as exc:
@@ -163,4 +167,44 @@ def reference_table(entries: Sequence[dict[str, Any]], *, suite: str, made_by: s
             "labels": [e["entrant"]["label"] for e in entries],
             "matrix": improvement_matrix(entries),
         },
+    }
+
+
+def duel_names(table: dict[str, Any]) -> list[str]:
+    """The 1 v 1 scenarios: the ones every entry of the table played (deep policies play only these)."""
+    return [s["name"] for s in table["entries"][0]["scenarios"] if s["team_sizes"] == [1, 1]]
+
+
+def duel_aggregates(table: dict[str, Any]) -> dict[str, dict[str, dict[str, float]]]:
+    """Every entry's aggregates over the 1 v 1 scenarios (seed 0): the comparison every entry can enter."""
+    names = duel_names(table)
+    return {
+        e["entrant"]["label"]: aggregate.aggregates(scores_on(e, names, "reference table"), seed=0)
+        for e in table["entries"]
+    }
+
+
+def standing(evaluation: Any, against: str | Path, suite: Suite) -> dict[str, Any] | None:
+    """Where ``evaluation``'s agent lands in the reference table ``against``, ranked by the table's own column
+    (the IQM over its 1 v 1 scenarios, seed 0), with the agents just above and below; None where ``against`` is
+    not a table or the evaluation did not play every one of those scenarios."""
+    path = reference_table_path(suite.name) if str(against) == "reference" else Path(against)
+    table = _read(path, "--against")
+    if table.get("schema") != TABLE_SCHEMA:
+        return None
+    names, played = duel_names(table), [s.name for s in evaluation.scenarios]
+    if not set(names) <= set(played):
+        return None
+    iqm = aggregate.aggregates(evaluation.scores[:, [played.index(n) for n in names]], seed=0)["iqm"]
+    rows: list[dict[str, Any]] = [{"label": label, "iqm": agg["iqm"]} for label, agg in duel_aggregates(table).items()]
+    others = sorted((row for row in rows if row["label"] != evaluation.label), key=lambda row: -row["iqm"]["value"])
+    above = [row for row in others if row["iqm"]["value"] > iqm["value"]]
+    below = others[len(above) :]
+    return {
+        "rank": len(above) + 1,
+        "of": len(others) + 1,
+        "scenarios": len(names),
+        "iqm": iqm,
+        "above": above[-1] if above else None,
+        "below": below[0] if below else None,
     }

@@ -12,12 +12,14 @@ from typing import Any
 
 import numpy as np
 
-from aemadm_arena.evaluation.reference import scores_on
+from aemadm_arena.evaluation.reference import duel_aggregates, duel_names, scores_on
 
-__all__ = ["duel_aggregates", "markdown", "plot", "plot_table", "table_markdown"]
+__all__ = ["markdown", "plot", "plot_table", "table_markdown"]
 
 
 def _ci(interval: dict[str, float], digits: int = 2) -> str:
+    if interval["high"] - interval["low"] < 10**-digits / 2:  # an interval of no width says nothing: say why
+        return f"{interval['value']:.{digits}f} (every resample gives it: no spread for an interval)"
     return f"{interval['value']:.{digits}f} [{interval['low']:.{digits}f}, {interval['high']:.{digits}f}]"
 
 
@@ -56,11 +58,32 @@ def markdown(data: dict[str, Any]) -> str:
         f"| {_ci(agg['iqm'])} | {_ci(agg['mean'])} | {_ci(agg['median'])} | {_ci(agg['optimality_gap'])} |",
     ]
     if data["against"]:
-        lines += ["", "Probability of improvement over each earlier agent, P(this > it) [95% CI]:", ""]
-        lines += ["| agent | scenarios compared | P(improvement) |", "|---|---|---|"]
+        lines += [
+            "",
+            "Probability of improvement over each earlier agent, P(this > it) [95% CI], over the scenarios both "
+            "played (a deep policy of the reference table plays the 1 v 1 scenarios only: its vector observation "
+            "has one block per enemy):",
+            "",
+        ]
+        lines += ["| agent | scenarios both played | P(improvement) |", "|---|---|---|"]
         for row in data["against"]:
             lines.append(f"| {row['label']} | {row['scenarios']} | {_ci(row['probability_of_improvement'])} |")
+    if data.get("standing"):
+        lines += ["", _standing(data["standing"])]
     return "\n".join(lines)
+
+
+def _standing(standing: dict[str, Any]) -> str:
+    """Where the agent lands in the table, by the table's own column, with its neighbours."""
+
+    def who(row: dict[str, Any] | None, where: str) -> str:
+        return f"{where}: {row['label']} ({_ci(row['iqm'])})" if row else f"nobody {where}"
+
+    return (
+        f"**Where it lands:** rank {standing['rank']} of {standing['of']} in the reference table, ranked as the "
+        f"table is, by the IQM over its {standing['scenarios']} 1 v 1 scenarios (every agent of the table plays "
+        f"them): {_ci(standing['iqm'])}; {who(standing['above'], 'above it')}; {who(standing['below'], 'below it')}."
+    )
 
 
 def plot(data: dict[str, Any], path: Path) -> Path:
@@ -94,22 +117,6 @@ def _bars(ax: Any, names: Sequence[str], intervals: Sequence[dict[str, float]], 
     ax.set_xlabel(xlabel)
 
 
-def _duels(table: dict[str, Any]) -> list[str]:
-    """The 1 v 1 scenarios: the ones every entry of the table played (deep policies play only these)."""
-    return [s["name"] for s in table["entries"][0]["scenarios"] if s["team_sizes"] == [1, 1]]
-
-
-def duel_aggregates(table: dict[str, Any]) -> dict[str, dict[str, dict[str, float]]]:
-    """Every entry's aggregates over the 1 v 1 scenarios (seed 0): the comparison every entry can enter."""
-    from aemadm_arena.evaluation import aggregate
-
-    names = _duels(table)
-    return {
-        e["entrant"]["label"]: aggregate.aggregates(scores_on(e, names, "reference table"), seed=0)
-        for e in table["entries"]
-    }
-
-
 def table_markdown(table: dict[str, Any]) -> str:
     """The reference table as markdown: agents by IQM over the 1 v 1 scenarios, with the suite's aggregates
     where an agent played every scenario, and the per-scenario means."""
@@ -121,8 +128,8 @@ def table_markdown(table: dict[str, Any]) -> str:
     lines = [
         f"Suite `{table['suite']}`: {protocol['runs']} runs of {protocol['rounds']} rounds per scenario, seed "
         f"{table['entries'][0]['seed']}; made by `{table['made_by']}`. Ranked by the IQM over the "
-        f"{len(_duels(table))} 1 v 1 scenarios, which every agent plays (a deep policy's vector observation has one "
-        "block per enemy: the 1 v 1 policies cannot play 1 v 2, 1 v 4 or 2 v 2). IQM and optimality gap (to 0.5) "
+        f"{len(duel_names(table))} 1 v 1 scenarios, which every agent plays (a deep policy's vector observation has "
+        "one block per enemy: the 1 v 1 policies cannot play 1 v 2, 1 v 4 or 2 v 2). IQM and optimality gap (to 0.5) "
         "with 95% stratified-bootstrap intervals; per scenario, the mean score ratio per robot over runs.",
         "",
         "| agent | IQM, 1 v 1 | IQM, all | optimality gap, all | " + " | ".join(short) + " |",
@@ -150,7 +157,7 @@ def plot_table(table: dict[str, Any], folder: Path, *, seed: int = 0) -> list[Pa
     duel = duel_aggregates(table)
     entries = sorted(table["entries"], key=lambda e: -duel[e["entrant"]["label"]]["iqm"]["value"])
     labels = [e["entrant"]["label"] for e in entries]
-    names = _duels(table)
+    names = duel_names(table)
     paths = []
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 0.35 * len(labels) + 1.5), sharey=True)

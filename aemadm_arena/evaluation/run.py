@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 import aemadm_arena
 from aemadm_arena.evaluation import aggregate
-from aemadm_arena.evaluation.reference import EVALUATION_SCHEMA, comparisons, load_against
+from aemadm_arena.evaluation.reference import EVALUATION_SCHEMA, comparisons, load_against, standing
 from aemadm_arena.evaluation.suite import Protocol, Scenario, Suite, get_suite, opponent
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import score_ratio
@@ -97,6 +97,7 @@ class Evaluation:
     scores: NDArray[np.float64] = field(repr=False)
     wins: NDArray[np.float64] = field(repr=False)
     against: tuple[dict[str, Any], ...] = ()
+    standing: dict[str, Any] | None = None  # where it lands in a reference table it was compared with
 
     @property
     def label(self) -> str:
@@ -124,6 +125,7 @@ class Evaluation:
             ],
             "aggregates": aggregate.aggregates(self.scores, seed=stats_seed),
             "against": list(self.against),
+            "standing": self.standing,
             "version": aemadm_arena.__version__,
         }
 
@@ -158,5 +160,9 @@ def evaluate(
         entrant.describe(), the_suite.name, chosen, protocol, seed, quick, scores, per_round[..., 2].mean(axis=-1)
     )
     if previous is not None:
-        evaluation = replace(evaluation, against=tuple(comparisons(evaluation, previous)))
+        evaluation = replace(
+            evaluation,
+            against=tuple(comparisons(evaluation, previous)),
+            standing=standing(evaluation, against, the_suite) if against is not None else None,
+        )
     return evaluation

@@ -92,10 +92,22 @@ Figs 7-8).</figcaption></figure>
 </main>"""
 
 
-def _replay_body(title: str) -> str:
+def _replay_title(replay: dict[str, Any], fallback: str) -> str:
+    """A replay's title in words: who played on which side, and the match's seed (its key is JSON)."""
+    robots = replay["robots"]
+    blue = next((r["entrant"] for r in robots if r["side"] == "blue"), "?")
+    red = next((r["entrant"] for r in robots if r["side"] == "red"), "?")
+    try:
+        seed = json.loads(replay["rounds"][0]["match"])[2]
+    except (ValueError, IndexError, KeyError, TypeError):
+        return f"Replay: {blue} (blue) vs {red} (red), {fallback}"
+    return f"Replay: {blue} (blue) vs {red} (red), seed {seed}"
+
+
+def _replay_body(title: str, *, standalone: bool = False) -> str:
+    back = "" if standalone else '<a href="../index.html">back to the results</a>. '
     return f"""<header><h1>{html.escape(title)}</h1>
-<p class="note"><a href="../index.html">back to the results</a>. Keys: Space plays or pauses, the arrows
-step.</p></header>
+<p class="note">{back}Keys: Space plays or pauses, the arrows step.</p></header>
 <main>
 <div class="controls">
 <label>round <select id="round"></select></label>
@@ -167,11 +179,10 @@ def tournament_page(db: str | Path, out: str | Path, *, replays: list[Path] | No
         (staged / "leaderboard.json").write_text(json.dumps(board, indent=2, sort_keys=True, allow_nan=False) + "\n")
         if by_match:
             (staged / "replays").mkdir()
-        for match, replay in by_match.items():
-            name = f"{match} blue {replay['robots'][0]['entrant']}"
-            body = _replay_body(f"Replay: {name}")
+        for replay in by_match.values():
+            title = _replay_title(replay, "a recorded match")
             (staged / "replays" / f"{_replay_name(replay)}.html").write_text(
-                _document(f"Replay: {name}", body, "replay-data", replay, "replay.js")
+                _document(title, _replay_body(title), "replay-data", replay, "replay.js")
             )
 
     write_folder(out, fill)
@@ -182,10 +193,8 @@ def replay_page(replay_file: str | Path, out: str | Path) -> Path:
     """Write a single replay file (``watch --record``) as ``out/index.html``."""
     out = check_output_folder(out)
     replay = load_replay(replay_file)
-    title = f"Replay: {Path(replay_file).name}"
-    page = _document(
-        title, _replay_body(title).replace("../index.html", "index.html"), "replay-data", replay, "replay.js"
-    )
+    title = _replay_title(replay, Path(replay_file).name)
+    page = _document(title, _replay_body(title, standalone=True), "replay-data", replay, "replay.js")
     write_folder(out, lambda staged: (staged / "index.html").write_text(page))
     return out / "index.html"
 

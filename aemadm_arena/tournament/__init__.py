@@ -10,7 +10,14 @@ board = leaderboard(stored.config, stored.rounds)
 ```
 """
 
-from aemadm_arena.tournament.entrants import Entrant, EntrantError, from_toml, parse_entrants, parse_spec
+from aemadm_arena.tournament.entrants import (
+    Entrant,
+    EntrantError,
+    EntrantPlayError,
+    from_toml,
+    parse_entrants,
+    parse_spec,
+)
 from aemadm_arena.tournament.leaderboard import leaderboard, plot, render
 from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
 from aemadm_arena.tournament.ratings import RatingFit, fit_ratings
@@ -25,6 +32,7 @@ __all__ = [
     "ArenaConfig",
     "Entrant",
     "EntrantError",
+    "EntrantPlayError",
     "MatchSpec",
     "RatingFit",
     "RoundRow",

@@ -44,15 +44,36 @@ import tomllib
 
 import aemadm_arena.agents as agents
 from aemadm_arena.checkpoint import CheckpointError, load_checkpoint
-from aemadm_arena.errors import ArenaError, ArgumentValueError
+from aemadm_arena.errors import ArenaError, ArgumentValueError, PlayError
 
-__all__ = ["ARENA_ENV_IDS", "Entrant", "EntrantError", "checkpoint_spaces", "from_toml", "parse_entrants", "parse_spec"]
+__all__ = [
+    "ARENA_ENV_IDS",
+    "Entrant",
+    "EntrantError",
+    "EntrantPlayError",
+    "checkpoint_spaces",
+    "from_toml",
+    "parse_entrants",
+    "parse_spec",
+]
 
 ARENA_ENV_IDS = ("aemadm_arena/tank_arena-v0", "aemadm_arena/TankDuel-v0")
 
 
 class EntrantError(ArgumentValueError):
     """An entrant spec or file that cannot be used; the message names the input and what is allowed."""
+
+
+class EntrantPlayError(EntrantError, PlayError):
+    """An entrant failed while it played (it raised, returned an illegal action, or took too long): not a bad
+    argument, so the command line shows no usage for it. ``label`` names the entrant (None: a whole match)."""
+
+    def __init__(self, message: str, label: str | None = None) -> None:
+        super().__init__(message)
+        self.label = label
+
+    def __reduce__(self) -> tuple[Any, ...]:  # a worker process's failure keeps its label on the way back
+        return type(self), (str(self), self.label)
 
 
 @dataclass(frozen=True)
@@ -241,13 +262,16 @@ def _check_name(name: str, spec: str) -> None:
 
 
 def _learn(params: dict[str, Any], agent: str, spec: str) -> bool:
-    """``learn`` from the parameters: true by default, false (and only false) for the frozen deep policies."""
-    frozen = agent in agents.names() and agents.kind(agent).endswith("(frozen)")
-    learn = params.pop("learn", not frozen)
+    """``learn`` from the parameters: true by default, false (and only false) for what never learns in a match:
+    the frozen deep policies and the scripted bots."""
+    kind = agents.kind(agent) if agent in agents.names() else None
+    never = kind is not None and (kind.endswith("(frozen)") or kind == "scripted bot")
+    learn = params.pop("learn", not never)
     if not isinstance(learn, bool):
         raise EntrantError(f"entrant {spec!r}: learn must be true or false; got {learn!r}")
-    if learn and frozen:
-        raise EntrantError(f"entrant {spec!r}: {agent} policies are frozen during matches; learn=true is not possible")
+    if learn and never:
+        what = "policies are frozen during matches" if kind and kind.endswith("(frozen)") else "is a scripted bot"
+        raise EntrantError(f"entrant {spec!r}: {agent} {what}; learn=true is not possible")
     return learn
 
 

@@ -27,8 +27,6 @@ import bisect
 import csv
 import io
 import json
-import os
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -39,6 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from aemadm_arena._files import replacing
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import SESSION, fluctuation, score_ratio, session_sums
 from aemadm_arena.tournament.ratings import PRIOR_DRAWS, RESAMPLES, Pairing, fit_ratings
@@ -436,9 +435,28 @@ def _csv(board: dict[str, Any]) -> str:
 def _title(board: dict[str, Any]) -> str:
     config = board["config"]
     arena = config["arena"]
+    sprt = board.get("sprt")
+    rounds = (
+        f"up to {config['rounds']} rounds, {sprt['rounds']} played (SPRT)"
+        if sprt
+        else f"{config['rounds']} rounds x {config['seeds']} seeds"
+    )
+    return f"{arena['team_sizes'][0]} v {arena['team_sizes'][1]} ({arena['formation']}), {rounds}"
+
+
+def _sprt_line(s: dict[str, Any]) -> str:
+    """The test's state in words: where the LLR stands against the bounds it stops at."""
+    llr, lower, upper = s["llr"], s["lower_bound"], s["upper_bound"]
+    where = (
+        f"at or above the upper bound {upper:.3f}"
+        if llr >= upper
+        else f"at or below the lower bound {lower:.3f}"
+        if llr <= lower
+        else f"between the bounds {lower:.3f} and {upper:.3f}"
+    )
     return (
-        f"{arena['team_sizes'][0]} v {arena['team_sizes'][1]} ({arena['formation']}), "
-        f"{config['rounds']} rounds x {config['seeds']} seeds"
+        f"SPRT elo0={s['elo0']:g} elo1={s['elo1']:g} alpha={s['alpha']:g} beta={s['beta']:g}: after {s['rounds']} "
+        f"rounds the log-likelihood ratio is {llr:.3f}, {where}; {s['verdict']}"
     )
 
 
@@ -508,6 +526,18 @@ def _plain(label: str) -> str:
     return escape(shown)
 
 
+def _width() -> int:
+    """The terminal's width where the output goes to one (or ``COLUMNS``), else 160 columns: a table written to a
+    file or a pipe is the same wherever it was made."""
+    import os
+    import shutil
+    import sys
+
+    if sys.stdout.isatty() or os.environ.get("COLUMNS", "").isdigit():
+        return max(80, shutil.get_terminal_size((160, 24)).columns)
+    return 160
+
+
 def render(board: dict[str, Any], fmt: str) -> str:
     """The leaderboard as ``table`` (rich), ``json`` (sorted keys, byte-stable) or ``csv`` (two tables)."""
     if fmt == "json":
@@ -517,7 +547,7 @@ def render(board: dict[str, Any], fmt: str) -> str:
     from rich.console import Console
     from rich.table import Table
 
-    console = Console(file=io.StringIO(), width=160, force_terminal=False)
+    console = Console(file=io.StringIO(), width=_width(), force_terminal=False)
     if all(row["group"] is None for row in board["entrants"]):
         labels = ", ".join(row["label"] for row in board["entrants"])
         console.print(_plain(f"{_title(board)}: no match played yet ({len(board['entrants'])} entrants: {labels})"))
@@ -542,14 +572,7 @@ def render(board: dict[str, Any], fmt: str) -> str:
             f"{MATRIX_MAX}); --format csv lists every pairing, report draws it as a heat map"
         )
     if board.get("sprt"):
-        s = board["sprt"]
-        console.print(
-            _plain(
-                f"SPRT elo0={s['elo0']:g} elo1={s['elo1']:g} alpha={s['alpha']:g} beta={s['beta']:g}: "
-                f"LLR {s['llr']:.3f} in ({s['lower_bound']:.3f}, {s['upper_bound']:.3f}) after {s['rounds']} rounds; "
-                f"{s['verdict']}"
-            )
-        )
+        console.print(_plain(_sprt_line(board["sprt"])))
     return console.file.getvalue()  # type: ignore[attr-defined]
 
 
@@ -598,12 +621,6 @@ def plot(board: dict[str, Any], out_dir: str | Path) -> list[Path]:
 
 def _save_atomically(fig: Any, path: Path) -> Path:
     """Write the figure beside ``path`` and rename it over: a full disk leaves the old file whole."""
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".png")
-    os.close(handle)
-    try:
+    with replacing(path, suffix=".png") as temporary:
         fig.savefig(temporary, dpi=100)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
     return path

@@ -39,7 +39,7 @@ from aemadm_arena.envs import tank_arena_v0
 from aemadm_arena.envs.tank_arena.replay import Recorder
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive_many, label_key
-from aemadm_arena.tournament.entrants import Entrant, EntrantError
+from aemadm_arena.tournament.entrants import Entrant, EntrantError, EntrantPlayError
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import RoundRow
 
@@ -100,7 +100,7 @@ class ArenaConfig:
         return {**asdict(self), "team_sizes": list(self.team_sizes)}
 
 
-class TimeLimitError(EntrantError):
+class TimeLimitError(EntrantPlayError):
     """An entrant's move, or a whole match, took longer than its time limit."""
 
 
@@ -269,13 +269,14 @@ class _Watched:
         self.move_limit = move_limit
         self.round = 0
 
-    def _fail(self, what: str) -> EntrantError:
-        return EntrantError(f"entrant {self.label!r} ({self.robot}, round {self.round}) {what}")
+    def _fail(self, what: str) -> EntrantPlayError:
+        return EntrantPlayError(f"entrant {self.label!r} ({self.robot}, round {self.round}) {what}", self.label)
 
     def _too_slow(self, method: str) -> TimeLimitError:
         return TimeLimitError(
             f"entrant {self.label!r} ({self.robot}, round {self.round}) took longer than the move time limit "
-            f"({self.move_limit:g} s) in {method}; raise it with --move-time-limit SECONDS (0: none)"
+            f"({self.move_limit:g} s) in {method}; raise it with --move-time-limit SECONDS (0: none)",
+            self.label,
         )
 
     def act(self, observation: Any, action_mask: Any = None) -> Any:

@@ -35,7 +35,7 @@ from tqdm import tqdm
 from aemadm_arena._validate import integer
 from aemadm_arena.envs.tank_arena.replay import save_replay
 from aemadm_arena.errors import ArenaError, ArgumentValueError
-from aemadm_arena.tournament.entrants import Entrant, EntrantError, check_builds, unique_labels
+from aemadm_arena.tournament.entrants import Entrant, EntrantError, EntrantPlayError, check_builds, unique_labels
 from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, TimeLimits, play_match
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Store
@@ -376,6 +376,7 @@ def run_tournament(
     log: Callable[[str], None] | None = None,
     record: int = 0,
     limits: TimeLimits | None = None,
+    drop: Sequence[str] = (),
 ) -> tuple[int, int]:
     """Play every match the store at ``db`` lacks; returns ``(played now, total)``.
 
@@ -389,6 +390,7 @@ def run_tournament(
     :func:`replays_folder` (one per match); recording changes no result. ``limits``: the moves' and matches'
     time limits (:class:`~aemadm_arena.tournament.match.TimeLimits`; default 10 s a move of an outside
     entrant, 60 s a round of a match); a limit changes no result, it only stops a match that passes it.
+    ``drop``: stored entrants to remove first, with their matches (the way on after a broken entrant).
     """
     workers = integer(workers, "workers", minimum=1)
     record = integer(record, "record", minimum=0)
@@ -400,7 +402,11 @@ def run_tournament(
     plan.check_room(Path(db))
     matches = schedule(config)
     check_entrants(config)
-    with Store(db, config.describe()) as store:
+    with Store(db, config.describe(), drop=drop) as store:
+        if drop and log is not None:
+            log(
+                f"dropped {', '.join(repr(d) for d in drop)} from {str(db)!r} with the {store.dropped} match(es) played"
+            )
         done = store.finished()
         limits = limits if limits is not None else TimeLimits()
         todo = [replace(m, record=record, limits=limits) for m in matches if m.key_text not in done]
@@ -417,7 +423,7 @@ def run_tournament(
         results = _local(todo, workers, store.inherited_fds) if backend == "local" else _ray(todo, workers, address)
         played = 0
         try:
-            for result in results:
+            for result in _saying_what_is_kept(results, lambda: len(store.finished()), db):
                 spec = by_key[result["key"]]
                 if "replay" in result:
                     save_replay(replay_path(db, result["key"]), [result["replay"]])
@@ -434,6 +440,23 @@ def run_tournament(
             if close is not None:
                 close()
     return played, len(matches)
+
+
+def _saying_what_is_kept(
+    results: Iterator[dict[str, Any]], kept: Callable[[], int], db: Any
+) -> Iterator[dict[str, Any]]:
+    """The results; an entrant's failure is told again with what the store keeps and the way on."""
+    try:
+        yield from results
+    except EntrantPlayError as failure:
+        way_on = (
+            f"; to go on without it, rerun without {failure.label!r} and add --drop {failure.label}"
+            if failure.label is not None
+            else ""
+        )
+        raise type(failure)(
+            f"{failure}; {kept()} finished match(es) are kept in {str(db)!r}{way_on}", failure.label
+        ) from None
 
 
 class _Lines:

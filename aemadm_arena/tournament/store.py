@@ -172,11 +172,32 @@ def _ladder(stored: dict[str, Any], wanted: dict[str, Any]) -> tuple[list[str], 
         missing = sorted(set(old) - set(new))
         changed = sorted(k for k in set(old) & set(new) if old[k] != new[k])
         if missing:
-            diff.append(f"{group}: this run lacks {', '.join(missing)} (a ladder only adds)")
+            diff.append(
+                f"{group}: this run lacks {', '.join(missing)} (a ladder only adds; to remove an entrant and its "
+                f"matches from the store, add --drop {','.join(missing)})"
+            )
         if changed:
             diff.append(f"{group}: {', '.join(changed)} changed (store has {[old[k] for k in changed]!r})")
         added += sorted(set(new) - set(old))
     return added, diff
+
+
+def _without(stored: dict[str, Any], wanted: dict[str, Any], labels: list[str], path: Path) -> dict[str, Any]:
+    """The stored configuration less the entrants ``labels``; a StoreError if one is not stored, or still
+    wanted by this run."""
+    held = {e["label"] for group in ("entrants", "opponents") for e in stored.get(group, [])}
+    unknown = [label for label in labels if label not in held]
+    if unknown:
+        raise StoreError(f"--drop: {str(path)!r} has no entrant {unknown[0]!r} (it holds {', '.join(sorted(held))})")
+    kept = [label for label in labels for group in ("entrants", "opponents") for e in wanted.get(group, [])
+            if e["label"] == label]  # fmt: skip
+    if kept:
+        raise StoreError(f"--drop {kept[0]!r}: it is still among this run's entrants; leave it out of them too")
+    gone = set(labels)
+    return {
+        **stored,
+        **{g: [e for e in stored.get(g, []) if e["label"] not in gone] for g in ("entrants", "opponents")},
+    }
 
 
 def _check_path(path: Path) -> None:
@@ -417,15 +438,24 @@ def _empty_sqlite(path: Path) -> bool:
 class Store:
     """An open store for one tournament configuration; use as a context manager."""
 
-    def __init__(self, path: str | os.PathLike[str], config: dict[str, Any]) -> None:
+    def __init__(self, path: str | os.PathLike[str], config: dict[str, Any], *, drop: Sequence[str] = ()) -> None:
+        """Open (or make) the store at ``path`` for ``config``: the same tournament, or a ladder of it. ``drop``:
+        labels of stored entrants to remove first, with every match they played (the way on after a broken
+        entrant: the rest of the store stays, and the run plays on without it)."""
         self.path = Path(path)
         _check_path(self.path)
         existing = self.path.exists() and self.path.stat().st_size > 0 and not _empty_sqlite(self.path)
         #: labels this run adds to a stored tournament (a ladder); empty for a new store or the same config
         self.added: list[str] = []
+        #: matches removed with the dropped entrants
+        self.dropped = 0
         wanted = json.loads(canonical(config))
+        if drop and not existing:
+            raise StoreError(f"--drop: {str(self.path)!r} holds no tournament yet, so nothing can be dropped")
         if existing:
             stored = _config_of(self.path, _read_meta(self.path))
+            if drop:
+                stored = _without(stored, wanted, list(drop), self.path)
             if stored != wanted:
                 self.added, diff = _ladder(stored, wanted)
                 if diff:
@@ -444,6 +474,8 @@ class Store:
         self.replayed: dict[str, str] = {}
         if existing:
             self._upgrade()
+            if drop:
+                self._drop_entrants(list(drop), stored)
             self._drop_damaged(json.loads(canonical(config)))
         if self.added:
             with self.transaction():
@@ -459,6 +491,17 @@ class Store:
                     "INSERT OR REPLACE INTO meta VALUES (?, ?)",
                     [("app", APP), ("schema_version", str(SCHEMA_VERSION)), ("config", canonical(config))],
                 )
+
+    def _drop_entrants(self, labels: list[str], remaining: dict[str, Any]) -> None:
+        """Remove every match ``labels`` played and store ``remaining`` as the configuration, in one transaction."""
+        marks = ", ".join("?" * len(labels))
+        query = f"SELECT match_key FROM matches WHERE blue IN ({marks}) OR red IN ({marks})"
+        keys = [k for (k,) in self.con.execute(query, (*labels, *labels))]
+        with self.transaction():
+            for table in ("rounds", "packed", "matches"):
+                self.con.executemany(f"DELETE FROM {table} WHERE match_key = ?", [(k,) for k in keys])
+            self.con.execute("UPDATE meta SET value = ? WHERE key = 'config'", (canonical(remaining),))
+        self.dropped = len(keys)
 
     def _open_writable(self) -> int:
         """The store's file, opened for writing and locked; a StoreError naming ``--db`` where it cannot be."""

@@ -19,6 +19,7 @@ from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.seeding import derive_many
 from aemadm_arena.tournament.entrants import Entrant, EntrantError
 from aemadm_arena.tournament.match import ArenaConfig, fight
+from aemadm_arena.tournament.store import RoundRow
 from aemadm_arena.training.algorithm1 import SUBTASKS, Pretrained, pretrain_subtasks
 
 __all__ = ["MADM_AGENTS", "duel", "pretrain_until_converged", "train_agent"]
@@ -76,8 +77,10 @@ def train_agent(
     subtasks: bool = False,
     workers: int = 1,
     progress: Any = None,
+    rows: list[RoundRow] | None = None,
 ) -> tuple[Any, Pretrained | None]:
-    """Train ``entrant`` on blue for ``rounds`` rounds; returns blue_0's agent (and Algorithm 1's report)."""
+    """Train ``entrant`` on blue for ``rounds`` rounds; returns blue_0's agent (and Algorithm 1's report).
+    ``rows``, if given, receives the training rounds' rows (what the learner scored as it learned)."""
     integer(rounds, "rounds", minimum=1)
     if subtasks and entrant.agent not in MADM_AGENTS:
         raise EntrantError(
@@ -91,7 +94,9 @@ def train_agent(
         pretrained = pretrain_until_converged(arena, opponent, seed=pretrain_seed, workers=workers)
         params = dict(entrant.params) | {"subtask_tables": pretrained.tables}
         entrant = Entrant(entrant.label, entrant.agent, tuple(sorted(params.items(), key=lambda kv: kv[0])))
-    _, policies = fight(
+    played, policies = fight(
         entrant, opponent, arena, rounds=rounds, env_seed=env_seed, robot_seeds=robot_seeds, on_round=progress
     )
+    if rows is not None:
+        rows.extend(played)
     return policies["blue_0"], pretrained

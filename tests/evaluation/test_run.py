@@ -154,3 +154,23 @@ def test_the_shipped_table_is_what_the_code_plays_now():
     shipped = next(s for s in entry["scenarios"] if s["name"] == "duel-sitting-duck")
     rerun = evaluate("spinner", scenarios=["duel-sitting-duck"], workers=1)
     assert rerun.scores[:, 0].tolist() == shipped["runs"]
+
+
+def test_against_a_table_says_where_the_agent_lands_by_the_tables_own_column(quick, tmp_path):
+    from aemadm_arena.evaluation.reference import reference_table
+
+    data = quick.to_json()
+    strong = {**data, "entrant": {**data["entrant"], "label": "strong"},
+              "scenarios": [{**s, "runs": [0.9] * len(s["runs"])} for s in data["scenarios"]]}  # fmt: skip
+    weak = {**data, "entrant": {**data["entrant"], "label": "weak"},
+            "scenarios": [{**s, "runs": [0.1] * len(s["runs"])} for s in data["scenarios"]]}  # fmt: skip
+    path = tmp_path / "table.json"
+    path.write_text(json.dumps(reference_table([strong, weak], suite="arena-v0", made_by="test")))
+    again = evaluate("epsilon-greedy", quick=True, scenarios=TWO, workers=1, against=path).to_json()
+    standing = again["standing"]
+    assert (standing["rank"], standing["of"], standing["scenarios"]) == (2, 3, 1)  # duel-tracker is the 1 v 1
+    assert standing["above"]["label"] == "strong" and standing["below"]["label"] == "weak"
+    text = markdown(again)
+    assert "**Where it lands:** rank 2 of 3 in the reference table" in text and "above it: strong" in text
+    assert "scenarios both played" in text
+    assert "1.00 (every resample gives it: no spread for an interval)" in text  # P(better than weak) is certain

@@ -90,6 +90,35 @@ def test_sorting_by_a_column_reorders_the_table(browser, recorded):
     assert losses == sorted(losses)
     header = browser.find_element(By.CSS_SELECTOR, '#leaderboard th[data-key="losses"]')
     assert header.get_attribute("aria-sort") == "ascending"
+    focused = browser.switch_to.active_element  # the focus stays on the column's button: Enter sorts again
+    assert focused.tag_name == "button" and focused.text == "losses"
+    focused.send_keys(Keys.ENTER)
+    assert [int(r[7]) for r in _board_rows(browser)] == sorted(losses, reverse=True)
+
+
+def test_the_leaderboard_fits_a_1400_pixel_window_without_a_horizontal_scroll(browser, recorded):
+    _, page = recorded
+    browser.set_window_size(1400, 1000)
+    try:
+        _open(browser, page / "index.html")
+        scroll = browser.execute_script(
+            "const s = document.getElementById('leaderboard').parentElement; return [s.scrollWidth, s.clientWidth];"
+        )
+        assert scroll[0] <= scroll[1], scroll
+    finally:
+        browser.set_window_size(1300, 1000)
+
+
+def test_replay_titles_say_who_played_and_a_standalone_replay_has_no_link_to_itself(recorded, tmp_path, browser):
+    from aemadm_arena.report import replay_page
+    from aemadm_arena.tournament.runner import replays_folder
+
+    db, page = recorded
+    titles = [p.read_text().split("<title>")[1].split("</title>")[0] for p in (page / "replays").glob("*.html")]
+    assert titles and all(" (blue) vs " in t and " (red), seed " in t and "[" not in t for t in titles)
+    alone = replay_page(next(replays_folder(db).glob("*.json")), tmp_path / "alone")
+    _open(browser, alone)
+    assert browser.find_elements(By.LINK_TEXT, "back to the results") == []
 
 
 def _deuteranopia(rgb):

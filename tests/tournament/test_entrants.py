@@ -84,3 +84,10 @@ def test_a_vector_policy_of_longer_rounds_fits_shorter_ones_not_the_reverse():
     assert _fits(short, long) and not _fits(long, short)
     paper = tank_arena_v0.parallel_env().observation_space("blue_0")
     assert not _fits(paper, long)
+
+
+def test_a_scripted_bot_never_learns_and_says_so():
+    (bot,) = parse_entrants("tracker")
+    assert not bot.learn and bot.describe()["learn"] is False
+    with pytest.raises(EntrantError, match="tracker is a scripted bot; learn=true is not possible"):
+        parse_entrants("tracker:learn=true")

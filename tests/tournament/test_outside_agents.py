@@ -222,3 +222,36 @@ def test_a_bad_time_limit_is_one_line(value, capsys):
     with assert_exit as exc:
         main(["tournament", "--entrants", "walls,tracker", "--move-time-limit", value])
     assert exc.value.code == 2 and "expected seconds (a number >= 0; 0: no limit)" in capsys.readouterr().err
+
+
+def test_a_broken_entrant_says_what_is_kept_and_the_way_on_which_works(yours, tmp_path, capsys):
+    db = str(tmp_path / "t.sqlite")
+    argv = ["tournament", "--entrants", "tracker,walls,yours:Cheater", "--rounds", "3", "--db", db]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert not err[-1].startswith("usage") and len([line for line in err if "error:" in line]) == 1
+    kept = int(err[-1].split("; ")[-2].split()[0])
+    assert kept == len(read_store(db).matches) and kept >= 1
+    assert "to go on without it, rerun without 'yours:Cheater' and add --drop yours:Cheater" in err[-1]
+    again = ["tournament", "--entrants", "tracker,walls", "--rounds", "3", "--db", db]
+    assert main(again) == 2
+    assert (
+        "a ladder only adds; to remove an entrant and its matches from the store, add --drop" in capsys.readouterr().err
+    )
+    assert main([*again, "--drop", "yours:Cheater"]) == 0
+    out = capsys.readouterr()
+    assert "dropped 'yours:Cheater'" in out.err and "2 matches played now" not in out.out
+    stored = read_store(db)
+    assert {e["label"] for e in stored.config["entrants"]} == {"tracker", "walls"}
+    assert {(m["blue"], m["red"]) for m in stored.matches} == {("tracker", "walls"), ("walls", "tracker")}
+
+
+def test_drop_refuses_what_the_store_does_not_hold_or_the_run_still_wants(tmp_path, capsys):
+    db = str(tmp_path / "t.sqlite")
+    assert main(["tournament", "--entrants", "tracker,walls", "--rounds", "1", "--db", db]) == 0
+    before = (tmp_path / "t.sqlite").read_bytes()
+    assert main(["tournament", "--entrants", "tracker,walls", "--rounds", "1", "--db", db, "--drop", "rammer"]) == 2
+    assert "--drop: " in capsys.readouterr().err
+    assert main(["tournament", "--entrants", "tracker,walls", "--rounds", "1", "--db", db, "--drop", "walls"]) == 2
+    assert "it is still among this run's entrants" in capsys.readouterr().err
+    assert (tmp_path / "t.sqlite").read_bytes() == before

@@ -97,7 +97,7 @@ def test_a_store_with_no_match_says_so(tmp_path, capsys):
     run_tournament(SHAPES["round robin"], db, progress=False)
     empty = keep_only(db, tmp_path / "empty.sqlite", [])
     assert main(["leaderboard", "--db", str(empty)]) == 0
-    out = capsys.readouterr().out
+    out = " ".join(capsys.readouterr().out.split())  # whatever the terminal's width
     assert "no match played yet (3 entrants: rammer, spinner, walls)" in out and "rank" not in out
 
 
@@ -106,7 +106,7 @@ def test_a_ladder_newcomer_without_a_match_is_listed_unrated(tmp_path, capsys):
     order = stored_order(db)
     before = keep_only(db, tmp_path / "before.sqlite", order[:2])  # the first run's two matches only
     assert main(["leaderboard", "--db", str(before)]) == 0
-    out = capsys.readouterr().out
+    out = " ".join(capsys.readouterr().out.split())
     assert "no match yet, so no rating: spinner" in out
     board = leaderboard(*read_store(before)[::2])
     assert [(r["label"], r["rank"]) for r in board["entrants"]][-1] == ("spinner", None)

@@ -3,7 +3,7 @@ import math
 import pytest
 
 from aemadm_arena.cli import main
-from aemadm_arena.tournament import TournamentConfig, leaderboard, parse_entrants, read_store, run_tournament
+from aemadm_arena.tournament import TournamentConfig, leaderboard, parse_entrants, read_store, render, run_tournament
 from aemadm_arena.tournament.sprt import SPRT, parse_sprt
 
 
@@ -43,6 +43,9 @@ def test_walls_beats_sitting_duck_decided_well_before_200_rounds_and_stored_resu
     sprt = board["sprt"]
     assert sprt["decision"] == "H1" and sprt["llr"] >= sprt["upper_bound"] and sprt["rounds"] < 100
     assert len({r["round"] for r in rounds}) == sprt["rounds"]
+    text = " ".join(render(board, "table").split())
+    assert f"up to 200 rounds, {sprt['rounds']} played (SPRT)" in text
+    assert f"after {sprt['rounds']} rounds the log-likelihood ratio is {sprt['llr']:.3f}, at or above the upper" in text
     assert run_tournament(config, db, progress=False) == (0, 1)  # decided and stored: nothing replayed
     again = tmp_path / "again.sqlite"
     run_tournament(config, again, progress=False)

@@ -22,11 +22,11 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from aemadm_arena._files import replacing
 from aemadm_arena.errors import ArgumentValueError, MissingFileError
 
 __all__ = ["FORMAT", "MAX_BYTES", "VERSION", "Recorder", "ReplayError", "load_replay", "round_size", "save_replay"]
@@ -128,14 +128,8 @@ def save_replay(path: str | os.PathLike[str], replays: Sequence[dict[str, Any]])
     check_replay(data, str(path))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as handle:
-            json.dump(data, handle, separators=(",", ":"), allow_nan=False)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with replacing(path) as temporary, temporary.open("w") as handle:
+        json.dump(data, handle, separators=(",", ":"), allow_nan=False)
     return path
 
 

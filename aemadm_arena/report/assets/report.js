@@ -68,7 +68,11 @@
       const th = el("th", { scope: "col", "data-key": c.key });
       if (c.key === sortKey) th.setAttribute("aria-sort", sortDir > 0 ? "ascending" : "descending");
       const b = el("button", { type: "button" }, c.title);
-      b.addEventListener("click", () => { sortDir = sortKey === c.key ? -sortDir : (c.key === "rank" || c.key === "label" ? 1 : -1); sortKey = c.key; renderBoard(); });
+      b.addEventListener("click", () => {
+        sortDir = sortKey === c.key ? -sortDir : (c.key === "rank" || c.key === "label" ? 1 : -1); sortKey = c.key; renderBoard();
+        // the table was drawn anew: give the focus back to this column's new button, so Enter sorts again
+        document.querySelector('#leaderboard th[data-key="' + c.key + '"] button').focus();
+      });
       th.appendChild(b);
       head.appendChild(th);
     }
