@@ -9,7 +9,7 @@ RUNTIME := $(VENV)/.installed
 STAMP := $(VENV)/.installed-dev
 LOCK := requirements/dev.txt
 
-.PHONY: demo test test-latest lint lock bench clean rllib
+.PHONY: demo test test-latest lint lock lock-upgrade docs bench clean rllib
 
 $(BIN)/python:
 	python3 -m venv $(VENV)
@@ -40,16 +40,24 @@ lint: $(LINT_VENV)/.installed
 	$(LINT_VENV)/bin/lint-imports
 	$(LINT_VENV)/bin/mypy
 
-# The lock, refreshed on purpose: the newest versions the package's ranges and the pins of requirements/*.in
-# allow, resolved by pip-tools (itself pinned). Review the diff, run `make lint test`, commit it with what it bumps.
+# The lock. `make lock` brings it in line with pyproject.toml and requirements/*.in (a new or changed requirement),
+# keeping every other pin; `make lock-upgrade` refreshes it on purpose: the newest versions the ranges and pins
+# allow. Both resolve with pip-tools (itself pinned). Review the diff, run `make lint test`, commit it with the
+# reason for what it bumps.
 PIP_TOOLS := pip-tools==7.7.0
 LOCK_VENV := .venv-lock
-lock:
-	[ -x $(LOCK_VENV)/bin/pip-compile ] || { python3 -m venv $(LOCK_VENV) \
-		&& $(LOCK_VENV)/bin/python -m pip install --quiet --upgrade pip $(PIP_TOOLS); }
-	CUSTOM_COMPILE_COMMAND="make lock" $(LOCK_VENV)/bin/pip-compile --quiet --upgrade --extra dev --strip-extras \
-		--allow-unsafe --no-emit-index-url --no-emit-find-links --output-file $(LOCK) \
-		pyproject.toml requirements/lint.in requirements/test.in
+LOCK_INPUTS := pyproject.toml requirements/lint.in requirements/test.in requirements/docs.in
+COMPILE = CUSTOM_COMPILE_COMMAND="make lock" $(LOCK_VENV)/bin/pip-compile --quiet --extra dev --strip-extras \
+	--allow-unsafe --no-emit-index-url --no-emit-find-links --output-file $(LOCK)
+$(LOCK_VENV)/bin/pip-compile:
+	python3 -m venv $(LOCK_VENV)
+	$(LOCK_VENV)/bin/python -m pip install --quiet --upgrade pip $(PIP_TOOLS)
+
+lock: $(LOCK_VENV)/bin/pip-compile
+	$(COMPILE) $(LOCK_INPUTS)
+
+lock-upgrade: $(LOCK_VENV)/bin/pip-compile
+	$(COMPILE) --upgrade $(LOCK_INPUTS)
 
 # The suite on the newest versions the ranges allow (no lock; the judges keep their pins): what `make lock`
 # would bring, tried before it is taken. Its own environment, so .venv stays on the lock.
@@ -92,6 +100,12 @@ demo: $(RUNTIME)
 test: $(STAMP)
 	SDL_VIDEODRIVER=dummy $(BIN)/python -m pytest -n auto --durations=25
 
+# The documentation site, built offline into site/ in strict mode (a warning, a broken link or anchor, is an
+# error). Its generated pages are committed; the tests fail when one is stale.
+docs: $(STAMP)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet --site-dir site
+	@echo "the site: site/index.html (it opens from file://; for its search, serve it: .venv/bin/mkdocs serve)"
+
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py --out docs/benchmarks/core.json
 	SDL_VIDEODRIVER=dummy $(BIN)/python benchmarks/bench_tank_arena.py --out docs/benchmarks/tank_arena.json
@@ -101,4 +115,4 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_leaderboard.py --out docs/benchmarks/leaderboard.json
 
 clean:
-	rm -rf $(VENV) $(LINT_VENV) $(LOCK_VENV) $(LATEST_VENV) results .pytest_cache .hypothesis
+	rm -rf $(VENV) $(LINT_VENV) $(LOCK_VENV) $(LATEST_VENV) results site .pytest_cache .hypothesis

@@ -11,13 +11,18 @@ leaderboards are checked equal. Prints one JSON object; the goals are DESIGN's a
 from __future__ import annotations
 
 import argparse
+import sys
 import tempfile
 import time
 from pathlib import Path
 
-from _common import emit, machine
+from _common import emit, machine, timed_run
 
 from aemadm_arena.tournament import TournamentConfig, leaderboard, parse_entrants, read_store, render, run_tournament
+
+#: make demo's tournament (the Makefile's `demo` target), without its --db
+DEMO = ["tournament", "--entrants", "ae-madm,ae,madm", "--opponents", "epsilon-greedy,epsilon-decreasing,softmax",
+        "--rounds", "10", "--seeds", "2", "--workers", "2"]  # fmt: skip
 
 
 def _tournament(rounds: int, seeds: int) -> TournamentConfig:
@@ -69,6 +74,9 @@ def main() -> None:
         results["demo_tournament_s"] = _timed(
             run_tournament, _tournament(10, seeds=2), folder / "demo.sqlite", workers=2, progress=False
         )
+        # the README's main job as a user runs it (make demo's command, a fresh process): wall and CPU
+        demo = [sys.executable, "-m", "aemadm_arena", *DEMO, "--db", str(folder / "d.sqlite")]
+        results["demo_command"] = timed_run(demo)
     results["goals"] = {"demo_tournament_s": "< 120"}  # the quick reproductions: benchmarks/bench_quick.py
     emit(results, args.out)
 

@@ -1,4 +1,5 @@
-"""Rewrite the benchmark tables of docs/RESULTS.md from docs/benchmarks/*.json (made by benchmarks/*.py).
+"""Rewrite the benchmark tables of docs/benchmarks.md, and the README's timings, from docs/benchmarks/*.json
+(made by benchmarks/*.py).
 
     python docs/make_benchmark_tables.py
 
@@ -97,10 +98,21 @@ def tournament(t: dict) -> str:
     lines += [
         "",
         f"- The leaderboard JSON is {same} for every backend. Ray's wall time includes starting a local Ray.",
-        f"- `make demo`'s tournament: {t['demo_tournament_s']:.0f} s (goal < 120 s: "
-        f"{'met' if t['demo_tournament_s'] < 120 else 'NOT met'}).",
+        f"- `make demo`'s tournament: {t['demo_tournament_s']:.0f} s in the benchmark's process (goal < 120 s: "
+        f"{'met' if t['demo_tournament_s'] < 120 else 'NOT met'}); as its command, in a fresh process: "
+        f"{t['demo_command']['wall_s']:.0f} s wall clock, {t['demo_command']['cpu_s']:.0f} s of CPU.",
     ]
     return "\n".join(lines)
+
+
+def readme_timings(t: dict) -> str:
+    """The README's one timing: its main job, as measured by benchmarks/bench_tournament.py."""
+    demo = t["demo_command"]
+    return (
+        f"Measured on this 2-core machine (`benchmarks/bench_tournament.py`), the demo's tournament (18 matches of "
+        f"10 rounds, 2 workers) takes {demo['wall_s']:.0f} s wall clock and {demo['cpu_s']:.0f} s of CPU; the first "
+        "`make demo` also installs the package and its dependencies."
+    )
 
 
 def quick(q: dict) -> str:
@@ -169,17 +181,25 @@ SECTIONS = {
 }
 
 
-def main() -> None:
-    path = DOCS / "RESULTS.md"
+#: the README's timings: every time it states comes from a benchmark's JSON
+README_SECTIONS = {"readme-timings": ("tournament", readme_timings)}
+
+
+def _fill(path: Path, sections: dict) -> None:
     text = path.read_text()
-    for name, (file, make) in SECTIONS.items():
+    for name, (file, make) in sections.items():
         data = json.loads((DOCS / "benchmarks" / f"{file}.json").read_text())
         pattern = re.compile(rf"(<!-- {name} -->\n).*?(<!-- /{name} -->)", re.S)
         if not pattern.search(text):
-            raise SystemExit(f"RESULTS.md has no <!-- {name} --> markers")
+            raise SystemExit(f"{path.name} has no <!-- {name} --> markers")
         body = make(data)
         text = pattern.sub(lambda m, body=body: m.group(1) + body + "\n" + m.group(2), text)
     path.write_text(text)
+
+
+def main() -> None:
+    _fill(DOCS / "benchmarks.md", SECTIONS)
+    _fill(DOCS.parent / "README.md", README_SECTIONS)
 
 
 if __name__ == "__main__":

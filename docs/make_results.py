@@ -1,19 +1,14 @@
-"""Copy the reports that ``aemadm-arena reproduce`` wrote under docs/results/ into docs/RESULTS.md.
+"""Keep the results pages in step with the results: the reference table's section and figures, and the pages of
+the committed reproductions.
 
     aemadm-arena reproduce migration --out docs/results   # (and wmr, ...): writes docs/results/NAME/
     python docs/make_results.py
 
-Each report sits between ``<!-- reproduce:NAME -->`` and ``<!-- /reproduce:NAME -->`` markers, its figure
-links pointed at docs/results/NAME/figures/; nothing else is touched. Every number and verdict in those
-sections is the reproduction's own output. Each committed result folder also gets the ``index.html`` that
-``reproduce`` writes (for results made before it did).
-
-The deep baselines' hyperparameter searches (``python -m aemadm_arena.experiments.search ALGORITHM --out
-docs/results/search``) go between ``<!-- search:ALGORITHM -->`` markers when they have been run.
-
-The evaluation suite's reference table (shipped in the package, made by ``python -m
-aemadm_arena.evaluation.make table``) goes between ``<!-- reference-table -->`` markers, its figures into
-docs/results/evaluation/figures/.
+The reports themselves are linked from docs/results/index.md, not copied: each is the markdown `reproduce`
+wrote, beside its JSON and figures. The evaluation suite's reference table (shipped in the package, made by
+``python -m aemadm_arena.evaluation.make table``) is generated into docs/evaluation.md between
+``<!-- reference-table -->`` markers, its figures into docs/results/evaluation/figures/. Each committed result
+folder also gets the ``index.html`` that ``reproduce`` writes (for results made before it did).
 """
 
 from __future__ import annotations
@@ -24,37 +19,22 @@ from pathlib import Path
 
 DOCS = Path(__file__).parent
 REPORTS = ("migration", "wmr", "confrontation", "transfer", "baselines")
-
-
-def section(name: str) -> str | None:
-    """The report of ``name`` as it appears in RESULTS.md, or None if it has not been run."""
-    path = DOCS / "results" / name / f"{name}.md"
-    if not path.exists():
-        return None
-    return path.read_text().strip().replace("](figures/", f"](results/{name}/figures/")
-
-
 SEARCHES = ("ppo", "dqn", "maskable-ppo")
-STAGES = (
-    "search",
-    "confirm",
-    "budget",
-)  # a screen in search/ALGORITHM; a confirmation, a budget probe in ALGORITHM-STAGE
+STAGES = ("search", "confirm", "budget")  # a screen in search/ALGORITHM; a confirmation, a probe in ALGORITHM-STAGE
+PAGE = DOCS / "evaluation.md"
+
+
+def report(name: str) -> Path:
+    """Where the report of ``name`` lies (linked from the results page)."""
+    return DOCS / "results" / name / f"{name}.md"
 
 
 def search_folder(algorithm: str, stage: str = "search") -> Path:
     return DOCS / "results" / "search" / (algorithm if stage == "search" else f"{algorithm}-{stage}")
 
 
-def search_section(algorithm: str, stage: str = "search") -> str | None:
-    """The hyperparameter screen (or its confirmation) of ``algorithm`` as it appears in RESULTS.md, or None
-    if it has not been run."""
-    path = search_folder(algorithm, stage) / f"{stage}.md"
-    return path.read_text().strip().replace("## ", "### ", 1) if path.exists() else None
-
-
 def reference_section() -> str:
-    """The reference table as it appears in RESULTS.md (its figures are written by :func:`reference_figures`)."""
+    """The reference table as it appears on the evaluation page (its figures: :func:`reference_figures`)."""
     from aemadm_arena.evaluation import reference_table_path
     from aemadm_arena.evaluation.report import table_markdown
 
@@ -83,34 +63,19 @@ def _pages() -> None:
     from aemadm_arena.report.page import reproduction_page
 
     for name in REPORTS:
-        report = DOCS / "results" / name / f"{name}.md"
-        if report.exists():
-            reproduction_page(report.parent, name, report.read_text().strip())
-
-
-def _replace(text: str, begin: str, end: str, body: str) -> str:
-    if begin not in text:
-        raise SystemExit(f"docs/RESULTS.md has no {begin} marker")
-    pattern = re.compile(re.escape(begin) + r".*?" + re.escape(end), re.DOTALL)
-    return pattern.sub(lambda _, r=f"{begin}\n{body}\n{end}": r, text)
+        if report(name).exists():
+            reproduction_page(report(name).parent, name, report(name).read_text().strip())
 
 
 def main() -> None:
-    path = DOCS / "RESULTS.md"
-    text = path.read_text()
-    text = _replace(text, "<!-- reference-table -->", "<!-- /reference-table -->", reference_section())
+    text = PAGE.read_text()
+    begin, end = "<!-- reference-table -->", "<!-- /reference-table -->"
+    if begin not in text:
+        raise SystemExit(f"{PAGE} has no {begin} marker")
+    body = f"{begin}\n{reference_section()}\n{end}"
+    PAGE.write_text(re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: body, text, flags=re.S))
     reference_figures()
     _pages()
-    for name in REPORTS:
-        body = section(name)
-        if body is not None:
-            text = _replace(text, f"<!-- reproduce:{name} -->", f"<!-- /reproduce:{name} -->", body)
-    for algorithm in SEARCHES:
-        for stage in STAGES:
-            body = search_section(algorithm, stage)
-            if body is not None:
-                text = _replace(text, f"<!-- {stage}:{algorithm} -->", f"<!-- /{stage}:{algorithm} -->", body)
-    path.write_text(text)
 
 
 if __name__ == "__main__":

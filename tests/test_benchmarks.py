@@ -36,3 +36,11 @@ def test_timed_run_times_a_command_and_fails_loudly():
     assert set(timing) == {"wall_s", "cpu_s"} and timing["wall_s"] >= 0 and timing["cpu_s"] >= 0
     with pytest.raises(subprocess.CalledProcessError):
         timed_run([sys.executable, "-c", "raise SystemExit(3)"])
+
+
+def test_the_demo_benchmark_times_the_makefiles_demo_command():
+    import bench_tournament
+
+    makefile = (Path(__file__).parents[1] / "Makefile").read_text()
+    recipe = " ".join(makefile.split("\ndemo: ")[1].split("\n\n")[0].replace("\\\n", " ").split())
+    assert " ".join(bench_tournament.DEMO) in recipe

@@ -1,5 +1,6 @@
 import importlib.util
 import json
+import re
 from pathlib import Path
 
 DOCS = Path(__file__).parent.parent / "docs"
@@ -37,44 +38,56 @@ def test_readme_starts_with_the_two_commands():
     assert "make test" in (DOCS.parent / ".ci" / "run").read_text()
 
 
-def test_results_tables_match_the_benchmark_json():
+def test_benchmark_tables_match_the_benchmark_json():
     spec = importlib.util.spec_from_file_location("make_benchmark_tables", DOCS / "make_benchmark_tables.py")
     maker = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(maker)
-    results = (DOCS / "RESULTS.md").read_text()
-    for name, make in maker.SECTIONS.values():
-        data = json.loads((DOCS / "benchmarks" / f"{name}.json").read_text())
-        assert make(data) in results, f"run python docs/make_benchmark_tables.py ({name})"
+    for page, sections in (
+        (DOCS / "benchmarks.md", maker.SECTIONS),
+        (DOCS.parent / "README.md", maker.README_SECTIONS),
+    ):
+        text = page.read_text()
+        for name, make in sections.values():
+            data = json.loads((DOCS / "benchmarks" / f"{name}.json").read_text())
+            assert make(data) in text, f"run python docs/make_benchmark_tables.py ({page.name}: {name})"
 
 
-def test_results_sections_are_the_reproductions_own_reports():
+def test_the_readme_is_a_short_front_door_whose_times_come_from_benchmarks():
+    lines = (DOCS.parent / "README.md").read_text().splitlines()
+    assert len(lines) <= 150
+    generated = "\n".join(lines).split("<!-- readme-timings -->")[1].split("<!-- /readme-timings -->")[0]
+    rest = "\n".join(lines).replace(generated, "")
+    assert not re.search(r"\b\d+(\.\d+)? ?(s|min|minutes|seconds)\b", rest), "a time outside the generated block"
+
+
+def _results_maker():
     spec = importlib.util.spec_from_file_location("make_results", DOCS / "make_results.py")
     maker = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(maker)
-    results = (DOCS / "RESULTS.md").read_text()
+    return maker
+
+
+def test_the_results_page_links_every_report_and_copies_none():
+    maker = _results_maker()
+    index = (DOCS / "results" / "index.md").read_text()
+    assert len(index.splitlines()) <= 120
     for name in maker.REPORTS:
-        body = maker.section(name)
-        if body is not None:
-            assert f"<!-- reproduce:{name} -->\n{body}\n<!-- /reproduce:{name} -->" in results, (
-                f"run python docs/make_results.py ({name})"
-            )
-            assert "Smoke run" not in body, f"docs/results/{name} holds a --quick run"
-    searched = set((DOCS / "results" / "search").glob("*/*.md"))
-    known = {maker.search_folder(a, stage) / f"{stage}.md" for a in maker.SEARCHES for stage in maker.STAGES}
-    assert searched <= known, f"docs/results/search holds {sorted(map(str, searched - known))}: make_results.py skips"
+        report = maker.report(name)
+        assert report.exists() and f"]({name}/{name}.md)" in index, name
+        assert "Smoke run" not in report.read_text(), f"docs/results/{name} holds a --quick run"
+    searches = (DOCS / "results" / "searches.md").read_text()
     for algorithm in maker.SEARCHES:
         for stage in maker.STAGES:
-            body = maker.search_section(algorithm, stage)
-            if body is None:
-                continue
-            assert f"<!-- {stage}:{algorithm} -->\n{body}\n<!-- /{stage}:{algorithm} -->" in results, (
-                f"run python docs/make_results.py ({stage} {algorithm})"
-            )
-            assert "Smoke run" not in body, f"{stage} {algorithm}: a --quick run"
-    section = maker.reference_section()
-    assert f"<!-- reference-table -->\n{section}\n<!-- /reference-table -->" in results, (
-        "run python docs/make_results.py (the reference table)"
-    )
+            folder = maker.search_folder(algorithm, stage)
+            if (folder / f"{stage}.md").exists():
+                assert f"]({folder.relative_to(DOCS / 'results').as_posix()}/{stage}.md)" in searches
+                assert "Smoke run" not in (folder / f"{stage}.md").read_text(), f"{stage} {algorithm}: a --quick run"
+
+
+def test_the_evaluation_page_holds_the_reference_table_as_generated():
+    section = _results_maker().reference_section()
+    page = (DOCS / "evaluation.md").read_text()
+    assert f"<!-- reference-table -->\n{section}\n<!-- /reference-table -->" in page, "run python docs/make_results.py"
 
 
 def test_env_pages_carry_no_raw_rest_markup():
@@ -92,11 +105,20 @@ def test_the_agent_page_lists_every_agent_with_its_parameters():
 
 
 def test_the_deep_fixes_comparisons_are_what_compare_py_prints():
-    """compare.py recomputes RESULTS' tests across deep runs from committed JSONs; its output is committed."""
+    """studies/compare.py recomputes the history's tests across deep runs from committed JSONs; its output is
+    committed."""
     folder = DOCS / "results" / "deep-fixes"
-    spec = importlib.util.spec_from_file_location("compare", folder / "compare.py")
+    spec = importlib.util.spec_from_file_location("compare", DOCS.parent / "studies" / "compare.py")
     compare = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(compare)
     assert compare.report() == (folder / "compare.md").read_text(), (
-        "run python docs/results/deep-fixes/compare.py > docs/results/deep-fixes/compare.md"
+        "run python studies/compare.py > docs/results/deep-fixes/compare.md"
     )
+
+
+def test_the_cli_page_is_the_parsers_help():
+    spec = importlib.util.spec_from_file_location("make_cli_page", DOCS / "make_cli_page.py")
+    maker = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(maker)
+    assert (DOCS / "cli.md").read_text() == maker.page(), "run python docs/make_cli_page.py"
+    assert "## check" in maker.page() and "--keep-other-files" in maker.page()

@@ -8,7 +8,7 @@ from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
 
 ROOT = Path(__file__).parent.parent
-PINNED = ("lint.in", "test.in")
+PINNED = ("lint.in", "test.in", "docs.in")
 JUDGES = {"ruff", "mypy", "import-linter", "pytest", "pytest-xdist", "hypothesis"}
 
 

@@ -2,11 +2,10 @@
 Selenium, every page opened from ``file://``.
 
 Skipped where Chromium is not installed, except under ``.ci/run`` (``AEMADM_REQUIRE_BROWSER=1``), which
-installs it and must not skip.
+installs it and must not skip (the ``chromium`` fixture, tests/conftest.py).
 """
 
 import json
-import os
 import shutil
 
 import numpy as np
@@ -16,37 +15,14 @@ from aemadm_arena.tournament import read_store
 
 from .conftest import HOSTILE
 
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-DRIVER = shutil.which("chromedriver")
-if not (CHROMIUM and DRIVER):
-    if os.environ.get("AEMADM_REQUIRE_BROWSER") == "1":
-        raise RuntimeError("AEMADM_REQUIRE_BROWSER=1 but chromium / chromedriver are not installed")
-    pytest.skip("Debian's chromium and chromium-driver are not installed", allow_module_level=True)
 webdriver = pytest.importorskip("selenium.webdriver")
 from selenium.webdriver.common.by import By  # noqa: E402
 from selenium.webdriver.common.keys import Keys  # noqa: E402
 
-FLAGS = (
-    "--headless=new --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking "
-    "--disable-component-update --disable-sync --window-size=1300,1000"
-)
-
-
-def new_browser(timeout=30):
-    options = webdriver.ChromeOptions()
-    options.binary_location = CHROMIUM
-    for flag in FLAGS.split():
-        options.add_argument(flag)
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=webdriver.ChromeService(DRIVER), options=options)
-    driver.set_page_load_timeout(timeout)  # a page that hangs fails its test instead of hanging the suite
-    driver.set_script_timeout(timeout)
-    return driver
-
 
 @pytest.fixture(scope="module")
-def browser():
-    driver = new_browser()
+def browser(chromium):
+    driver = chromium()
     yield driver
     driver.quit()
 
@@ -202,12 +178,12 @@ def test_a_store_with_an_entrant_yet_to_play_opens_clean(browser, recorded, tmp_
     assert "no match yet, so no rating" in browser.find_element(By.CSS_SELECTOR, "[data-role=comparability]").text
 
 
-def test_a_page_that_never_finishes_loading_fails_instead_of_hanging(tmp_path):
+def test_a_page_that_never_finishes_loading_fails_instead_of_hanging(chromium, tmp_path):
     from selenium.common.exceptions import TimeoutException
 
     hang = tmp_path / "hang.html"
     hang.write_text("<!doctype html><script>for (;;) {}</script>")
-    driver = new_browser(timeout=3)  # its own browser: the hung page's renderer goes with it
+    driver = chromium(timeout=3)  # its own browser: the hung page's renderer goes with it
     try:
         with pytest.raises(TimeoutException):
             driver.get(hang.as_uri())

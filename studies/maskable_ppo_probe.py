@@ -1,7 +1,7 @@
 """Why MaskablePPO scores 0.10: does it fire, and where does it aim? (issue 18, item 3: the evidence)
 
-    python docs/results/evaluation/maskable_ppo_probe.py > docs/results/evaluation/maskable_ppo_probe.txt
-    python docs/results/evaluation/maskable_ppo_probe.py docs/results/deep-fixes/maskable-ppo-aim.npz \
+    python studies/maskable_ppo_probe.py > docs/results/evaluation/maskable_ppo_probe.txt
+    python studies/maskable_ppo_probe.py docs/results/deep-fixes/maskable-ppo-aim.npz \
         > docs/results/deep-fixes/maskable_ppo_probe_aim.txt
 
 The second probes a policy trained with the aim features (``aemadm-arena train maskable-ppo:features=aim

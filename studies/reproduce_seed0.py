@@ -3,7 +3,7 @@
 Retrains seed 0 of `opponent-types/maskable-ppo-budget` (90,000 steps, as its command trained it) and prints
 its five evaluations against `tracker` beside the committed ones:
 
-    python docs/results/deep-fixes/reproduce_seed0.py > docs/results/deep-fixes/reproduce_seed0.txt
+    python studies/reproduce_seed0.py > docs/results/deep-fixes/reproduce_seed0.txt
 
 About 5 minutes on one core. Made at fb745bf on another machine than the probe (both x86_64, 2 cores):
 the first three evaluations (18,000-54,000 steps) are equal to every digit, the last two differ, so the
@@ -17,7 +17,8 @@ from pathlib import Path
 
 from aemadm_arena.experiments import search
 
-PROBE = Path(__file__).parent / "opponent-types" / "maskable-ppo-budget" / "budget.json"
+RESULTS = Path(__file__).parents[1] / "docs" / "results" / "deep-fixes"
+PROBE = RESULTS / "opponent-types" / "maskable-ppo-budget" / "budget.json"
 
 if __name__ == "__main__":
     config = search.SearchConfig("maskable-ppo", steps=90_000, seeds=10, eval_rounds=10, confirm=(1,), workers=1)

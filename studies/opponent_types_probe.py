@@ -8,7 +8,7 @@ trained before the fix (the reference table's first deep policies, kept in
 ``docs/results/evaluation/policies-30k/``, and the aim-features MaskablePPO), frozen, 20 rounds 1 v 1 against
 both (rounds of at most 1000 steps, one seed) and prints the score ratio per robot (0.5 is an even fight):
 
-    python docs/results/deep-fixes/opponent_types_probe.py > docs/results/deep-fixes/opponent_types_probe.txt
+    python studies/opponent_types_probe.py > docs/results/deep-fixes/opponent_types_probe.txt
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from aemadm_arena.experiments._arena import ArenaConfig
 from aemadm_arena.experiments.baselines import BaselinesConfig, _score_ratio
 from aemadm_arena.tournament.entrants import Entrant, parse_spec
 
-DOCS = Path(__file__).parents[2]
+DOCS = Path(__file__).parents[1] / "docs"
 POLICIES = {  # label -> (checkpoint, the action type it plays with)
     "PPO (reference table, 30,000 steps)": ("results/evaluation/policies-30k/ppo.npz", "paper"),
     "DQN (reference table, 30,000 steps)": ("results/evaluation/policies-30k/dqn.npz", "paper"),

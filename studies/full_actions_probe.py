@@ -7,7 +7,7 @@ with the same observations (``vector``) on either action type, through the evalu
 the 1 v 1 scenarios against the scripted bots, 10 runs of 10 rounds, seed 0). The suite's runs draw the
 same rounds for every entrant, so the two are paired by run (Wilcoxon signed-rank, Holm over the family).
 
-    python docs/results/deep-fixes/full_actions_probe.py > docs/results/deep-fixes/full_actions_probe.md
+    python studies/full_actions_probe.py > docs/results/deep-fixes/full_actions_probe.md
 
 About a minute on 2 cores. Nothing is trained.
 """
@@ -26,7 +26,7 @@ from aemadm_arena.evaluation import evaluate
 from aemadm_arena.evaluation.reference import reference_table_path
 from aemadm_arena.experiments._stats import compare_paired, compare_to_even, holm, table
 
-HERE = Path(__file__).parent
+HERE = Path(__file__).parents[1] / "docs" / "results" / "deep-fixes"  # the inputs and outputs
 DUELS = ["duel-sitting-duck", "duel-spinner", "duel-walls", "duel-tracker", "duel-rammer"]
 TABLE = json.loads((HERE / "table-3341bfc.json").read_text())["last"]["MaskablePPO"]
 

@@ -9,7 +9,7 @@ table train on other seed streams (Mann-Whitney U); two probes of one algorithm 
 confirmation seeds), so they are paired by seed (Wilcoxon signed-rank). Holm's adjustment runs within
 each family.
 
-    python docs/results/deep-fixes/compare.py > docs/results/deep-fixes/compare.md
+    python studies/compare.py > docs/results/deep-fixes/compare.md
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import numpy as np
 
 from aemadm_arena.experiments._stats import compare_paired, compare_to_even, compare_unpaired, holm, table
 
-HERE = Path(__file__).parent
+HERE = Path(__file__).parents[1] / "docs" / "results" / "deep-fixes"  # the inputs and outputs
 TABLES = {made: json.loads((HERE / f"table-{made}.json").read_text()) for made in ("2d7b29d", "3341bfc")}
 LABELS = {"ppo": "PPO", "dqn": "DQN", "maskable-ppo": "MaskablePPO"}
 
