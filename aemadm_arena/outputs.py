@@ -13,6 +13,7 @@ written beside those files, which stay as they are, and only the package's own e
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import shutil
@@ -85,27 +86,27 @@ def _own_files(folder: Path) -> set[str]:
     return {f for f in files if isinstance(f, str)} if isinstance(files, list) else set()
 
 
-def _all_files(folder: Path) -> set[str]:
+def _entries(folder: Path) -> Iterator[str]:
     """Every entry under ``folder`` that is not a folder (files, links, sockets...), relative, links not
     followed; an empty folder counts as an entry of its own."""
-    found: set[str] = set()
     for root, dirs, files in os.walk(folder):
         here = Path(root).relative_to(folder)
-        found.update((here / name).as_posix() for name in files)
-        found.update((here / name).as_posix() for name in dirs if (Path(root) / name).is_symlink())
+        yield from ((here / name).as_posix() for name in files)
+        yield from ((here / name).as_posix() for name in dirs if (Path(root) / name).is_symlink())
         if not dirs and not files and here != Path("."):
-            found.add(here.as_posix() + "/")
-    return found
+            yield here.as_posix() + "/"
 
 
-def _other_files(folder: Path) -> list[str]:
-    return sorted(_all_files(folder) - _own_files(folder) - {MANIFEST})
+def _other_files(folder: Path, most: int = 4) -> list[str]:
+    """Up to ``most`` entries of ``folder`` that the package did not write (a home folder is not walked whole)."""
+    own = _own_files(folder) | {MANIFEST}
+    return sorted(itertools.islice((e for e in _entries(folder) if e not in own), most))
 
 
 def _refuse_other_files(folder: Path, what: str) -> None:
     others = _other_files(folder)
     if others:
-        shown = ", ".join(others[:3]) + (f" and {len(others) - 3} more" if len(others) > 3 else "")
+        shown = ", ".join(others[:3]) + (" and more" if len(others) > 3 else "")
         raise ArgumentValueError(
             f"{what} holds files aemadm-arena did not write ({shown}); nothing was changed. Name a new or empty "
             f"folder, or pass {KEEP_FLAG} to write beside them (they stay; only aemadm-arena's own files there "
@@ -150,7 +151,7 @@ def write_folder(out: Path, fill: Callable[[Path], T]) -> T:
 
 
 def _write_manifest(staged: Path) -> None:
-    files = sorted(_all_files(staged) - {MANIFEST})
+    files = sorted(set(_entries(staged)) - {MANIFEST})
     text = json.dumps({"format": MANIFEST_FORMAT, "files": files}, indent=2) + "\n"
     (staged / MANIFEST).write_text(text)
 

@@ -6,11 +6,16 @@ from pathlib import Path
 DOCS = Path(__file__).parent.parent / "docs"
 
 
-def load_page_maker():
-    spec = importlib.util.spec_from_file_location("make_env_pages", DOCS / "make_env_pages.py")
+def load(path):
+    """A script of the docs (docs/make_*.py, studies/*.py) as a module."""
+    spec = importlib.util.spec_from_file_location(path.stem, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def load_page_maker():
+    return load(DOCS / "make_env_pages.py")
 
 
 def test_env_pages_match_the_env_docstrings():
@@ -39,9 +44,7 @@ def test_readme_starts_with_the_two_commands():
 
 
 def test_benchmark_tables_match_the_benchmark_json():
-    spec = importlib.util.spec_from_file_location("make_benchmark_tables", DOCS / "make_benchmark_tables.py")
-    maker = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(maker)
+    maker = load(DOCS / "make_benchmark_tables.py")
     for page, sections in (
         (DOCS / "benchmarks.md", maker.SECTIONS),
         (DOCS.parent / "README.md", maker.README_SECTIONS),
@@ -60,15 +63,8 @@ def test_the_readme_is_a_short_front_door_whose_times_come_from_benchmarks():
     assert not re.search(r"\b\d+(\.\d+)? ?(s|min|minutes|seconds)\b", rest), "a time outside the generated block"
 
 
-def _results_maker():
-    spec = importlib.util.spec_from_file_location("make_results", DOCS / "make_results.py")
-    maker = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(maker)
-    return maker
-
-
 def test_the_results_page_links_every_report_and_copies_none():
-    maker = _results_maker()
+    maker = load(DOCS / "make_results.py")
     index = (DOCS / "results" / "index.md").read_text()
     assert len(index.splitlines()) <= 120
     for name in maker.REPORTS:
@@ -85,7 +81,7 @@ def test_the_results_page_links_every_report_and_copies_none():
 
 
 def test_the_evaluation_page_holds_the_reference_table_as_generated():
-    section = _results_maker().reference_section()
+    section = load(DOCS / "make_results.py").reference_section()
     page = (DOCS / "evaluation.md").read_text()
     assert f"<!-- reference-table -->\n{section}\n<!-- /reference-table -->" in page, "run python docs/make_results.py"
 
@@ -97,9 +93,7 @@ def test_env_pages_carry_no_raw_rest_markup():
 
 
 def test_the_agent_page_lists_every_agent_with_its_parameters():
-    spec = importlib.util.spec_from_file_location("make_agent_page", DOCS / "make_agent_page.py")
-    maker = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(maker)
+    maker = load(DOCS / "make_agent_page.py")
     assert (DOCS / "agents.md").read_text() == maker.page(), "run python docs/make_agent_page.py"
     assert "`h_c=0.02`" in maker.page() and "| `tracker` | scripted bot |" in maker.page()
 
@@ -108,17 +102,13 @@ def test_the_deep_fixes_comparisons_are_what_compare_py_prints():
     """studies/compare.py recomputes the history's tests across deep runs from committed JSONs; its output is
     committed."""
     folder = DOCS / "results" / "deep-fixes"
-    spec = importlib.util.spec_from_file_location("compare", DOCS.parent / "studies" / "compare.py")
-    compare = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(compare)
+    compare = load(DOCS.parent / "studies" / "compare.py")
     assert compare.report() == (folder / "compare.md").read_text(), (
         "run python studies/compare.py > docs/results/deep-fixes/compare.md"
     )
 
 
 def test_the_cli_page_is_the_parsers_help():
-    spec = importlib.util.spec_from_file_location("make_cli_page", DOCS / "make_cli_page.py")
-    maker = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(maker)
+    maker = load(DOCS / "make_cli_page.py")
     assert (DOCS / "cli.md").read_text() == maker.page(), "run python docs/make_cli_page.py"
     assert "## check" in maker.page() and "--keep-other-files" in maker.page()

@@ -3,6 +3,7 @@ import itertools
 import numpy as np
 import pytest
 
+import aemadm_arena.agents as agents
 from aemadm_arena.testing import AgentCheckError, check_agent
 
 _counter = itertools.count()
@@ -94,3 +95,12 @@ def test_the_check_command_says_what_passed_and_what_failed(capsys):
     assert main(["check", "tracker", "--obs-type", "vector", "--action-type", "full"]) == 0
     assert main(["check", "no-such-agent"]) == 2
     assert "unknown agent 'no-such-agent'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", agents.names())
+def test_every_registered_agent_passes_every_check(name):
+    """The registry drives this test: an agent registered tomorrow is checked tomorrow, on the types it needs."""
+    if agents.kind(name).startswith("deep"):
+        pytest.importorskip("stable_baselines3")
+    passed = check_agent(name, obs_type="vector" if agents.kind(name).startswith("deep") else None)
+    assert passed[:2] == ["build", "actions in the action space and mask"] and "determinism" in passed

@@ -180,6 +180,18 @@ class Walls(ScriptedBot):
         super().__init__(*args, **kwargs)
         self.target: float | None = None
 
+    def save(self, path: str | os.PathLike[str] | BinaryIO) -> None:
+        """The leg it drives is part of its state: a checkpoint keeps it (empty before its first step)."""
+        target = np.array([] if self.target is None else [self.target], dtype=np.float64)
+        save_agent(path, self, {}, {"steps": np.array(self.steps), "target": target})
+
+    def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
+        super()._restore(arrays)
+        target = arrays.get("target", np.array([], dtype=np.float64))  # a checkpoint from before it was kept
+        if target.dtype != np.float64 or target.shape not in ((0,), (1,)):
+            raise ValueError(f"walls' target must be zero or one float64; got {target.dtype} {target.shape}")
+        self.target = float(target[0]) if target.size else None
+
     def body(self, view: View) -> Body:
         if self.target is None:
             self.target = round(view.heading / _QUARTER) * _QUARTER

@@ -1,17 +1,13 @@
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from _support import recorded
 
 from aemadm_arena.experiments import confrontation
 from aemadm_arena.scoring import session_ratios
 
-sys.path.insert(0, str(Path(__file__).parent))
-import recorded
-
-TINY = {"seeds": 2, "rounds": 5, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1}
+TINY = recorded.TINY["confrontation"]
 
 
 @pytest.fixture(scope="module")

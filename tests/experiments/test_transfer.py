@@ -1,15 +1,11 @@
 import json
-import sys
-from pathlib import Path
 
 import pytest
+from _support import recorded
 
 from aemadm_arena.experiments import transfer
 
-sys.path.insert(0, str(Path(__file__).parent))
-import recorded
-
-TINY = {"seeds": 2, "rounds": 10, "source_rounds": 2, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1}
+TINY = recorded.TINY["transfer"]
 
 
 @pytest.fixture(scope="module")

@@ -18,17 +18,14 @@ pytestmark = [
     pytest.mark.filterwarnings("ignore:Observation numpy array is all zeros"),  # a dead robot kept (dead_agents)
     pytest.mark.filterwarnings("ignore:Observation is not a NumPy array"),  # the action-mask Dict
 ]
+# every observation type, action type and dead-agent mode the options know, in four team shapes: a new enum
+# member is tested the day it is added
 VARIANTS = [
-    {"team_sizes": t, "obs_type": o, "action_type": a}
-    for t, o, a in itertools.product(TEAM_SIZES, ("paper", "vector"), ("paper", "full"))
-] + [
-    {"team_sizes": t, "obs_type": o, "action_type": a, "dead_agents": "keep"}
-    for t, o, a in itertools.product(TEAM_SIZES, ("paper", "vector"), ("paper", "full"))
+    {"team_sizes": t, "obs_type": str(o), "action_type": str(a), "dead_agents": str(d)}
+    for d, t, o, a in itertools.product(spec.DeadAgents, TEAM_SIZES, spec.ObsType, spec.ActionType)
 ]
 IDS = [
-    f"{v['team_sizes'][0]}v{v['team_sizes'][1]}-{v['obs_type']}-{v['action_type']}"
-    + ("-keep" if "dead_agents" in v else "")
-    for v in VARIANTS
+    f"{v['team_sizes'][0]}v{v['team_sizes'][1]}-{v['obs_type']}-{v['action_type']}-{v['dead_agents']}" for v in VARIANTS
 ]
 
 

@@ -3,13 +3,9 @@
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 
 import pytest
-
-sys.path.insert(0, str(Path(__file__).parent))
-import trajectories
+from _support import trajectories
 
 RECORDED = json.loads(trajectories.PATH.read_text())
 

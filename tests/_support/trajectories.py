@@ -1,6 +1,6 @@
 """Recorded trajectories: the digests of whole episodes, made before the speed work of issue 12.
 
-    python tests/envs/tank_arena/trajectories.py   # rewrites recorded_trajectories.json (only on purpose)
+    python tests/_support/trajectories.py   # rewrites recorded_trajectories.json (only on purpose)
 
 Each case steps the arena with seeded random actions (the allowed ones for ``full`` actions) and hashes
 every step's observations, rewards, terminations, truncations and infos, and every robot's final state,
@@ -18,7 +18,7 @@ import numpy as np
 
 from aemadm_arena.envs import tank_arena_v0
 
-PATH = Path(__file__).with_name("recorded_trajectories.json")
+PATH = Path(__file__).parents[1] / "envs" / "tank_arena" / "recorded_trajectories.json"
 CASES: dict[str, dict[str, Any]] = {
     "1v1 paper": {"kwargs": {}, "episodes": 8},
     "1v4 wedge paper": {"kwargs": {"team_sizes": (1, 4), "formation": "wedge"}, "episodes": 3},

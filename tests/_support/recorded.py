@@ -1,6 +1,6 @@
 """Digests of each reproduction's tiny test run, recorded when the committed results are regenerated.
 
-    python tests/experiments/recorded.py   # rewrites recorded_results.json (only with new committed results)
+    python tests/_support/recorded.py   # rewrites recorded_results.json (only with new committed results)
 
 The committed full results (docs/results) are too long to rerun in CI; the tests' tiny runs of the same
 code are not. ``recorded_results.json`` holds the digest of each tiny run's JSON (wall-clock times and
@@ -13,11 +13,15 @@ from __future__ import annotations
 
 import hashlib
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
-PATH = Path(__file__).with_name("recorded_results.json")
+PATH = Path(__file__).parents[1] / "experiments" / "recorded_results.json"
+#: the tiny runs whose digests are recorded (the experiments' tests run the same)
+TINY = {
+    "confrontation": {"seeds": 2, "rounds": 5, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1},
+    "transfer": {"seeds": 2, "rounds": 10, "source_rounds": 2, "train_rounds": 2, "pretrain_blocks": 1, "workers": 1},
+}
 
 
 def _strip(value: Any) -> Any:
@@ -38,15 +42,11 @@ def recorded(name: str) -> str:
 
 
 def _tiny_runs() -> dict[str, Any]:
-    sys.path.insert(0, str(Path(__file__).parent))
-    import test_confrontation
-    import test_transfer
-
     from aemadm_arena.experiments import confrontation, transfer
 
     return {
-        "confrontation": confrontation.run(confrontation.ConfrontationConfig.smoke(**test_confrontation.TINY)),
-        "transfer": transfer.run(transfer.TransferConfig.smoke(**test_transfer.TINY)),
+        "confrontation": confrontation.run(confrontation.ConfrontationConfig.smoke(**TINY["confrontation"])),
+        "transfer": transfer.run(transfer.TransferConfig.smoke(**TINY["transfer"])),
     }
 
 
