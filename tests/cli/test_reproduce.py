@@ -1,0 +1,67 @@
+"""``aemadm-arena reproduce``: quick runs, output folders checked first and replaced whole."""
+
+import pytest
+
+from aemadm_arena.cli import main
+
+
+def test_reproduce_migration_quick(tmp_path, capsys):
+    assert main(["reproduce", "migration", "--quick", "--seeds", "1", "--workers", "1", "--out", str(tmp_path)]) == 0
+    written = capsys.readouterr().out.split()
+    assert any(p.endswith("migration.md") for p in written)
+    assert (tmp_path / "migration" / "figures").is_dir()
+    # every reproduction writes its page: the report's headings and tables, its figures
+    page = (tmp_path / "migration" / "index.html").read_text()
+    report = (tmp_path / "migration" / "migration.md").read_text()
+    heading = next(line for line in report.splitlines() if line.startswith("## "))
+    assert f"<h2>{heading[3:]}</h2>" in page and "<table>" in page and "<blockquote>" in page
+    for figure in (tmp_path / "migration" / "figures").iterdir():
+        assert f'src="figures/{figure.name}"' in page
+
+
+@pytest.mark.parametrize("out", ["", "a-file"])
+def test_reproduce_checks_its_output_folder_before_any_work(out, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a-file").write_text("x")
+    assert main(["reproduce", "wmr", "--out", out]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and ("empty path" in err or "is a file, not a folder" in err)
+
+
+def test_a_reproduction_replaces_its_folder_whole_and_a_failed_one_keeps_the_old(tmp_path, monkeypatch):
+    from aemadm_arena.experiments import migration
+
+    out = tmp_path / "m"
+    assert main(["reproduce", "migration", "--quick", "--seeds", "1", "--workers", "1", "--out", str(out)]) == 0
+    before = (out / "migration" / "migration.json").read_bytes()
+
+    def broken_plot(result, folder):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(migration, "plot", broken_plot)
+    with pytest.raises(OSError, match="disk full"):
+        migration.reproduce(out / "migration", quick=True, seeds=1, workers=1)
+    assert (out / "migration" / "migration.json").read_bytes() == before
+    names = sorted(p.name for p in out.iterdir())  # no staging folder left behind; the finished jobs kept
+    assert len(names) == 2 and names[0].startswith(".migration.migration.jobs-") and names[1] == "migration"
+    monkeypatch.undo()
+    assert main(["reproduce", "migration", "--quick", "--seeds", "1", "--workers", "1", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["migration"]  # done: the kept jobs go
+    assert (out / "migration" / "migration.json").read_bytes() == before
+
+
+def test_the_seeds_help_gives_each_experiments_own_default():
+    from aemadm_arena.cli import _parser
+    from aemadm_arena.experiments import baselines, confrontation, migration, transfer, wmr
+
+    help_text = " ".join(_parser()[1]["reproduce"].format_help().split())
+    configs = {
+        "migration": migration.MigrationConfig,
+        "wmr": wmr.WMRConfig,
+        "confrontation": confrontation.ConfrontationConfig,
+        "transfer": transfer.TransferConfig,
+        "baselines": baselines.BaselinesConfig,
+    }
+    for name, config in configs.items():
+        assert f"{name} {config().seeds}" in help_text
+    assert f"(--quick: {', '.join(str(c.smoke().seeds) for c in configs.values())})" in help_text
