@@ -75,10 +75,9 @@ def _entrant(spec: str, params: Mapping[str, Any]) -> Entrant:
     return replace(entrant, params=merged)
 
 
-def _builder(agent: str | Callable[..., Any], params: Mapping[str, Any]) -> Callable[[Any, Any, int], Any]:
-    if isinstance(agent, str):
-        entrant = _entrant(agent, params)
-        return lambda obs, act, seed: entrant.build(obs, act, seed=seed)
+def _builder(agent: Entrant | Callable[..., Any], params: Mapping[str, Any]) -> Callable[[Any, Any, int], Any]:
+    if isinstance(agent, Entrant):
+        return lambda obs, act, seed: agent.build(obs, act, seed=seed)
     if not callable(agent):
         raise ArgumentTypeError(
             f"agent must be a name, an import path or a callable factory; got {type(agent).__name__}"
@@ -119,10 +118,13 @@ def check_agent(
 
     ``obs_type`` and ``action_type`` default to the types the agent needs (a checkpoint's own, a tabular
     learner's ``paper``), else ``paper``."""
-    build = _builder(agent, dict(params or {}))
     if isinstance(agent, str):
-        needed_obs, needed_act = _entrant(agent, dict(params or {})).needs()
+        entrant = _entrant(agent, dict(params or {}))
+        build = _builder(entrant, {})
+        needed_obs, needed_act = entrant.needs()
         obs_type, action_type = obs_type or needed_obs, action_type or needed_act
+    else:
+        build = _builder(agent, dict(params or {}))
     obs_type, action_type = obs_type or "paper", action_type or "paper"
     env = tank_arena_v0.parallel_env(
         team_sizes=team_sizes, obs_type=obs_type, action_type=action_type, max_cycles=max_cycles

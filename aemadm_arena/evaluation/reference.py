@@ -90,6 +90,11 @@ def shared(names: Sequence[str], entry: dict[str, Any]) -> list[str]:
     return [n for n in names if n in theirs]
 
 
+def against_path(against: str | Path, suite: Suite) -> Path:
+    """The file ``--against`` names: ``"reference"`` is the table shipped for ``suite``."""
+    return reference_table_path(suite.name) if str(against) == "reference" else Path(against)
+
+
 def load_against(
     against: str | Path, suite: Suite, scenarios: Sequence[Scenario], protocol: Protocol, quick: bool
 ) -> list[tuple[str, list[str], NDArray[np.float64]]]:
@@ -97,7 +102,7 @@ def load_against(
     scenarios of ``scenarios`` each played and its scores on them; refused unless made on the same suite with
     the same protocol."""
     flag = "--against"
-    path = reference_table_path(suite.name) if str(against) == "reference" else Path(against)
+    path = against_path(against, suite)
     data = _read(path, flag)
     if data.get("suite") != suite.name:
         raise ArgumentValueError(f"{flag} {str(path)!r}: made on suite {data.get('suite')!r}, not {suite.name!r}")
@@ -188,7 +193,7 @@ def standing(evaluation: Any, against: str | Path, suite: Suite) -> dict[str, An
     """Where ``evaluation``'s agent lands in the reference table ``against``, ranked by the table's own column
     (the IQM over its 1 v 1 scenarios, seed 0), with the agents just above and below; None where ``against`` is
     not a table or the evaluation did not play every one of those scenarios."""
-    path = reference_table_path(suite.name) if str(against) == "reference" else Path(against)
+    path = against_path(against, suite)
     table = _read(path, "--against")
     if table.get("schema") != TABLE_SCHEMA:
         return None

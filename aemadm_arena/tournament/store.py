@@ -11,13 +11,13 @@ command skips the finished matches.
 Every read checks each match against its digest and the configuration (its rounds numbered 0.. in order,
 as many as the configuration says, every robot in every round; the rows always, and the packed numbers too
 where it reads those, as the leaderboard does) and refuses a store whose rounds were edited, deleted or
-added, with one line naming the match.
+added, with one line naming the match. The tournament command replays such matches instead (it says how
+many). A file whose creation did not finish (an SQLite file with no tables, as a full disk leaves) is made
+anew by the next run.
 
 The digest is an integrity check, not a security boundary: an unkeyed SHA-256 catches damage, a truncated
 write and a hand edit of a row, but not a forger who edits a match and recomputes its digest. A store is as
-trustworthy as whoever could write it. The tournament
-command replays such matches instead (it says how many). A file whose creation did not finish (an
-SQLite file with no tables, as a full disk leaves) is made anew by the next run.
+trustworthy as whoever could write it.
 
 A store grows into a ladder: opened with a configuration that only adds entrants or opponents to the
 stored one (every stored entrant unchanged), it takes the new configuration, and the runner plays only the
