@@ -13,12 +13,13 @@ from pettingzoo import ParallelEnv
 
 from aemadm_arena import arena_spec as spec
 from aemadm_arena._validate import choice, env_seed, integer
+from aemadm_arena.envs.tank_arena import spaces as arena_spaces
 from aemadm_arena.envs.tank_arena.result import TEAMS, RoundResult
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules, normal_relative_angle
 from aemadm_arena.envs.tank_arena.world import Robot, TickEvents, World
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
-__all__ = ["FORMATIONS", "TankArenaEnv"]
+__all__ = ["FORMATIONS", "TankArenaEnv", "start_poses"]
 
 FORMATIONS = spec.FORMATIONS
 OBS_TYPES = spec.ObsType.values()
@@ -134,11 +135,11 @@ class TankArenaEnv(ParallelEnv):
         self._diagonal = math.hypot(rules.arena_width, rules.arena_height)  # 1000 px in Robocode's arena
         self._enemy_slots = max(self.team_sizes)  # every agent's vector has as many enemy slots: one shape for all
         self._vector_size = spec.vector_size(self._enemy_slots)
-        self._energy_high = self._energy_bound()
+        self._energy_high = arena_spaces.energy_bound(rules, self.max_cycles, self.action_ticks)
         self._observation_spaces = {a: self._build_observation_space(self._index[a]) for a in self.possible_agents}
         self._action_spaces = {a: self._build_action_space(a) for a in self.possible_agents}
         self._n_actions = [int(self._action_spaces[a].n) for a in self.possible_agents]  # type: ignore[attr-defined]
-        self.state_space = self._build_state_space()
+        self.state_space = arena_spaces.state_space(len(self.possible_agents), self._energy_high)
         self.np_random, _ = seeding.np_random(None)
         self.world: World | None = None
         self.cycles = 0
@@ -168,45 +169,7 @@ class TankArenaEnv(ParallelEnv):
         return self._action_spaces[agent]
 
     def _build_observation_space(self, index: int) -> spaces.Space[Any]:
-        """An agent's observation space: one shape per type (enemy slots are padded to the larger team)."""
-        if self._paper_obs[index]:
-            base: spaces.Space[Any] = spaces.Discrete(spec.N_PAPER_STATES)
-        else:
-            n_enemies = self._enemy_slots
-            size = spec.vector_size(n_enemies)
-            low = np.full(size, -1.0, dtype=np.float32)
-            high = np.ones(size, dtype=np.float32)
-            low[spec.OWN_FIELDS.index("energy")] = 0.0
-            high[spec.OWN_FIELDS.index("energy")] = self._energy_high
-            for k in range(n_enemies):
-                offset = len(spec.OWN_FIELDS) + k * len(spec.ENEMY_FIELDS)
-                for name in ("distance", "energy", "alive"):
-                    low[offset + spec.ENEMY_FIELDS.index(name)] = 0.0
-                high[offset + spec.ENEMY_FIELDS.index("energy")] = self._energy_high
-            base = spaces.Box(low, high, dtype=np.float32)
-        if self._paper_act[index] or not self._mask_in_obs:
-            return base
-        return spaces.Dict({"observation": base, "action_mask": spaces.Box(0, 1, (spec.N_FULL_ACTIONS,), np.int8)})
-
-    def _energy_bound(self) -> float:
-        """The most energy a robot can have, over its initial energy: only a hit adds energy (3p back for a
-        bullet that cost p), and the gun cools ``gun_heat(p)`` between shots, so a round of T turns adds at
-        most ``2 p_max (1 + T cooling / gun_heat(p_max))``."""
-        rules = self.rules
-        turns = self.max_cycles * self.action_ticks
-        shots = 1 + turns * rules.gun_cooling_rate / rules.gun_heat(rules.max_bullet_power)
-        return float(np.float32((rules.initial_energy + 2 * rules.max_bullet_power * shots) / rules.initial_energy))
-
-    def _build_state_space(self) -> spaces.Box:
-        """Per robot: position, heading, speed, energy, gun heat, gun heading, alive; all bounded."""
-        per_robot_low = [-1.0, -1.0, -1.0, -1.0, -1.0, 0.0, 0.0, -1.0, -1.0, 0.0]
-        per_robot_high = [1.0, 1.0, 1.0, 1.0, 1.0, self._energy_high, 1.0, 1.0, 1.0, 1.0]
-        n = len(self.possible_agents)
-        return spaces.Box(
-            np.array(per_robot_low * n, dtype=np.float32),
-            np.array(per_robot_high * n, dtype=np.float32),
-            dtype=np.float32,
-        )
+        return arena_spaces.observation_space(self.options, self._team_of[index], self.rules, self.action_ticks)
 
     def _build_action_space(self, agent: str) -> spaces.Space[Any]:
         if self._paper_act[self._index[agent]]:
@@ -253,36 +216,7 @@ class TankArenaEnv(ParallelEnv):
         return observations, infos
 
     def _start_poses(self) -> list[tuple[float, float, float]]:
-        """Blue on the left third, red on the right third, each team in ``formation`` around a seeded centre."""
-        rng, rules = self.np_random, self.rules
-        margin = rules.robot_size * 2
-        poses: list[tuple[float, float, float]] = []
-        for team, size in enumerate(self.team_sizes):
-            offsets = _formation_offsets(self.formation, size, rng)
-            span_x = max(abs(dx) for dx, _ in offsets)
-            span_y = max(abs(dy) for _, dy in offsets)
-            third = rules.arena_width / 3
-            lo_x = (margin if team == 0 else 2 * third) + span_x
-            hi_x = (third if team == 0 else rules.arena_width - margin) - span_x
-            if lo_x > hi_x:  # too deep for its third (a column of 6 or more): its half, closer spaced if need be,
-                half = rules.arena_width / 2  # a robot's width clear of the middle, so the two heads start apart
-                room = half - margin - rules.robot_size
-                offsets = [(dx * min(1.0, room / (2 * span_x)), dy) for dx, dy in offsets]
-                span_x = min(span_x, room / 2)
-                lo_x = (margin if team == 0 else half + rules.robot_size) + span_x
-                hi_x = lo_x + max(0.0, room - 2 * span_x)
-            cx = rng.uniform(lo_x, max(lo_x, hi_x))
-            lo_y, hi_y = margin + span_y, rules.arena_height - margin - span_y
-            if lo_y > hi_y:  # a lopsided formation (a wedge of 8) fits only by its exact extent
-                lo_y = margin - min(dy for _, dy in offsets)
-                hi_y = rules.arena_height - margin - max(dy for _, dy in offsets)
-            cy = rng.uniform(lo_y, hi_y)
-            facing = math.pi / 2 if team == 0 else 3 * math.pi / 2
-            mirror = 1.0 if team == 0 else -1.0
-            for dx, dy in offsets:
-                heading = rng.uniform(0, 2 * math.pi) if self.formation == "random" else facing
-                poses.append((cx + mirror * dx, cy + dy, heading))
-        return poses
+        return start_poses(self.rules, self.team_sizes, self.formation, self.np_random)
 
     # -- step -----------------------------------------------------------------------------------
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
@@ -636,6 +570,40 @@ _BODY_COMMANDS: dict[int, tuple[float, float] | None] = {
     spec.BodyAction.TURN_CW: (0.0, TURN_ANGLE),
     spec.BodyAction.TURN_CCW: (0.0, -TURN_ANGLE),
 }
+
+
+def start_poses(
+    rules: Rules, team_sizes: tuple[int, int], formation: str, rng: np.random.Generator
+) -> list[tuple[float, float, float]]:
+    """Blue on the left third, red on the right third, each team in ``formation`` around a seeded centre."""
+    margin = rules.robot_size * 2
+    poses: list[tuple[float, float, float]] = []
+    for team, size in enumerate(team_sizes):
+        offsets = _formation_offsets(formation, size, rng)
+        span_x = max(abs(dx) for dx, _ in offsets)
+        span_y = max(abs(dy) for _, dy in offsets)
+        third = rules.arena_width / 3
+        lo_x = (margin if team == 0 else 2 * third) + span_x
+        hi_x = (third if team == 0 else rules.arena_width - margin) - span_x
+        if lo_x > hi_x:  # too deep for its third (a column of 6 or more): its half, closer spaced if need be,
+            half = rules.arena_width / 2  # a robot's width clear of the middle, so the two heads start apart
+            room = half - margin - rules.robot_size
+            offsets = [(dx * min(1.0, room / (2 * span_x)), dy) for dx, dy in offsets]
+            span_x = min(span_x, room / 2)
+            lo_x = (margin if team == 0 else half + rules.robot_size) + span_x
+            hi_x = lo_x + max(0.0, room - 2 * span_x)
+        cx = rng.uniform(lo_x, max(lo_x, hi_x))
+        lo_y, hi_y = margin + span_y, rules.arena_height - margin - span_y
+        if lo_y > hi_y:  # a lopsided formation (a wedge of 8) fits only by its exact extent
+            lo_y = margin - min(dy for _, dy in offsets)
+            hi_y = rules.arena_height - margin - max(dy for _, dy in offsets)
+        cy = rng.uniform(lo_y, hi_y)
+        facing = math.pi / 2 if team == 0 else 3 * math.pi / 2
+        mirror = 1.0 if team == 0 else -1.0
+        for dx, dy in offsets:
+            heading = rng.uniform(0, 2 * math.pi) if formation == "random" else facing
+            poses.append((cx + mirror * dx, cy + dy, heading))
+    return poses
 
 
 def _quiet_events(names: bool) -> dict[str, Any]:

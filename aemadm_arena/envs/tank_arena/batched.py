@@ -1,0 +1,497 @@
+"""N tank arenas stepped together by compiled array code, each equal to a pymunk arena step for step.
+
+```python
+from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
+arena = BatchedTankArena(4096, team_sizes=(1, 1), obs_type="paper")
+observations, infos = arena.reset(seed=0)           # arena i as TankArenaEnv().reset(seed=0 + i)
+actions = {agent: arena.sample_actions(agent) for agent in arena.possible_agents}
+observations, rewards, terminations, truncations, infos = arena.step(actions)
+observations["blue_0"].shape                         # (4096,): one row per arena
+```
+
+The batched API is PettingZoo's parallel one with an array of shape ``(N, ...)`` where a single env has
+one value, as VMAS keeps its per-agent tensors: ``observations[agent]`` (a ``dict`` of arrays for a
+masked observation), ``rewards[agent]``, ``terminations[agent]``, ``truncations[agent]`` and the infos'
+fields (``infos[agent]["score"]``, ``infos[agent]["events"]["hits"]``, ...). Where a single env would
+not return an agent (it was done before the step), ``infos[agent]["live"]`` is False and its values are
+zeros. The spaces are a single arena's (:meth:`observation_space`), and ``state()`` gives ``(N, 10 R)``.
+
+Autoreset (``autoreset=True``, Gymnasium's ``NEXT_STEP``): an arena whose round ended at the last step
+is reset by the next ``step`` instead of stepped, returning its first observations with zero rewards
+(its actions are ignored); ``infos[agent]["reset"]`` marks those arenas. With ``autoreset=False`` an
+ended arena stays as it is until :meth:`reset_arenas`.
+
+Exactness: arena ``i`` reset with ``seed=s`` is ``TankArenaEnv(...).reset(seed=s + i)``, and every step
+gives the same observations, rewards, ends, scores and events as that env given the same actions,
+bit for bit (``tests/envs/tank_arena/test_batched.py`` and ``benchmarks/check_batched.py``). The one
+deliberate difference is listed on the env's page: a robot at fault against two robots in one tick rams
+the lower-indexed one (pymunk: the first of its spatial tree).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+
+from aemadm_arena import arena_spec as spec
+from aemadm_arena._validate import env_seed, integer
+from aemadm_arena.envs.tank_arena import _kernels as k
+from aemadm_arena.envs.tank_arena import spaces as arena_spaces
+from aemadm_arena.envs.tank_arena._pcg64 import ROW, to_generator, to_row
+from aemadm_arena.envs.tank_arena.env import MOVE_DISTANCE, TURN_ANGLE, start_poses
+from aemadm_arena.envs.tank_arena.result import TEAMS
+from aemadm_arena.envs.tank_arena.rules import RULES, Rules
+from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
+
+__all__ = ["BatchedTankArena", "bytes_per_arena"]
+
+_EVENT_NAMES = ("hits", "hit_by", "rams", "rammed_by")
+_COMPONENTS = ("attack", "evade", "avoid_collision")
+
+
+def _bullet_slots(rules: Rules) -> int:
+    """Bullets one robot can have in flight at once: its longest flight over its shortest time between
+    shots (both from the rules), plus one."""
+    slowest = rules.bullet_speed(rules.max_bullet_power)
+    if slowest <= 0:
+        raise ArgumentValueError(
+            f"the batched arena needs bullets that move: Rules.max_bullet_power {rules.max_bullet_power} gives "
+            f"speed {slowest} (20 - 3 p); use max_bullet_power < 20 / 3"
+        )
+    flight = math.ceil(math.hypot(rules.arena_width, rules.arena_height) / slowest) + 1
+    if rules.gun_cooling_rate <= 0:
+        return 1
+    between = max(1, math.floor(rules.gun_heat(rules.min_bullet_power) / rules.gun_cooling_rate))
+    return math.ceil(flight / between) + 1
+
+
+def bytes_per_arena(team_sizes: tuple[int, int], rules: Rules = RULES, obs_bytes: int = 0) -> int:
+    """The memory one arena of a batch takes: its state arrays and ``obs_bytes`` of observations."""
+    robots = sum(team_sizes)
+    bullets = robots * _bullet_slots(rules)
+    floats = robots * (k.N_RF + robots + len(_COMPONENTS)) + k.N_AF + bullets * k.N_BF
+    ints = k.N_AI * 8 + bullets * k.N_BI * 8 + robots * (k.N_RI + 2) + robots * k.N_EV * 4 + ROW * 8
+    return floats * 8 + ints + obs_bytes
+
+
+def _available_memory() -> int | None:
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not on Linux
+        return None
+
+
+class BatchedTankArena:
+    """``num_envs`` tank arenas with one set of options (see the module docstring)."""
+
+    metadata: ClassVar[dict[str, Any]] = {"name": "tank_arena_v0_batched", "autoreset_mode": "NextStep"}
+
+    def __init__(
+        self,
+        num_envs: int,
+        options: spec.ArenaOptions | None = None,
+        *,
+        rules: Rules = RULES,
+        action_ticks: int = 1,
+        autoreset: bool = True,
+        **arena_kwargs: Any,
+    ) -> None:
+        self.num_envs = integer(num_envs, "num_envs", minimum=1)
+        if options is not None and arena_kwargs:
+            raise ArgumentValueError(
+                f"give options or the arena's keyword arguments, not both; got {sorted(arena_kwargs)}"
+            )
+        for name in ("render_mode", "event_names", "flat_infos"):
+            if arena_kwargs.get(name):
+                raise ArgumentValueError(f"the batched arena has no {name}; use the PettingZoo env for it")
+            arena_kwargs.pop(name, None)
+        self.options = options if options is not None else spec.ArenaOptions(**arena_kwargs)
+        if not isinstance(self.options, spec.ArenaOptions):
+            raise ArgumentTypeError(f"options must be an ArenaOptions; got {type(self.options).__name__}")
+        if not isinstance(rules, Rules):
+            raise ArgumentTypeError(f"rules must be a Rules instance; got {type(rules).__name__}")
+        if not isinstance(autoreset, bool):
+            raise ArgumentTypeError(f"autoreset must be a bool; got {type(autoreset).__name__}")
+        self.rules, self.autoreset = rules, autoreset
+        self.action_ticks = integer(action_ticks, "action_ticks", minimum=1)
+        sizes = self.options.team_sizes
+        self.possible_agents = [f"{team}_{i}" for team, n in zip(TEAMS, sizes, strict=True) for i in range(n)]
+        self._team = np.array([0] * sizes[0] + [1] * sizes[1], dtype=np.int64)
+        self._paper_obs = np.array([self.options.side(t)[0] is spec.ObsType.PAPER for t in self._team], np.int8)
+        self._paper_act = np.array([self.options.side(t)[1] is spec.ActionType.PAPER for t in self._team], np.int8)
+        self._observation_spaces = {
+            a: arena_spaces.observation_space(self.options, int(t), rules, self.action_ticks)
+            for a, t in zip(self.possible_agents, self._team, strict=True)
+        }
+        self._action_spaces = {
+            a: arena_spaces.action_space(self.options, int(t))
+            for a, t in zip(self.possible_agents, self._team, strict=True)
+        }
+        self._slots = max(sizes)
+        self._allocate(self._check_memory())
+        self._template_rngs: list[np.random.Generator] = []
+        self._seeded = False
+
+    # -- set-up --------------------------------------------------------------------------------------
+    def _check_memory(self) -> int:
+        robots = len(self.possible_agents)
+        obs_bytes = robots * (8 + 4 * spec.vector_size(self._slots) + spec.N_FULL_ACTIONS) * 2
+        per_arena = bytes_per_arena(self.options.team_sizes, self.rules, obs_bytes)
+        needed, available = per_arena * self.num_envs, _available_memory()
+        if available is not None and needed > available:
+            raise ArgumentValueError(
+                f"num_envs={self.num_envs} needs about {needed / 2**20:,.0f} MiB ({per_arena:,} bytes an arena) and "
+                f"{available / 2**20:,.0f} MiB is free; use at most {max(1, available // per_arena):,} arenas"
+            )
+        return _bullet_slots(self.rules) * robots
+
+    def _allocate(self, bullets: int) -> None:
+        n, r, rules = self.num_envs, len(self.possible_agents), self.rules
+        self._rf = np.zeros((n, r, k.N_RF))
+        self._ri = np.zeros((n, r, k.N_RI), dtype=np.int8)
+        self._ai = np.zeros((n, k.N_AI), dtype=np.int64)
+        self._af = np.zeros((n, k.N_AF))
+        self._bf = np.zeros((n, bullets, k.N_BF))
+        self._bi = np.zeros((n, bullets, k.N_BI), dtype=np.int64)
+        self._dd = np.zeros((n, r, r))
+        self._ev = np.zeros((n, r, k.N_EV), dtype=np.int32)
+        self._comp = np.zeros((n, r, len(_COMPONENTS)))
+        self._rng = np.zeros((n, ROW), dtype=np.uint64)
+        self._rewards = np.zeros((n, r))
+        self._terminated = np.zeros((n, r), dtype=bool)
+        self._truncated = np.zeros((n, r), dtype=bool)
+        self._paper_out = np.zeros((n, r), dtype=np.int64)
+        self._vector_out = np.zeros((n, r, spec.vector_size(self._slots)), dtype=np.float32)
+        self._needs_reset = np.zeros(n, dtype=bool)
+        self._generators: list[np.random.Generator | None] = [None] * n
+        enemies = [[j for j in range(r) if self._team[j] != self._team[i]] for i in range(r)]
+        self._enemies = np.array([e + [0] * (r - len(e)) for e in enemies], dtype=np.int64)
+        self._n_enemies = np.array([len(e) for e in enemies], dtype=np.int64)
+        self._team_size = np.array(self.options.team_sizes, dtype=np.int64)
+        cfg = np.zeros(k.N_CFG)
+        cfg[[k.C_WIDTH, k.C_HEIGHT, k.C_SIZE, k.C_HALF]] = (
+            rules.arena_width,
+            rules.arena_height,
+            rules.robot_size,
+            rules.half_size,
+        )
+        cfg[[k.C_MAX_VEL, k.C_ACCEL, k.C_DECEL]] = rules.max_velocity, rules.acceleration, rules.deceleration
+        cfg[[k.C_TURN_DEG, k.C_SLOWDOWN_DEG, k.C_GUN_RATE]] = (
+            rules.max_turn_rate_deg,
+            rules.turn_rate_slowdown_deg,
+            rules.gun_turn_rate,
+        )
+        cfg[[k.C_MIN_POWER, k.C_MAX_POWER, k.C_RADIUS, k.C_COOLING]] = (
+            rules.min_bullet_power, rules.max_bullet_power, rules.bullet_radius, rules.gun_cooling_rate
+        )  # fmt: skip
+        cfg[[k.C_HIT_DAMAGE, k.C_HIT_BONUS, k.C_INACTIVITY_ENERGY, k.C_ZAP]] = (
+            rules.robot_hit_damage, rules.robot_hit_bonus, rules.inactivity_energy, rules.inactivity_zap
+        )  # fmt: skip
+        cfg[[k.C_SURVIVAL, k.C_LAST_SURVIVOR, k.C_BULLET_KILL, k.C_RAM_KILL, k.C_DISABLED]] = (
+            rules.survival_score, rules.last_survivor_bonus, rules.bullet_kill_bonus, rules.ram_kill_bonus,
+            rules.disabled_energy,
+        )  # fmt: skip
+        cfg[[k.C_INITIAL_ENERGY, k.C_INITIAL_HEAT]] = rules.initial_energy, rules.initial_gun_heat
+        cfg[k.C_DIAGONAL] = math.hypot(rules.arena_width, rules.arena_height)
+        cfg[[k.C_MOVE, k.C_TURN_ANGLE, k.C_TWO_PI, k.C_DEG, k.C_HALF_PI]] = (
+            MOVE_DISTANCE, TURN_ANGLE, 2.0 * math.pi, math.pi / 180.0, math.pi / 2
+        )  # fmt: skip
+        self._cfg = cfg
+        icfg = np.zeros(k.N_ICFG, dtype=np.int64)
+        icfg[k.I_ROBOTS], icfg[k.I_BULLETS] = r, bullets
+        icfg[k.I_FRIENDLY_FIRE], icfg[k.I_ACTION_TICKS] = int(self.options.friendly_fire), self.action_ticks
+        icfg[k.I_MAX_CYCLES] = self.options.max_cycles
+        icfg[k.I_KEEP_DEAD] = int(self.options.dead_agents is spec.DeadAgents.KEEP)
+        icfg[k.I_INACTIVITY_TIME], icfg[k.I_GUNNERS] = rules.inactivity_time, int(self._paper_act.any())
+        self._icfg = icfg
+        self._keep_dead = bool(icfg[k.I_KEEP_DEAD])
+        self._raise_masked = self.options.masked_actions is spec.MaskedActions.RAISE
+        self._mask_in_obs = self.options.action_mask_in is not spec.MaskIn.INFOS
+        self._mask_in_info = self.options.action_mask_in is not spec.MaskIn.OBSERVATION
+        self._everyone = np.ones(n, dtype=bool)
+        self._nobody = np.zeros(n, dtype=bool)
+
+    # -- spaces ---------------------------------------------------------------------------------------
+    def observation_space(self, agent: str) -> spaces.Space[Any]:
+        """One arena's observation space for ``agent`` (a batch of it has a leading ``num_envs`` axis)."""
+        return self._observation_spaces[self._check_agent(agent)]
+
+    def action_space(self, agent: str) -> spaces.Discrete:
+        """One arena's action space for ``agent``."""
+        return self._action_spaces[self._check_agent(agent)]
+
+    def _check_agent(self, agent: str) -> str:
+        if agent not in self._observation_spaces:
+            raise ArgumentValueError(f"unknown agent {agent!r}; the agents are {', '.join(self.possible_agents)}")
+        return agent
+
+    # -- reset ----------------------------------------------------------------------------------------
+    def reset(
+        self, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
+        """Start a round in every arena: arena ``i`` seeded ``seed + i`` (or ``seed[i]`` for a sequence)."""
+        seeds = self._seeds(seed)
+        self.reset_arenas(np.arange(self.num_envs), seeds)
+        live = np.ones((self.num_envs, len(self.possible_agents)), dtype=bool)
+        return self._observations(self._everyone), self._infos(live, reset=self._everyone)
+
+    def _seeds(self, seed: Any) -> list[int | None]:
+        if seed is None:
+            return [None] * self.num_envs
+        if isinstance(seed, (list, tuple, np.ndarray)):
+            if len(seed) != self.num_envs:
+                raise ArgumentValueError(
+                    f"seed must be an int or {self.num_envs} ints (one per arena); got {len(seed)}"
+                )
+            return [env_seed(s) for s in seed]
+        first = env_seed(seed)
+        assert first is not None
+        return [first + i for i in range(self.num_envs)]
+
+    def reset_arenas(self, indices: Sequence[int] | np.ndarray, seeds: Sequence[int | None] | None = None) -> None:
+        """Start a new round in the arenas ``indices`` (each with its seed, or its generator's next draws)."""
+        indices = np.asarray(indices, dtype=np.int64).reshape(-1)
+        if indices.size and (indices.min() < 0 or indices.max() >= self.num_envs):
+            raise ArgumentValueError(f"arena indices must be in [0, {self.num_envs}); got {indices.tolist()}")
+        seeds = [None] * indices.size if seeds is None else list(seeds)
+        for n, seed in zip(indices.tolist(), seeds, strict=True):
+            self._reset_one(n, seed)
+        self._needs_reset[indices] = False
+        if indices.size:
+            mask = np.zeros(self.num_envs, dtype=bool)
+            mask[indices] = True
+            self._observe(mask)
+
+    def _reset_one(self, n: int, seed: int | None) -> None:
+        generator = self._generators[n]
+        if seed is not None or generator is None:
+            generator, _ = seeding.np_random(seed)
+            self._generators[n] = generator
+        else:
+            to_generator(self._rng[n], generator)
+        rules, options = self.rules, self.options
+        poses = start_poses(rules, options.team_sizes, str(options.formation), generator)
+        to_row(generator, self._rng[n])
+        rf, ri = self._rf[n], self._ri[n]
+        rf[:] = 0.0
+        masked = ri[:, k.MASKED].copy()  # v0's reset info repeats the last step's masked_action (kept as it is)
+        ri[:] = 0
+        ri[:, k.MASKED] = masked
+        rf[:, [k.X, k.Y, k.HEADING]] = poses
+        rf[:, k.GUN] = rf[:, k.HEADING]
+        rf[:, k.ENERGY] = rules.initial_energy
+        rf[:, k.HEAT] = rules.initial_gun_heat
+        ri[:, k.ALIVE] = 1
+        ri[:, k.ACTIVE] = 1
+        self._ai[n] = 0
+        self._ai[n, k.WINNER] = -1
+        self._af[n] = 0.0
+        self._bi[n] = 0
+        self._dd[n] = 0.0
+        self._ev[n] = 0
+        self._comp[n] = 0.0
+
+    # -- step -----------------------------------------------------------------------------------------
+    def step(
+        self, actions: dict[str, Any]
+    ) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any], dict[str, Any], dict[str, Any]]:
+        """One env step of every arena (arenas that ended at the last step are reset instead, with
+        ``autoreset``); ``actions[agent]`` is an int array of shape ``(num_envs,)``."""
+        if self._generators[0] is None:
+            raise RuntimeError("step() called before reset()")
+        resetting = self._needs_reset.copy() if self.autoreset else self._nobody
+        live = self._ri[:, :, k.ACTIVE] != 0
+        stepping = live.any(axis=1) & ~resetting
+        if not self.autoreset and not stepping.any():
+            raise RuntimeError("step() called after every arena's round is over; call reset() or reset_arenas()")
+        commands, masked = self._commands(actions, stepping, live)
+        failed = k.step_arenas(
+            stepping, commands, self._rf, self._ri, self._ai, self._af, self._bf, self._bi, self._dd, self._team,
+            self._team_size, self._paper_act, self._enemies, self._n_enemies, self._ev, self._comp, self._rewards,
+            self._terminated, self._truncated, self._rng, self._cfg, self._icfg,
+        )  # fmt: skip
+        if failed >= 0:
+            raise RuntimeError(f"arena {failed}: more bullets in flight than its {self._icfg[k.I_BULLETS]} slots")
+        self._ri[stepping, :, k.MASKED] = masked[stepping]
+        reset_now = np.flatnonzero(resetting)
+        if reset_now.size:
+            self.reset_arenas(reset_now)
+        self._observe(stepping)
+        ended = stepping & (self._ri[:, :, k.ACTIVE] == 0).all(axis=1)
+        self._needs_reset |= ended
+        was_live = live & stepping[:, None]
+        if reset_now.size:
+            was_live[reset_now] = True
+        observations = self._observations(self._everyone)
+        rewards, terminations, truncations = {}, {}, {}
+        for r, agent in enumerate(self.possible_agents):
+            rewards[agent] = np.where(stepping, self._rewards[:, r], 0.0)
+            terminations[agent] = self._terminated[:, r] & stepping
+            truncations[agent] = self._truncated[:, r] & stepping
+        return observations, rewards, terminations, truncations, self._infos(was_live, reset=resetting.copy())
+
+    def _commands(
+        self, actions: dict[str, Any], stepping: np.ndarray, live: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The checked actions as commands (-1: none), and which were masked and held fire."""
+        if not isinstance(actions, dict):
+            raise ArgumentTypeError(
+                f"actions must be a dict agent -> array of {self.num_envs} ints; got {type(actions).__name__}"
+            )
+        for agent in actions:
+            self._check_agent(agent)
+        n = self.num_envs
+        commands = np.full((n, len(self.possible_agents)), -1, dtype=np.int64)
+        masked = np.zeros((n, len(self.possible_agents)), dtype=np.int8)
+        alive = self._ri[:, :, k.ALIVE] != 0
+        for r, agent in enumerate(self.possible_agents):
+            acting = stepping & live[:, r] & alive[:, r]
+            if agent not in actions:
+                if acting.any():
+                    raise ArgumentValueError(
+                        f"missing actions for {agent!r}: it is live in arena {int(np.argmax(acting))}"
+                    )
+                continue
+            action = self._action_array(agent, actions[agent])
+            limit = int(self._action_spaces[agent].n)
+            bad = acting & ((action < 0) | (action >= limit))
+            if bad.any():
+                i = int(np.argmax(bad))
+                raise ArgumentValueError(
+                    f"arena {i}: action for {agent!r} must be an int in [0, {limit}); got {int(action[i])}"
+                )
+            if not self._paper_act[r]:
+                hot = (self._rf[:, r, k.HEAT] > 0) | (self._rf[:, r, k.ENERGY] == 0)
+                blocked = acting & hot & (action % len(spec.FIRE_POWERS) != 0)
+                if blocked.any():
+                    if self._raise_masked:
+                        i = int(np.argmax(blocked))
+                        raise ArgumentValueError(
+                            f"arena {i}: action {int(action[i])} for {agent!r} is masked out "
+                            "(the gun is hot or energy is 0)"
+                        )
+                    action = np.where(blocked, action - action % len(spec.FIRE_POWERS), action)
+                    masked[:, r] = blocked
+            commands[:, r] = np.where(acting, action, -1)
+        return commands, masked
+
+    def _action_array(self, agent: str, value: Any) -> np.ndarray:
+        array = np.asarray(value)
+        if array.shape != (self.num_envs,) or array.dtype.kind not in "iu":
+            raise ArgumentValueError(
+                f"actions[{agent!r}] must be an int array of shape ({self.num_envs},); got "
+                f"{array.dtype} of shape {array.shape}"
+            )
+        return array.astype(np.int64, copy=False)
+
+    # -- observations and infos -------------------------------------------------------------------------
+    def _observe(self, mask: np.ndarray) -> None:
+        k.observe(mask, self._rf, self._ri, self._paper_obs, self._enemies, self._n_enemies, self._slots,
+                  self._paper_out, self._vector_out, self._cfg, self._icfg)  # fmt: skip
+
+    def action_masks(self) -> np.ndarray:
+        """``(num_envs, robots, actions)`` int8: the env's ``action_mask`` of every robot in every arena."""
+        alive = self._ri[:, :, k.ALIVE] != 0
+        hot = (self._rf[:, :, k.HEAT] > 0) | (self._rf[:, :, k.ENERGY] == 0) | ~alive
+        n_actions = max(int(s.n) for s in self._action_spaces.values())
+        mask = np.ones((self.num_envs, len(self.possible_agents), n_actions), dtype=np.int8)
+        fire = np.arange(n_actions) % len(spec.FIRE_POWERS) != 0
+        full = self._paper_act == 0
+        mask[:, :, fire] = np.where((hot & full[None, :])[:, :, None], 0, 1)
+        if self._keep_dead:
+            mask[:, :, 1:] = np.where(alive[:, :, None], mask[:, :, 1:], 0)
+        return mask
+
+    def action_mask(self, agent: str) -> np.ndarray:
+        """``(num_envs, n)`` int8: ``agent``'s allowed actions in every arena."""
+        r = self.possible_agents.index(self._check_agent(agent))
+        return self.action_masks()[:, r, : int(self._action_spaces[agent].n)]
+
+    def sample_actions(self, agent: str, rng: np.random.Generator | None = None) -> np.ndarray:
+        """A uniformly random allowed action for ``agent`` in every arena."""
+        rng = rng if rng is not None else np.random.default_rng()
+        mask = self.action_mask(agent).astype(bool)
+        u = rng.random(mask.shape) * mask
+        return np.argmax(u, axis=1).astype(np.int64)
+
+    def _observations(self, mask: np.ndarray) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        masks = self.action_masks() if not self._paper_act.all() else None
+        for r, agent in enumerate(self.possible_agents):
+            base = self._paper_out[:, r].copy() if self._paper_obs[r] else self._vector_out[:, r].copy()
+            if self._paper_act[r] or not self._mask_in_obs:
+                out[agent] = base
+            else:
+                assert masks is not None
+                out[agent] = {"observation": base, "action_mask": masks[:, r].copy()}
+        return out
+
+    def scores(self) -> np.ndarray:
+        """``(num_envs, robots)``: every robot's Robocode score of the round so far."""
+        rf = self._rf
+        return (
+            rf[:, :, k.SURVIVAL]
+            + rf[:, :, k.LAST_SURVIVOR]
+            + rf[:, :, k.BULLET_DAMAGE]
+            + rf[:, :, k.BULLET_KILL]
+            + rf[:, :, k.RAM_DAMAGE]
+            + rf[:, :, k.RAM_KILL]
+        )
+
+    def _infos(self, live: np.ndarray, reset: np.ndarray) -> dict[str, Any]:
+        scores, rf, ri = self.scores(), self._rf, self._ri
+        masks = self.action_masks() if not self._paper_act.all() and self._mask_in_info else None
+        quiet = reset[:, None] | ~live
+        deaths = np.where(reset, 0, self._ai[:, k.DEATHS])
+        infos: dict[str, Any] = {}
+        for r, agent in enumerate(self.possible_agents):
+            alive = ri[:, r, k.ALIVE] != 0
+            energy = rf[:, r, k.ENERGY].copy()
+            info: dict[str, Any] = {
+                "reward_components": {
+                    name: np.where(quiet[:, r], 0.0, self._comp[:, r, c]) for c, name in enumerate(_COMPONENTS)
+                },
+                "energy": energy,
+                "score": scores[:, r].copy(),
+                "alive": alive,
+                "disabled": alive & (energy == 0.0),
+                "masked_action": (ri[:, r, k.MASKED] != 0) & (live[:, r] | reset),
+                "events": {
+                    **{
+                        name: np.where(quiet[:, r], 0, self._ev[:, r, e]).astype(np.int64)
+                        for e, name in enumerate(_EVENT_NAMES)
+                    },
+                    "deaths": np.where(quiet[:, r], 0, deaths).astype(np.int64),
+                },
+                "live": live[:, r].copy(),
+                "reset": reset.copy(),
+            }
+            if masks is not None and not self._paper_act[r]:
+                info["action_mask"] = masks[:, r].copy()
+            infos[agent] = info
+        return infos
+
+    def state(self) -> np.ndarray:
+        """``(num_envs, 10 robots)`` float32: the env's ``state()`` of every arena."""
+        rf, rules = self._rf, self.rules
+        heading, gun = rf[:, :, k.HEADING], rf[:, :, k.GUN]
+        columns = [
+            2 * rf[:, :, k.X] / rules.arena_width - 1, 2 * rf[:, :, k.Y] / rules.arena_height - 1,
+            np.sin(heading), np.cos(heading), rf[:, :, k.VEL] / rules.max_velocity,
+            rf[:, :, k.ENERGY] / rules.initial_energy, rf[:, :, k.HEAT] / rules.initial_gun_heat,
+            np.sin(gun), np.cos(gun), (self._ri[:, :, k.ALIVE] != 0).astype(np.float64),
+        ]  # fmt: skip
+        return np.stack(columns, axis=2).reshape(self.num_envs, -1).astype(np.float32)
+
+    def round_over(self) -> np.ndarray:
+        """``(num_envs,)`` bool: the arenas whose round is over (or truncated): every agent done."""
+        return (self._ri[:, :, k.ACTIVE] == 0).all(axis=1)
+
+    def close(self) -> None:
+        """Nothing to release (no window, no process); kept for the env protocol."""
