@@ -149,6 +149,15 @@ class ScriptedBot(Seeded):
             action = spec.encode_full_action(body, gun, 0)
         return action
 
+    def batch(self, num_envs: int) -> Any:
+        """This bot in each of ``num_envs`` arenas, acting for all of them in one compiled call
+        (:class:`~aemadm_arena.agents._scripted_batched.BatchedBot`)."""
+        from aemadm_arena.agents._scripted_batched import BatchedBot
+
+        space = self.observation_space
+        inner = space["observation"] if isinstance(space, spaces.Dict) else space
+        return BatchedBot(self.name, num_envs, isinstance(inner, spaces.Discrete), self.full_actions)
+
     def learn(self, *args: Any, **kwargs: Any) -> None:
         """Scripted bots do not learn."""
 

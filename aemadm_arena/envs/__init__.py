@@ -18,6 +18,7 @@ ENV_IDS: dict[str, dict[str, Any]] = {
     "aemadm_arena/Migration-v0": {"entry_point": "aemadm_arena.envs.migration:MigrationEnv"},
     "aemadm_arena/TankDuel-v0": {
         "entry_point": "aemadm_arena.envs.tank_duel:TankDuelEnv",
+        "vector_entry_point": "aemadm_arena.envs.tank_duel_vector:TankDuelVectorEnv",
         "kwargs": {"make_policy": "aemadm_arena.agents:make"},
     },
     "aemadm_arena/WMRServo-v0": {

@@ -268,6 +268,11 @@ class BatchedTankArena:
             mask[indices] = True
             self._observe(mask)
 
+    def autoreset_arenas(self, indices: np.ndarray) -> None:
+        """What an autoreset does to the arenas ``indices``: :meth:`reset_arenas` with their generators'
+        next draws. A wrapper whose single env seeds its arena itself (TankDuel) replaces it."""
+        self.reset_arenas(indices)
+
     def _reset_one(self, n: int, seed: int | None) -> None:
         generator = self._generators[n]
         if seed is not None or generator is None:
@@ -321,7 +326,7 @@ class BatchedTankArena:
         self._ri[stepping, :, k.MASKED] = masked[stepping]
         reset_now = np.flatnonzero(resetting)
         if reset_now.size:
-            self.reset_arenas(reset_now)
+            self.autoreset_arenas(reset_now)
         self._observe(stepping)
         ended = stepping & (self._ri[:, :, k.ACTIVE] == 0).all(axis=1)
         self._needs_reset |= ended

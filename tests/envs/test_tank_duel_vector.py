@@ -1,0 +1,87 @@
+"""gymnasium.make_vec("aemadm_arena/TankDuel-v0") is the batched arena, equal to SyncVectorEnv of single
+TankDuel envs over whole rounds: observations, rewards, ends and infos, in both autoreset modes."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+
+import aemadm_arena  # noqa: F401  (registers the ids)
+from aemadm_arena.envs.tank_duel_vector import TankDuelVectorEnv
+from aemadm_arena.errors import ArgumentValueError
+
+
+def _flat(tree, prefix=""):
+    out = {}
+    for key, value in tree.items():
+        if isinstance(value, dict):
+            out.update(_flat(value, f"{prefix}{key}."))
+        else:
+            out[prefix + key] = value
+    return out
+
+
+def _same(a, b):
+    if isinstance(a, np.ndarray) and a.dtype == object:
+        return all(_same(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, dict):
+        return all(_same(a[k], b[k]) for k in a)
+    return np.array_equal(np.asarray(a), np.asarray(b))
+
+
+def _play_both(kwargs, mode, steps, num_envs=3):
+    sync = gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=num_envs, vectorization_mode="sync",
+                        vector_kwargs={"autoreset_mode": mode}, **kwargs)  # fmt: skip
+    batched = gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=num_envs, autoreset_mode=mode, **kwargs)
+    assert isinstance(batched.unwrapped, TankDuelVectorEnv)
+    assert batched.metadata["autoreset_mode"] is mode
+    outs = [sync.reset(seed=7), batched.reset(seed=7)]
+    rng, ends = np.random.default_rng(0), 0
+    for step in range(steps):
+        for part, (a, b) in enumerate(zip(*outs, strict=True)):
+            a, b = (_flat(a), _flat(b)) if isinstance(a, dict) else ({"": a}, {"": b})
+            assert set(a) == set(b), f"step {step}: keys {set(a) ^ set(b)}"
+            for key in a:
+                assert _same(a[key], b[key]), f"step {step}, part {part}, {key}: {a[key]} != {b[key]}"
+        masks = batched.unwrapped.action_masks()
+        actions = np.array([rng.choice(np.flatnonzero(m)) for m in masks])
+        outs = [sync.step(actions), batched.step(actions)]
+        ends += int((outs[1][2] | outs[1][3]).sum())
+    return ends
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "mode"),
+    [
+        ({"max_cycles": 150}, AutoresetMode.NEXT_STEP),
+        ({"obs_type": "vector", "action_type": "full", "opponent": "walls", "max_cycles": 200},
+         AutoresetMode.SAME_STEP),
+        ({"team_sizes": (1, 2), "obs_type": ("vector", "paper"), "action_type": ("full", "paper"),
+          "opponent": "spinner", "max_cycles": 120}, AutoresetMode.NEXT_STEP),
+        ({"opponent": "epsilon-greedy", "max_cycles": 100}, AutoresetMode.NEXT_STEP),  # no batch(): arena by arena
+    ],
+    ids=["tracker-paper", "walls-full-samestep", "spinner-1v2-mixed", "tabular-per-arena"],
+)  # fmt: skip
+def test_make_vec_is_sync_vector_env_of_tank_duel_step_for_step(kwargs, mode):
+    assert _play_both(kwargs, mode, steps=320) >= 3  # rounds ended, and the arenas went on after them
+
+
+def test_every_scripted_bot_plays_batched_as_it_plays_alone():
+    for bot in ("sitting-duck", "spinner", "walls", "tracker", "rammer"):
+        for types in ({}, {"obs_type": "vector", "action_type": "full"}):
+            _play_both({"opponent": bot, "max_cycles": 60, **types}, AutoresetMode.NEXT_STEP, steps=70, num_envs=2)
+
+
+def test_bad_arguments_are_refused_in_one_line():
+    with pytest.raises(ArgumentValueError, match="num_envs"):
+        gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=0)
+    with pytest.raises(ArgumentValueError, match="autoreset_mode must be one of"):
+        gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=2, autoreset_mode="Disabled")
+    with pytest.raises(ArgumentValueError, match="team_sizes must be"):
+        gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=2, team_sizes=(2, 1))
+    envs = gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=2)
+    envs.reset(seed=0)
+    with pytest.raises(ArgumentValueError, match=r"arena 1: action for 'blue_0' must be an int in \[0, 4\)"):
+        envs.step(np.array([0, 9]))
