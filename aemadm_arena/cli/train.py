@@ -18,7 +18,7 @@ from aemadm_arena.cli._args import (
 DEEP = ("ppo", "dqn", "maskable-ppo")
 ARENA_DEFAULTS = {"team_sizes": (1, 1), "formation": "line", "obs_type": "paper", "action_type": "paper"}
 TABULAR_ONLY = {"rounds": 500, "subtasks": False, "workers": 1, "max_cycles": 2000, **ARENA_DEFAULTS}
-DEEP_ONLY = {"env": None, "steps": None}
+DEEP_ONLY = {"env": None, "steps": None, "num_envs": None}
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -40,6 +40,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     t.add_argument(
         "--steps", type=positive_int, default=None, help="deep agents: env steps of training (default: 20000)"
+    )
+    t.add_argument(
+        "--num-envs",
+        type=positive_int,
+        default=None,
+        help="deep agents: arenas trained on at once (default: 1); TankDuel steps them batched, other ids "
+        "through SB3's DummyVecEnv",
     )
     add_arena_arguments(t)
     t.set_defaults(**dict.fromkeys(ARENA_DEFAULTS), max_cycles=None)  # None: not given (checked per kind)
@@ -154,6 +161,7 @@ def _run_deep(args: argparse.Namespace, out: object) -> int:
         steps=args.steps or DeepTrainConfig.steps,
         seed=args.seed,
         params=tuple(sorted(params.items())),
+        num_envs=args.num_envs or 1,
     )
     trained = train_deep(config)
     for note in trained.notes:
@@ -161,7 +169,10 @@ def _run_deep(args: argparse.Namespace, out: object) -> int:
     for steps, mean in trained.evaluations:
         print(f"evaluation at {steps} steps: mean return {mean:.2f}")
     trained.agent.save(out)  # type: ignore[arg-type]
-    print(f"trained {config.algorithm} for {config.steps} steps in {trained.wall_s:.1f} s")
+    steps = trained.steps or config.steps
+    rate = steps / trained.wall_s if trained.wall_s > 0 else float("inf")
+    print(f"trained {config.algorithm} for {steps} steps on {config.num_envs} env(s) in {trained.wall_s:.1f} s "
+          f"({rate:,.0f} steps/s)")  # fmt: skip
     print(out)
     return 0
 

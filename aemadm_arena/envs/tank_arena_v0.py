@@ -142,6 +142,25 @@ dead_agents="remove", event_names=False, action_mask_in="both", flat_infos=False
   `events_rammed_by`, `events_deaths` (and `action_mask`). MADM learners read `reward_components`, so they
   need the nested infos.
 
+## Batched arenas
+
+`BatchedTankArena(num_envs, options)` (`aemadm_arena.envs.tank_arena.batched`) steps N arenas of one set of
+options in one call, compiled array code (numba) in place of pymunk, with this env's API in arrays of
+shape `(N, ...)` per agent (as VMAS keeps them), autoreset on the next step, and `state()` for centralized
+critics. `gymnasium.make_vec("aemadm_arena/TankDuel-v0", num_envs=N)` is the batched TankDuel, and
+`aemadm_arena.training.vec_env.sb3_vec_env` its SB3 `VecEnv`; `aemadm-arena train ppo --num-envs N` trains
+on it.
+
+Arena `i` of a batch reset with `seed=s` is this env reset with `seed=s + i` (Gymnasium's
+`SyncVectorEnv` seeding), and every step gives the same observations, rewards, terminations,
+truncations, scores and events for the same actions, bit for bit: no float tolerance (0.0). The compiled
+code follows this env's order of operations, CPython's `math.hypot`, Python's `min`, `max`, `%` and `//`,
+and numpy's PCG64 draws. Checked: `benchmarks/check_batched.py` (result in
+`docs/benchmarks/batched_check.json`), a sample in CI. One deliberate difference: when a moving robot is
+at fault against two robots in the same tick, the batch rams the lower-indexed one; this env rams the
+first pymunk's spatial tree returns (an order with no rule behind it). The round then goes on
+differently. The check detects that case on this env's side and counts it apart.
+
 ## Version History
 
 - v0: initial version. Later, without changing any trajectory: `dead_agents`, `event_names`,

@@ -34,6 +34,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from aemadm_arena._validate import integer
 from aemadm_arena.agents.base import _is_masked
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
 from aemadm_arena.agents.features import check_features, network_observation, network_space
@@ -153,6 +154,7 @@ class DeepTrainConfig:
     eval_every: int | None = None  # default: steps // 5
     eval_episodes: int = 5  # 0: no EvalCallback
     params: tuple[tuple[str, Any], ...] = field(default=())
+    num_envs: int = 1  # arenas trained on at once: TankDuel batched, any other id through SB3's DummyVecEnv
 
 
 @dataclass(frozen=True)
@@ -163,6 +165,7 @@ class DeepTrained:
     evaluations: list[tuple[int, float]]
     wall_s: float
     notes: tuple[str, ...] = ()
+    steps: int = 0  # env steps trained (SB3 finishes its last rollout: at least the config's)
 
 
 def _duel_kwargs(kwargs: dict[str, Any], opponent: Entrant, team_sizes: tuple[int, ...] | None) -> dict[str, Any]:
@@ -236,7 +239,25 @@ def _agent_and_hyperparameters(algorithm: str, params: dict[str, Any]) -> tuple[
     return agent_params, hyper
 
 
-def _self_play_env(kwargs: dict[str, Any], sizes: tuple[int, ...]) -> tuple[Any, Any, Any]:
+def _vector_env(env_id: str, kwargs: dict[str, Any], num_envs: int, features: str, relative: bool) -> Any:
+    """``num_envs`` copies to train on: the batched arena where the id has one (TankDuel), else SB3's
+    ``DummyVecEnv`` of single envs; in a ``VecMonitor`` either way, so SB3 logs episodes."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
+
+    from aemadm_arena.training.vec_env import sb3_vec_env
+
+    entry = gym.spec(env_id).vector_entry_point
+    if isinstance(entry, str) and entry.startswith("aemadm_arena."):  # the batched arena (same-step autoreset)
+        return VecMonitor(sb3_vec_env(env_id, num_envs, features=features, relative_reward=relative, **kwargs))
+
+    def single() -> gym.Env[Any, Any]:
+        env = gym.make(env_id, **kwargs)
+        return PolicyView(RelativeReward(env) if relative else env, features)
+
+    return VecMonitor(DummyVecEnv([single] * num_envs))
+
+
+def _self_play_env(kwargs: dict[str, Any], sizes: tuple[int, ...], num_envs: int = 1) -> tuple[Any, Any, Any]:
     """A SuperSuit vector env with every robot of both teams, and the agent's spaces (blue_0's)."""
     import supersuit as ss
 
@@ -249,7 +270,8 @@ def _self_play_env(kwargs: dict[str, Any], sizes: tuple[int, ...]) -> tuple[Any,
         if not isinstance(getattr(env.unwrapped, key), str):
             raise ArgumentValueError(f"self-play shares one policy: {key} must be one type for both teams")
     obs_space, act_space = env.observation_space("blue_0"), env.action_space("blue_0")
-    vec = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(env), 1, num_cpus=0, base_class="stable_baselines3")
+    vec = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(env), num_envs, num_cpus=0,
+                                base_class="stable_baselines3")  # fmt: skip
     return _seeded(vec), obs_space, act_space
 
 
@@ -317,6 +339,7 @@ def train_deep(
     """
     if config.algorithm not in ALGORITHMS:
         raise ArgumentValueError(f"unknown deep algorithm {config.algorithm!r} (known: {', '.join(ALGORITHMS)})")
+    num_envs = integer(config.num_envs, "num_envs", minimum=1)
     env_id, kwargs = parse_env(config.env)
     notes = _hold_fire(config.algorithm, env_id, kwargs)
     opponent = parse_spec(config.opponent)
@@ -336,7 +359,7 @@ def train_deep(
             )
         sizes = tuple(config.team_sizes or kwargs.get("team_sizes", (1, 1)))  # the arena checks them
         others = {k: v for k, v in kwargs.items() if k != "team_sizes"}
-        train_env, obs_space, act_space = _self_play_env(others, sizes)
+        train_env, obs_space, act_space = _self_play_env(others, sizes, num_envs)
         eval_kwargs = {k: v for k, v in others.items() if k != "dead_agents"}
         eval_id, eval_kwargs = TANK_DUEL, _duel_kwargs(eval_kwargs, opponent, sizes)
     else:
@@ -345,9 +368,13 @@ def train_deep(
         raw = gym.make(env_id, **kwargs)
         _check_fit(config.algorithm, raw)
         obs_space, act_space = raw.observation_space, raw.action_space
-        if hyper.get("relative_reward"):
-            raw = RelativeReward(raw)
-        train_env, eval_id, eval_kwargs = PolicyView(raw, features), env_id, kwargs
+        relative = bool(hyper.get("relative_reward"))
+        train_env = _vector_env(env_id, kwargs, num_envs, features, relative) if num_envs > 1 else None
+        if train_env is None:
+            train_env = PolicyView(RelativeReward(raw) if relative else raw, features)
+        else:
+            raw.close()
+        eval_id, eval_kwargs = env_id, kwargs
         if config.algorithm == "dqn" and hyper.get("normalize_reward") and isinstance(obs_space, spaces.Discrete):
             raise ArgumentValueError(
                 "dqn:normalize_reward=true needs a Box observation: SB3's DQN cannot normalize the rewards of an "
@@ -406,7 +433,7 @@ def _learn(
     wall_s = time.perf_counter() - start - sum(paused)
     agent.load_weights_from(model.policy)
     train_env.close()
-    return DeepTrained(agent, evaluations, wall_s, notes)
+    return DeepTrained(agent, evaluations, wall_s, notes, int(model.num_timesteps))
 
 
 def _normalized(env: Any, *, gamma: float = 0.99, like: Any = None) -> Any:
