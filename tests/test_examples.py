@@ -5,6 +5,7 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
@@ -60,3 +61,16 @@ def test_rllib_ppo_on_the_parallel_env():
         )
     result = load("rllib_ppo_arena").main(["--iterations", "1"])
     assert len(result["returns"]) == 1 and result["env_runners"]["num_env_steps_sampled"] > 0
+
+
+def test_rllib_ppo_on_batched_tank_duel_arenas():
+    """RLlib's env runner builds its envs with gymnasium.make_vec: the batched arena (``make rllib``)."""
+    try:
+        import ray.rllib  # noqa: F401
+    except ImportError as exc:
+        if os.environ.get("AEMADM_REQUIRE_RLLIB") == "1":
+            raise RuntimeError(f"AEMADM_REQUIRE_RLLIB=1 but ray[rllib] cannot be imported: {exc}") from exc
+        pytest.skip(f"ray[rllib] is not installed here ({exc}): make rllib")
+    result = load("rllib_ppo_duel_batched").main(["--iterations", "1", "--num-envs", "16", "--max-cycles", "30"])
+    assert result["env_runners"]["num_env_steps_sampled"] >= 1024
+    assert np.isfinite(result["returns"][0])  # rounds of 30 steps ended in the batch
