@@ -7,7 +7,8 @@ types, how masked actions, dead agents and masks are handled, friendly fire, ``a
 ``max_cycles``), plays 4 arenas both ways with the same random allowed actions until each has ended a
 round (:func:`aemadm_arena.envs.tank_arena.equivalence.compare`), and records any mismatch; a round
 that parts at the one documented difference (a double ram) is counted apart and not as compared. The cases
-cycle through every team size pair and formation first, so a sweep of at least 320 cases covers them all.
+cycle through every team size pair and formation first, so a sweep of at least 320 cases covers them all;
+after that, team sizes are drawn with small teams more often (:data:`SIZE_WEIGHTS`).
 The committed result is ``docs/benchmarks/batched_check.json``; CI runs a sample
 (``tests/envs/tank_arena/test_batched.py``).
 """
@@ -29,6 +30,7 @@ from aemadm_arena import arena_spec as spec
 from aemadm_arena.envs.tank_arena.equivalence import MismatchError, compare
 
 ARENAS_PER_CASE = 4
+SIZE_WEIGHTS = [0.3, 0.25, 0.15, 0.1, 0.08, 0.05, 0.04, 0.03]  # team sizes 1-8 after the grid
 
 
 def cases(seed: int) -> Any:
@@ -36,9 +38,11 @@ def cases(seed: int) -> Any:
     rng = np.random.default_rng(seed)
     grid = itertools.product(range(1, spec.MAX_TEAM + 1), range(1, spec.MAX_TEAM + 1), spec.FORMATIONS)
     for k in itertools.count():
-        blue, red, formation = (
-            next(grid) if k < 64 * 5 else (*rng.integers(1, spec.MAX_TEAM + 1, 2), rng.choice(spec.FORMATIONS))
-        )
+        if k < 64 * 5:
+            blue, red, formation = next(grid)
+        else:  # after the grid, small teams more often: their rounds are the quick ones
+            blue, red = rng.choice(np.arange(1, spec.MAX_TEAM + 1), size=2, p=SIZE_WEIGHTS)
+            formation = rng.choice(spec.FORMATIONS)
 
         def pick(values: tuple[str, ...]) -> Any:
             return str(rng.choice(values)) if rng.random() < 0.6 else tuple(str(v) for v in rng.choice(values, 2))

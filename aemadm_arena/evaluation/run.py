@@ -76,11 +76,8 @@ def check_fits(entrant: Entrant, suite: Suite, scenarios: tuple[Scenario, ...], 
     """Build the evaluated agent once for every scenario's spaces, so that a policy made for other spaces
     (or an agent that fails to build) is refused before anything is played."""
     for scenario in scenarios:
-        env = _arena(scenario, protocol).make(entrant, opponent(scenario.opponent))
-        try:
-            check_builds(entrant, env, "blue_0", f"play {suite.name}/{scenario.name}")
-        finally:
-            env.close()
+        spaces = _arena(scenario, protocol).spaces("blue_0", entrant, opponent(scenario.opponent))
+        check_builds(entrant, spaces, f"play {suite.name}/{scenario.name}")
 
 
 @dataclass(frozen=True)

@@ -155,11 +155,12 @@ class Entrant:
         return agent
 
 
-def check_builds(entrant: Entrant, env: Any, agent: str, doing: str = "be built") -> None:
-    """Build ``entrant`` once for ``agent``'s spaces in ``env``, so that a checkpoint made for other spaces
-    (or an outside factory that fails) is refused up front, in one line naming the entrant, not in a worker."""
+def check_builds(entrant: Entrant, spaces: tuple[Any, Any], doing: str = "be built") -> None:
+    """Build ``entrant`` once for ``spaces`` (observation, action: a robot's in the arena it plays), so that a
+    checkpoint made for other spaces (or an outside factory that fails) is refused up front, in one line
+    naming the entrant, not in a worker."""
     try:
-        entrant.build(env.observation_space(agent), env.action_space(agent), seed=0)
+        entrant.build(*spaces, seed=0)
     except EntrantError as exc:  # say where it was to play
         raise EntrantError(f"{exc}; so it cannot {doing}") from None
     except ArenaError:

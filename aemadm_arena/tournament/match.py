@@ -56,6 +56,13 @@ __all__ = [
 ]
 
 
+def replace_types(options: ArenaOptions, obs_type: Any, action_type: Any) -> ArenaOptions:
+    """``options`` with other observation and action types (checked again)."""
+    import dataclasses
+
+    return dataclasses.replace(options, obs_type=obs_type, action_type=action_type)
+
+
 @dataclass(frozen=True)
 class ArenaConfig:
     """The arena every match of a tournament is played in (``tank_arena_v0.parallel_env`` arguments)."""
@@ -90,6 +97,16 @@ class ArenaConfig:
             action_type=action_type,
             max_cycles=self.max_cycles,
         )
+
+    def spaces(self, agent: str, blue: Entrant | None = None, red: Entrant | None = None) -> tuple[Any, Any]:
+        """``agent``'s observation and action spaces in the arena :meth:`make` would build, from the options
+        alone (:mod:`aemadm_arena.envs.tank_arena.spaces`): no env is built."""
+        from aemadm_arena.envs.tank_arena import spaces
+
+        obs_type, action_type = self.types(blue, red)
+        options = replace_types(self.options(), obs_type, action_type)
+        team = 0 if agent.startswith("blue") else 1
+        return spaces.observation_space(options, team), spaces.action_space(options, team)
 
     def types(self, blue: Entrant | None, red: Entrant | None) -> tuple[Any, Any]:
         """``(obs_type, action_type)`` for the env: one type, or a ``(blue, red)`` pair where the sides differ."""

@@ -122,11 +122,7 @@ def check_entrants(config: TournamentConfig) -> None:
     for side, entrants in sides:
         agent = f"{side}_0"
         for entrant in entrants:
-            env = config.arena.make(**{side: entrant})
-            try:
-                check_builds(entrant, env, agent)
-            finally:
-                env.close()
+            check_builds(entrant, config.arena.spaces(agent, **{side: entrant}))
 
 
 class WorkerError(ArenaError, RuntimeError):
