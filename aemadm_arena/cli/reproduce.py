@@ -22,6 +22,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     rep.add_argument("--out", default="results", help="folder for JSON, markdown and PNGs (default: results)")
     add_keep_other_files(rep)
     rep.add_argument("--workers", type=positive_int, default=None, help="worker processes (default: all cores)")
+    rep.add_argument(
+        "--num-envs",
+        type=positive_int,
+        default=None,
+        help="baselines: arenas each deep baseline trains on at once, batched (default: 1, as the committed table)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -36,8 +42,13 @@ def run(args: argparse.Namespace) -> int:
         missing = [m for m in ("stable_baselines3", "sb3_contrib", "torch") if importlib.util.find_spec(m) is None]
         if missing:
             raise UsageError(f"reproduce baselines trains SB3 policies: install the [sb3] extra (missing {missing[0]})")
+    if args.num_envs is not None and names != ["baselines"]:
+        raise UsageError("--num-envs is for reproduce baselines (the deep baselines' training)")
     for name in names:
-        paths = EXPERIMENTS[name](f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers)
+        more = {"num_envs": args.num_envs} if args.num_envs is not None else {}
+        paths = EXPERIMENTS[name](
+            f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers, **more
+        )
         report = next((p for p in paths if p.suffix == ".md"), None)
         if report is not None:
             print(report.read_text())

@@ -78,6 +78,8 @@ def reproduce_with(
     quick: bool,
     seeds: int | None,
     workers: int | None,
+    extra: dict[str, Any] | None = None,
+    flags: str = "",
 ) -> list[Path]:
     """What every ``reproduce`` does: check ``out_dir`` first, build the config (``config_type.smoke()`` or the
     full one, with the overrides), run, write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``)
@@ -88,10 +90,11 @@ def reproduce_with(
     recover(out)
     config = config_type.smoke() if quick else config_type()
     overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
-    config = replace(config, **overrides)
+    config = replace(config, **overrides, **(extra or {}))
     with jobcache.resuming(out, name, config) as cache:
         result = run(config)
     command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
+    command += flags
 
     def fill(staged: Path) -> list[str]:
         (staged / "figures").mkdir()

@@ -115,6 +115,9 @@ class BaselinesConfig:
     base_seed: int = 2020
     workers: int | None = None
     quick: bool = False
+    # arenas a deep baseline trains on at once (the batched TankDuel, ``--num-envs``); 1: one env, as the
+    # committed table trained; left out of the saved config at 1, so that table's JSON reruns unchanged
+    deep_num_envs: int = 1
 
     @classmethod
     def smoke(cls, **overrides: Any) -> BaselinesConfig:
@@ -127,7 +130,8 @@ class BaselinesConfig:
         return replace(config, **overrides)
 
     def __post_init__(self) -> None:
-        at_least_one(self, "seeds", "steps", "deep_steps", "checkpoints", "eval_rounds", "rounds", "max_cycles")
+        at_least_one(self, "seeds", "steps", "deep_steps", "checkpoints", "eval_rounds", "rounds", "max_cycles",
+                     "deep_num_envs")  # fmt: skip
         unknown = [a for a in self.arenas if a not in ARENAS]
         if unknown or not self.arenas or len(set(self.arenas)) != len(self.arenas):
             raise ArgumentValueError(f"arenas must be distinct names of {list(ARENAS)}; got {list(self.arenas)}")
@@ -214,7 +218,7 @@ def _train_deep(
 
     run_config = DeepTrainConfig(
         algorithm, env, team_sizes=arena.team_sizes, steps=config.deep_steps, seed=seed % 2**31, eval_episodes=0,
-        params=(*config.agent_params(label), *params),
+        params=(*config.agent_params(label), *params), num_envs=config.deep_num_envs,
     )  # fmt: skip
     trained = train_deep(run_config, snapshots=config.snapshots(label), on_snapshot=evaluate)
     return {"curve": curve, "wall_s": trained.wall_s, "policy": Entrant.from_agent(label, trained.agent, learn=False)}
@@ -361,7 +365,7 @@ class BaselinesResult:
     def to_json(self) -> dict[str, Any]:
         arenas = self.config.arenas
         return {
-            "config": asdict(self.config),
+            "config": {k: v for k, v in asdict(self.config).items() if (k, v) != ("deep_num_envs", 1)},
             "training": self.training,
             "boards": self.boards,
             "tables": {arena: self.table(arena) for arena in arenas},
@@ -585,9 +589,17 @@ def _said(test: Comparison) -> str:
 
 
 def reproduce(
-    out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
+    out_dir: str | Path,
+    *,
+    quick: bool = False,
+    seeds: int | None = None,
+    workers: int | None = None,
+    num_envs: int | None = None,
 ) -> list[Path]:
-    """Run the experiment and write ``baselines.json``, ``baselines.md`` and the PNG to ``out_dir``."""
+    """Run the experiment and write ``baselines.json``, ``baselines.md`` and the PNG to ``out_dir``;
+    ``num_envs``: arenas each deep baseline trains on at once (default 1)."""
+    extra = {"deep_num_envs": num_envs} if num_envs is not None else {}
     return reproduce_with(
-        "baselines", BaselinesConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers
-    )
+        "baselines", BaselinesConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers,
+        extra=extra, flags=f" --num-envs {num_envs}" if num_envs is not None else "",
+    )  # fmt: skip

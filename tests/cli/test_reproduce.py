@@ -65,3 +65,18 @@ def test_the_seeds_help_gives_each_experiments_own_default():
     for name, config in configs.items():
         assert f"{name} {config().seeds}" in help_text
     assert f"(--quick: {', '.join(str(c.smoke().seeds) for c in configs.values())})" in help_text
+
+
+def test_num_envs_is_for_the_baselines_only(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["reproduce", "migration", "--quick", "--num-envs", "4", "--out", str(tmp_path)])
+    assert exit_info.value.code == 2
+    assert "--num-envs is for reproduce baselines" in capsys.readouterr().err
+
+
+def test_the_baselines_config_keeps_its_saved_form_at_one_env():
+    from aemadm_arena.experiments.baselines import BaselinesConfig
+
+    assert BaselinesConfig().deep_num_envs == 1
+    with pytest.raises(ValueError, match="deep_num_envs must be >= 1"):
+        BaselinesConfig(deep_num_envs=0)
