@@ -68,9 +68,7 @@ def test_the_seeds_help_gives_each_experiments_own_default():
 
 
 def test_num_envs_is_for_the_baselines_only(tmp_path, capsys):
-    with pytest.raises(SystemExit) as exit_info:
-        main(["reproduce", "migration", "--quick", "--num-envs", "4", "--out", str(tmp_path)])
-    assert exit_info.value.code == 2
+    assert main(["reproduce", "migration", "--quick", "--num-envs", "4", "--out", str(tmp_path)]) == 2
     assert "--num-envs is for reproduce baselines" in capsys.readouterr().err
 
 
