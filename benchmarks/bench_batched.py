@@ -4,8 +4,9 @@ against ``tracker`` and on CartPole-v1, both at 64 envs on one torch thread.
 
     python benchmarks/bench_batched.py [--num-envs 4096] [--ppo-steps 20000] [--out FILE]
 
-VMAS is not a dependency; where it is importable (``pip install vmas``), ``simple_tag`` at the same N is
-measured too. Prints one JSON object.
+VMAS is not a dependency; where it is importable (the ``[bench]`` extra), ``simple_tag`` at the same N is
+measured too, on one torch thread. The process's memory is read before and after 10M more agent-steps.
+Prints one JSON object.
 """
 
 from __future__ import annotations
@@ -35,6 +36,22 @@ def batched_rate(team_sizes: tuple[int, int], num_envs: int, steps: int) -> floa
     for k in range(steps):
         arena.step(actions[k % 16])
     return num_envs * steps * sum(team_sizes) / (time.perf_counter() - start)
+
+
+def memory_growth(num_envs: int, agent_steps: int) -> tuple[float, float]:
+    """The process's peak RSS (MiB) after one step of ``num_envs`` 1 v 1 arenas, and its growth over
+    ``agent_steps`` more agent-steps (rounds end and restart throughout)."""
+    import resource
+
+    arena = BatchedTankArena(num_envs)
+    arena.reset(seed=1)
+    rng = np.random.default_rng(1)
+    actions = [{a: rng.integers(0, 4, num_envs) for a in arena.possible_agents} for _ in range(16)]
+    arena.step(actions[0])
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    for k in range(agent_steps // (2 * num_envs)):
+        arena.step(actions[k % 16])
+    return before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024 - before
 
 
 def pymunk_rate(team_sizes: tuple[int, int], steps: int) -> float:
@@ -70,6 +87,7 @@ def vmas_rate(num_envs: int, steps: int) -> float | None:
         import vmas
     except ImportError:
         return None
+    torch.set_num_threads(1)  # one core, as the arena
     env = vmas.make_env("simple_tag", num_envs=num_envs, device="cpu", continuous_actions=True)
     env.reset()
     actions = [torch.zeros(num_envs, 2) for _ in env.agents]
@@ -98,6 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     duel = ppo_rate(lambda: sb3_vec_env("aemadm_arena/TankDuel-v0", 64, obs_type="vector"), args.ppo_steps)
     cartpole = ppo_rate(lambda: make_vec_env(lambda: gym.make("CartPole-v1"), n_envs=64), args.ppo_steps)
     vmas = vmas_rate(args.num_envs, 20)
+    rss, growth = memory_growth(args.num_envs, 10_000_000)
     result = {
         "command": "python benchmarks/bench_batched.py " + " ".join(sys.argv[1:] if argv is None else argv),
         "machine": machine(),
@@ -111,6 +130,9 @@ def main(argv: list[str] | None = None) -> int:
         "ppo_cartpole_64_envs_steps_per_s": round(cartpole),
         "ppo_tank_duel_over_cartpole": round(duel / cartpole, 2),
         "vmas_simple_tag_agent_steps_per_s": None if vmas is None else round(vmas),
+        "batched_1v1_over_vmas_simple_tag": None if vmas is None else round(one / vmas, 1),
+        "peak_rss_mib_with_the_batch": round(rss, 1),
+        "rss_growth_mib_over_10M_agent_steps": round(growth, 1),
         "goals": GOALS,
     }
     emit(result, args.out)

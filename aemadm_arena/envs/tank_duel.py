@@ -43,9 +43,18 @@ env = gym.make("aemadm_arena/TankDuel-v0", opponent="tracker", team_sizes=(1, 2)
   with the paper's types; to train against the bot that scores you, give them per team:
   ``obs_type=("vector", "paper"), action_type=("full", "paper")``.
 
+## Vectorized
+
+``gymnasium.make_vec("aemadm_arena/TankDuel-v0", num_envs=N)`` builds the batched arena
+(:mod:`aemadm_arena.envs.tank_duel_vector`): arena ``i`` seeded ``s`` is this env seeded ``s + i``, step for
+step, and ``vectorization_mode="sync"`` (Gymnasium's ``SyncVectorEnv`` of this env) is its reference. The
+scripted opponents act for every arena in one call. ``aemadm_arena.training.vec_env.sb3_vec_env`` gives
+SB3's ``VecEnv`` over it, and ``aemadm-arena train ppo --num-envs N`` trains on it.
+
 ## Version History
 
 - v0: initial version; ``action_masks()`` added, ``info["events"]`` holds counts (see the arena's page).
+  Later, with no trajectory changed: a ``vector_entry_point``, the batched arena.
 """
 
 from __future__ import annotations
