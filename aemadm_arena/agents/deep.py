@@ -239,6 +239,14 @@ class DeepAgent(Seeded):
             index = int(self.rng.choice(n, p=p / p.sum()))
         return int(self.action_space.start) + index  # type: ignore[attr-defined]
 
+    def batch(self, num_envs: int) -> BatchedDeepPolicy | None:
+        """This frozen policy for ``num_envs`` arenas, acting for all of them in one forward pass; None
+        where it draws its actions (a stochastic policy keeps its one generator: it acts arena by arena)."""
+        deterministic = self.deterministic or self.name == "dqn"
+        if not deterministic or not isinstance(self.action_space, spaces.Discrete):
+            return None
+        return BatchedDeepPolicy(self, num_envs)
+
     def _network_input(self, observation: Any) -> Any:
         space = self.policy_observation_space
         if isinstance(space, spaces.Discrete):
@@ -408,3 +416,45 @@ def import_sb3(
             continue
         return from_model(model, observation_space=observation_space, env_id=env_id)
     raise ArgumentValueError(f"{os.fspath(zip_path)!r} is not a {' / '.join(candidates)} zip ({'; '.join(errors)})")
+
+
+class BatchedDeepPolicy:
+    """A deterministic :class:`DeepAgent` for a batch of arenas: one forward pass over the arenas that act.
+
+    The argmax is the agent's (masked actions excluded); a batched matrix product may round a score
+    differently from a one-row one, so two actions whose scores tie within rounding can swap.
+    """
+
+    def __init__(self, agent: DeepAgent, num_envs: int) -> None:
+        self.agent, self.num_envs = agent, num_envs
+
+    def reset(self, arenas: NDArray[np.bool_]) -> None:
+        """A frozen network keeps no state between steps."""
+
+    def act(self, observations: Any, acting: NDArray[np.bool_]) -> NDArray[np.int64]:
+        import torch
+
+        agent, out = self.agent, np.zeros(self.num_envs, dtype=np.int64)
+        rows = np.flatnonzero(acting)
+        if not rows.size:
+            return out
+        masks = None
+        if isinstance(observations, Mapping):
+            masks, observations = np.asarray(observations["action_mask"])[rows] != 0, observations["observation"]
+        picked = np.asarray(observations)[rows]
+        space = agent.policy_observation_space
+        if isinstance(space, spaces.Discrete):
+            given: Any = agent.observation_space["observation"] if agent.masked else agent.observation_space  # type: ignore[index]
+            x: Any = picked.astype(np.int64) - int(given.start)
+        else:
+            x = np.stack([network_observation(row.astype(space.dtype), agent.features) for row in picked])
+        with torch.no_grad():
+            tensor, _ = agent.policy.obs_to_tensor(x)
+            if agent.name == "dqn":
+                scores = agent.policy.q_net(tensor).numpy().astype(np.float64)
+            else:
+                scores = agent.policy.get_distribution(tensor).distribution.logits.numpy().astype(np.float64)
+        if masks is not None:
+            scores = np.where(masks, scores, -np.inf)
+        out[rows] = int(agent.action_space.start) + np.argmax(scores, axis=1)  # type: ignore[attr-defined]
+        return out

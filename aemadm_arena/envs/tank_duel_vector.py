@@ -15,9 +15,10 @@ every step returns what those envs return, in ``SyncVectorEnv``'s shapes: batche
 terminations and truncations, and infos as dicts of arrays with their ``_name`` masks
 (``tests/envs/test_tank_duel_vector.py`` holds the two equal over whole rounds).
 
-The red robots are driven as in ``TankDuel-v0`` (``opponent``, ``make_policy``). A policy that offers
-``batch(num_envs)`` (every scripted bot) acts for all arenas in one call; any other is built once per
-arena and acts arena by arena.
+The red robots are driven as in ``TankDuel-v0`` (``opponent``, ``make_policy``). A policy whose
+``batch(num_envs)`` gives a batched policy (every scripted bot, and a deterministic deep policy) acts for
+all arenas in one call; any other (a tabular learner, which draws from its own generator) is built once
+per arena and acts arena by arena.
 
 Autoreset: ``autoreset_mode="NextStep"`` (the default, ``metadata["autoreset_mode"]``) or ``"SameStep"``
 (an ended arena is reset in the same step; its last observation and infos are in ``infos["final_obs"]``
@@ -103,8 +104,9 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
             if agent not in self._batched and agent not in self._policies:
                 first = self._policy(agent, opponent_seed(arena_seeds[0], k))
                 batch = getattr(first, "batch", None)
-                if callable(batch):
-                    self._batched[agent] = batch(self.num_envs)
+                batched = batch(self.num_envs) if callable(batch) else None
+                if batched is not None:
+                    self._batched[agent] = batched
                 else:
                     self._policies[agent] = [first] * self.num_envs
             if agent in self._batched:

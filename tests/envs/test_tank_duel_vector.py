@@ -85,3 +85,21 @@ def test_bad_arguments_are_refused_in_one_line():
     envs.reset(seed=0)
     with pytest.raises(ArgumentValueError, match=r"arena 1: action for 'blue_0' must be an int in \[0, 4\)"):
         envs.step(np.array([0, 9]))
+
+
+@pytest.mark.parametrize("algorithm", ["ppo", "dqn"])
+def test_a_deterministic_deep_opponent_acts_batched_as_it_acts_alone(algorithm):
+    from aemadm_arena.agents.deep import BatchedDeepPolicy, DeepAgent
+    from aemadm_arena.envs.tank_duel import TankDuelEnv
+
+    single = TankDuelEnv(opponent="tracker", make_policy="aemadm_arena.agents:make", obs_type="vector")
+    space_obs, space_act = single.arena.observation_space("red_0"), single.arena.action_space("red_0")
+    policy = DeepAgent(algorithm, space_obs, space_act, seed=1, deterministic=True)
+    batched = policy.batch(2)
+    assert isinstance(batched, BatchedDeepPolicy)
+    _play_both({"opponent": policy, "obs_type": "vector", "max_cycles": 60}, AutoresetMode.NEXT_STEP, steps=80,
+               num_envs=2)  # fmt: skip
+    observations = np.random.default_rng(0).uniform(-1, 1, (300, *space_obs.shape)).astype(np.float32)
+    alone = [policy.act(row) for row in observations]
+    together = policy.batch(300).act(observations, np.ones(300, dtype=bool))
+    assert together.tolist() == alone
