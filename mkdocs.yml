@@ -68,6 +68,7 @@ nav:
   - Environments:
       - Overview: envs/index.md
       - Tank arena: envs/tank_arena.md
+      - Tank arena v1: envs/tank_arena_v1.md
       - TankDuel: envs/tank_duel.md
       - Migration: envs/migration.md
       - WMR visual servoing: envs/wmr_servo.md

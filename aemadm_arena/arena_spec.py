@@ -29,11 +29,15 @@ __all__ = [
     "ENEMY_FIELDS",
     "FIRE_POWERS",
     "FORMATIONS",
+    "GUN_TURNS_DEG_V1",
     "MAX_CYCLES",
     "MAX_DISTANCE",
+    "MAX_OTHERS_V1",
     "MAX_TEAM",
     "N_FULL_ACTIONS",
+    "N_FULL_ACTIONS_V1",
     "N_PAPER_STATES",
+    "OTHER_FIELDS_V1",
     "OWN_FIELDS",
     "ActionType",
     "ArenaOptions",
@@ -47,11 +51,14 @@ __all__ = [
     "PaperAction",
     "angle_bin",
     "decode_full_action",
+    "decode_full_action_v1",
     "decode_paper_observation",
     "encode_full_action",
+    "encode_full_action_v1",
     "encode_paper_observation",
     "side_types",
     "vector_size",
+    "vector_size_v1",
 ]
 
 HEADING_BINS, BEARING_BINS, DISTANCE_BINS = 4, 4, 20
@@ -115,6 +122,45 @@ ENEMY_FIELDS: tuple[str, ...] = (
 
 def vector_size(n_enemies: int) -> int:
     return len(OWN_FIELDS) + n_enemies * len(ENEMY_FIELDS)
+
+
+# -- v1 (tank_arena_v1, TankDuel-v1): one vector for any team size, an aimable gun --------------------
+#: every other robot of the arena has a block, allies and enemies, nearest living first, then the dead by index
+OTHER_FIELDS_V1: tuple[str, ...] = (
+    "present",  # 1 for a robot in the arena, 0 for an empty slot (the rest of the block is then 0)
+    "enemy",  # 1 enemy, 0 ally
+    "alive",
+    "sin_bearing",  # bearing relative to the body heading
+    "cos_bearing",
+    "sin_gun_bearing",  # bearing relative to the gun: 0 is on target
+    "cos_gun_bearing",
+    "distance",  # distance / the arena's diagonal
+    "sin_heading",  # its heading relative to ours
+    "cos_heading",
+    "speed",  # velocity / max velocity, signed
+    "energy",  # energy / initial energy
+)
+MAX_OTHERS_V1 = 2 * 8 - 1  # every other robot of the largest arena (8 v 8)
+GUN_TURNS_DEG_V1: tuple[float, ...] = (-20.0, -8.0, -3.0, -1.0, 0.0, 1.0, 3.0, 8.0, 20.0)  # within Robocode's 20
+N_FULL_ACTIONS_V1 = 5 * len(GUN_TURNS_DEG_V1) * 4  # body x gun turn x fire power
+
+
+def vector_size_v1() -> int:
+    """The v1 vector observation's length: the own fields, then a block per other robot slot."""
+    return len(OWN_FIELDS) + MAX_OTHERS_V1 * len(OTHER_FIELDS_V1)
+
+
+def encode_full_action_v1(body: int, gun_turn: int, fire: int) -> int:
+    """Flat index of a v1 ``"full"`` action: body x gun-turn bin (:data:`GUN_TURNS_DEG_V1`) x fire-power index."""
+    return (int(body) * len(GUN_TURNS_DEG_V1) + int(gun_turn)) * 4 + int(fire)
+
+
+def decode_full_action_v1(action: int) -> tuple[BodyAction, int, int]:
+    if not 0 <= action < N_FULL_ACTIONS_V1:
+        raise ArgumentValueError(f"action must be in [0, {N_FULL_ACTIONS_V1}); got {action}")
+    rest, fire = divmod(int(action), 4)
+    body, gun_turn = divmod(rest, len(GUN_TURNS_DEG_V1))
+    return BodyAction(body), gun_turn, fire
 
 
 def angle_bin(angle: float, bins: int) -> int:

@@ -63,6 +63,8 @@ def _view(observation: Any) -> View:
         return View(h_bin * _QUARTER, b_bin * _QUARTER, (d_bin + 0.5) * spec.DISTANCE_BIN_WIDTH, None, None)
     own = dict(zip(spec.OWN_FIELDS, array[: len(spec.OWN_FIELDS)].tolist(), strict=True))
     heading = math.atan2(own["sin_heading"], own["cos_heading"])
+    if array.shape == (spec.vector_size_v1(),):
+        return _view_v1(array, own, heading)
     enemies = array[len(spec.OWN_FIELDS) :].reshape(-1, len(spec.ENEMY_FIELDS))
     alive = enemies[:, spec.ENEMY_FIELDS.index("alive")] > 0
     position = ((own["x"] + 1) / 2 * _ARENA[0], (own["y"] + 1) / 2 * _ARENA[1])
@@ -76,6 +78,19 @@ def _view(observation: Any) -> View:
         enemies[k, spec.ENEMY_FIELDS.index("cos_bearing")],
     )
     return View(heading, math.atan2(sin_b, cos_b), float(distances[k]) * spec.MAX_DISTANCE, position, gun)
+
+
+def _view_v1(array: NDArray[Any], own: dict[str, float], heading: float) -> View:
+    """v1's vector (:data:`~aemadm_arena.arena_spec.OTHER_FIELDS_V1`): the first living enemy block is the
+    nearest."""
+    position = ((own["x"] + 1) / 2 * _ARENA[0], (own["y"] + 1) / 2 * _ARENA[1])
+    gun = math.atan2(own["sin_gun"], own["cos_gun"])
+    field = spec.OTHER_FIELDS_V1.index
+    for block in array[len(spec.OWN_FIELDS) :].reshape(-1, len(spec.OTHER_FIELDS_V1)):
+        if block[field("enemy")] > 0 and block[field("alive")] > 0:
+            bearing = math.atan2(block[field("sin_bearing")], block[field("cos_bearing")])
+            return View(heading, bearing, float(block[field("distance")]) * spec.MAX_DISTANCE, position, gun)
+    return View(heading, 0.0, spec.MAX_DISTANCE, position, gun)
 
 
 def _relative(angle: float) -> float:
@@ -103,16 +118,15 @@ class ScriptedBot(Seeded):
         *,
         seed: int | None = None,
     ) -> None:
-        if not isinstance(action_space, spaces.Discrete) or int(action_space.n) not in (
-            len(spec.PaperAction),
-            spec.N_FULL_ACTIONS,
-        ):
+        sizes = (len(spec.PaperAction), spec.N_FULL_ACTIONS, spec.N_FULL_ACTIONS_V1)
+        if not isinstance(action_space, spaces.Discrete) or int(action_space.n) not in sizes:
             raise ArgumentTypeError(
-                f"scripted bots need the tank arena's Discrete({len(spec.PaperAction)}) or "
-                f"Discrete({spec.N_FULL_ACTIONS}) action_space; got {action_space!r}"
+                f"scripted bots need the tank arena's Discrete({sizes[0]}), Discrete({sizes[1]}) or (v1) "
+                f"Discrete({sizes[2]}) action_space; got {action_space!r}"
             )
         self.name, self.observation_space, self.action_space = name, observation_space, action_space
-        self.full_actions = int(action_space.n) == spec.N_FULL_ACTIONS
+        self.full_actions = int(action_space.n) in sizes[1:]
+        self.aims_v1 = int(action_space.n) == spec.N_FULL_ACTIONS_V1  # v1's gun turns by any of its bins
         self.reseed(seed)
         self.steps = 0
 
@@ -144,6 +158,11 @@ class ScriptedBot(Seeded):
         on_target = abs(error) <= math.atan2(18.0, max(view.distance, 1.0)) or (view.gun is None and abs(error) < 0.1)
         if self.shoots and on_target:
             fire = 3 if view.distance < 200 else 2 if view.distance < 400 else 1
+        if self.aims_v1:  # the gun turn bin nearest the error (v1: by any of -20 ... 20 degrees)
+            wanted = max(-20.0, min(20.0, math.degrees(error))) if view.gun is not None else 0.0
+            turn = int(np.argmin([abs(d - wanted) for d in spec.GUN_TURNS_DEG_V1]))
+            action = spec.encode_full_action_v1(body, turn, fire)
+            return action if mask is None or mask[action] else spec.encode_full_action_v1(body, turn, 0)
         action = spec.encode_full_action(body, gun, fire)
         if mask is not None and not mask[action]:
             action = spec.encode_full_action(body, gun, 0)
@@ -156,6 +175,8 @@ class ScriptedBot(Seeded):
 
         space = self.observation_space
         inner = space["observation"] if isinstance(space, spaces.Dict) else space
+        if self.aims_v1 or getattr(inner, "shape", None) == (spec.vector_size_v1(),):
+            return None  # v1's bots act arena by arena (the batched kernel reads v0's layout)
         return BatchedBot(self.name, num_envs, isinstance(inner, spaces.Discrete), self.full_actions)
 
     def learn(self, *args: Any, **kwargs: Any) -> None:

@@ -1,9 +1,9 @@
 """Environments. :func:`register_envs` (called on ``import aemadm_arena``) registers every id.
 
-Gymnasium: ``aemadm_arena/Migration-v0``, ``aemadm_arena/TankDuel-v0``, ``aemadm_arena/WMRServo-v0`` and
-``aemadm_arena/WMRServoReal-v0``. PettingZoo (where the installed
-PettingZoo has a registry, 1.27 does): ``aemadm_arena/tank_arena-v0`` as ``"parallel"`` and ``"aec"``.
-The PettingZoo module is :mod:`aemadm_arena.envs.tank_arena_v0`.
+Gymnasium: ``aemadm_arena/Migration-v0``, ``aemadm_arena/TankDuel-v0``, ``aemadm_arena/TankDuel-v1``,
+``aemadm_arena/WMRServo-v0`` and ``aemadm_arena/WMRServoReal-v0``. PettingZoo (where the installed
+PettingZoo has a registry, 1.27 does): ``aemadm_arena/tank_arena-v0`` and ``-v1`` as ``"parallel"`` and
+``"aec"``. The PettingZoo modules are :mod:`aemadm_arena.envs.tank_arena_v0` and ``tank_arena_v1``.
 """
 
 from __future__ import annotations
@@ -21,6 +21,11 @@ ENV_IDS: dict[str, dict[str, Any]] = {
         "vector_entry_point": "aemadm_arena.envs.tank_duel_vector:TankDuelVectorEnv",
         "kwargs": {"make_policy": "aemadm_arena.agents:make"},
     },
+    "aemadm_arena/TankDuel-v1": {
+        "entry_point": "aemadm_arena.envs.tank_duel:TankDuelEnvV1",
+        "vector_entry_point": "aemadm_arena.envs.tank_duel_vector:TankDuelVectorEnvV1",
+        "kwargs": {"make_policy": "aemadm_arena.agents:make"},
+    },
     "aemadm_arena/WMRServo-v0": {
         "entry_point": "aemadm_arena.envs.wmr.env:WMRServoEnv",
         "kwargs": {"plant": "nominal"},
@@ -31,10 +36,11 @@ ENV_IDS: dict[str, dict[str, Any]] = {
     },
 }
 PETTINGZOO_IDS: dict[str, dict[str, str]] = {
-    "aemadm_arena/tank_arena-v0": {
-        "parallel": "aemadm_arena.envs.tank_arena_v0:parallel_env",
-        "aec": "aemadm_arena.envs.tank_arena_v0:env",
-    },
+    f"aemadm_arena/tank_arena-v{v}": {
+        "parallel": f"aemadm_arena.envs.tank_arena_v{v}:parallel_env",
+        "aec": f"aemadm_arena.envs.tank_arena_v{v}:env",
+    }
+    for v in (0, 1)
 }
 
 

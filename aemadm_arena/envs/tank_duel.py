@@ -53,6 +53,9 @@ SB3's ``VecEnv`` over it, and ``aemadm-arena train ppo --num-envs N`` trains on 
 
 ## Version History
 
+- v1 (``aemadm_arena/TankDuel-v1``): on :mod:`aemadm_arena.envs.tank_arena_v1` (one observation for any team
+  size, the aimable gun); an opponent that does not shoot (``sitting-duck``) never fires, the shared
+  gunner included. ``make_vec`` gives it batched too.
 - v0: initial version; ``action_masks()`` added, ``info["events"]`` holds counts (see the arena's page).
   Later, with no trajectory changed: a ``vector_entry_point``, the batched arena.
 """
@@ -68,10 +71,11 @@ import numpy as np
 
 from aemadm_arena._validate import env_seed
 from aemadm_arena.envs.tank_arena.env import TankArenaEnv
+from aemadm_arena.envs.tank_arena.env_v1 import TankArenaEnvV1
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.seeding import opponent_seed
 
-__all__ = ["TankDuelEnv"]
+__all__ = ["TankDuelEnv", "TankDuelEnvV1"]
 
 LEARNER = "blue_0"
 
@@ -89,6 +93,7 @@ class TankDuelEnv(gym.Env[Any, Any]):
     """``blue_0`` learns; the red robots follow fixed policies (see the module docstring)."""
 
     metadata = TankArenaEnv.metadata
+    arena_class: type[TankArenaEnv] = TankArenaEnv
 
     def __init__(
         self,
@@ -102,7 +107,7 @@ class TankDuelEnv(gym.Env[Any, Any]):
             raise ArgumentValueError(
                 f"team_sizes must be (1, red) in TankDuel: blue_0 is the only learner; got {team_sizes!r}"
             )
-        self.arena = TankArenaEnv(team_sizes=team_sizes, render_mode=render_mode, **arena_kwargs)
+        self.arena = self.arena_class(team_sizes=team_sizes, render_mode=render_mode, **arena_kwargs)
         self.render_mode = render_mode
         self.observation_space = self.arena.observation_space(LEARNER)
         self.action_space = self.arena.action_space(LEARNER)
@@ -201,3 +206,17 @@ class TankDuelEnv(gym.Env[Any, Any]):
 
     def close(self) -> None:
         self.arena.close()
+
+
+class TankDuelEnvV1(TankDuelEnv):
+    """TankDuel on :mod:`aemadm_arena.envs.tank_arena_v1` (one observation for any team size, an aimable
+    gun); an opponent whose policy does not shoot (``shoots = False``: ``sitting-duck``) never fires, the
+    shared gunner included."""
+
+    arena_class = TankArenaEnvV1
+    metadata = TankArenaEnvV1.metadata
+
+    def _build_policies(self, seed: int) -> None:
+        super()._build_policies(seed)
+        silent = [agent for agent, policy in self.policies.items() if getattr(policy, "shoots", True) is False]
+        self.arena.set_hold_fire(silent)

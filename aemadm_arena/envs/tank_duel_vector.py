@@ -38,15 +38,18 @@ from gymnasium.vector.utils import batch_space
 from aemadm_arena._validate import env_seed, integer
 from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules
-from aemadm_arena.envs.tank_duel import LEARNER, TankDuelEnv
+from aemadm_arena.envs.tank_duel import LEARNER, TankDuelEnv, TankDuelEnvV1
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.seeding import opponent_seed
 
-__all__ = ["TankDuelVectorEnv"]
+__all__ = ["TankDuelVectorEnv", "TankDuelVectorEnvV1"]
 
 
 class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
     """``num_envs`` TankDuel arenas stepped together (see the module docstring)."""
+
+    single_class: type[TankDuelEnv] = TankDuelEnv
+    version = 0
 
     def __init__(
         self,
@@ -76,15 +79,15 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
                 f"autoreset_mode must be one of {[m.value for m in modes]}; got {autoreset_mode!r}"
             )
         # one single env checks the arguments as TankDuel-v0 does, and gives the spaces and the opponents' specs
-        self._single = TankDuelEnv(
+        self._single = self.single_class(
             opponent, make_policy, team_sizes, rules=rules, action_ticks=action_ticks, **arena_kwargs
         )
         self.arena = BatchedTankArena(
             self.num_envs, self._single.arena.options, rules=rules, action_ticks=action_ticks,
-            autoreset=self.autoreset_mode is AutoresetMode.NEXT_STEP,
+            autoreset=self.autoreset_mode is AutoresetMode.NEXT_STEP, version=self.version,
         )  # fmt: skip
 
-        self.metadata = {**TankDuelEnv.metadata, "autoreset_mode": self.autoreset_mode}
+        self.metadata = {**self.single_class.metadata, "autoreset_mode": self.autoreset_mode}
         self.render_mode = None
         self.single_observation_space = self._single.observation_space
         self.single_action_space = self._single.action_space
@@ -114,6 +117,10 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
                 continue
             for i in np.flatnonzero(seeded).tolist():
                 self._policies[agent][i] = self._policy(agent, opponent_seed(arena_seeds[i], k))
+        if self.version == 1:  # as TankDuel-v1: an opponent that does not shoot holds fire
+            first = {a: (self._batched.get(a) or self._policies[a][0]) for a in self._reds}
+            silent = [a for a, policy in first.items() if getattr(policy, "shoots", True) is False]
+            self.arena.set_hold_fire(silent)
 
     def _policy(self, agent: str, seed: int) -> Any:
         spec_ = self._single._specs[agent]
@@ -275,3 +282,10 @@ def _mask_rows(infos: dict[str, Any], rows: np.ndarray) -> dict[str, Any]:
         else:
             out[key] = np.where(rows.reshape(-1, *([1] * (np.ndim(value) - 1))), value, np.zeros_like(value))
     return out
+
+
+class TankDuelVectorEnvV1(TankDuelVectorEnv):
+    """``TankDuel-v1`` batched: :mod:`aemadm_arena.envs.tank_arena_v1`'s observation and actions."""
+
+    single_class = TankDuelEnvV1
+    version = 1

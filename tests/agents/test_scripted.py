@@ -80,5 +80,5 @@ def test_bots_meet_the_protocol_and_round_trip(bot, tmp_path):
 
 
 def test_bots_refuse_other_action_spaces():
-    with pytest.raises(TypeError, match=r"Discrete\(4\) or Discrete\(60\)"):
+    with pytest.raises(TypeError, match=r"Discrete\(4\), Discrete\(60\) or \(v1\) Discrete\(180\)"):
         agents.make("tracker", spaces.Discrete(320), spaces.Discrete(3))

@@ -103,3 +103,37 @@ def test_a_deterministic_deep_opponent_acts_batched_as_it_acts_alone(algorithm):
     alone = [policy.act(row) for row in observations]
     together = policy.batch(300).act(observations, np.ones(300, dtype=bool))
     assert together.tolist() == alone
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"obs_type": "vector", "action_type": "full", "masked_actions": "hold_fire", "max_cycles": 80},
+        {"team_sizes": (1, 2), "obs_type": "vector", "opponent": "sitting-duck", "max_cycles": 80},
+        {"team_sizes": (1, 4), "obs_type": ("vector", "paper"), "action_type": ("full", "paper"), "max_cycles": 60},
+    ],
+    ids=["full-tracker", "1v2-sitting-duck", "1v4-mixed"],
+)
+def test_make_vec_of_tank_duel_v1_is_its_sync_vector_env(kwargs):
+    from aemadm_arena.envs.tank_duel_vector import TankDuelVectorEnvV1
+
+    envs = gym.make_vec("aemadm_arena/TankDuel-v1", num_envs=2, **kwargs)
+    assert isinstance(envs.unwrapped, TankDuelVectorEnvV1)
+    assert _play_both_v1(kwargs) >= 2
+
+
+def _play_both_v1(kwargs):
+    sync = gym.make_vec("aemadm_arena/TankDuel-v1", num_envs=2, vectorization_mode="sync", **kwargs)
+    batched = gym.make_vec("aemadm_arena/TankDuel-v1", num_envs=2, **kwargs)
+    outs = [sync.reset(seed=3), batched.reset(seed=3)]
+    rng, ends = np.random.default_rng(1), 0
+    for step in range(100):
+        for part, (a, b) in enumerate(zip(*outs, strict=True)):
+            a, b = (_flat(a), _flat(b)) if isinstance(a, dict) else ({"": a}, {"": b})
+            for key in a:
+                assert _same(a[key], b[key]), f"step {step}, part {part}, {key}"
+        masks = batched.unwrapped.action_masks()
+        actions = np.array([rng.choice(np.flatnonzero(m)) for m in masks])
+        outs = [sync.step(actions), batched.step(actions)]
+        ends += int((outs[1][2] | outs[1][3]).sum())
+    return ends

@@ -55,11 +55,14 @@ ATTACK, EVADE, AVOID = range(3)
     C_SURVIVAL, C_LAST_SURVIVOR, C_BULLET_KILL, C_RAM_KILL, C_DISABLED, C_INITIAL_ENERGY, C_INITIAL_HEAT,
     C_DIAGONAL, C_MOVE, C_TURN_ANGLE, C_TWO_PI, C_DEG, C_HALF_PI,
 ) = range(31)  # fmt: skip
-N_CFG = 31
-(I_ROBOTS, I_BULLETS, I_FRIENDLY_FIRE, I_ACTION_TICKS, I_MAX_CYCLES, I_KEEP_DEAD, I_INACTIVITY_TIME, I_GUNNERS) = range(
-    8
-)
-N_ICFG = 8
+C_GUN_TURNS = 31  # v1's 9 gun-turn bins, radians, from here on
+N_CFG = 40
+(I_ROBOTS, I_BULLETS, I_FRIENDLY_FIRE, I_ACTION_TICKS, I_MAX_CYCLES, I_KEEP_DEAD, I_INACTIVITY_TIME, I_GUNNERS,
+ I_VERSION) = range(9)  # fmt: skip
+N_ICFG = 9
+# paper_act[r]: 0 full actions, 1 paper actions (the shared gunner aims and fires), 2 paper actions, holding fire
+PAPER, HOLDING = 1, 2
+N_GUN_V1 = 9
 NEAR_DELTA = 1e-5
 ERROR_BULLETS = 1  # ai[n, ERROR]: more bullets in flight than the arena's slots (never with Robocode's rules)
 FIRE_POWERS = (0.0, 1.0, 2.0, 3.0)
@@ -621,6 +624,10 @@ def _nearest_enemy(rf, ri, enemies, n_enemies, r, live_only) -> int:
 def _run_gunners(rf, ri, paper_act, enemies, n_enemies, cfg, icfg) -> None:
     two_pi, pi, half = cfg[C_TWO_PI], math.pi, cfg[C_HALF]
     for r in range(icfg[I_ROBOTS]):
+        if paper_act[r] == HOLDING:  # v1's hold_fire: the gun stays still, no shot
+            rf[r, GUN_TURN] = 0.0
+            rf[r, FIRE] = 0.0
+            continue
         if not ri[r, ALIVE] or rf[r, ENERGY] == 0.0 or not paper_act[r]:
             continue
         if n_enemies[r] == 1:
@@ -639,9 +646,14 @@ def _run_gunners(rf, ri, paper_act, enemies, n_enemies, cfg, icfg) -> None:
 
 
 @njit(cache=True, inline="always")
-def _command(rf, r, action, paper_act, cfg) -> None:
+def _command(rf, r, action, paper_act, cfg, version) -> None:
     if paper_act[r]:
         body = action + 1
+    elif version == 1:
+        rest, fire = divmod(action, N_FIRE)
+        body, gun = divmod(rest, N_GUN_V1)
+        rf[r, GUN_TURN] = cfg[C_GUN_TURNS + gun]
+        rf[r, FIRE] = FIRE_POWERS[fire]
     else:
         rest, fire = divmod(action, N_FIRE)
         body, gun = divmod(rest, N_GUN)
@@ -679,7 +691,7 @@ def step_arenas(stepping, actions, rf, ri, ai, af, bf, bi, dd, team, team_size, 
             a_ri[r, SCORED] = 1 if live else 0
             a_rf[r, BEFORE] = total(a_rf[r]) if live else 0.0
             if live and a_rf[r, ENERGY] != 0.0 and actions[n, r] >= 0:  # not disabled
-                _command(a_rf, r, actions[n, r], paper_act, cfg)
+                _command(a_rf, r, actions[n, r], paper_act, cfg, icfg[I_VERSION])
         for _ in range(icfg[I_ACTION_TICKS]):
             if icfg[I_GUNNERS]:
                 _run_gunners(a_rf, a_ri, paper_act, enemies, n_enemies, cfg, icfg)
@@ -775,3 +787,86 @@ def observe(observing, rf, ri, paper_obs, enemies, n_enemies, slots, paper_out, 
                 out[at + 7] = 1.0
                 at += 8
             out[at : 9 + 8 * slots] = 0.0
+
+
+@njit(cache=True)
+def observe_v1(observing, rf, ri, paper_obs, team, enemies, n_enemies, paper_out, vector_out, cfg, icfg) -> None:
+    """v1's observations (``TankArenaEnvV1._observe_vector``): the own fields, then a block per other robot,
+    the living nearest first (ties by index), then the dead by index; paper observations as v0's."""
+    two_pi, w, h, n_robots = cfg[C_TWO_PI], cfg[C_WIDTH], cfg[C_HEIGHT], icfg[I_ROBOTS]
+    order = np.empty(n_robots, dtype=np.int64)
+    distance = np.empty(n_robots)
+    for n in range(observing.size):
+        if not observing[n]:
+            continue
+        a_rf, a_ri = rf[n], ri[n]
+        for r in range(n_robots):
+            if not a_ri[r, ALIVE] and icfg[I_KEEP_DEAD]:
+                if paper_obs[r]:
+                    paper_out[n, r] = 0
+                else:
+                    vector_out[n, r, :] = 0.0
+                continue
+            me_x, me_y, heading = a_rf[r, X], a_rf[r, Y], a_rf[r, HEADING]
+            if paper_obs[r]:
+                if n_enemies[r] == 1:
+                    target = enemies[r, 0]
+                else:
+                    target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, True)
+                    if target < 0:
+                        target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, False)
+                dx, dy = a_rf[target, X] - me_x, a_rf[target, Y] - me_y
+                paper_out[n, r] = _encode_paper(heading, math.atan2(dx, dy) - heading, hypot(dx, dy), two_pi)
+                continue
+            out = vector_out[n, r]
+            gun = a_rf[r, GUN] - heading
+            out[0] = 2 * me_x / w - 1
+            out[1] = 2 * me_y / h - 1
+            out[2] = math.sin(heading)
+            out[3] = math.cos(heading)
+            out[4] = a_rf[r, VEL] / cfg[C_MAX_VEL]
+            out[5] = a_rf[r, ENERGY] / cfg[C_INITIAL_ENERGY]
+            out[6] = a_rf[r, HEAT] / cfg[C_INITIAL_HEAT]
+            out[7] = math.sin(gun)
+            out[8] = math.cos(gun)
+            living = 0
+            for o in range(n_robots):  # the living by (distance, index): an insertion sort, stable in index
+                if o == r:
+                    continue
+                distance[o] = hypot(a_rf[o, X] - me_x, a_rf[o, Y] - me_y)
+                if not a_ri[o, ALIVE]:
+                    continue
+                j = living
+                while j > 0 and distance[order[j - 1]] > distance[o]:
+                    order[j] = order[j - 1]
+                    j -= 1
+                order[j] = o
+                living += 1
+            count = living
+            for o in range(n_robots):
+                if o != r and not a_ri[o, ALIVE]:
+                    order[count] = o
+                    count += 1
+            at = 9
+            for k in range(count):
+                o = order[k]
+                out[at : at + 12] = 0.0
+                out[at] = 1.0
+                out[at + 1] = 1.0 if team[o] != team[r] else 0.0
+                if a_ri[o, ALIVE]:
+                    dx, dy = a_rf[o, X] - me_x, a_rf[o, Y] - me_y
+                    angle = math.atan2(dx, dy)
+                    bearing, gun_bearing = angle - heading, angle - a_rf[r, GUN]
+                    relative = a_rf[o, HEADING] - heading
+                    out[at + 2] = 1.0
+                    out[at + 3] = math.sin(bearing)
+                    out[at + 4] = math.cos(bearing)
+                    out[at + 5] = math.sin(gun_bearing)
+                    out[at + 6] = math.cos(gun_bearing)
+                    out[at + 7] = distance[o] / cfg[C_DIAGONAL]
+                    out[at + 8] = math.sin(relative)
+                    out[at + 9] = math.cos(relative)
+                    out[at + 10] = a_rf[o, VEL] / cfg[C_MAX_VEL]
+                    out[at + 11] = a_rf[o, ENERGY] / cfg[C_INITIAL_ENERGY]
+                at += 12
+            out[at:] = 0.0

@@ -100,9 +100,13 @@ class BatchedTankArena:
         rules: Rules = RULES,
         action_ticks: int = 1,
         autoreset: bool = True,
+        version: int = 0,
         **arena_kwargs: Any,
     ) -> None:
         self.num_envs = integer(num_envs, "num_envs", minimum=1)
+        if version not in (0, 1):
+            raise ArgumentValueError(f"version must be 0 (tank_arena_v0) or 1 (tank_arena_v1); got {version!r}")
+        self.version = version
         if options is not None and arena_kwargs:
             raise ArgumentValueError(
                 f"give options or the arena's keyword arguments, not both; got {sorted(arena_kwargs)}"
@@ -126,11 +130,11 @@ class BatchedTankArena:
         self._paper_obs = np.array([self.options.side(t)[0] is spec.ObsType.PAPER for t in self._team], np.int8)
         self._paper_act = np.array([self.options.side(t)[1] is spec.ActionType.PAPER for t in self._team], np.int8)
         self._observation_spaces = {
-            a: arena_spaces.observation_space(self.options, int(t), rules, self.action_ticks)
+            a: arena_spaces.observation_space(self.options, int(t), rules, self.action_ticks, version)
             for a, t in zip(self.possible_agents, self._team, strict=True)
         }
         self._action_spaces = {
-            a: arena_spaces.action_space(self.options, int(t))
+            a: arena_spaces.action_space(self.options, int(t), version)
             for a, t in zip(self.possible_agents, self._team, strict=True)
         }
         self._slots = max(sizes)
@@ -141,7 +145,7 @@ class BatchedTankArena:
     # -- set-up --------------------------------------------------------------------------------------
     def _check_memory(self) -> int:
         robots = len(self.possible_agents)
-        obs_bytes = robots * (8 + 4 * spec.vector_size(self._slots) + spec.N_FULL_ACTIONS) * 2
+        obs_bytes = robots * (8 + 4 * self._vector_size() + arena_spaces.full_actions(self.version)) * 2
         per_arena = bytes_per_arena(self.options.team_sizes, self.rules, obs_bytes)
         needed, available = per_arena * self.num_envs, _available_memory()
         if available is not None and needed > available:
@@ -167,7 +171,7 @@ class BatchedTankArena:
         self._terminated = np.zeros((n, r), dtype=bool)
         self._truncated = np.zeros((n, r), dtype=bool)
         self._paper_out = np.zeros((n, r), dtype=np.int64)
-        self._vector_out = np.zeros((n, r, spec.vector_size(self._slots)), dtype=np.float32)
+        self._vector_out = np.zeros((n, r, self._vector_size()), dtype=np.float32)
         self._needs_reset = np.zeros(n, dtype=bool)
         self._generators: list[np.random.Generator | None] = [None] * n
         enemies = [[j for j in range(r) if self._team[j] != self._team[i]] for i in range(r)]
@@ -202,6 +206,7 @@ class BatchedTankArena:
         cfg[[k.C_MOVE, k.C_TURN_ANGLE, k.C_TWO_PI, k.C_DEG, k.C_HALF_PI]] = (
             MOVE_DISTANCE, TURN_ANGLE, 2.0 * math.pi, math.pi / 180.0, math.pi / 2
         )  # fmt: skip
+        cfg[k.C_GUN_TURNS : k.C_GUN_TURNS + k.N_GUN_V1] = [math.radians(d) for d in spec.GUN_TURNS_DEG_V1]
         self._cfg = cfg
         icfg = np.zeros(k.N_ICFG, dtype=np.int64)
         icfg[k.I_ROBOTS], icfg[k.I_BULLETS] = r, bullets
@@ -209,6 +214,7 @@ class BatchedTankArena:
         icfg[k.I_MAX_CYCLES] = self.options.max_cycles
         icfg[k.I_KEEP_DEAD] = int(self.options.dead_agents is spec.DeadAgents.KEEP)
         icfg[k.I_INACTIVITY_TIME], icfg[k.I_GUNNERS] = rules.inactivity_time, int(self._paper_act.any())
+        icfg[k.I_VERSION] = self.version
         self._icfg = icfg
         self._keep_dead = bool(icfg[k.I_KEEP_DEAD])
         self._raise_masked = self.options.masked_actions is spec.MaskedActions.RAISE
@@ -397,8 +403,25 @@ class BatchedTankArena:
 
     # -- observations and infos -------------------------------------------------------------------------
     def _observe(self, mask: np.ndarray) -> None:
+        if self.version == 1:
+            k.observe_v1(mask, self._rf, self._ri, self._paper_obs, self._team, self._enemies, self._n_enemies,
+                         self._paper_out, self._vector_out, self._cfg, self._icfg)  # fmt: skip
+            return
         k.observe(mask, self._rf, self._ri, self._paper_obs, self._enemies, self._n_enemies, self._slots,
                   self._paper_out, self._vector_out, self._cfg, self._icfg)  # fmt: skip
+
+    def _vector_size(self) -> int:
+        return spec.vector_size_v1() if self.version == 1 else spec.vector_size(self._slots)
+
+    def set_hold_fire(self, agents: Sequence[str]) -> None:
+        """v1: the robots (of ``paper`` actions) the shared gunner never aims or fires for, in every arena."""
+        if self.version != 1:
+            raise ArgumentValueError("hold_fire is tank_arena_v1's (v0's gunner serves every paper-action robot)")
+        for agent in agents:
+            self._check_agent(agent)
+        for r, agent in enumerate(self.possible_agents):
+            if self._paper_act[r]:
+                self._paper_act[r] = k.HOLDING if agent in agents else k.PAPER
 
     def action_masks(self) -> np.ndarray:
         """``(num_envs, robots, actions)`` int8: the env's ``action_mask`` of every robot in every arena."""

@@ -25,6 +25,7 @@ import numpy as np
 from aemadm_arena import arena_spec as spec
 from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
 from aemadm_arena.envs.tank_arena.env import TankArenaEnv
+from aemadm_arena.envs.tank_arena.env_v1 import TankArenaEnvV1
 from aemadm_arena.envs.tank_arena.rules import normal_relative_angle
 
 __all__ = ["Compared", "MismatchError", "compare"]
@@ -78,11 +79,23 @@ def _fields(prefix: str, value: Any) -> list[tuple[str, Any]]:
 
 
 def compare(
-    options: spec.ArenaOptions, num_envs: int = 4, rounds: int = 1, seed: int = 0, action_ticks: int = 1
+    options: spec.ArenaOptions,
+    num_envs: int = 4,
+    rounds: int = 1,
+    seed: int = 0,
+    action_ticks: int = 1,
+    version: int = 0,
+    hold_fire: tuple[str, ...] = (),
 ) -> Compared:
-    """Play both ways and compare every output; see the module docstring."""
-    batch = BatchedTankArena(num_envs, options, action_ticks=action_ticks)
-    envs = [TankArenaEnv(**options.kwargs(), action_ticks=action_ticks) for _ in range(num_envs)]
+    """Play both ways and compare every output; see the module docstring. ``version`` 1 compares
+    ``tank_arena_v1`` (with ``hold_fire``)."""
+    batch = BatchedTankArena(num_envs, options, action_ticks=action_ticks, version=version)
+    if version == 1:
+        batch.set_hold_fire(hold_fire)
+        envs: list[TankArenaEnv] = [TankArenaEnvV1(**options.kwargs(), action_ticks=action_ticks, hold_fire=hold_fire)
+                                    for _ in range(num_envs)]  # fmt: skip
+    else:
+        envs = [TankArenaEnv(**options.kwargs(), action_ticks=action_ticks) for _ in range(num_envs)]
     rng = np.random.default_rng(seed)
     b_obs, b_infos = batch.reset(seed=seed)
     flags = [[False] for _ in envs]

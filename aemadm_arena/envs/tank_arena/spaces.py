@@ -26,14 +26,16 @@ def energy_bound(rules: Rules = RULES, max_cycles: int = spec.MAX_CYCLES, action
 
 
 def observation_space(
-    options: spec.ArenaOptions, team: int, rules: Rules = RULES, action_ticks: int = 1
+    options: spec.ArenaOptions, team: int, rules: Rules = RULES, action_ticks: int = 1, version: int = 0
 ) -> spaces.Space[Any]:
-    """The observation space of every robot of ``team`` (0 blue, 1 red): one shape per type, the enemy slots
-    padded to the larger team, and a ``Dict`` with ``action_mask`` for ``full`` actions unless the mask goes
-    to the infos only."""
+    """The observation space of every robot of ``team`` (0 blue, 1 red): one shape per type (v0: the enemy
+    slots padded to the larger team; v1: a block for every other robot of the largest arena), and a
+    ``Dict`` with ``action_mask`` for ``full`` actions unless the mask goes to the infos only."""
     obs_type, action_type = options.side(team)
     if obs_type is spec.ObsType.PAPER:
         base: spaces.Space[Any] = spaces.Discrete(spec.N_PAPER_STATES)
+    elif version == 1:
+        base = _vector_v1(energy_bound(rules, options.max_cycles, action_ticks))
     else:
         n_enemies = max(options.team_sizes)
         size = spec.vector_size(n_enemies)
@@ -50,13 +52,32 @@ def observation_space(
         base = spaces.Box(low, high, dtype=np.float32)
     if action_type is spec.ActionType.PAPER or options.action_mask_in is spec.MaskIn.INFOS:
         return base
-    return spaces.Dict({"observation": base, "action_mask": spaces.Box(0, 1, (spec.N_FULL_ACTIONS,), np.int8)})
+    mask = spaces.Box(0, 1, (full_actions(version),), np.int8)
+    return spaces.Dict({"observation": base, "action_mask": mask})
 
 
-def action_space(options: spec.ArenaOptions, team: int) -> spaces.Discrete:
-    """``Discrete(4)`` for the paper's actions, ``Discrete(60)`` for the full ones."""
+def full_actions(version: int = 0) -> int:
+    """How many ``full`` actions a version has: v0 60, v1 180 (its gun turns by any of 9 bins)."""
+    return spec.N_FULL_ACTIONS_V1 if version == 1 else spec.N_FULL_ACTIONS
+
+
+def _vector_v1(energy_high: float) -> spaces.Box:
+    size, per_other = spec.vector_size_v1(), len(spec.OTHER_FIELDS_V1)
+    low, high = np.full(size, -1.0, dtype=np.float32), np.ones(size, dtype=np.float32)
+    energy = spec.OWN_FIELDS.index("energy")
+    low[energy], high[energy] = 0.0, energy_high
+    for k in range(spec.MAX_OTHERS_V1):
+        at = len(spec.OWN_FIELDS) + k * per_other
+        for name in ("present", "enemy", "alive", "distance", "energy"):
+            low[at + spec.OTHER_FIELDS_V1.index(name)] = 0.0
+        high[at + spec.OTHER_FIELDS_V1.index("energy")] = energy_high
+    return spaces.Box(low, high, dtype=np.float32)
+
+
+def action_space(options: spec.ArenaOptions, team: int, version: int = 0) -> spaces.Discrete:
+    """``Discrete(4)`` for the paper's actions, ``Discrete(60)`` (v1: 180) for the full ones."""
     paper = options.side(team)[1] is spec.ActionType.PAPER
-    return spaces.Discrete(len(spec.PaperAction) if paper else spec.N_FULL_ACTIONS)
+    return spaces.Discrete(len(spec.PaperAction) if paper else full_actions(version))
 
 
 def state_space(n_robots: int, energy_high: float) -> spaces.Box:

@@ -161,3 +161,25 @@ def test_a_batch_larger_than_free_memory_is_refused_with_the_estimate(monkeypatc
 
 def test_one_arena_of_one_v_one_takes_under_8_kib():
     assert batched.bytes_per_arena((1, 1)) < 8 * 1024
+
+
+@pytest.mark.parametrize(
+    ("options", "hold_fire"),
+    [
+        (spec.ArenaOptions(obs_type="vector", action_type="full", masked_actions="hold_fire", max_cycles=300), ()),
+        (spec.ArenaOptions(team_sizes=(2, 3), formation="random", obs_type="vector", max_cycles=200), ("red_1",)),
+        (spec.ArenaOptions(team_sizes=(1, 4), obs_type=("vector", "paper"), action_type=("full", "paper"),
+                           dead_agents="keep", max_cycles=200), ("red_0", "red_3")),
+    ],
+    ids=["1v1-full", "2v3-hold", "1v4-mixed-keep"],
+)  # fmt: skip
+def test_v1_arenas_are_tank_arena_v1_seeded_seed_plus_index(options, hold_fire):
+    done = compare(options, num_envs=3, rounds=1, seed=7, version=1, hold_fire=hold_fire)
+    assert done.rounds + done.diverged == 3 and done.diverged <= 1
+
+
+def test_hold_fire_is_v1s():
+    with pytest.raises(ArgumentValueError, match="hold_fire is tank_arena_v1's"):
+        BatchedTankArena(2).set_hold_fire(["red_0"])
+    with pytest.raises(ArgumentValueError, match="version must be 0"):
+        BatchedTankArena(2, version=2)
