@@ -55,6 +55,7 @@ __all__ = [
 ]
 
 TANK_DUEL, TANK_ARENA = "aemadm_arena/TankDuel-v0", "aemadm_arena/tank_arena-v0"
+DUELS = (TANK_DUEL, "aemadm_arena/TankDuel-v1")  # the learner against --opponent, v0's and v1's
 # the reviewed file's values (aemadm_arena.training.hyperparameters), as plain dicts
 DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {name: dict(values) for name, values in HYPERPARAMETERS.items()}
 _AGENT_PARAMS = ("net_arch", "activation", "deterministic", "features")
@@ -344,11 +345,11 @@ def train_deep(
     notes = _hold_fire(config.algorithm, env_id, kwargs)
     opponent = parse_spec(config.opponent)
     agent_params, hyper = _agent_and_hyperparameters(config.algorithm, dict(config.params))
-    arena_env = env_id in (TANK_DUEL, TANK_ARENA)
+    arena_env = env_id in (*DUELS, TANK_ARENA)
     if not arena_env and (config.team_sizes is not None or config.opponent != "tracker"):
         raise ArgumentValueError(f"--team-sizes and --opponent are for the tank arena; {env_id} takes neither")
     features = check_features(agent_params.get("features", "raw"))
-    if hyper.get("relative_reward") and env_id != TANK_DUEL:
+    if hyper.get("relative_reward") and env_id not in DUELS:
         raise ArgumentValueError(f"relative_reward is for {TANK_DUEL} (it reads opponents_score); not {env_id}")
     if env_id == TANK_ARENA:
         if features != "raw":
@@ -363,7 +364,7 @@ def train_deep(
         eval_kwargs = {k: v for k, v in others.items() if k != "dead_agents"}
         eval_id, eval_kwargs = TANK_DUEL, _duel_kwargs(eval_kwargs, opponent, sizes)
     else:
-        if env_id == TANK_DUEL:
+        if env_id in DUELS:
             kwargs = _duel_kwargs(kwargs, opponent, config.team_sizes)
         raw = gym.make(env_id, **kwargs)
         _check_fit(config.algorithm, raw)
@@ -457,7 +458,7 @@ def _hold_fire(algorithm: str, env_id: str, kwargs: dict[str, Any]) -> tuple[str
     """PPO and DQN ignore masks: on the arena's full actions they train with ``masked_actions="hold_fire"``
     (a masked shot is not fired; the env says so in ``info["masked_action"]``) unless told otherwise."""
     full = kwargs.get("action_type", "paper") == "full"
-    if algorithm == "maskable-ppo" or env_id not in (TANK_DUEL, TANK_ARENA) or not full or "masked_actions" in kwargs:
+    if algorithm == "maskable-ppo" or env_id not in (*DUELS, TANK_ARENA) or not full or "masked_actions" in kwargs:
         return ()
     kwargs["masked_actions"] = "hold_fire"
     return (f"{algorithm} does not read action masks: training with masked_actions=hold_fire (a shot the mask "

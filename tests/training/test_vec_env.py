@@ -43,3 +43,19 @@ def test_train_deep_trains_on_num_envs_copies(env):
                              params=(("batch_size", 64), ("n_steps", 64)))  # fmt: skip
     trained = train_deep(config)
     assert trained.steps == 256
+
+
+def test_train_deep_trains_on_tank_duel_v1_batched_and_its_checkpoint_stays_out_of_v0_arenas(tmp_path):
+    from aemadm_arena.tournament.entrants import EntrantError, parse_spec
+    from aemadm_arena.tournament.match import ArenaConfig
+
+    config = DeepTrainConfig("ppo", env="aemadm_arena/TankDuel-v1:obs_type=vector:action_type=full",
+                             opponent="walls", team_sizes=(1, 2), steps=128, num_envs=2, eval_episodes=0,
+                             params=(("batch_size", 64), ("n_steps", 64)))  # fmt: skip
+    trained = train_deep(config)
+    assert trained.agent.env_id == "aemadm_arena/TankDuel-v1" and trained.agent.action_space.n == 180
+    path = tmp_path / "v1.npz"
+    trained.agent.save(path)
+    entrant = parse_spec(str(path))
+    with pytest.raises(EntrantError, match="made for 'aemadm_arena/TankDuel-v1', not the tank arena"):
+        entrant.build(*ArenaConfig(obs_type="vector", action_type="full").spaces("blue_0", entrant), seed=0)
