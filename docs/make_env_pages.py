@@ -15,7 +15,7 @@ PAGES = {
     "migration.md": ("aemadm_arena.envs.migration", "Migration-v0"),
     "tank_arena.md": ("aemadm_arena.envs.tank_arena_v0", "tank_arena_v0"),
     "tank_arena_v1.md": ("aemadm_arena.envs.tank_arena_v1", "tank_arena_v1"),
-    "tank_duel.md": ("aemadm_arena.envs.tank_duel", "TankDuel-v0"),
+    "tank_duel.md": ("aemadm_arena.envs.tank_duel", "TankDuel-v0 and TankDuel-v1"),
     "wmr_servo.md": ("aemadm_arena.envs.wmr.env", "WMRServo-v0 and WMRServoReal-v0"),
 }
 HERE = Path(__file__).parent / "envs"

@@ -32,7 +32,7 @@ def test_every_registered_env_has_a_page():
     maker = load_page_maker()
     documented = " ".join(title for _, title in maker.PAGES.values())
     for env_id in [*ENV_IDS, *PETTINGZOO_IDS]:
-        short = env_id.split("/")[1].replace("tank_arena-v0", "tank_arena_v0")
+        short = env_id.split("/")[1].replace("tank_arena-v", "tank_arena_v")
         assert short in documented, env_id
 
 
