@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypeVar, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -75,11 +75,14 @@ def integer(value: Any, name: str, *, minimum: int | None = None) -> int:
     return value
 
 
-def choice(value: Any, name: str, allowed: Sequence[str]) -> str:
-    """One of ``allowed`` (strings only at the boundary)."""
+_S = TypeVar("_S", bound=str)
+
+
+def choice(value: Any, name: str, allowed: Sequence[_S]) -> _S:
+    """One of ``allowed`` (strings only at the boundary), typed as ``allowed``'s items (a ``Literal``'s)."""
     if value not in allowed:
         raise ArgumentValueError(f"{name} must be one of {', '.join(repr(a) for a in allowed)}; got {value!r}")
-    return value
+    return cast(_S, value)
 
 
 def restored(state: Any, key: str, like: NDArray[Any], owner: str) -> NDArray[Any]:

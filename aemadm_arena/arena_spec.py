@@ -324,6 +324,12 @@ class ArenaOptions:
         fix(self, "dead_agents", _choice(DeadAgents, self.dead_agents, "dead_agents"))
         fix(self, "action_mask_in", _choice(MaskIn, self.action_mask_in, "action_mask_in"))
 
+    @classmethod
+    def of(cls, **values: Any) -> ArenaOptions:
+        """The options from plain values (strings, a list of two sizes), checked: what the env's keyword
+        arguments and a config file give."""
+        return cls(**values)
+
     def side(self, team: int) -> tuple[ObsType, ActionType]:
         """Team ``team``'s (0 blue, 1 red) observation and action types."""
         obs, act = self.obs_type, self.action_type

@@ -49,9 +49,9 @@ __all__ = [
 ]
 
 Variant = Literal["paper", "repaired"]
-_VARIANTS = ("paper", "repaired")
+_VARIANTS: tuple[Variant, ...] = ("paper", "repaired")
 Scope = Literal["state", "global"]
-SCOPES = ("state", "global")
+SCOPES: tuple[Scope, ...] = ("state", "global")
 _TINY_TEMPERATURE = 1e-12
 
 
@@ -288,7 +288,7 @@ class SoftmaxAnnealing(Exploration):
         if self.t_min > self.t_max:
             raise ArgumentValueError(f"t_min ({self.t_min}) must be <= t_max ({self.t_max})")
         self.eta = in_range(eta, "eta", 0.0, 1.0)
-        self.variant: Variant = choice(variant, "variant", _VARIANTS)  # type: ignore[assignment]
+        self.variant: Variant = choice(variant, "variant", _VARIANTS)
         self.temperature = np.array(self.t_max)
 
     def select(
@@ -363,8 +363,8 @@ class AdaptiveExploration(_EpsilonBased):
     ) -> None:
         super().__init__(n_states, n_actions)
         self.h_c = positive(h_c, "h_c")
-        self.variant: Variant = choice(variant, "variant", _VARIANTS)  # type: ignore[assignment]
-        self.scope: Scope = choice(scope, "scope", SCOPES)  # type: ignore[assignment]
+        self.variant: Variant = choice(variant, "variant", _VARIANTS)
+        self.scope: Scope = choice(scope, "scope", SCOPES)
         self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
         self.epsilons = np.ones(self.n_states if self.scope == "state" else 1, dtype=np.float64)
         self._log_n = math.log(self.n_actions)

@@ -103,6 +103,11 @@ def _is_masked(space: Any) -> bool:
     return isinstance(space, spaces.Dict) and set(space.spaces) == {"observation", "action_mask"}
 
 
+def unmasked(space: spaces.Space[Any]) -> spaces.Space[Any]:
+    """A masked observation space's ``"observation"`` part (PettingZoo's dict), else the space itself."""
+    return space["observation"] if isinstance(space, spaces.Dict) and _is_masked(space) else space
+
+
 def _discrete(space: Any, name: str) -> spaces.Discrete:
     if not isinstance(space, spaces.Discrete):
         raise ArgumentTypeError(f"tabular agents need a gymnasium.spaces.Discrete {name}; got {space!r}")
@@ -131,7 +136,7 @@ class TabularBase(Seeded):
         self.name = name
         self.observation_space = observation_space
         self.masked = _is_masked(observation_space)  # PettingZoo's {"observation", "action_mask"} dict
-        inner = observation_space["observation"] if self.masked else observation_space  # type: ignore[index]
+        inner = unmasked(observation_space)
         self.states = _discrete(inner, "observation_space")
         self.action_space = _discrete(action_space, "action_space")
         self.n_states = int(self.states.n)

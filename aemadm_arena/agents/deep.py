@@ -21,14 +21,14 @@ import importlib
 import os
 from collections.abc import Mapping, Sequence
 from contextlib import contextmanager
-from typing import Any, BinaryIO
+from typing import Any, BinaryIO, cast
 
 import numpy as np
 from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import action_mask as checked_mask
-from aemadm_arena.agents.base import Seeded, _is_masked, save_agent
+from aemadm_arena.agents.base import Seeded, _is_masked, save_agent, unmasked
 from aemadm_arena.agents.features import check_features, network_observation, network_space
 from aemadm_arena.errors import (
     ArgumentTypeError,
@@ -133,7 +133,7 @@ class DeepAgent(Seeded):
         self.observation_space = observation_space
         self.action_space = action_space
         self.masked = _is_masked(observation_space)
-        inner = observation_space["observation"] if self.masked else observation_space  # type: ignore[index]
+        inner = unmasked(observation_space)
         if not isinstance(inner, (spaces.Box, spaces.Discrete)):
             raise ArgumentTypeError(f"{name} takes a Box or Discrete observation_space; got {inner!r}")
         self.features = check_features(features)
@@ -228,7 +228,8 @@ class DeepAgent(Seeded):
                 action, _ = self.policy.predict(x, deterministic=self.deterministic)
                 return action
             scores = self._scores(tensor)
-        n = int(self.action_space.n)  # type: ignore[attr-defined]
+        actions = cast(spaces.Discrete, self.action_space)  # a Box returned above
+        n = int(actions.n)
         mask = checked_mask(action_mask, n)
         if mask is not None:
             scores = np.where(mask, scores, -np.inf)
@@ -237,7 +238,7 @@ class DeepAgent(Seeded):
         else:
             p = np.exp(scores - scores.max())
             index = int(self.rng.choice(n, p=p / p.sum()))
-        return int(self.action_space.start) + index  # type: ignore[attr-defined]
+        return int(actions.start) + index
 
     def batch(self, num_envs: int) -> BatchedDeepPolicy | None:
         """This frozen policy for ``num_envs`` arenas, acting for all of them in one forward pass; None
@@ -250,7 +251,7 @@ class DeepAgent(Seeded):
     def _network_input(self, observation: Any) -> Any:
         space = self.policy_observation_space
         if isinstance(space, spaces.Discrete):
-            given: Any = self.observation_space["observation"] if self.masked else self.observation_space  # type: ignore[index]
+            given: Any = unmasked(self.observation_space)
             if isinstance(observation, np.ndarray) and observation.shape == ():
                 observation = observation.item()
             if isinstance(observation, bool) or not isinstance(observation, (int, np.integer)):
@@ -258,7 +259,7 @@ class DeepAgent(Seeded):
             if not given.contains(np.int64(observation)):
                 raise ArgumentValueError(f"observation {observation} is outside {given}")
             return np.int64(int(observation) - int(given.start))
-        given = self.observation_space["observation"] if self.masked else self.observation_space  # type: ignore[index]
+        given = unmasked(self.observation_space)
         array = np.asarray(observation, dtype=space.dtype)
         if array.shape != given.shape:
             raise ArgumentValueError(f"observation must have shape {given.shape}; got {array.shape}")
@@ -360,7 +361,7 @@ def from_model(
     if check_features(features) != "raw" and observation_space is None:
         raise ArgumentValueError(f"features={features!r}: pass observation_space, the env's (the model's is wider)")
     space = model.observation_space if observation_space is None else observation_space
-    inner = space["observation"] if _is_masked(space) else space  # type: ignore[index]
+    inner = unmasked(space)
     if isinstance(inner, spaces.Discrete) and features == "raw":
         inner = spaces.Discrete(int(inner.n))  # models see Discrete observations from 0 (see DeepAgent)
     else:
@@ -444,7 +445,7 @@ class BatchedDeepPolicy:
         picked = np.asarray(observations)[rows]
         space = agent.policy_observation_space
         if isinstance(space, spaces.Discrete):
-            given: Any = agent.observation_space["observation"] if agent.masked else agent.observation_space  # type: ignore[index]
+            given: Any = unmasked(agent.observation_space)
             x: Any = picked.astype(np.int64) - int(given.start)
         else:
             x = np.stack([network_observation(row.astype(space.dtype), agent.features) for row in picked])
@@ -456,5 +457,5 @@ class BatchedDeepPolicy:
                 scores = agent.policy.get_distribution(tensor).distribution.logits.numpy().astype(np.float64)
         if masks is not None:
             scores = np.where(masks, scores, -np.inf)
-        out[rows] = int(agent.action_space.start) + np.argmax(scores, axis=1)  # type: ignore[attr-defined]
+        out[rows] = int(cast(spaces.Discrete, agent.action_space).start) + np.argmax(scores, axis=1)
         return out

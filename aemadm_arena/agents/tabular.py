@@ -46,7 +46,7 @@ class _TDLearner(TabularBase):
         **strategy_params: Any,
     ) -> None:
         super().__init__(name, observation_space, action_space, seed=seed, alpha=alpha, gamma=gamma)
-        self.rule: Rule = choice(rule, "rule", RULES)  # type: ignore[assignment]
+        self.rule: Rule = choice(rule, "rule", RULES)
         self.init_q = real(init_q, "init_q")
         self.q = np.full((self.n_states, self.n_actions), self.init_q)
         self.strategy: Exploration = make_strategy(strategy, self.n_states, self.n_actions, **strategy_params)
@@ -246,7 +246,7 @@ class TabularAgent(_TDLearner):
         **td_and_strategy_params: Any,
     ) -> None:
         super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, **td_and_strategy_params)
-        self.reward: RewardSignal = choice(reward, "reward", REWARD_SIGNALS)  # type: ignore[assignment]
+        self.reward: RewardSignal = choice(reward, "reward", REWARD_SIGNALS)
         if subtasks is not None:
             if self.reward != "subtasks":
                 raise ArgumentValueError("subtasks is a parameter of reward='subtasks'; got reward='env'")
@@ -330,10 +330,10 @@ class MADMAgent(_TDLearner):
         self.standardization = choice(standardization, "standardization", STANDARDIZATIONS)
         self.warmup = integer(warmup, "warmup", minimum=0)
         self.sigma_floor = positive(sigma_floor, "sigma_floor")
-        self.variant: madm.Variant = choice(variant, "variant", madm.VARIANTS)  # type: ignore[assignment]
+        self.variant: madm.Variant = choice(variant, "variant", madm.VARIANTS)
         self.power = integer(power, "power", minimum=1)
         madm.vowa([0.0], n=self.power)  # validates the upper bound
-        self.normalize: madm.Normalize = choice(normalize, "normalize", madm.NORMALIZATIONS)  # type: ignore[assignment]
+        self.normalize: madm.Normalize = choice(normalize, "normalize", madm.NORMALIZATIONS)
         self.use_fast_path = True  # False: always the numpy reference path (the fast one is tested against it)
         self._fast_for: tuple[str, ...] | None = None
         self._fast_ok = False

@@ -70,14 +70,12 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
             raise ArgumentValueError("TankDuel's episodes end at max_cycles; give max_cycles, not max_episode_steps")
         self.num_envs = integer(num_envs, "num_envs", minimum=1)
         modes = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
-        try:
-            self.autoreset_mode = AutoresetMode(autoreset_mode)
-        except ValueError:
-            self.autoreset_mode = None  # type: ignore[assignment]
-        if self.autoreset_mode not in modes:
+        mode = autoreset_mode if isinstance(autoreset_mode, AutoresetMode) else _mode(autoreset_mode)
+        if mode is None or mode not in modes:
             raise ArgumentValueError(
                 f"autoreset_mode must be one of {[m.value for m in modes]}; got {autoreset_mode!r}"
             )
+        self.autoreset_mode = mode
         # one single env checks the arguments as TankDuel-v0 does, and gives the spaces and the opponents' specs
         self._single = self.single_class(
             opponent, make_policy, team_sizes, rules=rules, action_ticks=action_ticks, **arena_kwargs
@@ -98,7 +96,7 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
         self._policies: dict[str, list[Any]] = {}
         self._duel_rngs: list[np.random.Generator | None] = [None] * self.num_envs
         self._observations: dict[str, Any] = {}
-        self.arena.autoreset_arenas = self._autoreset  # type: ignore[method-assign]
+        self.arena.autoreset_hook = self._autoreset
 
     # -- opponents ---------------------------------------------------------------------------------
     def _build_opponents(self, seeded: np.ndarray, arena_seeds: list[int]) -> None:
@@ -233,6 +231,13 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
 
     def close(self, **kwargs: Any) -> None:
         self.arena.close()
+
+
+def _mode(value: Any) -> AutoresetMode | None:
+    try:
+        return AutoresetMode(value)
+    except ValueError:
+        return None
 
 
 def _row(observations: Any, i: int) -> Any:

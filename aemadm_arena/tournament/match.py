@@ -78,11 +78,11 @@ class ArenaConfig:
 
     def options(self) -> ArenaOptions:
         """The arena's options, checked (:class:`~aemadm_arena.arena_spec.ArenaOptions`)."""
-        return ArenaOptions(
+        return ArenaOptions.of(
             team_sizes=self.team_sizes,
-            formation=self.formation,  # type: ignore[arg-type]
-            obs_type=self.obs_type,  # type: ignore[arg-type]
-            action_type=self.action_type,  # type: ignore[arg-type]
+            formation=self.formation,
+            obs_type=self.obs_type,
+            action_type=self.action_type,
             max_cycles=self.max_cycles,
         )
 

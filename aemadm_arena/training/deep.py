@@ -35,7 +35,7 @@ import numpy as np
 from gymnasium import spaces
 
 from aemadm_arena._validate import integer
-from aemadm_arena.agents.base import _is_masked
+from aemadm_arena.agents.base import _is_masked, unmasked
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
 from aemadm_arena.agents.features import check_features, network_observation, network_space
 from aemadm_arena.arena_spec import DEFAULT_TYPES, side_types
@@ -92,7 +92,7 @@ class PolicyView(gym.ObservationWrapper[Any, Any, Any]):
         super().__init__(env)
         space = env.observation_space
         self.masked = _is_masked(space)
-        inner = space["observation"] if self.masked else space  # type: ignore[index]
+        inner = unmasked(space)
         self.features = check_features(features)
         if isinstance(inner, spaces.Discrete) and self.features == "raw":
             self.start, self.observation_space = int(inner.start), spaces.Discrete(int(inner.n))

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
@@ -139,8 +139,9 @@ class BatchedTankArena:
         }
         self._slots = max(sizes)
         self._allocate(self._check_memory())
-        self._template_rngs: list[np.random.Generator] = []
-        self._seeded = False
+        #: what an autoreset does to the arenas it restarts (None: reset_arenas, each generator's next draws);
+        #: a wrapper whose single env seeds its arena itself (TankDuel) sets it
+        self.autoreset_hook: Callable[[np.ndarray], None] | None = None
 
     # -- set-up --------------------------------------------------------------------------------------
     def _check_memory(self) -> int:
@@ -274,11 +275,6 @@ class BatchedTankArena:
             mask[indices] = True
             self._observe(mask)
 
-    def autoreset_arenas(self, indices: np.ndarray) -> None:
-        """What an autoreset does to the arenas ``indices``: :meth:`reset_arenas` with their generators'
-        next draws. A wrapper whose single env seeds its arena itself (TankDuel) replaces it."""
-        self.reset_arenas(indices)
-
     def _reset_one(self, n: int, seed: int | None) -> None:
         generator = self._generators[n]
         if seed is not None or generator is None:
@@ -332,7 +328,7 @@ class BatchedTankArena:
         self._ri[stepping, :, k.MASKED] = masked[stepping]
         reset_now = np.flatnonzero(resetting)
         if reset_now.size:
-            self.autoreset_arenas(reset_now)
+            (self.autoreset_hook or self.reset_arenas)(reset_now)
         self._observe(stepping)
         ended = stepping & (self._ri[:, :, k.ACTIVE] == 0).all(axis=1)
         self._needs_reset |= ended

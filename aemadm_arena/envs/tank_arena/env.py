@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import numpy as np
 from gymnasium import spaces
@@ -82,16 +82,16 @@ class TankArenaEnv(ParallelEnv):
         action_mask_in: str = "both",
         flat_infos: bool = False,
     ) -> None:
-        self.options = spec.ArenaOptions(
-            team_sizes=team_sizes,  # type: ignore[arg-type]
-            formation=formation,  # type: ignore[arg-type]
-            obs_type=obs_type,  # type: ignore[arg-type]
-            action_type=action_type,  # type: ignore[arg-type]
+        self.options = spec.ArenaOptions.of(
+            team_sizes=team_sizes,
+            formation=formation,
+            obs_type=obs_type,
+            action_type=action_type,
             friendly_fire=friendly_fire,
             max_cycles=max_cycles,
-            masked_actions=masked_actions,  # type: ignore[arg-type]
-            dead_agents=dead_agents,  # type: ignore[arg-type]
-            action_mask_in=action_mask_in,  # type: ignore[arg-type]
+            masked_actions=masked_actions,
+            dead_agents=dead_agents,
+            action_mask_in=action_mask_in,
         )
         plain = self.options.kwargs()
         self.team_sizes: tuple[int, int] = plain["team_sizes"]
@@ -138,7 +138,7 @@ class TankArenaEnv(ParallelEnv):
         self._energy_high = arena_spaces.energy_bound(rules, self.max_cycles, self.action_ticks)
         self._observation_spaces = {a: self._build_observation_space(self._index[a]) for a in self.possible_agents}
         self._action_spaces = {a: self._build_action_space(a) for a in self.possible_agents}
-        self._n_actions = [int(self._action_spaces[a].n) for a in self.possible_agents]  # type: ignore[attr-defined]
+        self._n_actions = [int(cast(spaces.Discrete, self._action_spaces[a]).n) for a in self.possible_agents]
         self.state_space = arena_spaces.state_space(len(self.possible_agents), self._energy_high)
         self.np_random, _ = seeding.np_random(None)
         self.world: World | None = None
