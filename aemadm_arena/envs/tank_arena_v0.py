@@ -155,8 +155,8 @@ Arena `i` of a batch reset with `seed=s` is this env reset with `seed=s + i` (Gy
 `SyncVectorEnv` seeding), and every step gives the same observations, rewards, terminations,
 truncations, scores and events for the same actions, bit for bit: no float tolerance (0.0). The compiled
 code follows this env's order of operations, CPython's `math.hypot`, Python's `min`, `max`, `%` and `//`,
-and numpy's PCG64 draws. Checked: `benchmarks/check_batched.py` (result in
-`docs/benchmarks/batched_check.json`), a sample in CI. One deliberate difference: when a moving robot is
+and numpy's PCG64 draws. Checked: `benchmarks/check_batched.py` over 10,001 rounds of every team size,
+formation and type, no mismatch (`docs/benchmarks/batched_check_10k.json`), and a sample in CI. One deliberate difference: when a moving robot is
 at fault against two robots in the same tick, the batch rams the lower-indexed one; this env rams the
 first pymunk's spatial tree returns (an order with no rule behind it). The round then goes on
 differently. The check detects that case on this env's side and counts it apart.
