@@ -166,7 +166,12 @@ class DeepAgent(Seeded):
 
         activation_fn = {"tanh": nn.Tanh, "relu": nn.ReLU}[self.activation]
         arch: Any = list(self.net_arch) if self.name == "dqn" else {"pi": self.net_arch, "vf": self.net_arch}
-        return {"net_arch": arch, "activation_fn": activation_fn}
+        kwargs: dict[str, Any] = {"net_arch": arch, "activation_fn": activation_fn}
+        if self.features == "robot-set":
+            from aemadm_arena.agents.robot_set import extractor_kwargs
+
+            kwargs |= extractor_kwargs()
+        return kwargs
 
     def _build_policy(self) -> Any:
         _, _, module, cls = ALGORITHMS[self.name]

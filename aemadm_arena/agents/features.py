@@ -11,6 +11,10 @@ enemy where 8.3 would hit: docs/results/evaluation/maskable_ppo_probe.txt; at 15
 to ``tracker``). The features are
 computed from the observation alone, so the env and its spaces stay as they are. An empty or dead slot
 (all zeros) gives zeros.
+
+``"robot-set"`` (tank_arena_v1's vector): the observation as it is, read by a network that does not care
+about the other robots' order (:class:`~aemadm_arena.agents.robot_set.RobotSetExtractor`: one encoder shared
+by every robot's block, pooled over the present ones), so one policy plays any team size.
 """
 
 from __future__ import annotations
@@ -21,12 +25,12 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-from aemadm_arena.arena_spec import ENEMY_FIELDS, OWN_FIELDS
+from aemadm_arena.arena_spec import ENEMY_FIELDS, OWN_FIELDS, vector_size_v1
 from aemadm_arena.errors import ArgumentValueError
 
 __all__ = ["FEATURES", "check_features", "network_observation", "network_space"]
 
-FEATURES = ("raw", "aim")
+FEATURES = ("raw", "aim", "robot-set")
 _OWN, _ENEMY = len(OWN_FIELDS), len(ENEMY_FIELDS)
 _SIN_GUN, _COS_GUN = OWN_FIELDS.index("sin_gun"), OWN_FIELDS.index("cos_gun")
 _SIN_BEARING, _COS_BEARING = ENEMY_FIELDS.index("sin_bearing"), ENEMY_FIELDS.index("cos_bearing")
@@ -50,9 +54,20 @@ def _enemy_slots(space: spaces.Space[Any]) -> int:
     return (size - _OWN) // _ENEMY
 
 
+def _check_v1(space: spaces.Space[Any]) -> None:
+    if not (isinstance(space, spaces.Box) and space.shape == (vector_size_v1(),)):
+        raise ArgumentValueError(
+            f"features='robot-set' needs tank_arena_v1's vector observation (a Box of {vector_size_v1()}: "
+            f"TankDuel-v1 with obs_type='vector'); got {space!r}"
+        )
+
+
 def network_space(space: spaces.Space[Any], features: str) -> spaces.Space[Any]:
     """The space the network reads for observations of ``space`` (the env's, without a mask dict)."""
     if check_features(features) == "raw":
+        return space
+    if features == "robot-set":  # the observation as it is; the network (RobotSetExtractor) reads its blocks
+        _check_v1(space)
         return space
     n = _enemy_slots(space)
     assert isinstance(space, spaces.Box)
@@ -63,7 +78,7 @@ def network_space(space: spaces.Space[Any], features: str) -> spaces.Space[Any]:
 
 def network_observation(observation: NDArray[Any], features: str) -> NDArray[Any]:
     """``observation`` (a vector of the env's space) as the network reads it."""
-    if features == "raw":
+    if features in ("raw", "robot-set"):
         return observation
     enemies = observation[_OWN:].reshape(-1, _ENEMY)
     sin_g, cos_g = observation[_SIN_GUN], observation[_COS_GUN]

@@ -142,8 +142,8 @@ class _Deep(Declared):
     activation: str | None = param(None, "hidden activation (default: relu for dqn, tanh otherwise)",
                                    choices=("relu", "tanh"))  # fmt: skip
     deterministic: bool = param(True, "act greedily (False: sample the policy)")
-    features: str = param("raw", "what the network reads of the arena's vector (aim: adds gun-to-enemy angles)",
-                          choices=FEATURES)  # fmt: skip
+    features: str = param("raw", "what the network reads of the arena's vector (aim: adds gun-to-enemy "
+                          "angles; robot-set: v1's blocks, order-free)", choices=FEATURES)  # fmt: skip
     hyperparameters: dict[str, Any] | None = param(None, "the SB3 hyperparameters it was trained with (a record)")
 
 

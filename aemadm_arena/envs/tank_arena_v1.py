@@ -28,8 +28,10 @@ enemies, the living nearest first (ties by index), then the dead by index; the s
 robots are zeros (`present` 0). A block says whether it is an enemy, whether it lives, the bearing from
 the body and from the gun (`sin_gun_bearing` 0 and `cos_gun_bearing` 1 is on target), the distance over
 the diagonal, its heading relative to ours, its speed and energy. A dead robot's block keeps `present` and
-`enemy`, all else 0. One shape for 1 v 1, 1 v 2, 1 v 4 and 2 v 2: one network plays them all. The
-paper's `Discrete(320)` is v0's.
+`enemy`, all else 0. One shape for 1 v 1, 1 v 2, 1 v 4 and 2 v 2: one network plays them all; the deep
+agents' `features="robot-set"` reads the blocks with one shared encoder pooled over the present robots, so
+their order does not matter (`train ppo:features=robot-set --env aemadm_arena/TankDuel-v1:obs_type=vector`).
+The paper's `Discrete(320)` is v0's.
 
 ## Action Space
 
