@@ -211,6 +211,20 @@ class DeepAgent(Seeded):
         """Copy the weights of an SB3 policy of the same architecture (a trained model's ``.policy``)."""
         self._restore({_array_name(k): v.detach().cpu().numpy() for k, v in policy.state_dict().items()})
 
+    def load_actor_from(self, policy: Any) -> None:
+        """Copy the actor of an SB3 actor-critic policy whose critic differs (MAPPO's centralised one): every
+        weight of this network's actor (``mlp_extractor.policy_net``, ``action_net``) must be in ``policy``
+        with its name and shape; this network's critic keeps its weights."""
+        given = {k: v.detach().cpu().numpy() for k, v in policy.state_dict().items()}
+        arrays = self._arrays()
+        for key, tensor in self.policy.state_dict().items():
+            if not key.startswith(("mlp_extractor.policy_net.", "action_net.")):
+                continue
+            if key not in given or given[key].shape != tuple(tensor.shape):
+                raise ArgumentValueError(f"the policy has no actor weight {key!r} of shape {tuple(tensor.shape)}")
+            arrays[_array_name(key)] = given[key].copy()
+        self._restore(arrays)
+
     # -- the Agent protocol ----------------------------------------------------------------------
     def act(self, observation: Any, action_mask: ArrayLike | None = None) -> Any:
         """The policy's action for ``observation`` among those ``action_mask`` (or the observation's) allows."""

@@ -16,22 +16,32 @@ from aemadm_arena.cli._args import (
 )
 
 DEEP = ("ppo", "dqn", "maskable-ppo")
+MARL = ("ippo", "mappo")
 ARENA_DEFAULTS = {"team_sizes": (1, 1), "formation": "line", "obs_type": "paper", "action_type": "paper"}
 TABULAR_ONLY = {"rounds": 500, "subtasks": False, "workers": 1, "max_cycles": 2000, **ARENA_DEFAULTS}
 DEEP_ONLY = {"env": None, "steps": None, "num_envs": None}
+MARL_ONLY = {"teammate": None, "pool_self_share": None, "pool_keep": None, "snapshot_every": None,
+             "pool_bots": None, "pool_learners": None}  # fmt: skip
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     t = sub.add_parser(
-        "train", help="train a learner (tabular in the tank arena, or ppo/dqn/maskable-ppo) and save its checkpoint"
+        "train",
+        help="train a learner (tabular in the tank arena, ppo/dqn/maskable-ppo, or the multi-agent ippo/mappo on "
+        "the batched tank_arena-v1) and save its checkpoint",
     )
     t.add_argument(
         "agent",
         help="an entrant spec: name, name:key=value..., or a checkpoint to train further; ppo, dqn and "
-        "maskable-ppo (the [sb3] extra) take SB3 hyperparameters and net_arch=64x64; an agent's parameters: "
+        "maskable-ppo (the [sb3] extra) take SB3 hyperparameters and net_arch=64x64, as do ippo and mappo "
+        "(parameter-shared PPO for every blue robot; mappo with a centralised critic); an agent's parameters: "
         "aemadm-arena list --agent NAME",
     )
-    t.add_argument("--opponent", default="tracker", help="entrant spec for every red robot (default: tracker)")
+    t.add_argument(
+        "--opponent",
+        default=None,
+        help="entrant spec for every red robot (default: tracker); ippo/mappo train against a pool instead (--pool-*)",
+    )
     t.add_argument(
         "--env",
         default=None,
@@ -57,6 +67,38 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     t.add_argument("--workers", type=positive_int, default=None, help="processes for the sub-task pre-training")
     t.add_argument("--out", required=True, help="the checkpoint to write (.npz)")
+    m = t.add_argument_group("ippo and mappo (steps count every learning robot's step; --num-envs is arenas)")
+    m.add_argument(
+        "--teammate", default=None, help="self (default: every blue robot learns) or an entrant spec for blue_1..."
+    )
+    m.add_argument(
+        "--pool-self-share", type=_share, default=None, help="share of the arenas against past selves (default 0.5)"
+    )
+    m.add_argument("--pool-keep", type=positive_int, default=None, help="past selves kept (default: 5)")
+    m.add_argument("--snapshot-every", type=positive_int, default=None, help="steps between snapshots (50000)")
+    m.add_argument(
+        "--pool-bots", type=_names, default=None, help="scripted bots, comma-separated (tracker,walls,spinner,rammer)"
+    )
+    m.add_argument(
+        "--pool-learners",
+        type=_names,
+        default=None,
+        help="frozen learners, comma-separated (reference:ae-madm,reference:epsilon-greedy; '' for none)",
+    )
+
+
+def _share(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number in [0, 1]; got {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be a number in [0, 1]; got {text!r}")
+    return value
+
+
+def _names(text: str) -> tuple[str, ...]:
+    return tuple(name.strip() for name in text.split(",") if name.strip())
 
 
 def _given(args: argparse.Namespace, names: Mapping[str, object]) -> list[str]:
@@ -70,7 +112,14 @@ def run(args: argparse.Namespace) -> int:
     from aemadm_arena.training import train_agent
 
     out = output_file(args.out, "--out", (".npz",))
-    if args.agent.split(":")[0] in DEEP:
+    kind = args.agent.split(":")[0]
+    if kind in MARL:
+        return _run_marl(args, out)
+    wrong = _given(args, MARL_ONLY)
+    if wrong:
+        raise UsageError(f"{wrong[0]} is for ippo and mappo; {args.agent!r} trains against --opponent")
+    args.opponent = args.opponent or "tracker"
+    if kind in DEEP:
         return _run_deep(args, out)
     wrong = _given(args, DEEP_ONLY)
     if wrong:
@@ -175,6 +224,54 @@ def _run_deep(args: argparse.Namespace, out: object) -> int:
           f"({rate:,.0f} steps/s)")  # fmt: skip
     print(out)
     return 0
+
+
+def _run_marl(args: argparse.Namespace, out: object) -> int:
+    from aemadm_arena.tournament.entrants import split_spec
+    from aemadm_arena.training.marl import MarlTrainConfig, PoolConfig, train_marl
+
+    wrong = [flag for flag in _given(args, {**TABULAR_ONLY, "env": None, "opponent": None}) if flag != "--team-sizes"]
+    if wrong:
+        raise UsageError(f"{wrong[0]} is not for ippo/mappo: they train on tank_arena-v1 against a pool (--pool-*)")
+    algorithm, params = split_spec(args.agent, f"AGENT {args.agent!r}")
+    defaults = PoolConfig()
+    pool = PoolConfig(
+        self_share=defaults.self_share if args.pool_self_share is None else args.pool_self_share,
+        keep=args.pool_keep or defaults.keep,
+        snapshot_every=args.snapshot_every or defaults.snapshot_every,
+        bots=defaults.bots if args.pool_bots is None else args.pool_bots,
+        learners=defaults.learners if args.pool_learners is None else args.pool_learners,
+    )
+    for name in pool.others() + (() if args.teammate in (None, "self") else (args.teammate,)):
+        _check_member(name)
+    config = MarlTrainConfig(
+        algorithm,
+        team_sizes=args.team_sizes or (2, 2),
+        teammate=args.teammate or "self",
+        steps=args.steps or MarlTrainConfig.steps,
+        num_envs=args.num_envs or MarlTrainConfig.num_envs,
+        seed=args.seed,
+        pool=pool,
+        params=tuple(sorted(params.items())),
+    )
+    trained = train_marl(config)
+    rate = trained.steps / trained.wall_s if trained.wall_s > 0 else float("inf")
+    print(f"trained {algorithm} for {trained.steps} steps on {config.num_envs} arenas against "
+          f"{', '.join(trained.members)} in {trained.wall_s:.1f} s ({rate:,.0f} steps/s)")  # fmt: skip
+    if trained.tracker_ratio is not None:
+        print(f"score ratio per robot against tracker, 1 v 1, {config.eval_rounds} rounds: {trained.tracker_ratio:.3f}")
+    trained.agent.save(out)  # type: ignore[arg-type]
+    print(out)
+    return 0
+
+
+def _check_member(name: str) -> None:
+    from aemadm_arena.tournament.entrants import resolve_spec
+
+    try:
+        resolve_spec(name)
+    except ValueError as error:
+        raise UsageError(f"pool member {name!r}: {error}") from None
 
 
 def _is_learner(name: str) -> bool:

@@ -16,44 +16,20 @@ a full evaluation's.
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cache
-from importlib import resources
-from pathlib import Path
 
 from aemadm_arena.errors import ArgumentValueError
-from aemadm_arena.tournament.entrants import Entrant, parse_spec
+from aemadm_arena.tournament.entrants import REFERENCE_POLICIES, Entrant, reference_path, resolve_spec
 
 __all__ = ["REFERENCE_POLICIES", "SUITES", "Protocol", "Scenario", "Suite", "get_suite", "reference_path"]
-
-#: the frozen reference policies shipped in ``aemadm_arena/evaluation/data`` (name -> how they were trained)
-REFERENCE_POLICIES = {
-    "ae-madm": "ae-madm (registry defaults) trained 300 rounds against tracker, seed 0",
-    "epsilon-greedy": "epsilon-greedy (registry defaults) trained 300 rounds against tracker, seed 0",
-}
-REFERENCE_PREFIX = "reference:"
-
-
-def reference_path(name: str) -> Path:
-    """The file of a shipped reference policy (``data/reference-NAME.npz`` inside the package)."""
-    if name not in REFERENCE_POLICIES:
-        raise ArgumentValueError(f"unknown reference policy {name!r} (known: {', '.join(REFERENCE_POLICIES)})")
-    return Path(str(resources.files("aemadm_arena.evaluation") / "data" / f"reference-{name}.npz"))
 
 
 @cache
 def opponent(spec: str) -> Entrant:
     """The entrant of a scenario's opponent or teammate spec: a registry name, or ``reference:NAME`` (a
-    shipped reference policy, frozen)."""
-    if spec.startswith(REFERENCE_PREFIX):
-        name = spec[len(REFERENCE_PREFIX) :]
-        path = reference_path(name)
-        if not path.is_file():
-            raise ArgumentValueError(
-                f"reference policy {name!r} is missing ({path}); make it with python -m aemadm_arena.evaluation.make"
-            )
-        return replace(parse_spec(f"{path}:learn=false"), label=spec)
-    return parse_spec(spec)
+    shipped reference policy, frozen; :func:`~aemadm_arena.tournament.entrants.resolve_spec`)."""
+    return resolve_spec(spec)
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,8 @@ import hashlib
 import inspect
 import io
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -48,6 +49,7 @@ from aemadm_arena.errors import ArenaError, ArgumentValueError, PlayError
 
 __all__ = [
     "ARENA_ENV_IDS",
+    "REFERENCE_POLICIES",
     "Entrant",
     "EntrantError",
     "EntrantPlayError",
@@ -55,9 +57,13 @@ __all__ = [
     "from_toml",
     "parse_entrants",
     "parse_spec",
+    "reference_path",
+    "resolve_spec",
 ]
 
-ARENA_ENV_IDS = ("aemadm_arena/tank_arena-v0", "aemadm_arena/TankDuel-v0")
+ARENA_ENV_IDS = (
+    "aemadm_arena/tank_arena-v0", "aemadm_arena/TankDuel-v0", "aemadm_arena/tank_arena-v1", "aemadm_arena/TankDuel-v1"
+)  # fmt: skip
 
 
 class EntrantError(ArgumentValueError):
@@ -121,13 +127,14 @@ class Entrant:
         """
         from gymnasium import spaces
 
-        from aemadm_arena.arena_spec import N_FULL_ACTIONS
+        from aemadm_arena.arena_spec import N_FULL_ACTIONS, N_FULL_ACTIONS_V1
 
         if self.checkpoint is not None:
             obs, act = checkpoint_spaces(self)
             inner = obs["observation"] if isinstance(obs, spaces.Dict) else obs
             obs_type = "paper" if isinstance(inner, spaces.Discrete) else "vector"
-            return obs_type, "full" if int(getattr(act, "n", 0)) == N_FULL_ACTIONS else "paper"
+            full = int(getattr(act, "n", 0)) in (N_FULL_ACTIONS, N_FULL_ACTIONS_V1)
+            return obs_type, "full" if full else "paper"
         if self.external:
             return None, None
         if agents.parameters(self.agent) is not None:
@@ -147,8 +154,9 @@ class Entrant:
             ("action_space", agent.action_space, action_space),  # type: ignore[attr-defined]
         ):
             if not _fits(given, space):
+                made = f" was made for {env_id!r}; its" if env_id is not None else "'s"
                 raise EntrantError(
-                    f"entrant {self.label!r}: the checkpoint's {name} is {describe_space(space)}, "
+                    f"entrant {self.label!r}: the checkpoint{made} {name} is {describe_space(space)}, "
                     f"the arena's {describe_space(given)}"
                 )
         agent.reseed(seed)
@@ -337,6 +345,34 @@ def split_spec(text: str, owner: str, what: str = "parameters") -> tuple[str, di
             raise EntrantError(f"{owner}: {what} are written key=value; got {part!r}")
         params[key] = _value(value)
     return head, params
+
+
+#: the frozen reference policies shipped in ``aemadm_arena/evaluation/data`` (name -> how they were trained)
+REFERENCE_POLICIES = {
+    "ae-madm": "ae-madm (registry defaults) trained 300 rounds against tracker, seed 0",
+    "epsilon-greedy": "epsilon-greedy (registry defaults) trained 300 rounds against tracker, seed 0",
+}
+REFERENCE_PREFIX = "reference:"
+
+
+def reference_path(name: str) -> Path:
+    """The file of a shipped reference policy (``evaluation/data/reference-NAME.npz`` inside the package)."""
+    if name not in REFERENCE_POLICIES:
+        raise ArgumentValueError(f"unknown reference policy {name!r} (known: {', '.join(REFERENCE_POLICIES)})")
+    return Path(str(resources.files("aemadm_arena") / "evaluation" / "data" / f"reference-{name}.npz"))
+
+
+def resolve_spec(spec: str) -> Entrant:
+    """:func:`parse_spec`, and ``reference:NAME``: a shipped reference policy, frozen (labelled so)."""
+    if spec.startswith(REFERENCE_PREFIX):
+        name = spec[len(REFERENCE_PREFIX) :]
+        path = reference_path(name)
+        if not path.is_file():
+            raise ArgumentValueError(
+                f"reference policy {name!r} is missing ({path}); make it with python -m aemadm_arena.evaluation.make"
+            )
+        return replace(parse_spec(f"{path}:learn=false"), label=spec)
+    return parse_spec(spec)
 
 
 def parse_spec(spec: str) -> Entrant:

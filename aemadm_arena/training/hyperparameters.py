@@ -25,7 +25,7 @@ from __future__ import annotations
 from types import MappingProxyType
 from typing import Any
 
-__all__ = ["HYPERPARAMETERS"]
+__all__ = ["HYPERPARAMETERS", "MARL_HYPERPARAMETERS"]
 
 # Set by hand when the baselines were added (before any search): SB3's defaults but where a comment says.
 _PPO: dict[str, Any] = {
@@ -52,4 +52,11 @@ HYPERPARAMETERS: MappingProxyType[str, MappingProxyType[str, Any]] = MappingProx
             }
         ),
     }
+)
+
+#: ippo and mappo (:mod:`aemadm_arena.training.marl`): PPO over one slot per learning robot of 64 arenas or
+#: more, set by hand: rollouts of 128 steps a slot (8,192 or more samples), minibatches of 1,024 (SB3's 64
+#: would take 128 gradient steps an epoch), 4 epochs, SB3's learning rate, the duels' entropy bonus
+MARL_HYPERPARAMETERS: MappingProxyType[str, Any] = MappingProxyType(
+    {"n_steps": 128, "batch_size": 1024, "n_epochs": 4, "learning_rate": 3e-4, "gamma": 0.99, "ent_coef": 0.01}
 )

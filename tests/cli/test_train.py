@@ -73,3 +73,42 @@ def test_a_misspelled_tank_duel_opponent_fails_in_make_with_the_close_name():
 
     with pytest.raises(ValueError, match="did you mean 'tracker'"):
         gym.make("aemadm_arena/TankDuel-v0", opponent="trakcer")
+
+
+def test_train_ippo_on_the_batched_arena_saves_a_v1_actor(tmp_path, capsys):
+    pytest.importorskip("stable_baselines3")
+    import aemadm_arena.agents as agents
+
+    out = tmp_path / "ippo.npz"
+    argv = ["train", "ippo:n_steps=16:batch_size=64:net_arch=32x32", "--steps", "256", "--num-envs", "4",
+            "--team-sizes", "2,1", "--pool-bots", "tracker", "--pool-learners", "", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "trained ippo for 256 steps on 4 arenas against past selves, tracker" in printed
+    assert "score ratio per robot against tracker, 1 v 1, 32 rounds:" in printed
+    policy = agents.load(out)
+    assert policy.name == "ppo" and policy.env_id == "aemadm_arena/tank_arena-v1" and policy.net_arch == [32, 32]
+    assert policy.hyperparameters["algorithm"] == "ippo" and policy.hyperparameters["team_sizes"] == "2,1"
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["train", "ippo", "--opponent", "tracker"], "--opponent is not for ippo/mappo"),
+        (["train", "mappo", "--rounds", "3"], "--rounds is not for ippo/mappo"),
+        (["train", "ippo", "--team-sizes", "1,1", "--teammate", "tracker"], "needs two or more blue robots"),
+        (["train", "ippo", "--pool-bots", "trackr"], "pool member 'trackr'"),
+        (["train", "ippo", "--pool-self-share", "2"], "must be a number in [0, 1]"),
+        (["train", "ppo", "--teammate", "tracker"], "--teammate is for ippo and mappo"),
+    ],
+)
+def test_train_refuses_what_ippo_and_mappo_cannot_take(tmp_path, capsys, argv, message):
+    pytest.importorskip("stable_baselines3")
+    out = tmp_path / "x.npz"
+    try:
+        code = main([*argv, "--out", str(out)])
+    except SystemExit as exit_:  # argparse's own refusal of a flag's value
+        code = exit_.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert message in err and not out.exists()

@@ -3,6 +3,7 @@ import pytest
 from gymnasium import spaces
 
 import aemadm_arena.agents as agents
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.tournament import EntrantError, parse_entrants, parse_spec
 
 OBS, ACT = spaces.Discrete(320), spaces.Discrete(4)
@@ -91,3 +92,15 @@ def test_a_scripted_bot_never_learns_and_says_so():
     assert not bot.learn and bot.describe()["learn"] is False
     with pytest.raises(EntrantError, match="tracker is a scripted bot; learn=true is not possible"):
         parse_entrants("tracker:learn=true")
+
+
+def test_a_reference_spec_resolves_to_the_shipped_policy_frozen():
+    from aemadm_arena.tournament.entrants import REFERENCE_POLICIES, reference_path, resolve_spec
+
+    for name in REFERENCE_POLICIES:
+        entrant = resolve_spec(f"reference:{name}")
+        assert entrant.label == f"reference:{name}" and entrant.learn is False
+        assert entrant.checkpoint == str(reference_path(name))
+    assert resolve_spec("tracker") == parse_spec("tracker")
+    with pytest.raises(ArgumentValueError, match="unknown reference policy 'nobody'"):
+        resolve_spec("reference:nobody")

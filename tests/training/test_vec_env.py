@@ -57,5 +57,5 @@ def test_train_deep_trains_on_tank_duel_v1_batched_and_its_checkpoint_stays_out_
     path = tmp_path / "v1.npz"
     trained.agent.save(path)
     entrant = parse_spec(str(path))
-    with pytest.raises(EntrantError, match="made for 'aemadm_arena/TankDuel-v1', not the tank arena"):
+    with pytest.raises(EntrantError, match="made for 'aemadm_arena/TankDuel-v1'; its observation_space is"):
         entrant.build(*ArenaConfig(obs_type="vector", action_type="full").spaces("blue_0", entrant), seed=0)

@@ -513,6 +513,15 @@ class BatchedTankArena:
         ]  # fmt: skip
         return np.stack(columns, axis=2).reshape(self.num_envs, -1).astype(np.float32)
 
+    def live(self, agent: str) -> np.ndarray:
+        """``(num_envs,)`` bool: the arenas where ``agent`` acts at the next step (in the round and alive)."""
+        r = self.possible_agents.index(self._check_agent(agent))
+        return (self._ri[:, r, k.ACTIVE] != 0) & (self._ri[:, r, k.ALIVE] != 0) & ~self._needs_reset
+
+    def observations(self) -> dict[str, Any]:
+        """Every agent's current observation in every arena (what the last ``step`` or reset returned)."""
+        return self._observations(self._everyone)
+
     def round_over(self) -> np.ndarray:
         """``(num_envs,)`` bool: the arenas whose round is over (or truncated): every agent done."""
         return (self._ri[:, :, k.ACTIVE] == 0).all(axis=1)
