@@ -7,6 +7,10 @@ floating-point operations, so that arena ``i`` of a batch stays bit-equal to a p
 ``atan2`` and ``sqrt`` (no fast-math, no vectorised math). The state lives in a few arrays, one row per
 arena (the field indices below); :mod:`.batched` owns them and documents the layout.
 
+The hot path of a tick (movement, the gunner, commands) is inlined by numba (``inline="always"``); what runs
+rarely (hits, rams, walls, deaths, the bullets' geometry) is compiled once and called: inlined at every call
+site it made the first compile take about 50 s, called it takes about 30 s, at the same speed.
+
 Where pymunk answers a geometric query, the answer is computed from Robocode's rule it stands for:
 
 * a bullet's victim: the robot whose closed box its path meets first, before the path's end (pymunk's
@@ -221,7 +225,7 @@ def total(robot: np.ndarray) -> float:
     )  # fmt: skip
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _lose_energy(rf: np.ndarray, ai: np.ndarray, af: np.ndarray, r: int, amount: float, activity: bool,
                  cfg: np.ndarray) -> None:  # fmt: skip
     if activity and amount > 0:
@@ -236,7 +240,7 @@ def _lose_energy(rf: np.ndarray, ai: np.ndarray, af: np.ndarray, r: int, amount:
         rf[r, TURN] = 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _kill(rf: np.ndarray, ri: np.ndarray, ai: np.ndarray, r: int, deaths: np.ndarray) -> None:
     ai[INACTIVE_TURNS] = 0
     if ri[r, ALIVE]:
@@ -247,7 +251,7 @@ def _kill(rf: np.ndarray, ri: np.ndarray, ai: np.ndarray, r: int, deaths: np.nda
         ai[DEATHS] += 1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _kill_bonus(dd: np.ndarray, team: np.ndarray, scorer: int, victim: int, share: float) -> float:
     acc = 0.0
     for r in range(team.size):
@@ -283,7 +287,7 @@ def _fire(rf, ri, ai, af, bf, bi, cfg, icfg) -> None:
         bi[b, BACTIVE] = 1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _box_entry(x0: float, y0: float, x1: float, y1: float, left: float, bottom: float, right: float,
                top: float) -> float:  # fmt: skip
     """The world's ``_closed_box_entry`` (Liang-Barsky); -1.0 for a miss."""
@@ -306,7 +310,7 @@ def _box_entry(x0: float, y0: float, x1: float, y1: float, left: float, bottom: 
     return t_in
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _victim(rf, ri, team, b, bf, bi, cfg, icfg) -> int:
     owner = bi[b, OWNER]
     x0, y0, x1, y1 = bf[b, BLAST_X], bf[b, BLAST_Y], bf[b, BX], bf[b, BY]
@@ -327,7 +331,7 @@ def _victim(rf, ri, team, b, bf, bi, cfg, icfg) -> int:
     return crossed if crossed >= 0 else touched
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _segments_intersect(bf: np.ndarray, b: int, o: int) -> bool:
     x1, y1, x2, y2 = bf[o, BLAST_X], bf[o, BLAST_Y], bf[o, BX], bf[o, BY]
     x3, y3, x4, y4 = bf[b, BLAST_X], bf[b, BLAST_Y], bf[b, BX], bf[b, BY]
@@ -392,7 +396,7 @@ def _update_bullets(rf, ri, ai, af, bf, bi, dd, team, ev, comp, rng, order, deat
     ai[N_BULLETS] = kept
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _bullet_hit_event(rf, ri, ai, af, dd, team, ev, comp, b, victim, bf, bi, deaths, cfg) -> None:
     owner = bi[b, OWNER]
     bi[b, BACTIVE] = 0
@@ -420,7 +424,7 @@ def _bullet_hit_event(rf, ri, ai, af, dd, team, ev, comp, b, victim, bf, bi, dea
         rf[owner, ENERGY] += 3.0 * power
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _hit_wall(rf, ai, af, r, cfg) -> bool:
     half = cfg[C_HALF]
     min_x, min_y = half, half
@@ -448,7 +452,7 @@ def _hit_wall(rf, ai, af, r, cfg) -> bool:
     return True
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _hit_robots(rf, ri, ai, af, dd, team, ev, comp, r, deaths, cfg, icfg) -> None:
     size, two_pi, pi = cfg[C_SIZE], cfg[C_TWO_PI], math.pi
     ri[r, IN_COLLISION] = 0
