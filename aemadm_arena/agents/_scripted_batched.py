@@ -10,6 +10,7 @@ and ``_full``), so arena ``i`` plays exactly as a ``ScriptedBot`` would there
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -129,8 +130,9 @@ class BatchedBot:
         self.steps = np.zeros(num_envs, dtype=np.int64)
         self.target = np.full(num_envs, np.nan)  # walls' leg heading; NaN before its first step
 
-    def reset(self, arenas: NDArray[np.bool_]) -> None:
-        """A new bot in each of ``arenas`` (what a seeded ``reset`` of ``TankDuel`` builds)."""
+    def reset(self, arenas: NDArray[np.bool_], seeds: Sequence[int | None] | None = None) -> None:
+        """A new bot in each of ``arenas`` (what a seeded ``reset`` of ``TankDuel`` builds; a bot draws
+        nothing, so ``seeds``, each arena's, are not used)."""
         self.steps[arenas] = 0
         self.target[arenas] = np.nan
 

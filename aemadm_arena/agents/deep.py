@@ -448,8 +448,8 @@ class BatchedDeepPolicy:
     def __init__(self, agent: DeepAgent, num_envs: int) -> None:
         self.agent, self.num_envs = agent, num_envs
 
-    def reset(self, arenas: NDArray[np.bool_]) -> None:
-        """A frozen network keeps no state between steps."""
+    def reset(self, arenas: NDArray[np.bool_], seeds: Sequence[int | None] | None = None) -> None:
+        """A frozen greedy network keeps no state between steps and draws nothing."""
 
     def act(self, observations: Any, acting: NDArray[np.bool_]) -> NDArray[np.int64]:
         import torch

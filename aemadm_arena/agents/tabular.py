@@ -61,6 +61,15 @@ class _TDLearner(TabularBase):
     def _choose(self, state: int, action_mask: ArrayLike | None) -> int:
         return self.strategy.select(state, self._values(state), self.rng, action_mask)
 
+    def batch(self, num_envs: int) -> Any:
+        """This learner as it is now, frozen, for ``num_envs`` arenas: one compiled call acts for all of them,
+        arena ``i`` as this agent reseeded with the seed its ``reset`` gives
+        (:class:`~aemadm_arena.agents._tabular_batched.BatchedTabular`); None for a strategy from outside the
+        package or an action mask (full actions), which act arena by arena."""
+        from aemadm_arena.agents._tabular_batched import BatchedTabular, batchable
+
+        return BatchedTabular(self, integer(num_envs, "num_envs", minimum=1)) if batchable(self) else None
+
     def act(self, observation: Any, action_mask: ArrayLike | None = None) -> int:
         """An action for ``observation`` (honouring ``action_mask``: 1 = allowed)."""
         state = self._state(observation)

@@ -16,9 +16,9 @@ terminations and truncations, and infos as dicts of arrays with their ``_name`` 
 (``tests/envs/test_tank_duel_vector.py`` holds the two equal over whole rounds).
 
 The red robots are driven as in ``TankDuel-v0`` (``opponent``, ``make_policy``). A policy whose
-``batch(num_envs)`` gives a batched policy (every scripted bot, and a deterministic deep policy) acts for
-all arenas in one call; any other (a tabular learner, which draws from its own generator) is built once
-per arena and acts arena by arena.
+``batch(num_envs)`` gives a batched policy (every scripted bot, a deterministic deep policy, and a tabular
+learner of the package's strategies on paper actions, each arena's random stream seeded as its own
+opponent's) acts for all arenas in one call; any other is built once per arena and acts arena by arena.
 
 Autoreset: ``autoreset_mode="NextStep"`` (the default, ``metadata["autoreset_mode"]``) or ``"SameStep"``
 (an ended arena is reset in the same step; its last observation and infos are in ``infos["final_obs"]``
@@ -111,7 +111,8 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
                 else:
                     self._policies[agent] = [first] * self.num_envs
             if agent in self._batched:
-                self._batched[agent].reset(seeded)
+                seeds = [opponent_seed(arena_seeds[i], k) if seeded[i] else None for i in range(self.num_envs)]
+                self._batched[agent].reset(seeded, seeds)
                 continue
             for i in np.flatnonzero(seeded).tolist():
                 self._policies[agent][i] = self._policy(agent, opponent_seed(arena_seeds[i], k))

@@ -151,7 +151,8 @@ class MarlTrained:
 # -- who plays the robots that do not learn ---------------------------------------------------------------
 class _Seat:
     """One robot that does not learn, in every arena of a group, played by one entrant: in one call where
-    the entrant batches (the scripted bots), else by one policy per arena, rebuilt each round."""
+    the entrant batches (the scripted bots, the frozen tabular learners), else by one policy per arena,
+    rebuilt each round; either way each arena's round has its own seed."""
 
     def __init__(self, entrant: Any, arena: BatchedTankArena, agent: str, seed: int) -> None:
         self.entrant, self.agent, self.seed, self.n = entrant, agent, seed, arena.num_envs
@@ -164,12 +165,15 @@ class _Seat:
         self.rounds = np.zeros(self.n, dtype=np.int64)
 
     def new_round(self, arenas: np.ndarray) -> None:
-        if self.batched is not None:
-            self.batched.reset(arenas)
-            return
+        seeds: list[int | None] = [None] * self.n
         for i in np.flatnonzero(arenas).tolist():
             self.rounds[i] += 1
-            self.policies[i] = self.entrant.build(*self.spaces, seed=derive(self.seed, (i, int(self.rounds[i]))))
+            seeds[i] = derive(self.seed, (i, int(self.rounds[i])))
+        if self.batched is not None:
+            self.batched.reset(arenas, seeds)
+            return
+        for i in np.flatnonzero(arenas).tolist():
+            self.policies[i] = self.entrant.build(*self.spaces, seed=seeds[i])
 
     def act(self, observations: Any, acting: np.ndarray) -> np.ndarray:
         if self.batched is not None:

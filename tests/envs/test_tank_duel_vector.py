@@ -60,12 +60,24 @@ def _play_both(kwargs, mode, steps, num_envs=3):
          AutoresetMode.SAME_STEP),
         ({"team_sizes": (1, 2), "obs_type": ("vector", "paper"), "action_type": ("full", "paper"),
           "opponent": "spinner", "max_cycles": 120}, AutoresetMode.NEXT_STEP),
-        ({"opponent": "epsilon-greedy", "max_cycles": 100}, AutoresetMode.NEXT_STEP),  # no batch(): arena by arena
+        ({"opponent": "ae-madm", "max_cycles": 100}, AutoresetMode.NEXT_STEP),  # a tabular learner, batched
+        ({"opponent": "epsilon-greedy", "action_type": "full", "max_cycles": 100},
+         AutoresetMode.NEXT_STEP),  # masked actions: no batch(), arena by arena
     ],
-    ids=["tracker-paper", "walls-full-samestep", "spinner-1v2-mixed", "tabular-per-arena"],
+    ids=["tracker-paper", "walls-full-samestep", "spinner-1v2-mixed", "tabular-batched", "tabular-per-arena"],
 )  # fmt: skip
 def test_make_vec_is_sync_vector_env_of_tank_duel_step_for_step(kwargs, mode):
     assert _play_both(kwargs, mode, steps=320) >= 3  # rounds ended, and the arenas went on after them
+
+
+def test_every_tabular_strategy_plays_batched_as_it_plays_alone():
+    from aemadm_arena.agents._tabular_batched import BatchedTabular
+
+    for name in ("epsilon-greedy", "epsilon-decreasing", "softmax", "softmax-sa", "ae", "vdbe", "ucb", "madm"):
+        envs = gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=2, opponent=name)
+        envs.reset(seed=0)
+        assert isinstance(envs.unwrapped._batched["red_0"], BatchedTabular), name
+        _play_both({"opponent": name, "max_cycles": 40}, AutoresetMode.NEXT_STEP, steps=45, num_envs=2)
 
 
 def test_every_scripted_bot_plays_batched_as_it_plays_alone():

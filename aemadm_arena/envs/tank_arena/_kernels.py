@@ -29,7 +29,7 @@ import math
 import numpy as np
 from numba import njit
 
-from aemadm_arena.envs.tank_arena._pcg64 import shuffle
+from aemadm_arena._pcg64 import shuffle
 
 # -- robot float fields (rf[n, r, :]) -------------------------------------------------------------
 X, Y, HEADING, GUN, VEL, ENERGY, HEAT, DIST, TURN, GUN_TURN, FIRE = range(11)

@@ -40,10 +40,10 @@ from gymnasium import spaces
 from gymnasium.utils import seeding
 
 from aemadm_arena import arena_spec as spec
+from aemadm_arena._pcg64 import ROW, to_generator, to_row
 from aemadm_arena._validate import env_seed, integer
 from aemadm_arena.envs.tank_arena import _kernels as k
 from aemadm_arena.envs.tank_arena import spaces as arena_spaces
-from aemadm_arena.envs.tank_arena._pcg64 import ROW, to_generator, to_row
 from aemadm_arena.envs.tank_arena.env import MOVE_DISTANCE, TURN_ANGLE, start_poses
 from aemadm_arena.envs.tank_arena.result import TEAMS
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules

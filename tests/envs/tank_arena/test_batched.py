@@ -12,8 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numba import njit
 
+from aemadm_arena import _pcg64
 from aemadm_arena import arena_spec as spec
-from aemadm_arena.envs.tank_arena import _kernels, _pcg64, batched
+from aemadm_arena.envs.tank_arena import _kernels, batched
 from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
 from aemadm_arena.envs.tank_arena.env import TankArenaEnv
 from aemadm_arena.envs.tank_arena.equivalence import compare

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from aemadm_arena import arena_spec as spec
+from aemadm_arena._pcg64 import to_row
 from aemadm_arena.envs.tank_arena import _kernels as k
-from aemadm_arena.envs.tank_arena._pcg64 import to_row
 from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
 from aemadm_arena.envs.tank_arena.rules import RULES
 from aemadm_arena.envs.tank_arena.world import World

@@ -1,14 +1,19 @@
-"""numpy's ``PCG64`` and ``Generator.shuffle``, compiled, over one row of state per arena.
+"""numpy's ``PCG64`` and the draws of its ``Generator`` the package makes, compiled, over one row of state
+per arena: ``shuffle``, ``random()`` and ``integers(n)``.
 
-The batched arena (:mod:`.batched`) must draw exactly what each pymunk arena's own ``Generator`` draws, so
-that arena ``i`` of a batch stays equal to a single env. A row holds a ``PCG64`` state as numpy keeps it
-(``bit_generator.state``): the 128-bit state and increment as (high, low) 64-bit words, and the buffered
-32-bit half of the last 64-bit draw. :func:`to_row` and :func:`to_generator` move a state between a row and
-a ``Generator``, so a reset (Python, rare) and the ticks (compiled, every step) share one stream.
+The batched arena (:mod:`aemadm_arena.envs.tank_arena.batched`) and the batched frozen learners
+(:mod:`aemadm_arena.agents._tabular_batched`) must draw exactly what each single env's or agent's own
+``Generator`` draws, so that arena ``i`` of a batch stays equal to a single one. A row holds a ``PCG64``
+state as numpy keeps it (``bit_generator.state``): the 128-bit state and increment as (high, low) 64-bit
+words, and the buffered 32-bit half of the last 64-bit draw. :func:`to_row` and :func:`to_generator` move a
+state between a row and a ``Generator``, so a reset (Python, rare) and the ticks (compiled, every step)
+share one stream.
 
 numpy's definitions followed here: ``pcg64.h`` (the XSL-RR output of a 128-bit LCG), ``next_uint32``
-(buffered halves), ``random_interval`` (masked rejection) and ``Generator.shuffle`` (Fisher-Yates from the
-last index down). ``tests/envs/tank_arena/test_pcg64.py`` holds them equal to numpy's draws.
+(buffered halves), ``next_double`` (53 bits), ``random_interval`` (masked rejection),
+``Generator.shuffle`` (Fisher-Yates from the last index down) and ``Generator.integers`` (Lemire's
+multiply-shift with rejection on 32 bits, no draw for one value). ``tests/test_pcg64.py`` holds them equal
+to numpy's draws.
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["ROW", "shuffle", "to_generator", "to_row"]
+__all__ = ["ROW", "integers", "next_double", "shuffle", "to_generator", "to_row"]
 
 ROW = 6  # state high, state low, increment high, increment low, has_uint32, uinteger
 _MASK64 = (1 << 64) - 1
@@ -113,3 +118,29 @@ def shuffle(row: np.ndarray, order: np.ndarray, n: int) -> None:
     for i in range(n - 1, 0, -1):
         j = int(random_interval(row, np.uint64(i)))
         order[i], order[j] = order[j], order[i]
+
+
+@njit(cache=True)
+def next_double(row: np.ndarray) -> float:
+    """``Generator.random()``: the top 53 bits of a 64-bit draw, over 2**53 (the buffered half is untouched)."""
+    return float(next_uint64(row) >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+@njit(cache=True)
+def integers(row: np.ndarray, n: int) -> int:
+    """``Generator.integers(n)`` for ``1 <= n <= 2**32``: no draw for ``n == 1``; else numpy's
+    ``buffered_bounded_lemire_uint32`` (the high word of a 32-bit draw times ``n``, redrawn while the low
+    word falls under ``2**32 mod n``)."""
+    if n == 1:
+        return 0
+    if n == 4294967296:
+        return int(next_uint32(row))
+    span = np.uint64(n)
+    m = next_uint32(row) * span
+    leftover = m & _M32
+    if leftover < span:
+        threshold = (_M32 - (span - np.uint64(1))) % span
+        while leftover < threshold:
+            m = next_uint32(row) * span
+            leftover = m & _M32
+    return int(m >> _S32)
