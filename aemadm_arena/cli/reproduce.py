@@ -28,6 +28,30 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="baselines: arenas each deep baseline trains on at once, batched (default: 1, as the committed table)",
     )
+    rep.add_argument(
+        "--marl",
+        type=_marl,
+        default=None,
+        help="baselines: also train the multi-agent baselines on the batched tank_arena-v1, comma-separated: "
+        "ippo,mappo (default: none, as the committed table)",
+    )
+    rep.add_argument(
+        "--marl-steps",
+        type=positive_int,
+        default=None,
+        help="baselines: steps of each multi-agent training, every learning robot's (default: 2000000)",
+    )
+
+
+def _marl(text: str) -> tuple[str, ...]:
+    from aemadm_arena.experiments.baselines import MARL
+
+    names = {label.lower(): label for label in MARL}
+    chosen = [name.strip().lower() for name in text.split(",") if name.strip()]
+    unknown = [name for name in chosen if name not in names]
+    if unknown or not chosen or len(set(chosen)) != len(chosen):
+        raise argparse.ArgumentTypeError(f"must be distinct names of {', '.join(names)}; got {text!r}")
+    return tuple(names[name] for name in chosen)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -42,10 +66,15 @@ def run(args: argparse.Namespace) -> int:
         missing = [m for m in ("stable_baselines3", "sb3_contrib", "torch") if importlib.util.find_spec(m) is None]
         if missing:
             raise UsageError(f"reproduce baselines trains SB3 policies: install the [sb3] extra (missing {missing[0]})")
-    if args.num_envs is not None and names != ["baselines"]:
-        raise UsageError("--num-envs is for reproduce baselines (the deep baselines' training)")
+    for flag, value in (("--num-envs", args.num_envs), ("--marl", args.marl), ("--marl-steps", args.marl_steps)):
+        if value is not None and names != ["baselines"]:
+            raise UsageError(f"{flag} is for reproduce baselines (its deep and multi-agent baselines' training)")
+    if args.marl_steps is not None and args.marl is None:
+        raise UsageError("--marl-steps needs --marl (the multi-agent baselines to train)")
     for name in names:
-        more = {"num_envs": args.num_envs} if args.num_envs is not None else {}
+        more: dict[str, object] = {"num_envs": args.num_envs} if args.num_envs is not None else {}
+        if args.marl is not None:
+            more |= {"marl": args.marl, "marl_steps": args.marl_steps}
         paths = EXPERIMENTS[name](
             f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers, **more
         )

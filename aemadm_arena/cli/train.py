@@ -20,7 +20,7 @@ MARL = ("ippo", "mappo")
 ARENA_DEFAULTS = {"team_sizes": (1, 1), "formation": "line", "obs_type": "paper", "action_type": "paper"}
 TABULAR_ONLY = {"rounds": 500, "subtasks": False, "workers": 1, "max_cycles": 2000, **ARENA_DEFAULTS}
 DEEP_ONLY = {"env": None, "steps": None, "num_envs": None}
-MARL_ONLY = {"teammate": None, "pool_self_share": None, "pool_keep": None, "snapshot_every": None,
+MARL_ONLY = {"teammate": None, "reward": None, "pool_self_share": None, "pool_keep": None, "snapshot_every": None,
              "pool_bots": None, "pool_learners": None}  # fmt: skip
 
 
@@ -73,6 +73,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     m.add_argument(
         "--pool-self-share", type=_share, default=None, help="share of the arenas against past selves (default 0.5)"
+    )
+    m.add_argument(
+        "--reward",
+        choices=("own", "relative"),
+        default=None,
+        help="own: each robot's score gain (default); relative: minus the red robots' mean gain (zero-sum)",
     )
     m.add_argument("--pool-keep", type=positive_int, default=None, help="past selves kept (default: 5)")
     m.add_argument("--snapshot-every", type=positive_int, default=None, help="steps between snapshots (50000)")
@@ -253,6 +259,7 @@ def _run_marl(args: argparse.Namespace, out: object) -> int:
         seed=args.seed,
         pool=pool,
         params=tuple(sorted(params.items())),
+        reward=args.reward or "own",
     )
     trained = train_marl(config)
     rate = trained.steps / trained.wall_s if trained.wall_s > 0 else float("inf")

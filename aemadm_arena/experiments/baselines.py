@@ -45,7 +45,7 @@ from __future__ import annotations
 
 import tempfile
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -91,6 +91,9 @@ DEEP: dict[str, tuple[str, str, str]] = {
     "DQN": ("dqn", "vector", "paper"),
     "MaskablePPO": ("maskable-ppo", "vector", "full"),
 }
+#: the multi-agent baselines (label -> algorithm of aemadm_arena.training.marl): parameter-shared PPO on the
+#: batched tank_arena-v1, trained in ``marl_team_sizes`` against the pool, scored 1 v 1 against tracker
+MARL: dict[str, str] = {"IPPO": "ippo", "MAPPO": "mappo"}
 BOTS = ("sitting-duck", "spinner", "walls", "tracker", "rammer")
 TRAINER = Entrant("tracker", "tracker")
 
@@ -118,6 +121,13 @@ class BaselinesConfig:
     # arenas a deep baseline trains on at once (the batched TankDuel, ``--num-envs``); 1: one env, as the
     # committed table trained; left out of the saved config at 1, so that table's JSON reruns unchanged
     deep_num_envs: int = 1
+    # the multi-agent baselines (labels of MARL) on tank_arena-v1: none by default, as the committed table
+    # (they play no v0 round robin; each is scored against tracker 1 v 1 at the checkpoints); the settings
+    # below are left out of the saved config while marl is empty
+    marl: tuple[str, ...] = ()
+    marl_steps: int = 2_000_000
+    marl_num_envs: int = 64
+    marl_team_sizes: tuple[int, int] = (2, 2)
 
     @classmethod
     def smoke(cls, **overrides: Any) -> BaselinesConfig:
@@ -131,7 +141,12 @@ class BaselinesConfig:
 
     def __post_init__(self) -> None:
         at_least_one(self, "seeds", "steps", "deep_steps", "checkpoints", "eval_rounds", "rounds", "max_cycles",
-                     "deep_num_envs")  # fmt: skip
+                     "deep_num_envs", "marl_steps", "marl_num_envs")  # fmt: skip
+        object.__setattr__(self, "marl", tuple(self.marl))
+        object.__setattr__(self, "marl_team_sizes", tuple(self.marl_team_sizes))
+        unknown = [label for label in self.marl if label not in MARL]
+        if unknown or len(set(self.marl)) != len(self.marl):
+            raise ArgumentValueError(f"marl must be distinct names of {list(MARL)} (or none); got {list(self.marl)}")
         unknown = [a for a in self.arenas if a not in ARENAS]
         if unknown or not self.arenas or len(set(self.arenas)) != len(self.arenas):
             raise ArgumentValueError(f"arenas must be distinct names of {list(ARENAS)}; got {list(self.arenas)}")
@@ -153,8 +168,8 @@ class BaselinesConfig:
         return [*TABULAR, *(DEEP if arena in self.deep_arenas else ())]
 
     def budget(self, label: str) -> int:
-        """Env steps of training of learner ``label``."""
-        return self.deep_steps if label in DEEP else self.steps
+        """Env steps of training of learner ``label`` (a multi-agent one's: every learning robot's steps)."""
+        return self.marl_steps if label in MARL else self.deep_steps if label in DEEP else self.steps
 
     def agent_params(self, label: str) -> tuple[tuple[str, Any], ...]:
         """The agent parameters deep learner ``label`` trains with (a search's points go on top)."""
@@ -234,6 +249,34 @@ class Training:
 
 
 @dataclass(frozen=True)
+class MarlTraining:
+    """Stage 1 too: train one multi-agent baseline (``label`` of :data:`MARL`) with one training seed."""
+
+    label: str
+    seed: int
+
+
+def _train_marl(job: MarlTraining, config: BaselinesConfig) -> dict[str, Any]:
+    """Train ``MARL[job.label]`` on tank_arena-v1 against the pool; score the actor against ``tracker``,
+    1 v 1 in ``TankDuel-v1``, for ``eval_rounds`` rounds at each checkpoint."""
+    from aemadm_arena.training.marl import MarlTrainConfig, tracker_ratio, train_marl
+
+    seed = job_seed(config.base_seed, (3, list(MARL).index(job.label), job.seed))
+    curve: list[tuple[int, float]] = []
+
+    def evaluate(steps: int, actor: Any) -> None:
+        ratio = tracker_ratio(actor, config.eval_rounds, job_seed(seed, (steps,)) % 2**31, max_cycles=config.max_cycles)
+        curve.append((steps, ratio))
+
+    run_config = MarlTrainConfig(
+        MARL[job.label], team_sizes=config.marl_team_sizes, steps=config.marl_steps, num_envs=config.marl_num_envs,
+        seed=seed % 2**31, eval_rounds=0, max_cycles=config.max_cycles,
+    )  # fmt: skip
+    trained = train_marl(run_config, snapshots=config.snapshots(job.label), on_snapshot=evaluate)
+    return {"curve": curve, "wall_s": trained.wall_s}
+
+
+@dataclass(frozen=True)
 class RoundRobin:
     """Stage 2: one arena's round robin of one training seed's policies and the bots."""
 
@@ -272,6 +315,7 @@ class BaselinesResult:
     config: BaselinesConfig
     training: dict[str, dict[str, list[dict[str, Any]]]]  # arena -> label -> per seed {curve, wall_s}
     boards: dict[str, list[dict[str, Any]]]  # arena -> per seed leaderboard
+    marl: dict[str, list[dict[str, Any]]] = field(default_factory=dict)  # label -> per seed {curve, wall_s}
 
     def ratios(self, arena: str, label: str) -> NDArray[np.float64]:
         """``label``'s score ratio per robot in each training seed's round robin."""
@@ -351,6 +395,38 @@ class BaselinesResult:
             )
         return rows
 
+    def marl_evaluations(self, label: str) -> NDArray[np.float64]:
+        """Multi-agent baseline ``label``'s score ratio against ``tracker`` (1 v 1) at each checkpoint, per seed."""
+        return np.array([[ratio for _, ratio in run["curve"]] for run in self.marl[label]])
+
+    def marl_rows(self) -> list[dict[str, Any]]:
+        """Per multi-agent baseline: its median curve over training seeds with 95% CIs, the seeds' spread at
+        the end, where it stops improving, and the test of its last evaluation against an even fight with
+        ``tracker`` (Wilcoxon signed-rank against 0.5 over seeds, Holm over the multi-agent baselines)."""
+        labels = list(self.marl)
+        tests = holm([compare_to_even(self.marl_evaluations(label)[:, -1], label=f"{label} against tracker",
+                                      seed=20 + i) for i, label in enumerate(labels)])  # fmt: skip
+        rows = []
+        for label, test in zip(labels, tests, strict=True):
+            y = self.marl_evaluations(label)
+            steps = [steps for steps, _ in self.marl[label][0]["curve"]]
+            median = np.median(y, axis=0)
+            ci = [median_ci(y[:, j], seed=j) for j in range(y.shape[1])]
+            flat = stops_improving(median, [high for _, high in ci])
+            rows.append(
+                {
+                    "label": label,
+                    "steps": steps,
+                    "median": median.tolist(),
+                    "ci": [list(c) for c in ci],
+                    "last_range": [float(y[:, -1].min()), float(y[:, -1].max())],
+                    "stops_improving_at": None if flat is None else steps[flat],
+                    "train_wall_s": float(np.median([run["wall_s"] for run in self.marl[label]])),
+                    "against_tracker": test.to_dict(),
+                }
+            )
+        return rows
+
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> BaselinesResult:
         """The result a ``baselines.json`` holds, so its report and figure can be made again without a rerun."""
@@ -360,18 +436,34 @@ class BaselinesResult:
         settings = {"deep_steps": saved["steps"], **saved, "deep_arenas": tuple(saved.get("deep_arenas", arenas))}
         settings.setdefault("maskable_ppo_features", "raw")  # saved before MaskablePPO read the aim features
         settings.setdefault("dqn_normalize_reward", False)  # and before DQN's rewards were normalized
-        return cls(BaselinesConfig(**{**settings, "arenas": arenas}), data["training"], data["boards"])
+        config = BaselinesConfig(**{**settings, "arenas": arenas})
+        return cls(config, data["training"], data["boards"], data.get("marl", {}))
 
     def to_json(self) -> dict[str, Any]:
         arenas = self.config.arenas
-        return {
-            "config": {k: v for k, v in asdict(self.config).items() if (k, v) != ("deep_num_envs", 1)},
+        out: dict[str, Any] = {
+            "config": _saved_config(self.config),
             "training": self.training,
             "boards": self.boards,
             "tables": {arena: self.table(arena) for arena in arenas},
             "claims": {arena: [c.to_dict() for c in self.claims(arena)] for arena in arenas},
             "curves": {arena: self.curves(arena) for arena in arenas},
         }
+        if self.marl:  # a run without the multi-agent baselines saves what the committed table saved
+            out |= {"marl": self.marl, "marl_rows": self.marl_rows()}
+        return out
+
+
+def _saved_config(config: BaselinesConfig) -> dict[str, Any]:
+    """The config as saved: ``deep_num_envs`` left out at 1 and the multi-agent settings while ``marl`` is
+    empty, so a run as the committed table's saves the same JSON."""
+    saved = asdict(config)
+    if saved["deep_num_envs"] == 1:
+        del saved["deep_num_envs"]
+    if not config.marl:
+        for key in ("marl", "marl_steps", "marl_num_envs", "marl_team_sizes"):
+            del saved[key]
+    return saved
 
 
 def stops_improving(median: Any, upper: list[float]) -> int | None:
@@ -398,13 +490,20 @@ def run(config: BaselinesConfig | None = None) -> BaselinesResult:
     for arena in training:
         for label in training[arena]:
             training[arena][label].sort(key=lambda run: run["seed"])
+    marl: dict[str, list[dict[str, Any]]] = {label: [] for label in config.marl}
+    marl_jobs = [MarlTraining(label, s) for label in config.marl for s in range(config.seeds)]
+    for marl_job, out in run_jobs(partial(_train_marl, config=config), marl_jobs, workers=config.workers,
+                                  desc="train multi-agent"):  # fmt: skip
+        marl[marl_job.label].append({"seed": marl_job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
+    for runs in marl.values():
+        runs.sort(key=lambda run: run["seed"])
     boards: dict[str, list[dict[str, Any]]] = {a: [] for a in config.arenas}
     tournaments = [RoundRobin(a, s) for a in config.arenas for s in range(config.seeds)]
     fn = partial(_round_robin, config=config, policies=policies)
     results = dict(run_jobs(fn, tournaments, workers=config.workers, desc="round robins"))
     for robin in tournaments:
         boards[robin.arena].append({**results[robin]["board"], "wall_s": results[robin]["wall_s"]})
-    return BaselinesResult(config, training, boards)
+    return BaselinesResult(config, training, boards, marl)
 
 
 def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
@@ -445,7 +544,31 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
     path = out_dir / "baselines_sample_efficiency.png"
     fig.savefig(path, dpi=100)
     plt.close(fig)
-    return [path]
+    return [path, *([_plot_marl(result, out_dir)] if result.marl else [])]
+
+
+def _plot_marl(result: BaselinesResult, out_dir: Path) -> Path:
+    """The multi-agent baselines' curves: score ratio per robot against tracker, 1 v 1, by steps."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for row in result.marl_rows():
+        low, high = zip(*row["ci"], strict=True)
+        (line,) = ax.plot(row["steps"], row["median"], marker=".", label=row["label"])
+        ax.fill_between(row["steps"], low, high, color=line.get_color(), alpha=0.15)
+        if row["stops_improving_at"] is not None:
+            ax.axvline(row["stops_improving_at"], color=line.get_color(), lw=0.7, ls="--")
+    ax.axhline(0.5, color="k", lw=0.7, ls=":")
+    sizes = "v".join(map(str, result.config.marl_team_sizes))
+    ax.set(xlabel=f"steps of training (every learning robot's, {sizes})", ylabel="score ratio per robot",
+           title=f"tank_arena-v1, against tracker 1 v 1: median, 95% CI over {result.config.seeds} seeds")  # fmt: skip
+    ax.title.set_fontsize(9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = out_dir / "baselines_marl.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
 
 
 def markdown(result: BaselinesResult, command: str) -> str:
@@ -491,7 +614,52 @@ def markdown(result: BaselinesResult, command: str) -> str:
         lines += _smoke_verdict(c, arena) if c.quick else _verdicts(result, arena)
         lines += ["", *_curve_lines(result, arena), ""]
     lines += ["![sample efficiency](figures/baselines_sample_efficiency.png)", ""]
+    if result.marl:
+        lines += _marl_lines(result)
     return "\n".join(lines)
+
+
+def _marl_lines(result: BaselinesResult) -> list[str]:
+    """The multi-agent baselines: their table, where each stops improving, and whether each beats tracker."""
+    c = result.config
+    sizes = " v ".join(map(str, c.marl_team_sizes))
+    rows = result.marl_rows()
+    lines = [
+        "### Multi-agent baselines (tank_arena-v1)",
+        "",
+        f"Parameter-shared PPO for every blue robot (IPPO; MAPPO with a critic on the arena's state), trained "
+        f"{c.marl_steps:,} steps (every learning robot's) in {sizes} on {c.marl_num_envs} batched arenas of "
+        "`tank_arena-v1` (vector observations, full actions with the aimable gun) against the pool (past "
+        "selves, the scripted bots, the frozen reference learners); the actor scored against `tracker`, 1 v 1 "
+        f"in `TankDuel-v1`, {c.eval_rounds} rounds at {c.checkpoints} points. They play no round robin above: "
+        "those are v0 arenas. Median over training seeds [95% CI]; range: the seeds' lowest and highest last "
+        "score; against tracker: Wilcoxon signed-rank of the last scores against 0.5, Holm over these baselines.",
+        "",
+        "| learner | first | last | seeds' range | stops improving at | training s | against tracker | Holm p |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        (low0, high0), (low1, high1) = row["ci"][0], row["ci"][-1]
+        test = Comparison(**row["against_tracker"])
+        flat = "not within the budget" if row["stops_improving_at"] is None else f"{row['stops_improving_at']:,}"
+        lines.append(
+            f"| {row['label']} | {row['median'][0]:.3f} [{low0:.3f}, {high0:.3f}] | {row['median'][-1]:.3f} "
+            f"[{low1:.3f}, {high1:.3f}] | {row['last_range'][0]:.3f}-{row['last_range'][1]:.3f} | {flat} | "
+            f"{row['train_wall_s']:.0f} | {test.outcome(quick=c.quick, lower='loses', higher='wins')} | "
+            f"{test.p_holm:.3g} |"
+        )
+    lines.append("")
+    for row in rows:
+        test = Comparison(**row["against_tracker"])
+        if c.quick:
+            verdict = "not tested in a smoke run"
+        else:
+            verdict = (
+                "yes" if test.better(higher_is_better=True) else "no, it loses" if test.significant else "not shown"
+            )
+        lines.append(f"- {row['label']} beats `tracker` 1 v 1 at the end of training: {verdict} "
+                     f"({test.evidence('', 3)}).")  # fmt: skip
+    return [*lines, "", "![multi-agent sample efficiency](figures/baselines_marl.png)", ""]
 
 
 def _dqn(config: BaselinesConfig) -> str:
@@ -595,11 +763,23 @@ def reproduce(
     seeds: int | None = None,
     workers: int | None = None,
     num_envs: int | None = None,
+    marl: tuple[str, ...] = (),
+    marl_steps: int | None = None,
 ) -> list[Path]:
-    """Run the experiment and write ``baselines.json``, ``baselines.md`` and the PNG to ``out_dir``;
-    ``num_envs``: arenas each deep baseline trains on at once (default 1)."""
-    extra = {"deep_num_envs": num_envs} if num_envs is not None else {}
+    """Run the experiment and write ``baselines.json``, ``baselines.md`` and the PNGs to ``out_dir``;
+    ``num_envs``: arenas each deep baseline trains on at once (default 1); ``marl``: the multi-agent
+    baselines to train too (labels of :data:`MARL`; ``--quick``: 2,048 steps on 16 arenas, 1 v 1)."""
+    extra: dict[str, Any] = {"deep_num_envs": num_envs} if num_envs is not None else {}
+    flags = f" --num-envs {num_envs}" if num_envs is not None else ""
+    if marl:
+        extra["marl"] = tuple(marl)
+        flags += f" --marl {','.join(label.lower() for label in marl)}"
+        if quick:
+            extra |= {"marl_steps": 2048, "marl_num_envs": 16, "marl_team_sizes": (1, 1)}
+        if marl_steps is not None:
+            extra["marl_steps"] = marl_steps
+            flags += f" --marl-steps {marl_steps}"
     return reproduce_with(
         "baselines", BaselinesConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers,
-        extra=extra, flags=f" --num-envs {num_envs}" if num_envs is not None else "",
+        extra=extra, flags=flags,
     )  # fmt: skip

@@ -26,14 +26,15 @@ until the round ends), so every slot's episode is its arena's round. They are sp
   tabular learner sees paper states; a bot that does not shoot holds fire).
 
 With ``teammate="self"`` every blue robot learns; with an entrant spec (``tracker``) ``blue_0`` learns and
-the other blue robots are played by it. Rewards are each robot's own score gain (the env's reward).
+the other blue robots are played by it. Rewards are each robot's own score gain (the env's reward), or with
+``reward="relative"`` that minus the red robots' mean gain in the step (zero-sum: being hit costs).
 Training runs on one torch thread and every draw comes from the seed, so a seed gives one policy.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, cast
 
@@ -47,7 +48,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from torch import nn
 
 from aemadm_arena import arena_spec as spec
-from aemadm_arena._validate import integer, real
+from aemadm_arena._validate import choice, integer, real
 from aemadm_arena.agents.deep import DeepAgent
 from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
 from aemadm_arena.errors import ArgumentValueError
@@ -67,6 +68,7 @@ __all__ = [
 ]
 
 MARL_ALGORITHMS = ("ippo", "mappo")
+REWARDS = ("own", "relative")
 SELF = "self"
 ENV_ID = "aemadm_arena/tank_arena-v1"
 #: blue's arena options while learning (red's types come from each pool member's needs)
@@ -114,6 +116,7 @@ class MarlTrainConfig:
     params: tuple[tuple[str, Any], ...] = ()
     eval_rounds: int = 32  # rounds of the final policy against tracker, 1 v 1 (0: none)
     max_cycles: int = spec.MAX_CYCLES  # of the training rounds (the saved actor's spaces are the default arena's)
+    reward: str = "own"  # "own": each robot's score gain; "relative": minus the red robots' mean gain (zero-sum)
 
     def __post_init__(self) -> None:
         if self.algorithm not in MARL_ALGORITHMS:
@@ -124,6 +127,7 @@ class MarlTrainConfig:
         integer(self.seed, "seed", minimum=0)
         integer(self.eval_rounds, "eval_rounds", minimum=0)
         integer(self.max_cycles, "max_cycles", minimum=1)
+        choice(self.reward, "reward", REWARDS)
         if sum(self.team_sizes) - 1 > spec.MAX_OTHERS_V1:
             raise ArgumentValueError(
                 f"team_sizes {self.team_sizes}: tank_arena_v1 observes at most {spec.MAX_OTHERS_V1} other robots"
@@ -246,6 +250,7 @@ class _Group:
                 self.seats[agent] = _Seat(teammate, self.arena, agent, derive(seed, (1, k)))
         self.selves: _PastSelves | None = None
         reds = [a for a in agents if a.startswith("red")]
+        self.reds, self.relative = reds, config.reward == "relative"
         if red is None:
             self.selves = _PastSelves(n, config.pool.keep, np.random.default_rng(derive(seed, (2,))))
             for agent in reds:
@@ -276,6 +281,8 @@ class _Group:
             all_actions[agent] = seat.act(self.observations[agent], live[agent])
         observations, rewards, terminations, truncations, _ = arena.step(all_actions)
         reward = np.stack([rewards[a] for a in self.learners], axis=1)
+        if self.relative:
+            reward = reward - np.mean([rewards[a] for a in self.reds], axis=0)[:, None]
         done = np.stack([terminations[a] | truncations[a] for a in self.learners], axis=1)
         truncated = np.stack([truncations[a] & ~terminations[a] for a in self.learners], axis=1)
         ended = arena.round_over()
@@ -528,6 +535,7 @@ def _record(config: MarlTrainConfig, hyper: dict[str, Any]) -> dict[str, Any]:
         "num_envs": config.num_envs,
         "steps": config.steps,
         "seed": config.seed,
+        "reward": config.reward,
         "pool": ",".join(("self", *pool.others())) if pool.self_share > 0 else ",".join(pool.others()),
         "pool_self_share": pool.self_share,
         "pool_keep": pool.keep,
@@ -535,9 +543,15 @@ def _record(config: MarlTrainConfig, hyper: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def train_marl(config: MarlTrainConfig) -> MarlTrained:
+Snapshot = Callable[[int, DeepAgent], None]
+
+
+def train_marl(
+    config: MarlTrainConfig, *, snapshots: Sequence[int] = (), on_snapshot: Snapshot | None = None
+) -> MarlTrained:
     """Train ``config.algorithm`` (``ippo`` or ``mappo``) for ``config.steps`` SB3 timesteps; see the module
-    docstring. The progress bar shows the steps and their rate."""
+    docstring. The progress bar shows the steps and their rate. ``on_snapshot(steps, actor)`` is called
+    once training reaches each of ``snapshots``; ``wall_s`` leaves out the time spent in it."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecMonitor
 
@@ -555,18 +569,28 @@ def train_marl(config: MarlTrainConfig) -> MarlTrained:
         model = PPO(policy, VecMonitor(venv), seed=config.seed, device="cpu", policy_kwargs=policy_kwargs,
                     verbose=0, **hyper)  # fmt: skip
         venv.add_self(_actor(model.policy, template))
-        start = time.perf_counter()
-        model.learn(total_timesteps=config.steps, callback=_callback(config, venv, template))
-        wall_s = time.perf_counter() - start
+        start, paused = time.perf_counter(), [0.0]
+        callback = _callback(config, venv, template, sorted(snapshots), on_snapshot, paused)
+        model.learn(total_timesteps=config.steps, callback=callback)
+        wall_s = time.perf_counter() - start - paused[0]
         agent = _actor(model.policy, template)
         venv.close()
-        ratio = tracker_ratio(agent, config.eval_rounds, derive(config.seed, (9,))) if config.eval_rounds else None
+        ratio = None
+        if config.eval_rounds:
+            ratio = tracker_ratio(agent, config.eval_rounds, derive(config.seed, (9,)), max_cycles=config.max_cycles)
     return MarlTrained(agent, ratio, venv.members(), wall_s, int(model.num_timesteps))
 
 
-def _callback(config: MarlTrainConfig, venv: TeamVecEnv, template: DeepAgent) -> Any:
-    """A tqdm bar (steps, steps/s, the last rounds' score ratio), and a snapshot into the past selves every
-    ``pool.snapshot_every`` steps."""
+def _callback(
+    config: MarlTrainConfig,
+    venv: TeamVecEnv,
+    template: DeepAgent,
+    snapshots: list[int],
+    on_snapshot: Snapshot | None,
+    paused: list[float],
+) -> Any:
+    """A tqdm bar (steps, steps/s, the last rounds' score ratio), a snapshot into the past selves every
+    ``pool.snapshot_every`` steps, and the caller's ``on_snapshot`` at its steps (its time in ``paused``)."""
     from stable_baselines3.common.callbacks import BaseCallback
     from tqdm import tqdm
 
@@ -582,6 +606,10 @@ def _callback(config: MarlTrainConfig, venv: TeamVecEnv, template: DeepAgent) ->
             if self.num_timesteps >= self.next_snapshot:
                 venv.add_self(_actor(self.model.policy, template))
                 self.next_snapshot += every
+            while snapshots and self.num_timesteps >= snapshots[0] and on_snapshot is not None:
+                begun = time.perf_counter()
+                on_snapshot(snapshots.pop(0), _actor(self.model.policy, template))
+                paused[0] += time.perf_counter() - begun
             recent = venv.round_ratios[-200:]
             if recent and self.n_calls % 50 == 0:
                 self.bar.set_postfix(ratio=f"{np.mean([r for _, r in recent]):.3f}", refresh=False)
@@ -593,13 +621,19 @@ def _callback(config: MarlTrainConfig, venv: TeamVecEnv, template: DeepAgent) ->
     return Progress()
 
 
-def tracker_ratio(agent: DeepAgent, rounds: int, seed: int, team_sizes: tuple[int, int] = (1, 1)) -> float:
+def tracker_ratio(
+    agent: DeepAgent,
+    rounds: int,
+    seed: int,
+    team_sizes: tuple[int, int] = (1, 1),
+    max_cycles: int = spec.MAX_CYCLES,
+) -> float:
     """``agent``'s mean score ratio per robot over ``rounds`` rounds of ``TankDuel-v1`` against ``tracker``
     (one round in each of ``rounds`` batched arenas, arena ``i`` seeded ``seed + i``)."""
     envs = gym.make_vec(
         "aemadm_arena/TankDuel-v1", num_envs=integer(rounds, "rounds", minimum=1), opponent="tracker",
         team_sizes=team_sizes, obs_type=("vector", "paper"), action_type=("full", "paper"),
-        masked_actions="hold_fire",
+        masked_actions="hold_fire", max_cycles=max_cycles,
     )  # fmt: skip
     policy = agent.batch(rounds)
     assert policy is not None, "a ppo actor acts greedily"

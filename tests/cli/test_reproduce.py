@@ -78,3 +78,22 @@ def test_the_baselines_config_keeps_its_saved_form_at_one_env():
     assert BaselinesConfig().deep_num_envs == 1
     with pytest.raises(ValueError, match="deep_num_envs must be >= 1"):
         BaselinesConfig(deep_num_envs=0)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["reproduce", "migration", "--quick", "--marl", "ippo"], "--marl is for reproduce baselines"),
+        (["reproduce", "baselines", "--quick", "--marl-steps", "100"], "--marl-steps needs --marl"),
+    ],
+)
+def test_the_multi_agent_flags_are_the_baselines_and_checked(tmp_path, capsys, argv, message):
+    pytest.importorskip("stable_baselines3")
+    assert main([*argv, "--out", str(tmp_path / "out")]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_an_unknown_multi_agent_baseline_is_refused_by_the_parser(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["reproduce", "baselines", "--marl", "ippo,vdn", "--out", str(tmp_path)])
+    assert exit_.value.code == 2 and "must be distinct names of ippo, mappo" in capsys.readouterr().err

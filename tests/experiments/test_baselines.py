@@ -178,3 +178,49 @@ def test_the_deep_learners_train_with_their_tank_duel_settings_and_a_result_says
         baselines.BaselinesConfig(maskable_ppo_features="gun")
     with pytest.raises(ValueError, match="dqn_normalize_reward must be True or False"):
         baselines.BaselinesConfig(dqn_normalize_reward="yes")
+
+
+def _with_marl(seeds=10, steps=(10, 20, 30, 40, 50)):
+    """The made-up result with multi-agent baselines: IPPO rising past an even fight, MAPPO below it."""
+    result = _made_up(seeds, steps)
+    config = dataclasses.replace(result.config, marl=("IPPO", "MAPPO"), marl_steps=steps[-1])
+    levels = {"IPPO": (0.2, 0.4, 0.6, 0.7, 0.7), "MAPPO": (0.1, 0.2, 0.3, 0.3, 0.3)}
+    marl = {label: [{"seed": s, "curve": [(x, v + s / 1000) for x, v in zip(steps, levels[label], strict=True)],
+                     "wall_s": 2.0} for s in range(seeds)] for label in levels}  # fmt: skip
+    return dataclasses.replace(result, config=config, marl=marl)
+
+
+def test_the_multi_agent_baselines_are_tested_against_tracker_and_said_plainly(tmp_path):
+    result = _with_marl()
+    ippo, mappo = result.marl_rows()
+    assert ippo["label"] == "IPPO" and ippo["median"][-1] == pytest.approx(0.7045)
+    assert ippo["last_range"] == [pytest.approx(0.7), pytest.approx(0.709)] and ippo["stops_improving_at"] == 40
+    better, worse = (Comparison(**row["against_tracker"]) for row in (ippo, mappo))
+    assert better.better(higher_is_better=True) and worse.significant and not worse.better(higher_is_better=True)
+    text = baselines.markdown(result, "aemadm-arena reproduce baselines --marl ippo,mappo")
+    assert "### Multi-agent baselines (tank_arena-v1)" in text
+    assert "- IPPO beats `tracker` 1 v 1 at the end of training: yes" in text
+    assert "- MAPPO beats `tracker` 1 v 1 at the end of training: no, it loses" in text
+    paths = baselines.plot(result, tmp_path)
+    assert [p.name for p in paths] == ["baselines_sample_efficiency.png", "baselines_marl.png"]
+    saved = json.loads(json.dumps(result.to_json()))
+    assert saved["config"]["marl"] == ["IPPO", "MAPPO"]
+    again = baselines.BaselinesResult.from_json(saved)
+    assert again.config == result.config and baselines.markdown(again, "cmd") == baselines.markdown(result, "cmd")
+
+
+def test_without_multi_agent_baselines_the_json_is_the_committed_tables_shape():
+    saved = _made_up().to_json()
+    assert "marl" not in saved and "marl_rows" not in saved
+    assert not {"marl", "marl_steps", "marl_num_envs", "marl_team_sizes", "deep_num_envs"} & set(saved["config"])
+    with pytest.raises(ValueError, match="marl must be distinct names of"):
+        baselines.BaselinesConfig(marl=("VDN",))
+
+
+def test_a_multi_agent_baseline_trains_and_is_scored_at_its_checkpoints():
+    config = baselines.BaselinesConfig.smoke(**TINY, marl=("MAPPO",), marl_steps=256, marl_num_envs=12,
+                                             marl_team_sizes=(1, 1))  # fmt: skip
+    first, second = (baselines._train_marl(baselines.MarlTraining("MAPPO", 0), config) for _ in range(2))
+    assert [steps for steps, _ in first["curve"]] == [128, 256]
+    assert all(0 <= ratio <= 1 for _, ratio in first["curve"]) and first["wall_s"] > 0
+    assert first["curve"] == second["curve"]  # the same seed, the same policy and scores
