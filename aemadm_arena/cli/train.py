@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from aemadm_arena.cli._args import (
@@ -193,7 +194,7 @@ def _summary(learner: str, opponent: str, rows: list[Any], agent: Any) -> str:
     return text
 
 
-def _run_deep(args: argparse.Namespace, out: object) -> int:
+def _run_deep(args: argparse.Namespace, out: Path) -> int:
     from aemadm_arena.tournament.entrants import parse_spec, split_spec
     from aemadm_arena.training.deep import DeepTrainConfig, train_deep
 
@@ -223,7 +224,7 @@ def _run_deep(args: argparse.Namespace, out: object) -> int:
         print(f"note: {note}")
     for steps, mean in trained.evaluations:
         print(f"evaluation at {steps} steps: mean return {mean:.2f}")
-    trained.agent.save(out)  # type: ignore[arg-type]
+    trained.agent.save(out)
     steps = trained.steps or config.steps
     rate = steps / trained.wall_s if trained.wall_s > 0 else float("inf")
     print(f"trained {config.algorithm} for {steps} steps on {config.num_envs} env(s) in {trained.wall_s:.1f} s "
@@ -232,7 +233,7 @@ def _run_deep(args: argparse.Namespace, out: object) -> int:
     return 0
 
 
-def _run_marl(args: argparse.Namespace, out: object) -> int:
+def _run_marl(args: argparse.Namespace, out: Path) -> int:
     from aemadm_arena.tournament.entrants import split_spec
     from aemadm_arena.training.marl import MarlTrainConfig, PoolConfig, train_marl
 
@@ -267,7 +268,7 @@ def _run_marl(args: argparse.Namespace, out: object) -> int:
           f"{', '.join(trained.members)} in {trained.wall_s:.1f} s ({rate:,.0f} steps/s)")  # fmt: skip
     if trained.tracker_ratio is not None:
         print(f"score ratio per robot against tracker, 1 v 1, {config.eval_rounds} rounds: {trained.tracker_ratio:.3f}")
-    trained.agent.save(out)  # type: ignore[arg-type]
+    trained.agent.save(out)
     print(out)
     return 0
 

@@ -380,19 +380,7 @@ class BaselinesResult:
         rows = []
         for (label, y), test in zip(evaluations.items(), tests, strict=True):
             steps = [steps for steps, _ in self.training[arena][label][0]["curve"]]
-            median = np.median(y, axis=0)
-            ci = [median_ci(y[:, j], seed=j) for j in range(y.shape[1])]
-            flat = stops_improving(median, [high for _, high in ci])
-            rows.append(
-                {
-                    "label": label,
-                    "steps": steps,
-                    "median": median.tolist(),
-                    "ci": [list(c) for c in ci],
-                    "stops_improving_at": None if flat is None else steps[flat],
-                    "last_vs_first": test.to_dict(),
-                }
-            )
+            rows.append({"label": label, **_curve(steps, y), "last_vs_first": test.to_dict()})
         return rows
 
     def marl_evaluations(self, label: str) -> NDArray[np.float64]:
@@ -410,17 +398,11 @@ class BaselinesResult:
         for label, test in zip(labels, tests, strict=True):
             y = self.marl_evaluations(label)
             steps = [steps for steps, _ in self.marl[label][0]["curve"]]
-            median = np.median(y, axis=0)
-            ci = [median_ci(y[:, j], seed=j) for j in range(y.shape[1])]
-            flat = stops_improving(median, [high for _, high in ci])
             rows.append(
                 {
                     "label": label,
-                    "steps": steps,
-                    "median": median.tolist(),
-                    "ci": [list(c) for c in ci],
+                    **_curve(steps, y),
                     "last_range": [float(y[:, -1].min()), float(y[:, -1].max())],
-                    "stops_improving_at": None if flat is None else steps[flat],
                     "train_wall_s": float(np.median([run["wall_s"] for run in self.marl[label]])),
                     "against_tracker": test.to_dict(),
                 }
@@ -464,6 +446,20 @@ def _saved_config(config: BaselinesConfig) -> dict[str, Any]:
         for key in ("marl", "marl_steps", "marl_num_envs", "marl_team_sizes"):
             del saved[key]
     return saved
+
+
+def _curve(steps: list[int], y: NDArray[np.float64]) -> dict[str, Any]:
+    """A sample-efficiency curve from its evaluations ``y`` (a row per training seed): the median per
+    checkpoint, its 95% CI, and where it stops improving."""
+    median = np.median(y, axis=0)
+    ci = [median_ci(y[:, j], seed=j) for j in range(y.shape[1])]
+    flat = stops_improving(median, [high for _, high in ci])
+    return {
+        "steps": steps,
+        "median": median.tolist(),
+        "ci": [list(c) for c in ci],
+        "stops_improving_at": None if flat is None else steps[flat],
+    }
 
 
 def stops_improving(median: Any, upper: list[float]) -> int | None:

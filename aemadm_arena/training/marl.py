@@ -44,7 +44,6 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.torch_layers import MlpExtractor
-from stable_baselines3.common.vec_env import VecEnv
 from torch import nn
 
 from aemadm_arena import arena_spec as spec
@@ -54,6 +53,7 @@ from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive
+from aemadm_arena.training.vec_env import SlotsVecEnv
 
 __all__ = [
     "MARL_ALGORITHMS",
@@ -345,7 +345,7 @@ def _split(num_envs: int, share: float, others: int) -> tuple[int, list[int]]:
 
 
 # -- the SB3 VecEnv -----------------------------------------------------------------------------------
-class TeamVecEnv(VecEnv):
+class TeamVecEnv(SlotsVecEnv):
     """Every learning robot of every arena of the pool as one slot of an SB3 ``VecEnv`` (see the module
     docstring); ``centralised=True`` appends the arena's state to each slot's observation (MAPPO)."""
 
@@ -435,23 +435,8 @@ class TeamVecEnv(VecEnv):
         for group in self.groups:
             group.arena.close()
 
-    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-        value = None if attr_name == "render_mode" else getattr(self, attr_name, None)
-        return [value] * len(self._indices(indices))
-
-    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-        raise ArgumentValueError(f"TeamVecEnv cannot set {attr_name!r} on its slots")
-
     def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
         raise ArgumentValueError(f"TeamVecEnv has no per-slot method {method_name!r}")
-
-    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper[Any, Any, Any, Any]], indices: Any = None) -> list[bool]:
-        return [False] * len(self._indices(indices))
-
-    def _indices(self, indices: Any) -> Sequence[int]:
-        if indices is None:
-            return range(self.num_envs)
-        return [indices] if isinstance(indices, int) else list(indices)
 
 
 # -- MAPPO's policy: the actor reads the robot's own observation, the critic the arena's state too -------

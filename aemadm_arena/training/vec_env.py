@@ -41,7 +41,30 @@ def sb3_vec_env(env_id: str, num_envs: int, *, features: str = "raw", relative_r
     return SB3VecEnv(venv, features=features, relative_reward=relative_reward)
 
 
-class SB3VecEnv(VecEnv):
+class SlotsVecEnv(VecEnv):
+    """What an SB3 ``VecEnv`` whose slots are rows of one batched arena (not separate envs) says of them:
+    no slot is wrapped, no attribute is set per slot."""
+
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        value = None if attr_name == "render_mode" else getattr(self._attr_owner(), attr_name, None)
+        return [value] * len(self._indices(indices))
+
+    def _attr_owner(self) -> Any:
+        return self
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        raise ArgumentValueError(f"{type(self).__name__} cannot set {attr_name!r} on the slots of a batched env")
+
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper[Any, Any, Any, Any]], indices: Any = None) -> list[bool]:
+        return [False] * len(self._indices(indices))
+
+    def _indices(self, indices: Any) -> Sequence[int]:
+        if indices is None:
+            return range(self.num_envs)
+        return [indices] if isinstance(indices, int) else list(indices)
+
+
+class SB3VecEnv(SlotsVecEnv):
     """A same-step-autoreset Gymnasium ``VectorEnv`` as an SB3 ``VecEnv`` (see the module docstring)."""
 
     def __init__(self, venv: Any, *, features: str = "raw", relative_reward: bool = False) -> None:
@@ -112,12 +135,8 @@ class SB3VecEnv(VecEnv):
     def close(self) -> None:
         self.venv.close()
 
-    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-        value = getattr(self.venv.unwrapped, attr_name, None) if attr_name != "render_mode" else None
-        return [value] * len(self._indices(indices))
-
-    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-        raise ArgumentValueError(f"SB3VecEnv cannot set {attr_name!r} on the arenas of a batched env")
+    def _attr_owner(self) -> Any:
+        return self.venv.unwrapped
 
     def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
         rows = self._indices(indices)
@@ -125,11 +144,3 @@ class SB3VecEnv(VecEnv):
             masks = self.venv.unwrapped.action_masks()
             return [masks[i] for i in rows]
         raise ArgumentValueError(f"SB3VecEnv has no per-env method {method_name!r} (it has: action_masks)")
-
-    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper[Any, Any, Any, Any]], indices: Any = None) -> list[bool]:
-        return [False] * len(self._indices(indices))
-
-    def _indices(self, indices: Any) -> Sequence[int]:
-        if indices is None:
-            return range(self.num_envs)
-        return [indices] if isinstance(indices, int) else list(indices)

@@ -1,0 +1,55 @@
+"""The multi-agent baselines alone, on 10 training seeds: where IPPO and MAPPO stand against ``tracker``.
+
+``reproduce baselines --marl ippo,mappo`` trains them beside the whole table (hours); this runs their part of
+it only, with the same jobs, seeds and report section (:mod:`aemadm_arena.experiments.baselines`):
+
+    python studies/marl_baselines.py [--seeds 10] [--steps 1000000] [--workers 2] [--out docs/results/marl]
+
+Writes ``marl.json`` (every seed's curve and wall-clock, and the rows), ``marl.md`` (the report's section)
+and ``figures/baselines_marl.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from functools import partial
+from pathlib import Path
+
+from aemadm_arena.experiments import baselines
+from aemadm_arena.jobs import run_jobs
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--steps", type=int, default=1_000_000)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", default="docs/results/marl")
+    args = parser.parse_args(argv)
+    config = baselines.BaselinesConfig(seeds=args.seeds, marl=tuple(baselines.MARL), marl_steps=args.steps,
+                                       workers=args.workers)  # fmt: skip
+    jobs = [baselines.MarlTraining(label, s) for label in config.marl for s in range(config.seeds)]
+    start = time.perf_counter()
+    marl: dict[str, list[dict[str, object]]] = {label: [] for label in config.marl}
+    for job, out in run_jobs(partial(baselines._train_marl, config=config), jobs, workers=config.workers,
+                             desc="train multi-agent"):  # fmt: skip
+        marl[job.label].append({"seed": job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
+    wall = time.perf_counter() - start
+    result = baselines.BaselinesResult(config, {}, {}, marl)
+    folder = Path(args.out)
+    (folder / "figures").mkdir(parents=True, exist_ok=True)
+    command = "python studies/marl_baselines.py " + " ".join(sys.argv[1:] if argv is None else argv)
+    data = {"command": command.strip(), "wall_s": wall, "marl": marl, "rows": result.marl_rows()}
+    (folder / "marl.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
+    text = [f"Made by `{command.strip()}` in {wall / 60:.0f} min on this machine ({config.workers} workers).", ""]
+    (folder / "marl.md").write_text("\n".join([*text, *baselines._marl_lines(result)]) + "\n")
+    baselines._plot_marl(result, folder / "figures")
+    print((folder / "marl.md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
