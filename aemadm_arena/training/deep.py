@@ -389,16 +389,19 @@ def train_deep(
 
 @contextmanager
 def _one_thread() -> Any:
-    """Train on one torch thread: multi-threaded matrix products add up in an order that depends on the
-    thread count, so the same seed would give another policy on a machine with other cores (or load)."""
+    """Train on one torch thread with torch's deterministic algorithms: multi-threaded matrix products add up
+    in an order that depends on the thread count, so the same seed would give another policy on a machine
+    with other cores (or load). (What stays bit-identical across machines: ``docs/training.md``.)"""
     import torch
 
-    threads = torch.get_num_threads()
+    threads, deterministic = torch.get_num_threads(), torch.are_deterministic_algorithms_enabled()
     torch.set_num_threads(1)
+    torch.use_deterministic_algorithms(True)
     try:
         yield
     finally:
         torch.set_num_threads(threads)
+        torch.use_deterministic_algorithms(deterministic)
 
 
 def _learn(
