@@ -175,9 +175,9 @@ class ScriptedBot(Seeded):
 
         space = self.observation_space
         inner = space["observation"] if isinstance(space, spaces.Dict) else space
-        if self.aims_v1 or getattr(inner, "shape", None) == (spec.vector_size_v1(),):
-            return None  # v1's bots act arena by arena (the batched kernel reads v0's layout)
-        return BatchedBot(self.name, num_envs, isinstance(inner, spaces.Discrete), self.full_actions)
+        v1_obs = getattr(inner, "shape", None) == (spec.vector_size_v1(),)
+        return BatchedBot(self.name, num_envs, isinstance(inner, spaces.Discrete), self.full_actions,
+                          v1_observations=v1_obs, v1_actions=self.aims_v1)  # fmt: skip
 
     def learn(self, *args: Any, **kwargs: Any) -> None:
         """Scripted bots do not learn."""

@@ -31,10 +31,10 @@ def _same(a, b):
     return np.array_equal(np.asarray(a), np.asarray(b))
 
 
-def _play_both(kwargs, mode, steps, num_envs=3):
-    sync = gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=num_envs, vectorization_mode="sync",
+def _play_both(kwargs, mode, steps, num_envs=3, env_id="aemadm_arena/TankDuel-v0"):
+    sync = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync",
                         vector_kwargs={"autoreset_mode": mode}, **kwargs)  # fmt: skip
-    batched = gym.make_vec("aemadm_arena/TankDuel-v0", num_envs=num_envs, autoreset_mode=mode, **kwargs)
+    batched = gym.make_vec(env_id, num_envs=num_envs, autoreset_mode=mode, **kwargs)
     assert isinstance(batched.unwrapped, TankDuelVectorEnv)
     assert batched.metadata["autoreset_mode"] is mode
     outs = [sync.reset(seed=7), batched.reset(seed=7)]
@@ -84,6 +84,19 @@ def test_every_scripted_bot_plays_batched_as_it_plays_alone():
     for bot in ("sitting-duck", "spinner", "walls", "tracker", "rammer"):
         for types in ({}, {"obs_type": "vector", "action_type": "full"}):
             _play_both({"opponent": bot, "max_cycles": 60, **types}, AutoresetMode.NEXT_STEP, steps=70, num_envs=2)
+
+
+def test_every_scripted_bot_plays_v1_batched_as_it_plays_alone():
+    from aemadm_arena.agents._scripted_batched import BatchedBot
+
+    for bot in ("sitting-duck", "spinner", "walls", "tracker", "rammer"):
+        for action_type in ("full", "paper"):  # v1's layout, with its 9 gun-turn bins or the paper's moves
+            types = {"obs_type": "vector", "action_type": action_type, "team_sizes": (1, 2)}
+            envs = gym.make_vec("aemadm_arena/TankDuel-v1", num_envs=2, opponent=bot, **types)
+            envs.reset(seed=0)
+            assert isinstance(envs.unwrapped._batched["red_0"], BatchedBot), (bot, action_type)
+            _play_both({"opponent": bot, "max_cycles": 60, **types}, AutoresetMode.NEXT_STEP, steps=70, num_envs=2,
+                       env_id="aemadm_arena/TankDuel-v1")  # fmt: skip
 
 
 def test_bad_arguments_are_refused_in_one_line():
