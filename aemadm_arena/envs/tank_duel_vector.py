@@ -20,6 +20,10 @@ The red robots are driven as in ``TankDuel-v0`` (``opponent``, ``make_policy``).
 learner of the package's strategies on paper actions, each arena's random stream seeded as its own
 opponent's) acts for all arenas in one call; any other is built once per arena and acts arena by arena.
 
+The first batched step on a machine compiles the arena's kernels with numba (about a minute on 2 cores)
+into numba's cache, which every later process reads; ``python -m aemadm_arena.envs.tank_arena.compile``
+does it ahead.
+
 Autoreset: ``autoreset_mode="NextStep"`` (the default, ``metadata["autoreset_mode"]``) or ``"SameStep"``
 (an ended arena is reset in the same step; its last observation and infos are in ``infos["final_obs"]``
 and ``infos["final_info"]``), the two modes of Gymnasium's vector envs. :func:`aemadm_arena.envs.sb3_vec_env`
