@@ -39,6 +39,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     t.add_argument("--entrants-file", default=None, help="a TOML file of named entrants (format below)")
     t.add_argument("--opponents", default=None, help="entrant specs for red; every entrant plays every opponent")
     add_arena_arguments(t)
+    t.add_argument(
+        "--arena-version",
+        type=int,
+        choices=(0, 1),
+        default=0,
+        help="0: tank_arena-v0 (default); 1: tank_arena-v1, one observation for any team size and the aimable "
+        "gun (the arena of ippo, mappo and TankDuel-v1 checkpoints)",
+    )
     t.add_argument("--rounds", type=positive_int, default=500, help="rounds per match (default: 500, the paper's)")
     t.add_argument("--seeds", type=positive_int, default=1, help="matches per pairing, each its own seed (default: 1)")
     t.add_argument("--seed", type=non_negative_int, default=0, help="the tournament seed (default: 0)")
@@ -117,7 +125,8 @@ def config_from(args: argparse.Namespace) -> TournamentConfig:
     flag = "--entrants" if args.entrants else "--entrants-file"
     entrants = entrants_for(flag, parse_entrants, args.entrants, args.entrants_file)
     opponents = entrants_for("--opponents", parse_entrants, args.opponents) if args.opponents else []
-    arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles)
+    arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles,
+                        args.arena_version)  # fmt: skip
     if args.sprt is not None and (len(entrants), len(opponents), args.seeds) != (1, 1, 1):
         raise UsageError("--sprt needs exactly one --entrants, one --opponents and --seeds 1")
     return TournamentConfig(tuple(entrants), tuple(opponents), arena, args.rounds, args.seeds, args.seed, args.sprt)

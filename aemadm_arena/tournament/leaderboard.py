@@ -441,7 +441,8 @@ def _title(board: dict[str, Any]) -> str:
         if sprt
         else f"{config['rounds']} rounds x {config['seeds']} seeds"
     )
-    return f"{arena['team_sizes'][0]} v {arena['team_sizes'][1]} ({arena['formation']}), {rounds}"
+    version = f", tank_arena-v{arena['version']}" if arena.get("version") else ""
+    return f"{arena['team_sizes'][0]} v {arena['team_sizes'][1]} ({arena['formation']}{version}), {rounds}"
 
 
 def _sprt_line(s: dict[str, Any]) -> str:

@@ -35,8 +35,9 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.arena_spec import DEFAULT_TYPES, MAX_CYCLES, ArenaOptions, side_types
-from aemadm_arena.envs import tank_arena_v0
+from aemadm_arena.envs import tank_arena_v0, tank_arena_v1
 from aemadm_arena.envs.tank_arena.replay import Recorder
+from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive_many, label_key
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, EntrantPlayError
@@ -72,8 +73,11 @@ class ArenaConfig:
     obs_type: str = DEFAULT_TYPES[0]
     action_type: str = DEFAULT_TYPES[1]
     max_cycles: int = MAX_CYCLES
+    version: int = 0  # 1: tank_arena_v1 (one observation for any team size, the aimable gun)
 
     def __post_init__(self) -> None:
+        if self.version not in (0, 1):
+            raise ArgumentValueError(f"the arena's version must be 0 or 1; got {self.version!r}")
         self.options()  # refused here, as the env would refuse it, not in the first match
 
     def options(self) -> ArenaOptions:
@@ -90,7 +94,8 @@ class ArenaConfig:
         """The arena; a side whose entrant needs other observation or action types gets them (a checkpoint
         plays with the spaces it was made for, a tabular learner with ``paper`` ones)."""
         obs_type, action_type = self.types(blue, red)
-        return tank_arena_v0.parallel_env(
+        module = tank_arena_v1 if self.version == 1 else tank_arena_v0
+        return module.parallel_env(
             team_sizes=self.team_sizes,
             formation=self.formation,
             obs_type=obs_type,
@@ -106,7 +111,8 @@ class ArenaConfig:
         obs_type, action_type = self.types(blue, red)
         options = replace_types(self.options(), obs_type, action_type)
         team = 0 if agent.startswith("blue") else 1
-        return spaces.observation_space(options, team), spaces.action_space(options, team)
+        return (spaces.observation_space(options, team, version=self.version),
+                spaces.action_space(options, team, version=self.version))  # fmt: skip
 
     def types(self, blue: Entrant | None, red: Entrant | None) -> tuple[Any, Any]:
         """``(obs_type, action_type)`` for the env: one type, or a ``(blue, red)`` pair where the sides differ."""
@@ -114,7 +120,12 @@ class ArenaConfig:
         return side_types((self.obs_type, self.action_type), blue_needs, red_needs)
 
     def to_dict(self) -> dict[str, Any]:
-        return {**asdict(self), "team_sizes": list(self.team_sizes)}
+        """The arena as a store's configuration says it; v0's leaves ``version`` out, as stores made before
+        v1 say it, so they resume."""
+        out = {**asdict(self), "team_sizes": list(self.team_sizes)}
+        if self.version == 0:
+            del out["version"]
+        return out
 
 
 class TimeLimitError(EntrantPlayError):

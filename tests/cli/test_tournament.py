@@ -26,3 +26,31 @@ def test_tournament_then_leaderboard_and_train(tmp_path, capsys):
     import aemadm_arena.agents as agents
 
     assert agents.load(tmp_path / "ae.npz").q.any()
+
+
+def test_a_v1_tournament_ranks_a_v1_policy_beside_bots_and_tabular_learners(tmp_path, capsys):
+    import json
+
+    import pytest
+
+    pytest.importorskip("stable_baselines3")
+    from aemadm_arena.agents.deep import DeepAgent
+    from aemadm_arena.training.marl import actor_spaces
+
+    policy = DeepAgent("ppo", *actor_spaces(), seed=0)
+    policy.env_id = "aemadm_arena/tank_arena-v1"
+    policy.save(tmp_path / "v1.npz")
+    db = str(tmp_path / "v1.sqlite")
+    entrants = f"{tmp_path / 'v1.npz'},tracker,ae-madm"
+    argv = ["tournament", "--entrants", entrants, "--rounds", "1", "--max-cycles", "60", "--team-sizes", "1,2",
+            "--arena-version", "1", "--db", db]  # fmt: skip
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main(["leaderboard", "--db", db, "--format", "json"]) == 0
+    board = json.loads(capsys.readouterr().out)
+    assert board["config"]["arena"]["version"] == 1
+    assert {row["label"] for row in board["entrants"]} == {str(tmp_path / "v1.npz"), "tracker", "ae-madm"}
+    argv = ["tournament", "--entrants", entrants, "--rounds", "1", "--db", str(tmp_path / "v0.sqlite")]
+    assert main(argv) == 2  # the v1 policy in a v0 arena: one line, nothing written
+    assert "was made for 'aemadm_arena/tank_arena-v1'" in capsys.readouterr().err
+    assert not (tmp_path / "v0.sqlite").exists()
