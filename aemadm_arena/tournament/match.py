@@ -205,6 +205,9 @@ def build_roster(
             policy = _Watched(policy, entrant.label, agent, env.action_space(agent), move_limit)
         policies[agent] = policy
         entrant_of[agent] = entrant.label
+    hold_fire = getattr(env, "set_hold_fire", None)  # v1: a robot whose agent never shoots holds fire
+    if callable(hold_fire):
+        hold_fire([agent for agent, policy in policies.items() if getattr(policy, "shoots", True) is False])
     return policies, learning, entrant_of
 
 
