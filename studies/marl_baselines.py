@@ -4,6 +4,7 @@
 it only, with the same jobs, seeds and report section (:mod:`aemadm_arena.experiments.baselines`):
 
     python studies/marl_baselines.py [--seeds 10] [--steps 1000000] [--workers 2] [--out docs/results/marl]
+    python studies/marl_baselines.py --report docs/results/marl   # the report and figure again, no training
 
 Writes ``marl.json`` (every seed's curve and wall-clock, and the rows), ``marl.md`` (the report's section)
 and ``figures/baselines_marl.png``.
@@ -28,23 +29,37 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=1_000_000)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", default="docs/results/marl")
+    parser.add_argument("--report", default=None, help="a folder this script wrote: its report and figure again")
     args = parser.parse_args(argv)
-    config = baselines.BaselinesConfig(seeds=args.seeds, marl=tuple(baselines.MARL), marl_steps=args.steps,
-                                       workers=args.workers)  # fmt: skip
+    if args.report is not None:
+        folder = Path(args.report)
+        data = json.loads((folder / "marl.json").read_text())
+        seeds = len(next(iter(data["marl"].values())))
+        config = _config(seeds, data["steps"], data["workers"])
+        return _write(folder, config, data["marl"], data["command"], data["wall_s"])
+    config = _config(args.seeds, args.steps, args.workers)
     jobs = [baselines.MarlTraining(label, s) for label in config.marl for s in range(config.seeds)]
     start = time.perf_counter()
     marl: dict[str, list[dict[str, object]]] = {label: [] for label in config.marl}
     for job, out in run_jobs(partial(baselines._train_marl, config=config), jobs, workers=config.workers,
                              desc="train multi-agent"):  # fmt: skip
         marl[job.label].append({"seed": job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
-    wall = time.perf_counter() - start
-    result = baselines.BaselinesResult(config, {}, {}, marl)
-    folder = Path(args.out)
-    (folder / "figures").mkdir(parents=True, exist_ok=True)
     command = "python studies/marl_baselines.py " + " ".join(sys.argv[1:] if argv is None else argv)
-    data = {"command": command.strip(), "wall_s": wall, "marl": marl, "rows": result.marl_rows()}
+    return _write(Path(args.out), config, marl, command.strip(), time.perf_counter() - start)
+
+
+def _config(seeds: int, steps: int, workers: int) -> baselines.BaselinesConfig:
+    return baselines.BaselinesConfig(seeds=seeds, marl=tuple(baselines.MARL), marl_steps=steps, workers=workers)
+
+
+def _write(folder: Path, config: baselines.BaselinesConfig, marl: dict[str, list[dict[str, object]]], command: str,
+           wall: float) -> int:  # fmt: skip
+    result = baselines.BaselinesResult(config, {}, {}, marl)
+    (folder / "figures").mkdir(parents=True, exist_ok=True)
+    data = {"command": command, "wall_s": wall, "steps": config.marl_steps, "workers": config.workers, "marl": marl,
+            "rows": result.marl_rows()}  # fmt: skip
     (folder / "marl.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
-    text = [f"Made by `{command.strip()}` in {wall / 60:.0f} min on this machine ({config.workers} workers).", ""]
+    text = [f"Made by `{command}` in {wall / 60:.0f} min on this machine ({config.workers} workers).", ""]
     (folder / "marl.md").write_text("\n".join([*text, *baselines._marl_lines(result)]) + "\n")
     baselines._plot_marl(result, folder / "figures")
     print((folder / "marl.md").read_text())

@@ -641,7 +641,7 @@ def _marl_lines(result: BaselinesResult) -> list[str]:
         lines.append(
             f"| {row['label']} | {row['median'][0]:.3f} [{low0:.3f}, {high0:.3f}] | {row['median'][-1]:.3f} "
             f"[{low1:.3f}, {high1:.3f}] | {row['last_range'][0]:.3f}-{row['last_range'][1]:.3f} | {flat} | "
-            f"{row['train_wall_s']:.0f} | {test.outcome(quick=c.quick, lower='loses', higher='wins')} | "
+            f"{row['train_wall_s']:.0f} | {test.outcome(quick=c.quick, lower='lower', higher='higher')} | "
             f"{test.p_holm:.3g} |"
         )
     lines.append("")
