@@ -38,8 +38,9 @@ class RunJob:
     run: int
 
 
-def _arena(scenario: Scenario, protocol: Protocol) -> ArenaConfig:
-    return ArenaConfig(team_sizes=scenario.team_sizes, formation=scenario.formation, max_cycles=protocol.max_cycles)
+def _arena(scenario: Scenario, protocol: Protocol, version: int = 0) -> ArenaConfig:
+    return ArenaConfig(team_sizes=scenario.team_sizes, formation=scenario.formation, max_cycles=protocol.max_cycles,
+                       version=version)  # fmt: skip
 
 
 def _roster(env: Any, focal: Entrant, scenario: Scenario) -> dict[str, Entrant]:
@@ -56,7 +57,7 @@ def play_run(entrant: Entrant, suite: Suite, protocol: Protocol, seed: int, job:
     """One run: per round, the evaluated robot's score, the opponents' mean robot's score and whether its side
     won (a ``(rounds, 3)`` array)."""
     (scenario,) = suite.select([job.scenario])
-    arena = _arena(scenario, protocol)
+    arena = _arena(scenario, protocol, suite.version)
     env = arena.make(entrant, opponent(scenario.opponent))
     env_seed, *robot_seeds = derive_many(seed, 1 + sum(scenario.team_sizes), (label_key(scenario.name), job.run))
     policies, learning, entrant_of = build_roster(env, _roster(env, entrant, scenario), robot_seeds)
@@ -76,7 +77,7 @@ def check_fits(entrant: Entrant, suite: Suite, scenarios: tuple[Scenario, ...], 
     """Build the evaluated agent once for every scenario's spaces, so that a policy made for other spaces
     (or an agent that fails to build) is refused before anything is played."""
     for scenario in scenarios:
-        spaces = _arena(scenario, protocol).spaces("blue_0", entrant, opponent(scenario.opponent))
+        spaces = _arena(scenario, protocol, suite.version).spaces("blue_0", entrant, opponent(scenario.opponent))
         check_builds(entrant, spaces, f"play {suite.name}/{scenario.name}")
 
 

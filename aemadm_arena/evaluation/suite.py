@@ -81,6 +81,7 @@ class Suite:
     scenarios: tuple[Scenario, ...]
     protocol: Protocol
     quick: Protocol
+    version: int = 0  # the arena's: 1 is tank_arena_v1 (one observation for any team size, the aimable gun)
 
     def scenario_names(self) -> list[str]:
         return [s.name for s in self.scenarios]
@@ -102,9 +103,10 @@ class Suite:
         return tuple(s for s in self.scenarios if s.name in names)
 
 
-def _duels() -> tuple[Scenario, ...]:
+def _duels(version: int = 0) -> tuple[Scenario, ...]:
+    duck = "with the paper's actions the shared gunner fires for it" if version == 0 else "it never fires"
     bots = {
-        "sitting-duck": "a robot that never moves; with the paper's actions the shared gunner fires for it",
+        "sitting-duck": f"a robot that never moves; {duck}",
         "spinner": "drives in circles (Robocode's SpinBot)",
         "walls": "drives along the walls (Robocode's Walls)",
         "tracker": "closes to 100-150 px of its enemy and holds there (Robocode's Tracker)",
@@ -118,10 +120,9 @@ def _duels() -> tuple[Scenario, ...]:
     return scripted + references
 
 
-ARENA_V0 = Suite(
-    name="arena-v0",
-    scenarios=(
-        *_duels(),
+def _scenarios(version: int) -> tuple[Scenario, ...]:
+    return (
+        *_duels(version),
         Scenario("wedge2-tracker", "1 v 2 against a wedge of two trackers", "tracker", red=2, formation="wedge"),
         Scenario("wedge4-tracker", "1 v 4 against a wedge of four trackers", "tracker", red=4, formation="wedge"),
         Scenario(
@@ -132,12 +133,20 @@ ARENA_V0 = Suite(
             blue=2,
             teammate="tracker",
         ),
-    ),
+    )
+
+
+ARENA_V0 = Suite(
+    name="arena-v0",
+    scenarios=_scenarios(0),
     protocol=Protocol(runs=10, rounds=10, max_cycles=1000),
     quick=Protocol(runs=2, rounds=2, max_cycles=300),
 )
+#: arena-v0's scenarios in tank_arena_v1, where v1 policies (ippo, mappo, TankDuel-v1 checkpoints) play and
+#: sitting-duck holds fire; no reference table is shipped for it yet
+ARENA_V1 = Suite(name="arena-v1", scenarios=_scenarios(1), protocol=ARENA_V0.protocol, quick=ARENA_V0.quick, version=1)
 
-SUITES = {ARENA_V0.name: ARENA_V0}
+SUITES = {suite.name: suite for suite in (ARENA_V0, ARENA_V1)}
 
 
 def get_suite(name: str) -> Suite:

@@ -28,6 +28,9 @@ R = TypeVar("R")
 
 def _init_worker() -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
+    torch = sys.modules.get("torch")
+    if torch is not None:  # forked from a parent that ran torch: its OpenMP pool is not fork-safe, one thread is
+        torch.set_num_threads(1)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops the run in one line
 
 

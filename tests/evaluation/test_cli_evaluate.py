@@ -68,3 +68,43 @@ def test_a_vector_policy_for_one_enemy_is_refused_in_one_whole_line(tmp_path, mo
     )
     assert "the arena's Dict(action_mask: Box(shape=(60,), dtype=int8), observation: Box(shape=(25,)" in error
     assert error.endswith("so it cannot play arena-v0/wedge2-tracker") and not out.exists()
+
+
+def test_a_deep_policy_evaluates_on_two_workers_without_hanging(tmp_path):
+    """The parent builds the policy with torch before the pool forks its workers; torch's OpenMP pool is not
+    fork-safe, so a worker that ran it with more than one thread hung (the run never ended)."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("stable_baselines3")
+    from aemadm_arena.agents.deep import DeepAgent
+    from aemadm_arena.envs import tank_arena_v0
+
+    env = tank_arena_v0.parallel_env(obs_type="vector")
+    policy = DeepAgent("ppo", env.observation_space("blue_0"), env.action_space("blue_0"), seed=0)
+    policy.save(tmp_path / "ppo.npz")
+    argv = ["evaluate", str(tmp_path / "ppo.npz"), "--quick", "--workers", "2", "--scenarios",
+            "duel-tracker,duel-walls", "--out", str(tmp_path / "out")]  # fmt: skip
+    code = f"import sys; from aemadm_arena.cli import main; sys.exit(main({argv!r}))"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=180)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "out" / "evaluation.json").is_file()
+
+
+def test_a_v1_policy_plays_arena_v1_and_is_refused_in_arena_v0(tmp_path, capsys):
+    pytest.importorskip("stable_baselines3")
+    from aemadm_arena.agents.deep import DeepAgent
+    from aemadm_arena.training.marl import actor_spaces
+
+    policy = DeepAgent("ppo", *actor_spaces(), seed=0)
+    policy.env_id = "aemadm_arena/tank_arena-v1"
+    policy.save(tmp_path / "v1.npz")
+    argv = ["evaluate", str(tmp_path / "v1.npz"), "--quick", "--workers", "1", "--scenarios",
+            "duel-sitting-duck,pair-tracker", "--suite", "arena-v1", "--out", str(tmp_path / "v1")]  # fmt: skip
+    assert main(argv) == 0
+    data = json.loads((tmp_path / "v1" / "evaluation.json").read_text())
+    assert data["suite"] == "arena-v1"
+    capsys.readouterr()
+    argv[argv.index("arena-v1")], argv[-1] = "arena-v0", str(tmp_path / "v0")
+    assert main(argv) == 2
+    assert "was made for 'aemadm_arena/tank_arena-v1'" in capsys.readouterr().err and not (tmp_path / "v0").exists()

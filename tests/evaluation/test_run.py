@@ -82,7 +82,7 @@ def test_against_another_suite_version_is_refused(quick, tmp_path):
 
 
 def test_unknown_suite_and_scenario_are_refused_with_the_known_names():
-    with pytest.raises(ArgumentValueError, match=r"unknown suite 'arena-v9' \(known: arena-v0\)"):
+    with pytest.raises(ArgumentValueError, match=r"unknown suite 'arena-v9' \(known: arena-v0, arena-v1\)"):
         evaluate("tracker", "arena-v9")
     with pytest.raises(ArgumentValueError, match="did you mean 'duel-tracker'"):
         evaluate("tracker", scenarios=["duel-trakcer"])
