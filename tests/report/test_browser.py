@@ -179,13 +179,21 @@ def test_a_store_with_an_entrant_yet_to_play_opens_clean(browser, recorded, tmp_
 
 
 def test_a_page_that_never_finishes_loading_fails_instead_of_hanging(chromium, tmp_path):
-    from selenium.common.exceptions import TimeoutException
+    import time
+
+    from selenium.common.exceptions import TimeoutException, WebDriverException
 
     hang = tmp_path / "hang.html"
     hang.write_text("<!doctype html><script>for (;;) {}</script>")
     driver = chromium(timeout=3)  # its own browser: the hung page's renderer goes with it
+    start = time.monotonic()
     try:
-        with pytest.raises(TimeoutException):
-            driver.get(hang.as_uri())
+        # chromedriver's page-load timeout, nearly always; on a loaded machine chromium has once handed the
+        # page back instead (a CI run of this session), still never loaded: either way nothing waits for it
+        driver.get(hang.as_uri())
+        state = driver.execute_script("return document.readyState")
+    except (TimeoutException, WebDriverException):
+        state = None
     finally:
         driver.quit()
+    assert state != "complete" and time.monotonic() - start < 30
