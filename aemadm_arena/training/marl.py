@@ -258,9 +258,8 @@ class _Group:
         else:
             for k, agent in enumerate(reds):
                 self.seats[agent] = _Seat(red, self.arena, agent, derive(seed, (3, k)))
-            silent = [a for a in reds if isinstance(self.seats[a], _Seat) and not self.seats[a].shoots]
-            if silent and red_types[1] == "paper":
-                self.arena.set_hold_fire(silent)
+        # a robot whose agent never shoots holds fire: its paper gunner does not fire for it (full actions: its own)
+        self.arena.set_hold_fire([a for a, seat in self.seats.items() if isinstance(seat, _Seat) and not seat.shoots])
         self.seed = derive(seed, (4,))
         self.observations: dict[str, Any] = {}
 
