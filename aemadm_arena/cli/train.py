@@ -7,6 +7,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from aemadm_arena.arena_spec import MAX_CYCLES
 from aemadm_arena.cli._args import (
     UsageError,
     add_arena_arguments,
@@ -19,7 +20,7 @@ from aemadm_arena.cli._args import (
 DEEP = ("ppo", "dqn", "maskable-ppo")
 MARL = ("ippo", "mappo")
 ARENA_DEFAULTS = {"team_sizes": (1, 1), "formation": "line", "obs_type": "paper", "action_type": "paper"}
-TABULAR_ONLY = {"rounds": 500, "subtasks": False, "workers": 1, "max_cycles": 2000, **ARENA_DEFAULTS}
+TABULAR_ONLY = {"rounds": 500, "subtasks": False, "workers": 1, "max_cycles": MAX_CYCLES, **ARENA_DEFAULTS}
 DEEP_ONLY = {"env": None, "steps": None, "num_envs": None}
 MARL_ONLY = {"teammate": None, "reward": None, "pool_self_share": None, "pool_keep": None, "snapshot_every": None,
              "pool_bots": None, "pool_learners": None}  # fmt: skip

@@ -72,7 +72,7 @@ class TankArenaEnv(ParallelEnv):
         obs_type: str | Sequence[str] = "paper",
         action_type: str | Sequence[str] = "paper",
         friendly_fire: bool = False,
-        max_cycles: int = 2000,
+        max_cycles: int = spec.MAX_CYCLES,
         action_ticks: int = 1,
         rules: Rules = RULES,
         render_mode: str | None = None,
