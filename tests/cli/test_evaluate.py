@@ -1,4 +1,4 @@
-"""``aemadm-arena evaluate``: the report written whole, bad input answered in one line with exit 2."""
+"""``aemadm-arena evaluate``: an evaluation written, bad input refused in one line, v1 policies in arena-v1."""
 
 import json
 
