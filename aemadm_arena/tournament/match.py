@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import json
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -126,6 +127,32 @@ class ArenaConfig:
         if self.version == 0:
             del out["version"]
         return out
+
+
+#: set when a ``KeyboardInterrupt`` was raised where it could not stop the run: inside a C callback
+#: (pymunk's space queries through cffi), which prints and drops it; the match loop stops at its next step
+INTERRUPTED = threading.Event()
+
+
+@contextmanager
+def noting_interrupts() -> Iterator[None]:
+    """While a run plays: a Ctrl-C that lands in a C callback (which only reports it, through
+    ``sys.unraisablehook``) is noted in :data:`INTERRUPTED` instead, silently, for the loop to stop at."""
+    previous = sys.unraisablehook
+
+    def hook(unraisable: Any) -> None:
+        if isinstance(unraisable.exc_value, KeyboardInterrupt):
+            INTERRUPTED.set()
+            return
+        previous(unraisable)
+
+    INTERRUPTED.clear()
+    sys.unraisablehook = hook
+    try:
+        yield
+    finally:
+        sys.unraisablehook = previous
+        INTERRUPTED.clear()
 
 
 class TimeLimitError(EntrantPlayError):
@@ -248,6 +275,8 @@ def play_rounds(
             observations = following
             if recording is not None:
                 recording.step()
+            if INTERRUPTED.is_set():  # a Ctrl-C that a C callback swallowed (see noting_interrupts)
+                raise KeyboardInterrupt
             if deadline is not None and time.monotonic() > deadline:
                 players = " vs ".join(dict.fromkeys(entrant_of.values()))
                 raise TimeLimitError(

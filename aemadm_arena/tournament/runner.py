@@ -36,7 +36,7 @@ from aemadm_arena._validate import integer
 from aemadm_arena.envs.tank_arena.replay import save_replay
 from aemadm_arena.errors import ArenaError, ArgumentValueError
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, EntrantPlayError, check_builds, unique_labels
-from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, TimeLimits, play_match
+from aemadm_arena.tournament.match import INTERRUPTED, ArenaConfig, MatchSpec, TimeLimits, noting_interrupts, play_match
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Store
 
@@ -398,7 +398,7 @@ def run_tournament(
     plan.check_room(Path(db))
     matches = schedule(config)
     check_entrants(config)
-    with Store(db, config.describe(), drop=drop) as store:
+    with Store(db, config.describe(), drop=drop) as store, noting_interrupts():
         if drop and log is not None:
             log(
                 f"dropped {', '.join(repr(d) for d in drop)} from {str(db)!r} with the {store.dropped} match(es) played"
@@ -430,6 +430,8 @@ def run_tournament(
                 bar.update()
                 if on_match is not None:
                     on_match(result)
+                if INTERRUPTED.is_set():  # swallowed by a C callback during the match just kept
+                    raise KeyboardInterrupt
         finally:
             bar.close()
             close = getattr(results, "close", None)

@@ -304,3 +304,22 @@ def test_a_tournament_whose_store_cannot_fit_is_refused_before_anything_is_writt
     with pytest.raises(ValueError, match=r"cannot finish on this disk: its store needs about 179.8 GB, 1.0 GB"):
         run_tournament(config, tmp_path / "t.sqlite", progress=False)
     assert not (tmp_path / "t.sqlite").exists()
+
+
+def test_a_ctrl_c_that_a_c_callback_swallows_still_stops_the_match(capsys):
+    """pymunk's queries call back into Python through cffi, which reports an exception raised there and drops
+    it: a Ctrl-C landing there is noted silently and the match stops at its next step."""
+    from types import SimpleNamespace
+
+    from aemadm_arena.tournament import match
+    from aemadm_arena.tournament.entrants import parse_spec
+
+    with match.noting_interrupts():
+        sys.unraisablehook(SimpleNamespace(exc_type=KeyboardInterrupt, exc_value=KeyboardInterrupt(),
+                                           exc_traceback=None, err_msg="Exception ignored from cffi callback",
+                                           object=None))  # fmt: skip
+        assert match.INTERRUPTED.is_set()
+        with pytest.raises(KeyboardInterrupt):
+            match.fight(parse_spec("tracker"), parse_spec("walls"), match.ArenaConfig(max_cycles=50), rounds=1,
+                        env_seed=0, robot_seeds=[1, 2])  # fmt: skip
+    assert not match.INTERRUPTED.is_set() and capsys.readouterr().err == ""
