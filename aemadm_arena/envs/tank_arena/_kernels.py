@@ -733,6 +733,36 @@ def _encode_paper(heading: float, bearing: float, distance: float, two_pi: float
     return (h_bin * 4 + b_bin) * 20 + d_bin
 
 
+@njit(cache=True, inline="always")
+def _paper_state(a_rf, a_ri, enemies, n_enemies, r, two_pi) -> int:
+    """The env's ``_observe_paper``: the nearest living enemy (else the nearest), binned."""
+    if n_enemies[r] == 1:
+        target = enemies[r, 0]
+    else:
+        target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, True)
+        if target < 0:
+            target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, False)
+    heading = a_rf[r, HEADING]
+    dx, dy = a_rf[target, X] - a_rf[r, X], a_rf[target, Y] - a_rf[r, Y]
+    return _encode_paper(heading, math.atan2(dx, dy) - heading, hypot(dx, dy), two_pi)
+
+
+@njit(cache=True, inline="always")
+def _own_fields(out, a_rf, r, w, h, cfg) -> None:
+    """The first 9 floats of a vector observation, v0's and v1's alike: the robot's own state."""
+    heading = a_rf[r, HEADING]
+    gun = a_rf[r, GUN] - heading
+    out[0] = 2 * a_rf[r, X] / w - 1
+    out[1] = 2 * a_rf[r, Y] / h - 1
+    out[2] = math.sin(heading)
+    out[3] = math.cos(heading)
+    out[4] = a_rf[r, VEL] / cfg[C_MAX_VEL]
+    out[5] = a_rf[r, ENERGY] / cfg[C_INITIAL_ENERGY]
+    out[6] = a_rf[r, HEAT] / cfg[C_INITIAL_HEAT]
+    out[7] = math.sin(gun)
+    out[8] = math.cos(gun)
+
+
 @njit(cache=True)
 def observe(observing, rf, ri, paper_obs, enemies, n_enemies, slots, paper_out, vector_out, cfg, icfg) -> None:
     """Every robot's observation in every arena with ``observing[n]``: the env's ``_observe_paper`` and
@@ -751,26 +781,10 @@ def observe(observing, rf, ri, paper_obs, enemies, n_enemies, slots, paper_out, 
                 continue
             me_x, me_y, heading = a_rf[r, X], a_rf[r, Y], a_rf[r, HEADING]
             if paper_obs[r]:
-                if n_enemies[r] == 1:
-                    target = enemies[r, 0]
-                else:
-                    target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, True)
-                    if target < 0:
-                        target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, False)
-                dx, dy = a_rf[target, X] - me_x, a_rf[target, Y] - me_y
-                paper_out[n, r] = _encode_paper(heading, math.atan2(dx, dy) - heading, hypot(dx, dy), two_pi)
+                paper_out[n, r] = _paper_state(a_rf, a_ri, enemies, n_enemies, r, two_pi)
                 continue
             out = vector_out[n, r]
-            gun = a_rf[r, GUN] - heading
-            out[0] = 2 * me_x / w - 1
-            out[1] = 2 * me_y / h - 1
-            out[2] = math.sin(heading)
-            out[3] = math.cos(heading)
-            out[4] = a_rf[r, VEL] / cfg[C_MAX_VEL]
-            out[5] = a_rf[r, ENERGY] / cfg[C_INITIAL_ENERGY]
-            out[6] = a_rf[r, HEAT] / cfg[C_INITIAL_HEAT]
-            out[7] = math.sin(gun)
-            out[8] = math.cos(gun)
+            _own_fields(out, a_rf, r, w, h, cfg)
             at = 9
             for k in range(n_enemies[r]):
                 o = enemies[r, k]
@@ -813,26 +827,10 @@ def observe_v1(observing, rf, ri, paper_obs, team, enemies, n_enemies, paper_out
                 continue
             me_x, me_y, heading = a_rf[r, X], a_rf[r, Y], a_rf[r, HEADING]
             if paper_obs[r]:
-                if n_enemies[r] == 1:
-                    target = enemies[r, 0]
-                else:
-                    target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, True)
-                    if target < 0:
-                        target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, False)
-                dx, dy = a_rf[target, X] - me_x, a_rf[target, Y] - me_y
-                paper_out[n, r] = _encode_paper(heading, math.atan2(dx, dy) - heading, hypot(dx, dy), two_pi)
+                paper_out[n, r] = _paper_state(a_rf, a_ri, enemies, n_enemies, r, two_pi)
                 continue
             out = vector_out[n, r]
-            gun = a_rf[r, GUN] - heading
-            out[0] = 2 * me_x / w - 1
-            out[1] = 2 * me_y / h - 1
-            out[2] = math.sin(heading)
-            out[3] = math.cos(heading)
-            out[4] = a_rf[r, VEL] / cfg[C_MAX_VEL]
-            out[5] = a_rf[r, ENERGY] / cfg[C_INITIAL_ENERGY]
-            out[6] = a_rf[r, HEAT] / cfg[C_INITIAL_HEAT]
-            out[7] = math.sin(gun)
-            out[8] = math.cos(gun)
+            _own_fields(out, a_rf, r, w, h, cfg)
             living = 0
             for o in range(n_robots):  # the living by (distance, index): an insertion sort, stable in index
                 if o == r:
