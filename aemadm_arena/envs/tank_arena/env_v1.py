@@ -62,18 +62,6 @@ class TankArenaEnvV1(TankArenaEnv):
             mask.reshape(-1, len(spec.FIRE_POWERS))[:, 1:] = False
         return mask
 
-    def action_mask(self, agent: str) -> np.ndarray:
-        self._check_agent(agent)
-        if self.world is None:
-            raise RuntimeError("action_mask() called before reset()")
-        robot = self.world.robots[self._index[agent]]
-        if self._paper_act[robot.index]:
-            mask = np.ones(len(spec.PaperAction), dtype=np.int8)
-            if not robot.alive:
-                mask[1:] = 0
-            return mask
-        return self._mask(robot).astype(np.int8)
-
     # -- actions --------------------------------------------------------------------------------
     def _command(self, robot: Robot, action: int) -> None:
         if self._paper_act[robot.index]:
