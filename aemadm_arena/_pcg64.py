@@ -19,7 +19,8 @@ to numpy's draws.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from aemadm_arena._jit import kernel
 
 __all__ = ["ROW", "integers", "next_double", "shuffle", "to_generator", "to_row"]
 
@@ -54,7 +55,7 @@ def to_generator(row: np.ndarray, generator: np.random.Generator) -> None:
     }
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _mul_64x64(a: np.uint64, b: np.uint64) -> tuple[np.uint64, np.uint64]:
     """The 128-bit product of two 64-bit words, as (high, low)."""
     a_lo, a_hi = a & _M32, a >> _S32
@@ -69,7 +70,7 @@ def _mul_64x64(a: np.uint64, b: np.uint64) -> tuple[np.uint64, np.uint64]:
     return high, low
 
 
-@njit(cache=True)
+@kernel()
 def next_uint64(row: np.ndarray) -> np.uint64:
     """Advance the LCG (state * multiplier + increment, mod 2**128) and return XSL-RR of the new state."""
     high, low = row[0], row[1]
@@ -84,7 +85,7 @@ def next_uint64(row: np.ndarray) -> np.uint64:
     return (x >> rot) | (x << ((_S64 - rot) & _S63))
 
 
-@njit(cache=True)
+@kernel()
 def next_uint32(row: np.ndarray) -> np.uint64:
     if row[4] != 0:
         row[4] = np.uint64(0)
@@ -95,7 +96,7 @@ def next_uint32(row: np.ndarray) -> np.uint64:
     return value & _M32
 
 
-@njit(cache=True)
+@kernel()
 def random_interval(row: np.ndarray, maximum: np.uint64) -> np.uint64:
     """A uniform int in [0, maximum] (maximum < 2**32 here: a shuffle of a few items)."""
     if maximum == 0:
@@ -109,7 +110,7 @@ def random_interval(row: np.ndarray, maximum: np.uint64) -> np.uint64:
     return value
 
 
-@njit(cache=True)
+@kernel()
 def shuffle(row: np.ndarray, order: np.ndarray, n: int) -> None:
     """``order[:n] = rng.permutation(n)`` drawn as ``Generator.shuffle(list(range(n)))``; under two items,
     no draw (as the pymunk world's ``_order``)."""
@@ -120,13 +121,13 @@ def shuffle(row: np.ndarray, order: np.ndarray, n: int) -> None:
         order[i], order[j] = order[j], order[i]
 
 
-@njit(cache=True)
+@kernel()
 def next_double(row: np.ndarray) -> float:
     """``Generator.random()``: the top 53 bits of a 64-bit draw, over 2**53 (the buffered half is untouched)."""
     return float(next_uint64(row) >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
-@njit(cache=True)
+@kernel()
 def integers(row: np.ndarray, n: int) -> int:
     """``Generator.integers(n)`` for ``1 <= n <= 2**32``: no draw for ``n == 1``; else numpy's
     ``buffered_bounded_lemire_uint32`` (the high word of a 32-bit draw times ``n``, redrawn while the low

@@ -27,8 +27,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from aemadm_arena._jit import kernel
 from aemadm_arena._pcg64 import shuffle
 
 # -- robot float fields (rf[n, r, :]) -------------------------------------------------------------
@@ -74,24 +74,24 @@ N_FIRE, N_GUN = 4, 3
 
 
 # -- Python's arithmetic ---------------------------------------------------------------------------
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def pymin(a: float, b: float) -> float:
     return b if b < a else a
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def pymax(a: float, b: float) -> float:
     return b if b > a else a
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _split(x: float) -> tuple[float, float]:
     t = x * 134217729.0  # Veltkamp's constant, 2**27 + 1
     high = t - (t - x)
     return high, x - high
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _exact_square(x: float) -> tuple[float, float]:
     high, low = _split(x)
     p = high * high
@@ -100,7 +100,7 @@ def _exact_square(x: float) -> tuple[float, float]:
     return z, p - z + q + low * low
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _vector_norm(a: float, b: float, largest: float) -> float:
     scale = 1.0  # 2 ** -e for largest = f 2 ** e, f in [0.5, 1) (frexp's e), by exact halvings and doublings
     while largest * scale >= 1.0:
@@ -129,7 +129,7 @@ _DBL_MIN = 2.2250738585072014e-308
 _TINY = 2.0**-1024  # below it CPython's frexp exponent is under -1023 and it rescales by DBL_MIN first
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def hypot(a: float, b: float) -> float:
     """CPython 3.11's ``math.hypot`` for two finite numbers (``vector_norm``: lossless scaling, exact
     squares, a compensated sum and one differential correction); libm's ``hypot`` rounds differently."""
@@ -142,7 +142,7 @@ def hypot(a: float, b: float) -> float:
     return _vector_norm(a, b, largest)
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def python_mod(x: float, y: float) -> float:
     """Python's ``x % y`` for ``y > 0``; within one period of 0 (nearly always here) without ``fmod``:
     ``fmod`` returns such an ``x`` exactly, and Python then adds ``y`` to a negative one and makes a zero
@@ -156,19 +156,19 @@ def python_mod(x: float, y: float) -> float:
     return x % y
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def normal_absolute(angle: float, two_pi: float) -> float:
     angle = python_mod(angle, two_pi)
     return 0.0 if angle >= two_pi else angle
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def normal_relative(angle: float, two_pi: float, pi: float) -> float:
     return python_mod(angle + pi, two_pi) - pi
 
 
 # -- Rules' movement -------------------------------------------------------------------------------
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _max_velocity_for_distance(distance: float, cfg: np.ndarray) -> float:
     decel = cfg[C_DECEL]
     decel_time = pymax(1.0, math.ceil((math.sqrt((4.0 * 2.0 / decel) * distance + 1.0) - 1.0) / 2.0))
@@ -176,14 +176,14 @@ def _max_velocity_for_distance(distance: float, cfg: np.ndarray) -> float:
     return (decel_time - 1.0) * decel + (distance - decel_distance) / decel_time
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _max_decel(speed: float, cfg: np.ndarray) -> float:
     decel_time = speed / cfg[C_DECEL]
     accel_time = 1.0 - decel_time
     return pymin(1.0, decel_time) * cfg[C_DECEL] + pymax(0.0, accel_time) * cfg[C_ACCEL]
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _new_velocity_ahead(velocity: float, distance: float, cfg: np.ndarray) -> float:
     cap = cfg[C_MAX_VEL]
     goal = cap if math.isinf(distance) else pymin(_max_velocity_for_distance(distance, cfg), cap)
@@ -192,14 +192,14 @@ def _new_velocity_ahead(velocity: float, distance: float, cfg: np.ndarray) -> fl
     return pymax(velocity - cfg[C_ACCEL], pymin(goal, velocity + _max_decel(-velocity, cfg)))
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def new_velocity(velocity: float, distance: float, cfg: np.ndarray) -> float:
     if distance < 0:
         return -_new_velocity_ahead(-velocity, -distance, cfg)
     return _new_velocity_ahead(velocity, distance, cfg)
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def distance_to_stop(velocity: float, cfg: np.ndarray) -> float:
     """Rules.distance_to_stop. ``new_velocity(speed, 0)`` for ``speed >= 0`` is ``max(speed - decel, 0)``
     operation for operation (its goal, ``min(max_velocity_for_distance(0), cap)``, is exactly 0.0), so the
@@ -211,13 +211,13 @@ def distance_to_stop(velocity: float, cfg: np.ndarray) -> float:
     return distance
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def turn_rate(velocity: float, cfg: np.ndarray) -> float:
     return (cfg[C_TURN_DEG] - cfg[C_SLOWDOWN_DEG] * abs(velocity)) * cfg[C_DEG]
 
 
 # -- energy, death and score -------------------------------------------------------------------------
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def total(robot: np.ndarray) -> float:
     return (
         robot[SURVIVAL] + robot[LAST_SURVIVOR] + robot[BULLET_DAMAGE] + robot[BULLET_KILL] + robot[RAM_DAMAGE]
@@ -225,7 +225,7 @@ def total(robot: np.ndarray) -> float:
     )  # fmt: skip
 
 
-@njit(cache=True)
+@kernel()
 def _lose_energy(rf: np.ndarray, ai: np.ndarray, af: np.ndarray, r: int, amount: float, activity: bool,
                  cfg: np.ndarray) -> None:  # fmt: skip
     if activity and amount > 0:
@@ -240,7 +240,7 @@ def _lose_energy(rf: np.ndarray, ai: np.ndarray, af: np.ndarray, r: int, amount:
         rf[r, TURN] = 0.0
 
 
-@njit(cache=True)
+@kernel()
 def _kill(rf: np.ndarray, ri: np.ndarray, ai: np.ndarray, r: int, deaths: np.ndarray) -> None:
     ai[INACTIVE_TURNS] = 0
     if ri[r, ALIVE]:
@@ -251,7 +251,7 @@ def _kill(rf: np.ndarray, ri: np.ndarray, ai: np.ndarray, r: int, deaths: np.nda
         ai[DEATHS] += 1
 
 
-@njit(cache=True)
+@kernel()
 def _kill_bonus(dd: np.ndarray, team: np.ndarray, scorer: int, victim: int, share: float) -> float:
     acc = 0.0
     for r in range(team.size):
@@ -261,7 +261,7 @@ def _kill_bonus(dd: np.ndarray, team: np.ndarray, scorer: int, victim: int, shar
 
 
 # -- one tick ----------------------------------------------------------------------------------------
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _fire(rf, ri, ai, af, bf, bi, cfg, icfg) -> None:
     for r in range(icfg[I_ROBOTS]):
         request = rf[r, FIRE]
@@ -287,7 +287,7 @@ def _fire(rf, ri, ai, af, bf, bi, cfg, icfg) -> None:
         bi[b, BACTIVE] = 1
 
 
-@njit(cache=True)
+@kernel()
 def _box_entry(x0: float, y0: float, x1: float, y1: float, left: float, bottom: float, right: float,
                top: float) -> float:  # fmt: skip
     """The world's ``_closed_box_entry`` (Liang-Barsky); -1.0 for a miss."""
@@ -310,7 +310,7 @@ def _box_entry(x0: float, y0: float, x1: float, y1: float, left: float, bottom: 
     return t_in
 
 
-@njit(cache=True)
+@kernel()
 def _victim(rf, ri, team, b, bf, bi, cfg, icfg) -> int:
     owner = bi[b, OWNER]
     x0, y0, x1, y1 = bf[b, BLAST_X], bf[b, BLAST_Y], bf[b, BX], bf[b, BY]
@@ -331,7 +331,7 @@ def _victim(rf, ri, team, b, bf, bi, cfg, icfg) -> int:
     return crossed if crossed >= 0 else touched
 
 
-@njit(cache=True)
+@kernel()
 def _segments_intersect(bf: np.ndarray, b: int, o: int) -> bool:
     x1, y1, x2, y2 = bf[o, BLAST_X], bf[o, BLAST_Y], bf[o, BX], bf[o, BY]
     x3, y3, x4, y4 = bf[b, BLAST_X], bf[b, BLAST_Y], bf[b, BX], bf[b, BY]
@@ -345,7 +345,7 @@ def _segments_intersect(bf: np.ndarray, b: int, o: int) -> bool:
     return 0 <= ua <= 1 and 0 <= ub <= 1
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _update_bullets(rf, ri, ai, af, bf, bi, dd, team, ev, comp, rng, order, deaths, cfg, icfg) -> None:
     n = ai[N_BULLETS]
     if n == 0:
@@ -390,13 +390,15 @@ def _update_bullets(rf, ri, ai, af, bf, bi, dd, team, ev, comp, rng, order, deat
     for b in range(n):
         if bi[b, BACTIVE]:
             if kept != b:
-                bf[kept, :] = bf[b, :]
-                bi[kept, :] = bi[b, :]
+                for field in range(N_BF):
+                    bf[kept, field] = bf[b, field]
+                for field in range(N_BI):
+                    bi[kept, field] = bi[b, field]
             kept += 1
     ai[N_BULLETS] = kept
 
 
-@njit(cache=True)
+@kernel()
 def _bullet_hit_event(rf, ri, ai, af, dd, team, ev, comp, b, victim, bf, bi, deaths, cfg) -> None:
     owner = bi[b, OWNER]
     bi[b, BACTIVE] = 0
@@ -424,7 +426,7 @@ def _bullet_hit_event(rf, ri, ai, af, dd, team, ev, comp, b, victim, bf, bi, dea
         rf[owner, ENERGY] += 3.0 * power
 
 
-@njit(cache=True)
+@kernel()
 def _hit_wall(rf, ai, af, r, cfg) -> bool:
     half = cfg[C_HALF]
     min_x, min_y = half, half
@@ -452,7 +454,7 @@ def _hit_wall(rf, ai, af, r, cfg) -> bool:
     return True
 
 
-@njit(cache=True)
+@kernel()
 def _hit_robots(rf, ri, ai, af, dd, team, ev, comp, r, deaths, cfg, icfg) -> None:
     size, two_pi, pi = cfg[C_SIZE], cfg[C_TWO_PI], math.pi
     ri[r, IN_COLLISION] = 0
@@ -489,7 +491,7 @@ def _hit_robots(rf, ri, ai, af, dd, team, ev, comp, r, deaths, cfg, icfg) -> Non
                 rf[r, RAM_KILL] += _kill_bonus(dd, team, r, o, cfg[C_RAM_KILL])
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _may_touch(rf, ri, r, cfg, icfg) -> bool:
     half, reach = cfg[C_HALF] + 1.0, cfg[C_SIZE] + 1.0
     x, y = rf[r, X], rf[r, Y]
@@ -501,7 +503,7 @@ def _may_touch(rf, ri, r, cfg, icfg) -> bool:
     return False
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _advance(rf, ri, r, cfg) -> None:
     distance = rf[r, DIST]
     stopped = distance == 0.0 and rf[r, VEL] == 0.0
@@ -518,7 +520,7 @@ def _advance(rf, ri, r, cfg) -> None:
         rf[r, Y] += velocity * math.cos(rf[r, HEADING])
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _move(rf, ri, ai, af, dd, team, ev, comp, r, deaths, cfg, icfg) -> None:
     two_pi = cfg[C_TWO_PI]
     rf[r, HEAT] = pymax(0.0, rf[r, HEAT] - cfg[C_COOLING])
@@ -543,7 +545,7 @@ def _move(rf, ri, ai, af, dd, team, ev, comp, r, deaths, cfg, icfg) -> None:
     _hit_robots(rf, ri, ai, af, dd, team, ev, comp, r, deaths, cfg, icfg)
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _update_robots(rf, ri, ai, af, dd, team, ev, comp, rng, order, deaths, cfg, icfg) -> None:
     zap = cfg[C_ZAP] if ai[INACTIVE_TURNS] > icfg[I_INACTIVITY_TIME] else 0.0
     n = icfg[I_ROBOTS]
@@ -566,7 +568,7 @@ def _update_robots(rf, ri, ai, af, dd, team, ev, comp, rng, order, deaths, cfg, 
                     rf[r, TURN] = 0.0
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _tick(rf, ri, ai, af, bf, bi, dd, team, team_size, ev, comp, rng, order, deaths, cfg, icfg) -> None:
     _fire(rf, ri, ai, af, bf, bi, cfg, icfg)
     first_death = ai[DEATHS]
@@ -602,7 +604,7 @@ def _tick(rf, ri, ai, af, bf, bi, dd, team, team_size, ev, comp, rng, order, dea
 
 
 # -- the env's step ----------------------------------------------------------------------------------
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _body_turn_this_tick(rf, ri, r, cfg) -> float:
     if ri[r, IN_COLLISION] or rf[r, TURN] == 0.0:
         return 0.0
@@ -610,7 +612,7 @@ def _body_turn_this_tick(rf, ri, r, cfg) -> float:
     return pymax(-rate, pymin(rate, rf[r, TURN]))
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _nearest_enemy(rf, ri, enemies, n_enemies, r, live_only) -> int:
     best, best_d2 = -1, math.inf
     for k in range(n_enemies[r]):
@@ -624,7 +626,7 @@ def _nearest_enemy(rf, ri, enemies, n_enemies, r, live_only) -> int:
     return best
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _run_gunners(rf, ri, paper_act, enemies, n_enemies, cfg, icfg) -> None:
     two_pi, pi, half = cfg[C_TWO_PI], math.pi, cfg[C_HALF]
     for r in range(icfg[I_ROBOTS]):
@@ -642,14 +644,16 @@ def _run_gunners(rf, ri, paper_act, enemies, n_enemies, cfg, icfg) -> None:
             rf[r, GUN_TURN] = 0.0
             continue
         dx, dy = rf[target, X] - rf[r, X], rf[target, Y] - rf[r, Y]
-        distance = hypot(dx, dy)
         error = normal_relative(math.atan2(dx, dy) - rf[r, GUN], two_pi, pi)
         rf[r, GUN_TURN] = error - _body_turn_this_tick(rf, ri, r, cfg)
-        if rf[r, HEAT] == 0.0 and abs(error) <= math.atan2(half, pymax(distance, 1.0)):
+        if rf[r, HEAT] != 0.0:  # the distance only matters to a cool gun
+            continue
+        distance = hypot(dx, dy)
+        if abs(error) <= math.atan2(half, pymax(distance, 1.0)):
             rf[r, FIRE] = 3.0 if distance < 200 else 2.0 if distance < 400 else 1.0
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _command(rf, r, action, paper_act, cfg, version) -> None:
     if paper_act[r]:
         body = action + 1
@@ -674,14 +678,13 @@ def _command(rf, r, action, paper_act, cfg, version) -> None:
         rf[r, DIST], rf[r, TURN] = 0.0, -cfg[C_TURN_ANGLE]
 
 
-@njit(cache=True)
+@kernel()
 def step_arenas(stepping, actions, rf, ri, ai, af, bf, bi, dd, team, team_size, paper_act, enemies, n_enemies,
-                ev, comp, rewards, terminated, truncated, rng, cfg, icfg) -> int:  # fmt: skip
+                ev, comp, rewards, terminated, truncated, rng, cfg, icfg, order, deaths) -> int:  # fmt: skip
     """One env step of every arena with ``stepping[n]``: commands, ``action_ticks`` ticks (with the paper's
-    gunner before each), then rewards, ends and the live agents. Returns the first arena in error, or -1."""
+    gunner before each), then rewards, ends and the live agents. Returns the first arena in error, or -1.
+    ``order`` (``max(robots, bullets) + 1`` int64) and ``deaths`` (``robots`` int64) are scratch."""
     n_robots = icfg[I_ROBOTS]
-    order = np.empty(max(n_robots, icfg[I_BULLETS]) + 1, dtype=np.int64)
-    deaths = np.empty(n_robots, dtype=np.int64)
     failed = -1
     for n in range(stepping.size):
         if not stepping[n]:
@@ -724,16 +727,37 @@ def step_arenas(stepping, actions, rf, ri, ai, af, bf, bi, dd, team, team_size, 
 
 
 # -- observations --------------------------------------------------------------------------------------
-@njit(cache=True, inline="always")
-def _encode_paper(heading: float, bearing: float, distance: float, two_pi: float) -> int:
-    d_bin = min(19, int(distance // 50.0))
+_BIN_EDGE_MARGIN = 1e-9  # relative: sqrt(dx * dx + dy * dy) is within 3e-16 of the correctly rounded hypot
+_SAFE_SQUARE = 1e-200  # above it, no square or sum is subnormal and that bound holds
+
+
+@kernel(inline="always")
+def distance_bin(dx: float, dy: float) -> int:
+    """The paper state's distance bin, ``min(19, int(math.hypot(dx, dy) // 50.0))``, exactly: from a plain
+    ``sqrt`` (a few times cheaper than :func:`hypot`) wherever no bin edge lies within its error, else from
+    :func:`hypot`."""
+    squared = dx * dx + dy * dy
+    if squared > _SAFE_SQUARE:
+        distance = math.sqrt(squared)
+        margin = distance * _BIN_EDGE_MARGIN
+        below = math.floor(distance / 50.0)
+        if below >= 19.0:
+            if distance - 950.0 > margin:
+                return 19
+        elif distance - below * 50.0 > margin and (below + 1.0) * 50.0 - distance > margin:
+            return int(below)
+    return min(19, int(hypot(dx, dy) // 50.0))
+
+
+@kernel(inline="always")
+def _encode_paper(heading: float, bearing: float, d_bin: int, two_pi: float) -> int:
     width = two_pi / 4
     h_bin = int(python_mod(heading + width / 2, two_pi) // width) % 4
     b_bin = int(python_mod(bearing + width / 2, two_pi) // width) % 4
     return (h_bin * 4 + b_bin) * 20 + d_bin
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _paper_state(a_rf, a_ri, enemies, n_enemies, r, two_pi) -> int:
     """The env's ``_observe_paper``: the nearest living enemy (else the nearest), binned."""
     if n_enemies[r] == 1:
@@ -744,10 +768,10 @@ def _paper_state(a_rf, a_ri, enemies, n_enemies, r, two_pi) -> int:
             target = _nearest_enemy(a_rf, a_ri, enemies, n_enemies, r, False)
     heading = a_rf[r, HEADING]
     dx, dy = a_rf[target, X] - a_rf[r, X], a_rf[target, Y] - a_rf[r, Y]
-    return _encode_paper(heading, math.atan2(dx, dy) - heading, hypot(dx, dy), two_pi)
+    return _encode_paper(heading, math.atan2(dx, dy) - heading, distance_bin(dx, dy), two_pi)
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _own_fields(out, a_rf, r, w, h, cfg) -> None:
     """The first 9 floats of a vector observation, v0's and v1's alike: the robot's own state."""
     heading = a_rf[r, HEADING]
@@ -763,7 +787,7 @@ def _own_fields(out, a_rf, r, w, h, cfg) -> None:
     out[8] = math.cos(gun)
 
 
-@njit(cache=True)
+@kernel()
 def observe(observing, rf, ri, paper_obs, enemies, n_enemies, slots, paper_out, vector_out, cfg, icfg) -> None:
     """Every robot's observation in every arena with ``observing[n]``: the env's ``_observe_paper`` and
     ``_observe_vector``; a dead robot kept by ``dead_agents="keep"`` sees 0 or zeros."""
@@ -807,13 +831,13 @@ def observe(observing, rf, ri, paper_obs, enemies, n_enemies, slots, paper_out, 
             out[at : 9 + 8 * slots] = 0.0
 
 
-@njit(cache=True)
-def observe_v1(observing, rf, ri, paper_obs, team, enemies, n_enemies, paper_out, vector_out, cfg, icfg) -> None:
+@kernel()
+def observe_v1(observing, rf, ri, paper_obs, team, enemies, n_enemies, paper_out, vector_out, cfg, icfg, order,
+               distance) -> None:  # fmt: skip
     """v1's observations (``TankArenaEnvV1._observe_vector``): the own fields, then a block per other robot,
-    the living nearest first (ties by index), then the dead by index; paper observations as v0's."""
+    the living nearest first (ties by index), then the dead by index; paper observations as v0's.
+    ``order`` (int64) and ``distance`` (float64), ``robots`` long, are scratch."""
     two_pi, w, h, n_robots = cfg[C_TWO_PI], cfg[C_WIDTH], cfg[C_HEIGHT], icfg[I_ROBOTS]
-    order = np.empty(n_robots, dtype=np.int64)
-    distance = np.empty(n_robots)
     for n in range(observing.size):
         if not observing[n]:
             continue

@@ -217,6 +217,10 @@ class BatchedTankArena:
         icfg[k.I_INACTIVITY_TIME], icfg[k.I_GUNNERS] = rules.inactivity_time, int(self._paper_act.any())
         icfg[k.I_VERSION] = self.version
         self._icfg = icfg
+        # the kernels' scratch (they allocate nothing: aemadm_arena._jit)
+        self._order = np.empty(max(r, bullets) + 1, dtype=np.int64)
+        self._deaths = np.empty(r, dtype=np.int64)
+        self._distances = np.empty(r)
         self._keep_dead = bool(icfg[k.I_KEEP_DEAD])
         self._raise_masked = self.options.masked_actions is spec.MaskedActions.RAISE
         self._mask_in_obs = self.options.action_mask_in is not spec.MaskIn.INFOS
@@ -321,7 +325,7 @@ class BatchedTankArena:
         failed = k.step_arenas(
             stepping, commands, self._rf, self._ri, self._ai, self._af, self._bf, self._bi, self._dd, self._team,
             self._team_size, self._paper_act, self._enemies, self._n_enemies, self._ev, self._comp, self._rewards,
-            self._terminated, self._truncated, self._rng, self._cfg, self._icfg,
+            self._terminated, self._truncated, self._rng, self._cfg, self._icfg, self._order, self._deaths,
         )  # fmt: skip
         if failed >= 0:
             raise RuntimeError(f"arena {failed}: more bullets in flight than its {self._icfg[k.I_BULLETS]} slots")
@@ -401,7 +405,8 @@ class BatchedTankArena:
     def _observe(self, mask: np.ndarray) -> None:
         if self.version == 1:
             k.observe_v1(mask, self._rf, self._ri, self._paper_obs, self._team, self._enemies, self._n_enemies,
-                         self._paper_out, self._vector_out, self._cfg, self._icfg)  # fmt: skip
+                         self._paper_out, self._vector_out, self._cfg, self._icfg, self._order,
+                         self._distances)  # fmt: skip
             return
         k.observe(mask, self._rf, self._ri, self._paper_obs, self._enemies, self._n_enemies, self._slots,
                   self._paper_out, self._vector_out, self._cfg, self._icfg)  # fmt: skip

@@ -74,6 +74,38 @@ def _python_ops(values, out):  # type: ignore[no-untyped-def]
 EDGES = st.sampled_from([0.0, -0.0, 2 * math.pi, -2 * math.pi, math.pi])
 
 
+@njit  # not cached, as _python_ops
+def _distance_bins(dx, dy, out):  # type: ignore[no-untyped-def]
+    for i in range(dx.size):
+        out[i] = _kernels.distance_bin(dx[i], dy[i])
+
+
+def _near_a_bin_edge(draw_edge: int, angle: float, ulps: int) -> tuple[float, float]:
+    distance = np.nextafter(50.0 * draw_edge, math.inf if ulps > 0 else -math.inf) if ulps else 50.0 * draw_edge
+    for _ in range(abs(ulps) - 1):
+        distance = np.nextafter(distance, math.inf if ulps > 0 else -math.inf)
+    return float(distance * math.sin(angle)), float(distance * math.cos(angle))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.floats(-1500, 1500, allow_nan=False), st.floats(-1500, 1500, allow_nan=False))
+        | st.builds(_near_a_bin_edge, st.integers(0, 21), st.floats(-4, 4), st.integers(-3, 3))
+        | st.tuples(st.floats(-1e-150, 1e-150), st.floats(-1e-150, 1e-150)),
+        min_size=1,
+        max_size=40,
+    )
+)
+def test_the_paper_distance_bin_is_the_hypot_bin_exactly(pairs):
+    """The cheap sqrt path may answer only where it cannot differ from CPython's hypot: near a bin edge
+    (a few ulps either side of 50 k) and for tiny offsets it falls back to hypot."""
+    dx, dy = np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
+    out = np.empty(dx.size, dtype=np.int64)
+    _distance_bins(dx, dy, out)
+    assert out.tolist() == [min(19, int(math.hypot(x, y) // 50.0)) for x, y in pairs]
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.floats(-1e4, 1e4, allow_nan=False) | EDGES, min_size=2, max_size=50))
 def test_the_kernels_arithmetic_is_pythons_bit_for_bit(values):
