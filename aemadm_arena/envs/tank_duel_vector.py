@@ -40,7 +40,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from aemadm_arena._validate import env_seed, integer
-from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
+from aemadm_arena.envs.tank_arena.batched import BatchedTankArena, arena_row
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules
 from aemadm_arena.envs.tank_duel import LEARNER, TankDuelEnv, TankDuelEnvV1
 from aemadm_arena.errors import ArgumentValueError
@@ -144,7 +144,7 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
             chosen = np.zeros(self.num_envs, dtype=np.int64)
             policies = self._policies[agent]
             for i in np.flatnonzero(acting).tolist():
-                obs = _row(observations, i)
+                obs = arena_row(observations, i)
                 chosen[i] = int(policies[i].act(obs, obs["action_mask"] if isinstance(obs, dict) else None))
             actions[agent] = chosen
         return actions
@@ -245,13 +245,6 @@ def _mode(value: Any) -> AutoresetMode | None:
         return None
 
 
-def _row(observations: Any, i: int) -> Any:
-    if isinstance(observations, dict):
-        return {key: value[i] for key, value in observations.items()}
-    value = observations[i]
-    return np.int64(value) if np.ndim(value) == 0 else value
-
-
 def _with_masks(info: dict[str, Any], n: int) -> dict[str, Any]:
     out: dict[str, Any] = {}
     every = np.ones(n, dtype=bool)
@@ -264,7 +257,7 @@ def _with_masks(info: dict[str, Any], n: int) -> dict[str, Any]:
 def _objects(observations: Any, rows: np.ndarray) -> np.ndarray:
     out = np.empty(rows.size, dtype=object)
     for i in np.flatnonzero(rows).tolist():
-        out[i] = _row(observations, i)
+        out[i] = arena_row(observations, i)
     return out
 
 

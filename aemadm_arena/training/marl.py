@@ -49,7 +49,7 @@ from torch import nn
 from aemadm_arena import arena_spec as spec
 from aemadm_arena._validate import choice, integer, real
 from aemadm_arena.agents.deep import DeepAgent
-from aemadm_arena.envs.tank_arena.batched import BatchedTankArena
+from aemadm_arena.envs.tank_arena.batched import BatchedTankArena, arena_row
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive
@@ -184,7 +184,7 @@ class _Seat:
             return np.asarray(self.batched.act(observations, acting), dtype=np.int64)
         out = np.zeros(self.n, dtype=np.int64)
         for i in np.flatnonzero(acting).tolist():
-            obs = _row(observations, i)
+            obs = arena_row(observations, i)
             out[i] = int(self.policies[i].act(obs, obs["action_mask"] if isinstance(obs, dict) else None))
         return out
 
@@ -309,13 +309,6 @@ def _entrant(spec_text: str) -> Any:
     from aemadm_arena.tournament.entrants import resolve_spec
 
     return resolve_spec(spec_text)
-
-
-def _row(observations: Any, i: int) -> Any:
-    if isinstance(observations, dict):
-        return {key: value[i] for key, value in observations.items()}
-    value = observations[i]
-    return np.int64(value) if np.ndim(value) == 0 else value
 
 
 def _views(observations: dict[str, Any], learners: Sequence[str]) -> np.ndarray:

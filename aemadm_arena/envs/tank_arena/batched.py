@@ -49,7 +49,7 @@ from aemadm_arena.envs.tank_arena.result import TEAMS
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
-__all__ = ["BatchedTankArena", "bytes_per_arena"]
+__all__ = ["BatchedTankArena", "arena_row", "bytes_per_arena"]
 
 _EVENT_NAMES = ("hits", "hit_by", "rams", "rammed_by")
 _COMPONENTS = ("attack", "evade", "avoid_collision")
@@ -78,6 +78,15 @@ def bytes_per_arena(team_sizes: tuple[int, int], rules: Rules = RULES, obs_bytes
     floats = robots * (k.N_RF + robots + len(_COMPONENTS)) + k.N_AF + bullets * k.N_BF
     ints = k.N_AI * 8 + bullets * k.N_BI * 8 + robots * (k.N_RI + 2) + robots * k.N_EV * 4 + ROW * 8
     return floats * 8 + ints + obs_bytes
+
+
+def arena_row(observations: Any, i: int) -> Any:
+    """Arena ``i``'s observation out of one agent's batched observations, as a single env returns it: a
+    masked dict's fields row by row, a paper state as ``np.int64``."""
+    if isinstance(observations, dict):
+        return {key: value[i] for key, value in observations.items()}
+    value = observations[i]
+    return np.int64(value) if np.ndim(value) == 0 else value
 
 
 def _available_memory() -> int | None:
