@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import tempfile
 import time
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 from pathlib import Path
@@ -545,23 +546,32 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
 
 def _plot_marl(result: BaselinesResult, out_dir: Path) -> Path:
     """The multi-agent baselines' curves: score ratio per robot against tracker, 1 v 1, by steps."""
+    sizes = "v".join(map(str, result.config.marl_team_sizes))
+    return plot_against_tracker(
+        result.marl_rows(),
+        out_dir / "baselines_marl.png",
+        xlabel=f"steps of training (every learning robot's, {sizes})",
+        title=f"tank_arena-v1, against tracker 1 v 1: median, 95% CI over {result.config.seeds} seeds",
+    )
+
+
+def plot_against_tracker(rows: Sequence[dict[str, Any]], path: Path, *, xlabel: str, title: str) -> Path:
+    """Curves of score ratio per robot against tracker (rows of :meth:`BaselinesResult.marl_rows`' shape):
+    each median with its 95% CI band, a dashed line where it stops improving, and the even fight."""
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6, 4))
-    for row in result.marl_rows():
+    for row in rows:
         low, high = zip(*row["ci"], strict=True)
         (line,) = ax.plot(row["steps"], row["median"], marker=".", label=row["label"])
         ax.fill_between(row["steps"], low, high, color=line.get_color(), alpha=0.15)
         if row["stops_improving_at"] is not None:
             ax.axvline(row["stops_improving_at"], color=line.get_color(), lw=0.7, ls="--")
     ax.axhline(0.5, color="k", lw=0.7, ls=":")
-    sizes = "v".join(map(str, result.config.marl_team_sizes))
-    ax.set(xlabel=f"steps of training (every learning robot's, {sizes})", ylabel="score ratio per robot",
-           title=f"tank_arena-v1, against tracker 1 v 1: median, 95% CI over {result.config.seeds} seeds")  # fmt: skip
+    ax.set(xlabel=xlabel, ylabel="score ratio per robot", title=title)
     ax.title.set_fontsize(9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    path = out_dir / "baselines_marl.png"
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
@@ -631,6 +641,15 @@ def _marl_lines(result: BaselinesResult) -> list[str]:
         "those are v0 arenas. Median over training seeds [95% CI]; range: the seeds' lowest and highest last "
         "score; against tracker: Wilcoxon signed-rank of the last scores against 0.5, Holm over these baselines.",
         "",
+        *against_tracker_lines(rows, quick=c.quick),
+    ]
+    return [*lines, "", "![multi-agent sample efficiency](figures/baselines_marl.png)", ""]
+
+
+def against_tracker_lines(rows: Sequence[dict[str, Any]], *, quick: bool = False) -> list[str]:
+    """The table of curves against tracker (rows of :meth:`BaselinesResult.marl_rows`' shape): first and last
+    score, the seeds' range, where each stops improving, the test against an even fight; then each verdict."""
+    lines = [
         "| learner | first | last | seeds' range | stops improving at | training s | against tracker | Holm p |",
         "|---|---|---|---|---|---|---|---|",
     ]
@@ -641,13 +660,13 @@ def _marl_lines(result: BaselinesResult) -> list[str]:
         lines.append(
             f"| {row['label']} | {row['median'][0]:.3f} [{low0:.3f}, {high0:.3f}] | {row['median'][-1]:.3f} "
             f"[{low1:.3f}, {high1:.3f}] | {row['last_range'][0]:.3f}-{row['last_range'][1]:.3f} | {flat} | "
-            f"{row['train_wall_s']:.0f} | {test.outcome(quick=c.quick, lower='lower', higher='higher')} | "
+            f"{row['train_wall_s']:.0f} | {test.outcome(quick=quick, lower='lower', higher='higher')} | "
             f"{test.p_holm:.3g} |"
         )
     lines.append("")
     for row in rows:
         test = Comparison(**row["against_tracker"])
-        if c.quick:
+        if quick:
             verdict = "not tested in a smoke run"
         else:
             verdict = (
@@ -655,7 +674,7 @@ def _marl_lines(result: BaselinesResult) -> list[str]:
             )
         lines.append(f"- {row['label']} beats `tracker` 1 v 1 at the end of training: {verdict} "
                      f"({test.evidence('', 3)}).")  # fmt: skip
-    return [*lines, "", "![multi-agent sample efficiency](figures/baselines_marl.png)", ""]
+    return lines
 
 
 def _dqn(config: BaselinesConfig) -> str:

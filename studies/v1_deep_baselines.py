@@ -1,0 +1,136 @@
+"""Single-agent deep baselines on ``TankDuel-v1`` (the aimable gun), 10 training seeds on 64 batched arenas.
+
+Each training seed trains one algorithm against ``tracker`` in ``TankDuel-v1`` (vector observations, full
+actions: 5 moves x 9 gun turns x 4 fire powers, masked shots held) on 64 batched arenas, with the
+multi-agent baselines' batched PPO settings (:data:`~aemadm_arena.training.hyperparameters.MARL_HYPERPARAMETERS`:
+rollouts of 128 steps an arena, minibatches of 1,024, 4 epochs) in place of the one-env table's (512 steps,
+minibatches of 64, 10 epochs: at 64 arenas that is 5,120 gradient steps a rollout). At each checkpoint the
+greedy policy so far plays ``--eval-rounds`` rounds against ``tracker`` (one per batched arena); the curves,
+where each stops improving and the Holm-tested verdict against an even fight use the report code of
+``reproduce baselines`` (:mod:`aemadm_arena.experiments.baselines`). The seeds are jobs of the package's
+local pool.
+
+    python studies/v1_deep_baselines.py [--algorithms ppo,maskable-ppo] [--seeds 10] [--steps 3000000]
+                                        [--workers 2] [--out docs/results/v1-deep]
+    python studies/v1_deep_baselines.py --report docs/results/v1-deep   # the report and figure again, no training
+
+Writes ``v1_deep.json`` (every seed's curve and wall-clock, and the rows), ``v1_deep.md`` and
+``figures/v1_deep.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import dataclass
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+from aemadm_arena.experiments import baselines
+from aemadm_arena.jobs import run_jobs
+from aemadm_arena.seeding import derive
+
+LABELS = {"ppo": "PPO", "maskable-ppo": "MaskablePPO"}
+MAX_CYCLES = 1000  # as the multi-agent baselines' training and evaluation
+ENV = f"aemadm_arena/TankDuel-v1:obs_type=vector:action_type=full:max_cycles={MAX_CYCLES}"
+BASE_SEED = 2020
+
+
+@dataclass(frozen=True)
+class Job:
+    algorithm: str
+    seed: int
+
+
+def train(job: Job, steps: int, checkpoints: int, eval_rounds: int, num_envs: int) -> dict[str, Any]:
+    from aemadm_arena.training.deep import DeepTrainConfig, train_deep
+    from aemadm_arena.training.hyperparameters import MARL_HYPERPARAMETERS
+    from aemadm_arena.training.marl import tracker_ratio
+
+    seed = derive(BASE_SEED, (4, list(LABELS).index(job.algorithm), job.seed))
+    curve: list[tuple[int, float]] = []
+
+    def evaluate(at: int, agent: Any) -> None:
+        curve.append((at, tracker_ratio(agent, eval_rounds, derive(seed, (at,)) % 2**31, max_cycles=MAX_CYCLES)))
+
+    config = DeepTrainConfig(
+        job.algorithm, ENV, steps=steps, seed=seed % 2**31, eval_episodes=0, num_envs=num_envs,
+        params=tuple(MARL_HYPERPARAMETERS.items()),
+    )  # fmt: skip
+    snapshots = [round(steps * (i + 1) / checkpoints) for i in range(checkpoints)]
+    trained = train_deep(config, snapshots=snapshots, on_snapshot=evaluate)
+    return {"curve": curve, "wall_s": trained.wall_s}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--algorithms", default="ppo", help=f"comma-separated, of {', '.join(LABELS)} (default ppo)")
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--steps", type=int, default=3_000_000)
+    parser.add_argument("--checkpoints", type=int, default=10)
+    parser.add_argument("--eval-rounds", type=int, default=64)
+    parser.add_argument("--num-envs", type=int, default=64)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", default="docs/results/v1-deep")
+    parser.add_argument("--report", default=None, help="a folder this script wrote: its report and figure again")
+    args = parser.parse_args(argv)
+    if args.report is not None:
+        folder = Path(args.report)
+        data = json.loads((folder / "v1_deep.json").read_text())
+        return _write(folder, data["runs"], data)
+    algorithms = [a for a in args.algorithms.split(",") if a]
+    unknown = [a for a in algorithms if a not in LABELS]
+    if unknown or not algorithms:
+        parser.error(f"--algorithms: {', '.join(unknown) or 'none given'}; known: {', '.join(LABELS)}")
+    jobs = [Job(a, s) for a in algorithms for s in range(args.seeds)]
+    work = partial(train, steps=args.steps, checkpoints=args.checkpoints, eval_rounds=args.eval_rounds,
+                   num_envs=args.num_envs)  # fmt: skip
+    start = time.perf_counter()
+    runs: dict[str, list[dict[str, Any]]] = {LABELS[a]: [] for a in algorithms}
+    for job, out in run_jobs(work, jobs, workers=args.workers, desc="train v1"):
+        runs[LABELS[job.algorithm]].append({"seed": job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
+    for label in runs:
+        runs[label].sort(key=lambda run: run["seed"])
+    command = "python studies/v1_deep_baselines.py " + " ".join(sys.argv[1:] if argv is None else argv)
+    settings = {"command": command.strip(), "wall_s": time.perf_counter() - start, "steps": args.steps,
+                "seeds": args.seeds, "workers": args.workers, "num_envs": args.num_envs,
+                "eval_rounds": args.eval_rounds, "env": ENV}  # fmt: skip
+    return _write(Path(args.out), runs, settings)
+
+
+def _write(folder: Path, runs: dict[str, list[dict[str, Any]]], settings: dict[str, Any]) -> int:
+    result = baselines.BaselinesResult(baselines.BaselinesConfig(seeds=settings["seeds"]), {}, {}, runs)
+    rows = result.marl_rows()
+    (folder / "figures").mkdir(parents=True, exist_ok=True)
+    data = {**{k: v for k, v in settings.items() if k not in ("runs", "rows")}, "runs": runs, "rows": rows}
+    (folder / "v1_deep.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
+    baselines.plot_against_tracker(
+        rows, folder / "figures" / "v1_deep.png", xlabel=f"env steps of training ({settings['num_envs']} arenas)",
+        title=f"TankDuel-v1 against tracker: median, 95% CI over {settings['seeds']} seeds",
+    )  # fmt: skip
+    (folder / "v1_deep.md").write_text("\n".join(_lines(rows, data)) + "\n")
+    print((folder / "v1_deep.md").read_text())
+    return 0
+
+
+def _lines(rows: list[dict[str, Any]], data: dict[str, Any]) -> list[str]:
+    lines = [
+        "## Single-agent deep baselines on TankDuel-v1",
+        "",
+        f"Made by `{data['command']}` in {data['wall_s'] / 60:.0f} min on this machine ({data['workers']} workers). "
+        f"Each of {data['seeds']} training seeds trained {data['steps']:,} env steps against `tracker` in "
+        f"`{data['env']}` on {data['num_envs']} batched arenas with the batched PPO settings; its greedy policy "
+        f"scored against `tracker` over {data['eval_rounds']} rounds at each checkpoint. Median over training "
+        "seeds [95% CI]; range: the seeds' lowest and highest last score; against tracker: Wilcoxon signed-rank "
+        "of the last scores against 0.5 (an even fight), Holm over these baselines.",
+        "",
+        *baselines.against_tracker_lines(rows),
+    ]
+    return [*lines, "", "![sample efficiency](figures/v1_deep.png)", ""]
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
