@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from typing import Any, ClassVar, cast
@@ -65,6 +66,47 @@ class TankArenaEnv(ParallelEnv):
         "is_parallelizable": True,
     }
 
+    # the options as the keyword arguments give them (plain strings), read-only: self.options owns them
+    @property
+    def team_sizes(self) -> tuple[int, int]:
+        return self.options.team_sizes
+
+    @property
+    def formation(self) -> str:
+        return str(self.options.formation)
+
+    @property
+    def obs_type(self) -> str | tuple[str, str]:
+        return self.options.kwargs()["obs_type"]
+
+    @property
+    def action_type(self) -> str | tuple[str, str]:
+        return self.options.kwargs()["action_type"]
+
+    @property
+    def friendly_fire(self) -> bool:
+        return self.options.friendly_fire
+
+    @property
+    def max_cycles(self) -> int:
+        return self.options.max_cycles
+
+    @max_cycles.setter
+    def max_cycles(self, value: int) -> None:  # PettingZoo's convention (its parallel_api_test sets it)
+        self.options = dataclasses.replace(self.options, max_cycles=value)
+
+    @property
+    def masked_actions(self) -> str:
+        return str(self.options.masked_actions)
+
+    @property
+    def dead_agents(self) -> str:
+        return str(self.options.dead_agents)
+
+    @property
+    def action_mask_in(self) -> str:
+        return str(self.options.action_mask_in)
+
     def __init__(
         self,
         team_sizes: Sequence[int] = (1, 1),
@@ -93,16 +135,6 @@ class TankArenaEnv(ParallelEnv):
             dead_agents=dead_agents,
             action_mask_in=action_mask_in,
         )
-        plain = self.options.kwargs()
-        self.team_sizes: tuple[int, int] = plain["team_sizes"]
-        self.formation: str = plain["formation"]
-        self.obs_type: str | tuple[str, str] = plain["obs_type"]
-        self.action_type: str | tuple[str, str] = plain["action_type"]
-        self.friendly_fire: bool = plain["friendly_fire"]
-        self.max_cycles: int = plain["max_cycles"]
-        self.masked_actions: str = plain["masked_actions"]
-        self.dead_agents: str = plain["dead_agents"]
-        self.action_mask_in: str = plain["action_mask_in"]
         self._mask_in_obs = self.options.action_mask_in is not spec.MaskIn.INFOS
         self._mask_in_info = self.options.action_mask_in is not spec.MaskIn.OBSERVATION
         # the modes as flags, read every step

@@ -518,3 +518,22 @@ def test_torchrl_wraps_the_arena_with_flat_infos_and_the_mask_in_the_infos():
     rollout = wrapped.rollout(8)
     assert rollout["blue", "observation"].shape[-1] == env.observation_space("blue_0").shape[0]
     assert rollout["blue", "action_mask"].shape[-1] == 60 and "score" in rollout["blue", "info"].keys()  # noqa: SIM118  (a TensorDict: in tests its keys)
+
+
+def test_the_envs_option_attributes_are_views_of_its_options():
+    """One owner: env.obs_type and the rest are read from env.options, so they cannot disagree with it."""
+    env = tank_arena_v0.parallel_env(team_sizes=(1, 2), obs_type=("vector", "paper"), masked_actions="hold_fire")
+    assert env.team_sizes == (1, 2) and env.obs_type == ("vector", "paper") and env.masked_actions == "hold_fire"
+    assert env.options.kwargs() == {name: getattr(env, name) for name in env.options.kwargs()}
+    with pytest.raises(AttributeError):
+        env.obs_type = "paper"
+    env.max_cycles = 7  # PettingZoo's convention: its parallel_api_test sets it
+    assert env.options.max_cycles == 7
+    env.reset(seed=0)
+    steps = 0
+    while env.agents:
+        env.step({a: 0 for a in env.agents})
+        steps += 1
+    assert steps <= 7
+    with pytest.raises(ValueError, match="max_cycles"):
+        env.max_cycles = 0
