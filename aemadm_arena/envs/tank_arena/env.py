@@ -66,6 +66,8 @@ class TankArenaEnv(ParallelEnv):
         "is_parallelizable": True,
     }
 
+    options: spec.ArenaOptions  # every option below is read from it
+
     # the options as the keyword arguments give them (plain strings), read-only: self.options owns them
     @property
     def team_sizes(self) -> tuple[int, int]:
