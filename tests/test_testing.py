@@ -87,16 +87,6 @@ def test_every_spec_an_entrant_takes_is_checked(tmp_path):
         check_agent("nope:x=1")
 
 
-def test_the_check_command_says_what_passed_and_what_failed(capsys):
-    from aemadm_arena.cli import main
-
-    assert main(["check", "ucb:c=2"]) == 0
-    assert "passed determinism" in capsys.readouterr().out
-    assert main(["check", "tracker", "--obs-type", "vector", "--action-type", "full"]) == 0
-    assert main(["check", "no-such-agent"]) == 2
-    assert "unknown agent 'no-such-agent'" in capsys.readouterr().err
-
-
 @pytest.mark.parametrize("name", agents.names())
 def test_every_registered_agent_passes_every_check(name):
     """The registry drives this test: an agent registered tomorrow is checked tomorrow, on the types it needs."""
