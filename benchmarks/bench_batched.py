@@ -1,5 +1,5 @@
-"""The batched arena's speed, side by side in one run: agent-steps/s at N = 4096 (1 v 1 and 1 v 4, paper
-observations, random actions), the pymunk env per core, memory per arena, and SB3 PPO on batched TankDuel
+"""The batched arena's speed, side by side in one run: agent-steps/s at N = 4096 (1 v 1, 1 v 4 and 2 v 2,
+paper observations, random actions), the pymunk env per core, memory per arena, and SB3 PPO on batched TankDuel
 against ``tracker`` and on CartPole-v1, both at 64 envs on one torch thread.
 
     python benchmarks/bench_batched.py [--num-envs 4096] [--ppo-steps 20000] [--out FILE]
@@ -112,6 +112,7 @@ def main(argv: list[str] | None = None) -> int:
 
     one = batched_rate((1, 1), args.num_envs, args.steps)
     four = batched_rate((1, 4), args.num_envs, max(10, args.steps // 3))
+    team = batched_rate((2, 2), args.num_envs, max(10, args.steps // 2))  # simple_tag's 4 agents
     single = pymunk_rate((1, 1), 3000)
     duel = ppo_rate(lambda: sb3_vec_env("aemadm_arena/TankDuel-v0", 64, obs_type="vector"), args.ppo_steps)
     cartpole = ppo_rate(lambda: make_vec_env(lambda: gym.make("CartPole-v1"), n_envs=64), args.ppo_steps)
@@ -123,6 +124,7 @@ def main(argv: list[str] | None = None) -> int:
         "num_envs": args.num_envs,
         "batched_1v1_agent_steps_per_s": round(one),
         "batched_1v4_agent_steps_per_s": round(four),
+        "batched_2v2_agent_steps_per_s": round(team),
         "pymunk_1v1_agent_steps_per_s": round(single),
         "batched_over_pymunk_1v1": round(one / single, 1),
         "bytes_per_1v1_arena": bytes_per_arena((1, 1)),
@@ -131,6 +133,7 @@ def main(argv: list[str] | None = None) -> int:
         "ppo_tank_duel_over_cartpole": round(duel / cartpole, 2),
         "vmas_simple_tag_agent_steps_per_s": None if vmas is None else round(vmas),
         "batched_1v1_over_vmas_simple_tag": None if vmas is None else round(one / vmas, 1),
+        "batched_2v2_over_vmas_simple_tag": None if vmas is None else round(team / vmas, 1),
         "peak_rss_mib_with_the_batch": round(rss, 1),
         "rss_growth_mib_over_10M_agent_steps": round(growth, 1),
         "goals": GOALS,
