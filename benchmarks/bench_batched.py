@@ -26,12 +26,15 @@ GOALS = {"batched_1v1": 2_000_000, "batched_1v4": 1_000_000, "over_pymunk": 40, 
          "bytes_per_1v1_arena": 8192}  # fmt: skip
 
 
-def batched_rate(team_sizes: tuple[int, int], num_envs: int, steps: int) -> float:
+def batched_rate(team_sizes: tuple[int, int], num_envs: int, steps: int, warm_up: int = 300) -> float:
+    """Agent-steps/s in the steady state: timed after ``warm_up`` steps, when rounds end and restart (an
+    autoreset) throughout, with bullets in flight; the first steps of a round alone run faster."""
     arena = BatchedTankArena(num_envs, team_sizes=team_sizes)
     arena.reset(seed=0)
     rng = np.random.default_rng(0)
     actions = [{a: rng.integers(0, 4, num_envs) for a in arena.possible_agents} for _ in range(16)]
-    arena.step(actions[0])  # compiled before the clock starts
+    for k in range(warm_up):  # compiled, and past the rounds' first steps, before the clock starts
+        arena.step(actions[k % 16])
     start = time.perf_counter()
     for k in range(steps):
         arena.step(actions[k % 16])
@@ -100,7 +103,9 @@ def vmas_rate(num_envs: int, steps: int) -> float | None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--num-envs", type=int, default=4096)
-    parser.add_argument("--steps", type=int, default=60, help="batched steps timed (default 60)")
+    parser.add_argument(
+        "--steps", type=int, default=300, help="batched steps timed, after 300 of warm-up (default 300)"
+    )
     parser.add_argument("--ppo-steps", type=int, default=20_000)
     parser.add_argument("--out", default=None)
     args = parser.parse_args(argv)
@@ -111,8 +116,8 @@ def main(argv: list[str] | None = None) -> int:
     from aemadm_arena.training.vec_env import sb3_vec_env
 
     one = batched_rate((1, 1), args.num_envs, args.steps)
-    four = batched_rate((1, 4), args.num_envs, max(10, args.steps // 3))
-    team = batched_rate((2, 2), args.num_envs, max(10, args.steps // 2))  # simple_tag's 4 agents
+    four = batched_rate((1, 4), args.num_envs, args.steps)
+    team = batched_rate((2, 2), args.num_envs, args.steps)  # simple_tag's 4 agents
     single = pymunk_rate((1, 1), 3000)
     duel = ppo_rate(lambda: sb3_vec_env("aemadm_arena/TankDuel-v0", 64, obs_type="vector"), args.ppo_steps)
     cartpole = ppo_rate(lambda: make_vec_env(lambda: gym.make("CartPole-v1"), n_envs=64), args.ppo_steps)

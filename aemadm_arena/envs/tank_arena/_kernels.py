@@ -680,9 +680,9 @@ def _command(rf, r, action, paper_act, cfg, version) -> None:
 
 @kernel()
 def step_arenas(stepping, actions, rf, ri, ai, af, bf, bi, dd, team, team_size, paper_act, enemies, n_enemies,
-                ev, comp, rewards, terminated, truncated, rng, cfg, icfg, order, deaths) -> int:  # fmt: skip
+                ev, comp, rewards, terminated, truncated, scores, rng, cfg, icfg, order, deaths) -> int:  # fmt: skip
     """One env step of every arena with ``stepping[n]``: commands, ``action_ticks`` ticks (with the paper's
-    gunner before each), then rewards, ends and the live agents. Returns the first arena in error, or -1.
+    gunner before each), then rewards, scores, ends and the live agents. Returns the first arena in error, or -1.
     ``order`` (``max(robots, bullets) + 1`` int64) and ``deaths`` (``robots`` int64) are scratch."""
     n_robots = icfg[I_ROBOTS]
     failed = -1
@@ -712,12 +712,14 @@ def step_arenas(stepping, actions, rf, ri, ai, af, bf, bi, dd, team, team_size, 
         over = a_ai[OVER] != 0
         trunc = a_ai[CYCLES] >= icfg[I_MAX_CYCLES] and not over
         for r in range(n_robots):
+            score = total(a_rf[r])
+            scores[n, r] = score
             if not a_ri[r, ACTIVE]:
                 rewards[n, r] = 0.0
                 terminated[n, r] = False
                 truncated[n, r] = False
                 continue
-            rewards[n, r] = total(a_rf[r]) - a_rf[r, BEFORE] if a_ri[r, SCORED] else 0.0
+            rewards[n, r] = score - a_rf[r, BEFORE] if a_ri[r, SCORED] else 0.0
             done = over or (not a_ri[r, ALIVE] and not icfg[I_KEEP_DEAD])
             terminated[n, r] = done
             truncated[n, r] = trunc
@@ -749,12 +751,26 @@ def distance_bin(dx: float, dy: float) -> int:
     return min(19, int(hypot(dx, dy) // 50.0))
 
 
+_QUARTER_EDGE_MARGIN = 1e-12  # absolute, on angles in [0, 2 pi): far above the rounding of x / width
+
+
+@kernel(inline="always")
+def quarter(angle: float, two_pi: float) -> int:
+    """The paper state's heading or bearing bin, ``int(((angle + w / 2) % two_pi) // w) % 4`` with
+    ``w = two_pi / 4``, exactly: from ``floor(x / w)`` where no bin edge is within its rounding, else from
+    Python's floor division (numba's is an ``fmod`` call)."""
+    width = two_pi / 4
+    x = python_mod(angle + width / 2, two_pi)
+    below = math.floor(x / width)
+    rest = x - below * width
+    if _QUARTER_EDGE_MARGIN < rest < width - _QUARTER_EDGE_MARGIN:
+        return int(below) % 4
+    return int(x // width) % 4
+
+
 @kernel(inline="always")
 def _encode_paper(heading: float, bearing: float, d_bin: int, two_pi: float) -> int:
-    width = two_pi / 4
-    h_bin = int(python_mod(heading + width / 2, two_pi) // width) % 4
-    b_bin = int(python_mod(bearing + width / 2, two_pi) // width) % 4
-    return (h_bin * 4 + b_bin) * 20 + d_bin
+    return (quarter(heading, two_pi) * 4 + quarter(bearing, two_pi)) * 20 + d_bin
 
 
 @kernel(inline="always")

@@ -180,6 +180,7 @@ class BatchedTankArena:
         self._rewards = np.zeros((n, r))
         self._terminated = np.zeros((n, r), dtype=bool)
         self._truncated = np.zeros((n, r), dtype=bool)
+        self._scores = np.zeros((n, r))  # every robot's score total, written by the step kernel and reset
         self._paper_out = np.zeros((n, r), dtype=np.int64)
         self._vector_out = np.zeros((n, r, self._vector_size()), dtype=np.float32)
         self._needs_reset = np.zeros(n, dtype=bool)
@@ -280,42 +281,44 @@ class BatchedTankArena:
         if indices.size and (indices.min() < 0 or indices.max() >= self.num_envs):
             raise ArgumentValueError(f"arena indices must be in [0, {self.num_envs}); got {indices.tolist()}")
         seeds = [None] * indices.size if seeds is None else list(seeds)
-        for n, seed in zip(indices.tolist(), seeds, strict=True):
-            self._reset_one(n, seed)
+        if indices.size:
+            poses = np.array([self._start_poses(n, seed) for n, seed in zip(indices.tolist(), seeds, strict=True)])
+            self._start_rounds(indices, poses)
         self._needs_reset[indices] = False
         if indices.size:
             mask = np.zeros(self.num_envs, dtype=bool)
             mask[indices] = True
             self._observe(mask)
 
-    def _reset_one(self, n: int, seed: int | None) -> None:
+    def _start_poses(self, n: int, seed: int | None) -> list[tuple[float, float, float]]:
+        """Arena ``n``'s start poses, drawn as a single env draws them, from its seed or its generator."""
         generator = self._generators[n]
         if seed is not None or generator is None:
             generator, _ = seeding.np_random(seed)
             self._generators[n] = generator
         else:
             to_generator(self._rng[n], generator)
-        rules, options = self.rules, self.options
-        poses = start_poses(rules, options.team_sizes, str(options.formation), generator)
+        poses = start_poses(self.rules, self.options.team_sizes, str(self.options.formation), generator)
         to_row(generator, self._rng[n])
-        rf, ri = self._rf[n], self._ri[n]
-        rf[:] = 0.0
-        masked = ri[:, k.MASKED].copy()  # v0's reset info repeats the last step's masked_action (kept as it is)
-        ri[:] = 0
-        ri[:, k.MASKED] = masked
-        rf[:, [k.X, k.Y, k.HEADING]] = poses
-        rf[:, k.GUN] = rf[:, k.HEADING]
-        rf[:, k.ENERGY] = rules.initial_energy
-        rf[:, k.HEAT] = rules.initial_gun_heat
-        ri[:, k.ALIVE] = 1
-        ri[:, k.ACTIVE] = 1
-        self._ai[n] = 0
-        self._ai[n, k.WINNER] = -1
-        self._af[n] = 0.0
-        self._bi[n] = 0
-        self._dd[n] = 0.0
-        self._ev[n] = 0
-        self._comp[n] = 0.0
+        return poses
+
+    def _start_rounds(self, indices: np.ndarray, poses: np.ndarray) -> None:
+        """The arenas ``indices`` at the start of a round, their robots at ``poses`` ``(len, robots, 3)``."""
+        rf, ri, rules = self._rf, self._ri, self.rules
+        masked = ri[indices, :, k.MASKED]  # v0's reset info repeats the last step's masked_action (kept as it is)
+        rf[indices] = 0.0
+        ri[indices] = 0
+        ri[indices, :, k.MASKED] = masked
+        for field, column in ((k.X, 0), (k.Y, 1), (k.HEADING, 2), (k.GUN, 2)):
+            rf[indices, :, field] = poses[:, :, column]
+        rf[indices, :, k.ENERGY] = rules.initial_energy
+        rf[indices, :, k.HEAT] = rules.initial_gun_heat
+        ri[indices, :, k.ALIVE] = 1
+        ri[indices, :, k.ACTIVE] = 1
+        self._ai[indices] = 0
+        self._ai[indices, k.WINNER] = -1
+        for array in (self._af, self._bi, self._dd, self._scores, self._ev, self._comp):
+            array[indices] = 0
 
     # -- step -----------------------------------------------------------------------------------------
     def step(
@@ -334,7 +337,8 @@ class BatchedTankArena:
         failed = k.step_arenas(
             stepping, commands, self._rf, self._ri, self._ai, self._af, self._bf, self._bi, self._dd, self._team,
             self._team_size, self._paper_act, self._enemies, self._n_enemies, self._ev, self._comp, self._rewards,
-            self._terminated, self._truncated, self._rng, self._cfg, self._icfg, self._order, self._deaths,
+            self._terminated, self._truncated, self._scores, self._rng, self._cfg, self._icfg, self._order,
+            self._deaths,
         )  # fmt: skip
         if failed >= 0:
             raise RuntimeError(f"arena {failed}: more bullets in flight than its {self._icfg[k.I_BULLETS]} slots")
@@ -472,18 +476,10 @@ class BatchedTankArena:
 
     def scores(self) -> np.ndarray:
         """``(num_envs, robots)``: every robot's Robocode score of the round so far."""
-        rf = self._rf
-        return (
-            rf[:, :, k.SURVIVAL]
-            + rf[:, :, k.LAST_SURVIVOR]
-            + rf[:, :, k.BULLET_DAMAGE]
-            + rf[:, :, k.BULLET_KILL]
-            + rf[:, :, k.RAM_DAMAGE]
-            + rf[:, :, k.RAM_KILL]
-        )
+        return self._scores.copy()
 
     def _infos(self, live: np.ndarray, reset: np.ndarray) -> dict[str, Any]:
-        scores, rf, ri = self.scores(), self._rf, self._ri
+        scores, rf, ri = self._scores, self._rf, self._ri
         masks = self.action_masks() if not self._paper_act.all() and self._mask_in_info else None
         quiet = reset[:, None] | ~live
         deaths = np.where(reset, 0, self._ai[:, k.DEATHS])

@@ -80,6 +80,46 @@ def _distance_bins(dx, dy, out):  # type: ignore[no-untyped-def]
         out[i] = _kernels.distance_bin(dx[i], dy[i])
 
 
+@njit  # not cached, as _python_ops
+def _quarters(angles, out):  # type: ignore[no-untyped-def]
+    for i in range(angles.size):
+        out[i] = _kernels.quarter(angles[i], 2 * math.pi)
+
+
+def _near_a_quarter_edge(k: int, ulps: int) -> float:
+    """An angle whose ``angle + w / 2`` is ``ulps`` ulps from the bin edge ``k w`` (found by stepping the
+    angle until the sum rounds there; the edge itself where no angle does)."""
+    width = math.pi / 2
+    target = k * width
+    for _ in range(abs(ulps)):
+        target = float(np.nextafter(target, math.inf if ulps > 0 else -math.inf))
+    angle = target - width / 2
+    for step in range(64):
+        candidate = float(np.nextafter(angle, math.inf if step % 2 else -math.inf) if step else angle)
+        for _ in range(step // 2):
+            candidate = float(np.nextafter(candidate, math.inf if step % 2 else -math.inf))
+        if candidate + width / 2 == target:
+            return candidate
+    return k * width - width / 2
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.floats(-20, 20, allow_nan=False) | st.builds(_near_a_quarter_edge, st.integers(1, 4), st.integers(-4, 4)),
+        min_size=1,
+        max_size=40,
+    )
+)
+def test_the_paper_heading_and_bearing_bins_are_pythons_exactly(angles):
+    """The floor(x / w) path may answer only away from a bin edge; at one (a few ulps either side) Python's
+    floor division decides."""
+    out = np.empty(len(angles), dtype=np.int64)
+    _quarters(np.array(angles), out)
+    width = 2 * math.pi / 4
+    assert out.tolist() == [int(((a + width / 2) % (2 * math.pi)) // width) % 4 for a in angles]
+
+
 def _near_a_bin_edge(draw_edge: int, angle: float, ulps: int) -> tuple[float, float]:
     distance = np.nextafter(50.0 * draw_edge, math.inf if ulps > 0 else -math.inf) if ulps else 50.0 * draw_edge
     for _ in range(abs(ulps) - 1):

@@ -55,7 +55,8 @@ class Pair:
         none = np.full((1, len(a.possible_agents)), -1, dtype=np.int64)
         k.step_arenas(np.ones(1, dtype=bool), none, a._rf, a._ri, a._ai, a._af, a._bf, a._bi, a._dd, a._team,
                       a._team_size, a._paper_act, a._enemies, a._n_enemies, a._ev, a._comp, a._rewards,
-                      a._terminated, a._truncated, a._rng, a._cfg, icfg, a._order, a._deaths)  # fmt: skip
+                      a._terminated, a._truncated, a._scores, a._rng, a._cfg, icfg, a._order,
+                      a._deaths)  # fmt: skip
         for r, robot in enumerate(self.world.robots):
             for name, field in _FIELDS.items():
                 assert a._rf[0, r, field] == getattr(robot, name), f"robot {r} {name}"
