@@ -188,12 +188,13 @@ def test_a_page_that_never_finishes_loading_fails_instead_of_hanging(chromium, t
     driver = chromium(timeout=3)  # its own browser: the hung page's renderer goes with it
     start = time.monotonic()
     try:
-        # chromedriver's page-load timeout, nearly always; on a loaded machine chromium has once handed the
-        # page back instead (a CI run of this session), still never loaded: either way nothing waits for it
+        # chromedriver's page-load timeout, nearly always; on a loaded machine chromium has handed the page
+        # back instead, never loaded. Nothing more is asked of the hung page: a script run on it then blocked
+        # for 600 s (chromedriver's 120 s read timeout, retried) in a fresh-clone CI run
         driver.get(hang.as_uri())
-        state = driver.execute_script("return document.readyState")
     except (TimeoutException, WebDriverException):
-        state = None
+        pass
     finally:
+        elapsed = time.monotonic() - start
         driver.quit()
-    assert state != "complete" and time.monotonic() - start < 30
+    assert elapsed < 30
