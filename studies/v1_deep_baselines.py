@@ -4,14 +4,16 @@ Each training seed trains one algorithm against ``tracker`` in ``TankDuel-v1`` (
 actions: 5 moves x 9 gun turns x 4 fire powers, masked shots held) on 64 batched arenas, with the
 multi-agent baselines' batched PPO settings (:data:`~aemadm_arena.training.hyperparameters.MARL_HYPERPARAMETERS`:
 rollouts of 128 steps an arena, minibatches of 1,024, 4 epochs) in place of the one-env table's (512 steps,
-minibatches of 64, 10 epochs: at 64 arenas that is 5,120 gradient steps a rollout). At each checkpoint the
+minibatches of 64, 10 epochs: at 64 arenas that is 5,120 gradient steps a rollout); DQN with
+:data:`~aemadm_arena.training.hyperparameters.BATCHED_DQN_HYPERPARAMETERS` (4 gradient steps of 256 samples a
+vector step, a replay buffer of 500,000, SB3's target update interval and exploration schedule). At each checkpoint the
 greedy policy so far plays ``--eval-rounds`` rounds against ``tracker`` (one per batched arena); the curves,
 where each stops improving and the Holm-tested verdict against an even fight use the report code of
 ``reproduce baselines`` (:mod:`aemadm_arena.experiments.baselines`). The seeds are jobs of the package's
-local pool.
+local pool, or Ray tasks with ``--backend ray`` (the same results).
 
-    python studies/v1_deep_baselines.py [--algorithms ppo,maskable-ppo] [--seeds 10] [--steps 3000000]
-                                        [--workers 2] [--out docs/results/v1-deep]
+    python studies/v1_deep_baselines.py [--algorithms ppo,maskable-ppo,dqn] [--seeds 10] [--steps 3000000]
+                                        [--workers 2] [--backend local|ray] [--out docs/results/v1-deep]
     python studies/v1_deep_baselines.py --report docs/results/v1-deep   # the report and figure again, no training
 
 Writes ``v1_deep.json`` (every seed's curve and wall-clock, and the rows), ``v1_deep.md`` and
@@ -30,10 +32,10 @@ from pathlib import Path
 from typing import Any
 
 from aemadm_arena.experiments import baselines
-from aemadm_arena.jobs import run_jobs
+from aemadm_arena.jobs import BACKENDS, backend, run_jobs
 from aemadm_arena.seeding import derive
 
-LABELS = {"ppo": "PPO", "maskable-ppo": "MaskablePPO"}
+LABELS = {"ppo": "PPO", "maskable-ppo": "MaskablePPO", "dqn": "DQN"}
 MAX_CYCLES = 1000  # as the multi-agent baselines' training and evaluation
 ENV = f"aemadm_arena/TankDuel-v1:obs_type=vector:action_type=full:max_cycles={MAX_CYCLES}"
 BASE_SEED = 2020
@@ -47,7 +49,7 @@ class Job:
 
 def train(job: Job, steps: int, checkpoints: int, eval_rounds: int, num_envs: int) -> dict[str, Any]:
     from aemadm_arena.training.deep import DeepTrainConfig, train_deep
-    from aemadm_arena.training.hyperparameters import MARL_HYPERPARAMETERS
+    from aemadm_arena.training.hyperparameters import BATCHED_DQN_HYPERPARAMETERS, MARL_HYPERPARAMETERS
     from aemadm_arena.training.marl import tracker_ratio
 
     seed = derive(BASE_SEED, (4, list(LABELS).index(job.algorithm), job.seed))
@@ -58,7 +60,7 @@ def train(job: Job, steps: int, checkpoints: int, eval_rounds: int, num_envs: in
 
     config = DeepTrainConfig(
         job.algorithm, ENV, steps=steps, seed=seed % 2**31, eval_episodes=0, num_envs=num_envs,
-        params=tuple(MARL_HYPERPARAMETERS.items()),
+        params=tuple((BATCHED_DQN_HYPERPARAMETERS if job.algorithm == "dqn" else MARL_HYPERPARAMETERS).items()),
     )  # fmt: skip
     snapshots = [round(steps * (i + 1) / checkpoints) for i in range(checkpoints)]
     trained = train_deep(config, snapshots=snapshots, on_snapshot=evaluate)
@@ -74,6 +76,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-rounds", type=int, default=64)
     parser.add_argument("--num-envs", type=int, default=64)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--backend", default="local", choices=BACKENDS, help="local processes or Ray")
     parser.add_argument("--out", default="docs/results/v1-deep")
     parser.add_argument("--report", default=None, help="a folder this script wrote: its report and figure again")
     args = parser.parse_args(argv)
@@ -90,7 +93,9 @@ def main(argv: list[str] | None = None) -> int:
                    num_envs=args.num_envs)  # fmt: skip
     start = time.perf_counter()
     runs: dict[str, list[dict[str, Any]]] = {LABELS[a]: [] for a in algorithms}
-    for job, out in run_jobs(work, jobs, workers=args.workers, desc="train v1"):
+    with backend(args.backend, workers=args.workers):
+        done = run_jobs(work, jobs, workers=args.workers, desc="train v1")
+    for job, out in done:
         runs[LABELS[job.algorithm]].append({"seed": job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
     for label in runs:
         runs[label].sort(key=lambda run: run["seed"])
@@ -122,7 +127,7 @@ def _lines(rows: list[dict[str, Any]], data: dict[str, Any]) -> list[str]:
         "",
         f"Made by `{data['command']}` in {data['wall_s'] / 60:.0f} min on this machine ({data['workers']} workers). "
         f"Each of {data['seeds']} training seeds trained {data['steps']:,} env steps against `tracker` in "
-        f"`{data['env']}` on {data['num_envs']} batched arenas with the batched PPO settings; its greedy policy "
+        f"`{data['env']}` on {data['num_envs']} batched arenas with {_settings(data['runs'])}; its greedy policy "
         f"scored against `tracker` over {data['eval_rounds']} rounds at each checkpoint. Median over training "
         "seeds [95% CI]; range: the seeds' lowest and highest last score; against tracker: Wilcoxon signed-rank "
         "of the last scores against 0.5 (an even fight), Holm over these baselines.",
@@ -130,6 +135,12 @@ def _lines(rows: list[dict[str, Any]], data: dict[str, Any]) -> list[str]:
         *baselines.against_tracker_lines(rows),
     ]
     return [*lines, "", "![sample efficiency](figures/v1_deep.png)", ""]
+
+
+def _settings(runs: dict[str, Any]) -> str:
+    if LABELS["dqn"] in runs:
+        return "the batched settings (PPO's `MARL_HYPERPARAMETERS`, DQN's `BATCHED_DQN_HYPERPARAMETERS`)"
+    return "the batched PPO settings"
 
 
 if __name__ == "__main__":

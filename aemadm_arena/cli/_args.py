@@ -146,3 +146,21 @@ def add_keep_other_files(parser: argparse.ArgumentParser) -> None:
         help="--out may hold files aemadm-arena did not write: they stay as they are, the results go beside them "
         "(without it such a folder is refused; the package's own earlier results are always replaced)",
     )
+
+
+def add_backend(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--backend local|ray`` and ``--address``: where ``what`` run (the results do not depend on it)."""
+    parser.add_argument(
+        "--backend",
+        default="local",
+        choices=["local", "ray"],
+        help=f"{what} on local processes, or Ray (the [ray] extra)",
+    )
+    parser.add_argument(
+        "--address", default=None, help="a Ray cluster address (default: $RAY_ADDRESS, else a local Ray)"
+    )
+
+
+def check_backend(args: argparse.Namespace) -> None:
+    if args.address and args.backend != "ray":
+        raise UsageError("--address is for --backend ray")

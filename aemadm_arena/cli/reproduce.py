@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from aemadm_arena.cli._args import UsageError, add_keep_other_files, positive_int
+from aemadm_arena.cli._args import UsageError, add_backend, add_keep_other_files, check_backend, positive_int
 from aemadm_arena.experiments import EXPERIMENTS
 
 
@@ -22,6 +22,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     rep.add_argument("--out", default="results", help="folder for JSON, markdown and PNGs (default: results)")
     add_keep_other_files(rep)
     rep.add_argument("--workers", type=positive_int, default=None, help="worker processes (default: all cores)")
+    add_backend(rep, "the jobs (trainings, matches)")
     rep.add_argument(
         "--num-envs",
         type=positive_int,
@@ -55,8 +56,10 @@ def _marl(text: str) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from aemadm_arena.jobs import backend
     from aemadm_arena.outputs import check_output_folder
 
+    check_backend(args)
     names = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
     for name in names:  # every output folder is checked before any work
         check_output_folder(f"{args.out}/{name}" if args.out else "")
@@ -71,17 +74,20 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"{flag} is for reproduce baselines (its deep and multi-agent baselines' training)")
     if args.marl_steps is not None and args.marl is None:
         raise UsageError("--marl-steps needs --marl (the multi-agent baselines to train)")
-    for name in names:
-        more: dict[str, object] = {"num_envs": args.num_envs} if args.num_envs is not None else {}
-        if args.marl is not None:
-            more |= {"marl": args.marl, "marl_steps": args.marl_steps}
-        paths = EXPERIMENTS[name](
-            f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers, **more
-        )
-        report = next((p for p in paths if p.suffix == ".md"), None)
-        if report is not None:
-            print(report.read_text())
-        print("written:")
-        for path in paths:
-            print(f"  {path}")
+    with backend(args.backend, workers=args.workers, address=args.address):
+        for name in names:
+            _reproduce(name, args)
     return 0
+
+
+def _reproduce(name: str, args: argparse.Namespace) -> None:
+    more: dict[str, object] = {"num_envs": args.num_envs} if args.num_envs is not None else {}
+    if args.marl is not None:
+        more |= {"marl": args.marl, "marl_steps": args.marl_steps}
+    paths = EXPERIMENTS[name](f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers, **more)
+    report = next((p for p in paths if p.suffix == ".md"), None)
+    if report is not None:
+        print(report.read_text())
+    print("written:")
+    for path in paths:
+        print(f"  {path}")

@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING
 from aemadm_arena.cli._args import (
     UsageError,
     add_arena_arguments,
+    add_backend,
+    check_backend,
     entrants_for,
     non_negative_int,
     positive_int,
@@ -59,10 +61,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "shows them; about 135 bytes per step of a 1 v 1 round, 25 kB for 190 steps; default: 0)",
     )
     t.add_argument("--workers", type=positive_int, default=1, help="worker processes or Ray tasks at once (default: 1)")
-    t.add_argument(
-        "--backend", default="local", choices=["local", "ray"], help="local processes, or Ray (the [ray] extra)"
-    )
-    t.add_argument("--address", default=None, help="a Ray cluster address (default: $RAY_ADDRESS, else a local Ray)")
+    add_backend(t, "the matches")
     t.add_argument(
         "--sprt",
         type=_sprt,
@@ -133,8 +132,7 @@ def config_from(args: argparse.Namespace) -> TournamentConfig:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.address and args.backend != "ray":
-        raise UsageError("--address is for --backend ray")
+    check_backend(args)
     from aemadm_arena.tournament import leaderboard, read_store, render, run_tournament
     from aemadm_arena.tournament.leaderboard import NEEDED
     from aemadm_arena.tournament.match import TimeLimits

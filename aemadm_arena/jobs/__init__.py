@@ -1,26 +1,34 @@
 """Jobs run in a process pool with a progress bar, results sorted by job key, finished jobs kept for resuming.
 
 Below the experiments and the evaluation suite, which both run their jobs through :func:`run_jobs`; inside a
-:func:`aemadm_arena.jobs.cache.resuming` block a stopped run resumes where it was.
+:func:`aemadm_arena.jobs.cache.resuming` block a stopped run resumes where it was. Inside a :func:`backend`
+block (``reproduce --backend ray``) the jobs run as Ray tasks, on this machine or a cluster; a job's result
+depends on the job alone, so the results are the same on either backend and for any worker count.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import signal
 import sys
-from collections.abc import Callable, Hashable, Sequence
+from collections.abc import Callable, Hashable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextvars import ContextVar
 from dataclasses import astuple, is_dataclass
 from typing import Any, TypeVar
 
 from tqdm import tqdm
 
+from aemadm_arena import _ray
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.jobs import cache
 
-__all__ = ["run_jobs"]
+__all__ = ["BACKENDS", "backend", "run_jobs"]
+
+BACKENDS = ("local", "ray")
+_RAY: ContextVar[Any] = ContextVar("ray_backend", default=None)  # the ray module inside a backend("ray") block
 
 J = TypeVar("J", bound=Hashable)
 R = TypeVar("R")
@@ -34,10 +42,31 @@ def _init_worker() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops the run in one line
 
 
+@contextlib.contextmanager
+def backend(name: str, *, workers: int | None = None, address: str | None = None) -> Iterator[None]:
+    """Run every :func:`run_jobs` inside on ``name``: ``"local"`` processes (the default), or ``"ray"``, a
+    local Ray of ``workers`` CPUs (default: all cores) or the cluster at ``address`` (or ``RAY_ADDRESS``),
+    started once for the whole block."""
+    if name not in BACKENDS:
+        raise ArgumentValueError(f"backend must be one of {', '.join(BACKENDS)}; got {name!r}")
+    if name == "local":
+        if address is not None:
+            raise ArgumentValueError("address is for the ray backend")
+        yield
+        return
+    with _ray.session((os.cpu_count() or 1) if workers is None else workers, address) as ray:
+        token = _RAY.set(ray)
+        try:
+            yield
+        finally:
+            _RAY.reset(token)
+
+
 def run_jobs(
     fn: Callable[[J], R], jobs: Sequence[J], *, workers: int | None = None, desc: str = "jobs"
 ) -> list[tuple[J, R]]:
-    """Run ``fn`` on every job (in a process pool when ``workers > 1``); results sorted by job key.
+    """Run ``fn`` on every job (in a process pool when ``workers > 1``, as Ray tasks inside a
+    :func:`backend` ``"ray"`` block); results sorted by job key.
 
     Inside a :func:`~aemadm_arena.jobs.cache.job_cache` block (every ``reproduce`` run), a job
     already finished by an earlier, stopped run is read back instead of run, and each job is kept as it
@@ -65,7 +94,13 @@ def run_jobs(
                 path = None
         bar.update()
 
-    if workers == 1:
+    ray = _RAY.get()
+    if ray is not None:  # the block's session decides how many run at once
+        remote, shared = ray.remote(_call), ray.put(fn)  # fn is sent once, not with every task
+        with contextlib.closing(_ray.finished(ray, [remote.remote(shared, job) for job in todo])) as done:
+            for i, result in done:
+                keep(todo[i], result)
+    elif workers == 1:
         for job in todo:
             keep(job, fn(job))
     else:
@@ -75,6 +110,10 @@ def run_jobs(
                 keep(futures[future], future.result())
     bar.close()
     return sorted(results.items(), key=lambda item: _order(item[0]))
+
+
+def _call(fn: Callable[[J], R], job: J) -> R:
+    return fn(job)
 
 
 def _order(job: Any) -> Any:

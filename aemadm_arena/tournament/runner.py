@@ -32,6 +32,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from aemadm_arena import _ray as _ray_pool
 from aemadm_arena._validate import integer
 from aemadm_arena.envs.tank_arena.replay import save_replay
 from aemadm_arena.errors import ArenaError, ArgumentValueError
@@ -208,96 +209,13 @@ def _local(specs: Sequence[MatchSpec], workers: int, inherited: tuple[int, ...] 
 
 
 def _ray(specs: Sequence[MatchSpec], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
-    try:
-        import ray
-    except ImportError:
-        raise EntrantError("--backend ray needs Ray: pip install 'aemadm-arena[ray]'") from None
-    started_here = not ray.is_initialized()
-    if started_here:
-        import aemadm_arena
-
-        address = address or os.environ.get("RAY_ADDRESS")
-        ray.init(
-            address=address,
-            include_dashboard=False,
-            log_to_driver=False,
-            # other hosts get this package's code (the installed or the working copy) and one thread each
-            runtime_env={"py_modules": [str(Path(aemadm_arena.__file__).parent)], "env_vars": {"OMP_NUM_THREADS": "1"}},
-            num_cpus=None if address else workers,
-        )
-    watchdog = _reaper(ray) if started_here and not address else None
-    remote = ray.remote(_play_many)
-    chunk = max(1, len(specs) // (4 * workers))  # several short matches per task: Ray's per-task overhead
-    refs = [remote.remote(list(specs[i : i + chunk])) for i in range(0, len(specs), chunk)]
-    try:
-        while refs:
-            done, refs = ray.wait(refs, num_returns=1)
-            try:
-                results = ray.get(done[0])
-            except ray.exceptions.RayTaskError as exc:  # say what the task said, not Ray's wrapper
-                cause = getattr(exc, "cause", None)
-                if isinstance(cause, Exception):
-                    raise cause from None
-                raise
-            yield from results
-    finally:
-        for ref in refs:
-            ray.cancel(ref, force=True)
-        if started_here:
-            ray.shutdown()
-        if watchdog is not None:
-            watchdog.kill()
-            watchdog.wait()
-
-
-_REAPER = """
-import os, signal, sys, time
-parent, pids = int(sys.argv[1]), [int(p) for p in sys.argv[2:]]
-while True:
-    try:
-        os.kill(parent, 0)
-    except ProcessLookupError:
-        break
-    if os.getppid() != parent:
-        break
-    time.sleep(0.2)
-def children(pid):
-    found = []
-    for entry in os.listdir("/proc") if os.path.isdir("/proc") else []:
-        try:
-            with open(f"/proc/{entry}/stat") as f:
-                if int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
-                    found.append(int(entry))
-        except (OSError, ValueError, IndexError):
-            pass
-    return found
-doomed = [c for p in pids for c in children(p)] + pids
-for pid in doomed:
-    try:
-        os.kill(pid, signal.SIGKILL)
-    except OSError:
-        pass
-"""
-
-
-def _reaper(ray: Any) -> Any:
-    """A small process that kills the local Ray this run started (and its workers) when the run's process
-    dies without shutting it down (SIGKILL, SIGTERM): Ray's own processes would outlive it for minutes."""
-    import subprocess
-
-    node = getattr(getattr(ray, "_private", None), "worker", None)
-    node = getattr(node, "_global_node", None)
-    processes = getattr(node, "all_processes", None) or {}
-    pids = [str(p.process.pid) for infos in processes.values() for p in infos if getattr(p, "process", None)]
-    if not pids:
-        return None
-    return subprocess.Popen(
-        [sys.executable, "-c", _REAPER, str(os.getpid()), *pids],
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,  # not in the run's process group: a Ctrl-C or kill of the group spares it
-    )
+    with _ray_pool.session(workers, address) as ray:
+        remote = ray.remote(_play_many)
+        chunk = max(1, len(specs) // (4 * workers))  # several short matches per task: Ray's per-task overhead
+        refs = [remote.remote(list(specs[i : i + chunk])) for i in range(0, len(specs), chunk)]
+        with contextlib.closing(_ray_pool.finished(ray, refs)) as finished:
+            for _, results in finished:
+                yield from results
 
 
 #: the most rounds one match may have: its rows are held in memory until the match is stored

@@ -25,7 +25,7 @@ from __future__ import annotations
 from types import MappingProxyType
 from typing import Any
 
-__all__ = ["HYPERPARAMETERS", "MARL_HYPERPARAMETERS"]
+__all__ = ["BATCHED_DQN_HYPERPARAMETERS", "HYPERPARAMETERS", "MARL_HYPERPARAMETERS"]
 
 # Set by hand when the baselines were added (before any search): SB3's defaults but where a comment says.
 _PPO: dict[str, Any] = {
@@ -59,4 +59,23 @@ HYPERPARAMETERS: MappingProxyType[str, MappingProxyType[str, Any]] = MappingProx
 #: would take 128 gradient steps an epoch), 4 epochs, SB3's learning rate, the duels' entropy bonus
 MARL_HYPERPARAMETERS: MappingProxyType[str, Any] = MappingProxyType(
     {"n_steps": 128, "batch_size": 1024, "n_epochs": 4, "learning_rate": 3e-4, "gamma": 0.99, "ent_coef": 0.01}
+)
+
+#: DQN on 64 batched arenas or more (``studies/v1_deep_baselines.py``), set by hand: SB3 counts ``train_freq``
+#: in vector steps (64 transitions at 64 arenas) and ``target_update_interval`` and ``learning_starts`` in
+#: transitions, so the one-env table's values would take a gradient step every 256 transitions and update the
+#: target every 16 vector steps; here 4 gradient steps of 256 samples a vector step (one sample in 16 replayed
+#: 4 times on average), a target update every 10,000 transitions, epsilon at its floor after 10% of the run
+BATCHED_DQN_HYPERPARAMETERS: MappingProxyType[str, Any] = MappingProxyType(
+    {
+        "learning_rate": 1e-4,  # SB3's default
+        "buffer_size": 500_000,  # SB3's 1e6; about 400 MB of v1 vector transitions
+        "learning_starts": 10_000,
+        "batch_size": 256,
+        "train_freq": 1,
+        "gradient_steps": 4,
+        "target_update_interval": 10_000,  # SB3's default
+        "exploration_fraction": 0.1,  # SB3's default
+        "gamma": 0.99,
+    }
 )

@@ -97,3 +97,29 @@ def test_an_unknown_multi_agent_baseline_is_refused_by_the_parser(tmp_path, caps
     with pytest.raises(SystemExit) as exit_:
         main(["reproduce", "baselines", "--marl", "ippo,vdn", "--out", str(tmp_path)])
     assert exit_.value.code == 2 and "must be distinct names of ippo, mappo" in capsys.readouterr().err
+
+
+def test_reproduce_runs_the_experiment_inside_the_backend_it_is_given(tmp_path, monkeypatch):
+    import contextlib
+
+    from aemadm_arena import jobs
+    from aemadm_arena.experiments import migration
+
+    calls = []
+
+    @contextlib.contextmanager
+    def backend(name, **options):  # Ray itself is tested in tests/jobs; here, that the command uses it
+        calls.append((name, options))
+        yield
+
+    monkeypatch.setattr(jobs, "backend", backend)
+    monkeypatch.setattr(migration, "reproduce", lambda out, **options: calls.append(options["workers"]) or [])
+    argv = ["reproduce", "migration", "--quick", "--workers", "2", "--backend", "ray", "--address", "h:6379"]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    assert calls == [("ray", {"workers": 2, "address": "h:6379"}), 2]
+
+
+def test_an_address_needs_the_ray_backend(tmp_path, capsys):
+    argv = ["reproduce", "migration", "--quick", "--address", "10.0.0.1:6379", "--out", str(tmp_path)]
+    assert main(argv) == 2
+    assert "--address is for --backend ray" in capsys.readouterr().err and not any(tmp_path.iterdir())

@@ -109,3 +109,39 @@ def test_a_damaged_cache_file_is_run_again(tmp_path):
     victim.write_bytes(b"not a zip")
     with jobcache.job_cache(tmp_path / "cache"):
         assert run_jobs(_square, jobs, workers=1, desc="demo") == [((0,), {"value": 0}), ((1,), {"value": 1})]
+
+
+def _seeded_draws(job):
+    return {"seed": job[0], "draws": np.random.default_rng(job[0]).random(3)}
+
+
+def _fails_on_two(job):
+    if job[0] == 2:
+        raise ValueError("job 2 failed")
+    return job[0]
+
+
+def test_the_ray_backend_gives_the_local_results_keeps_them_and_raises_a_job_s_own_error(tmp_path):
+    pytest.importorskip("ray")
+    from aemadm_arena.jobs import backend
+
+    jobs = [(k,) for k in (5, 3, 8, 1)]
+    local = run_jobs(_seeded_draws, jobs, workers=2, desc="draws")
+    with backend("ray", workers=2):
+        with jobcache.job_cache(tmp_path / "cache"):
+            on_ray = run_jobs(_seeded_draws, jobs, desc="draws")
+        with pytest.raises(ValueError, match=r"^job 2 failed$"):  # the job's error, not Ray's wrapper
+            run_jobs(_fails_on_two, [(1,), (2,)], desc="fails")
+    assert [job for job, _ in on_ray] == [(1,), (3,), (5,), (8,)] == [job for job, _ in local]
+    for (_, a), (_, b) in zip(local, on_ray, strict=True):
+        np.testing.assert_array_equal(a["draws"], b["draws"])
+    assert len(list((tmp_path / "cache").glob("draws-*.npz"))) == 4  # kept for resuming, as on local processes
+
+
+def test_a_backend_is_named_from_the_list():
+    from aemadm_arena.jobs import backend
+
+    with pytest.raises(ValueError, match=r"backend must be one of local, ray; got 'dask'"), backend("dask"):
+        pass
+    with pytest.raises(ValueError, match="address is for the ray backend"), backend("local", address="h:6379"):
+        pass
