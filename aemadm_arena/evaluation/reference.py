@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -27,6 +28,7 @@ __all__ = [
     "reference_table_path",
     "scenario_names",
     "scores_on",
+    "separation",
     "shared",
 ]
 
@@ -187,6 +189,39 @@ def duel_aggregates(table: dict[str, Any]) -> dict[str, dict[str, dict[str, floa
         e["entrant"]["label"]: aggregate.aggregates(scores_on(e, names, "reference table"), seed=0)
         for e in table["entries"]
     }
+
+
+@dataclass(frozen=True)
+class Separation:
+    """Whether one scenario of a table tells its agents apart: the spread between the best and the worst
+    agent's mean score ratio there must exceed the widest of their 95% intervals."""
+
+    scenario: str
+    agents: int
+    best: str
+    worst: str
+    spread: float
+    widest: float
+
+    @property
+    def separates(self) -> bool:
+        return self.spread > self.widest
+
+
+def separation(table: dict[str, Any]) -> list[Separation]:
+    """Every scenario of ``table``, in its order, over the agents that played it."""
+    played: dict[str, list[tuple[str, dict[str, float]]]] = {}
+    for entry in _entries(table):
+        for scenario in entry["scenarios"]:
+            played.setdefault(scenario["name"], []).append((entry["entrant"]["label"], scenario["score_ratio"]))
+    result = []
+    for name, rows in played.items():
+        best = max(rows, key=lambda row: row[1]["value"])
+        worst = min(rows, key=lambda row: row[1]["value"])
+        widest = max(ratio["high"] - ratio["low"] for _, ratio in rows)
+        spread = best[1]["value"] - worst[1]["value"]
+        result.append(Separation(name, len(rows), best[0], worst[0], spread, widest))
+    return result
 
 
 def standing(evaluation: Any, against: str | Path, suite: Suite) -> dict[str, Any] | None:

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from aemadm_arena.evaluation.reference import duel_aggregates, duel_names, scores_on
+from aemadm_arena.evaluation.reference import duel_aggregates, duel_names, scores_on, separation
 
 __all__ = ["markdown", "plot", "plot_table", "table_markdown"]
 
@@ -142,7 +142,30 @@ def table_markdown(table: dict[str, Any]) -> str:
         cells = " | ".join(f"{by_name[n]:.2f}" if n in by_name else "-" for n in names)
         whole = f"{_ci(agg['iqm'])} | {_ci(agg['optimality_gap'])}" if full else "- | -"
         lines.append(f"| {label} | {_ci(duel[label]['iqm'])} | {whole} | {cells} |")
-    return "\n".join(lines)
+    return "\n".join([*lines, "", *_separation_lines(table)])
+
+
+def _separation_lines(table: dict[str, Any]) -> list[str]:
+    rows = separation(table)
+    apart = [row.scenario for row in rows if not row.separates]
+    verdict = (
+        f"every one of the {len(rows)} scenarios tells the agents apart"
+        if not apart
+        else f"{len(apart)} of the {len(rows)} scenarios do not tell the agents apart: {', '.join(apart)}"
+    )
+    lines = [
+        f"Which scenarios tell the agents apart: {verdict} (the spread between the best and the worst agent's mean "
+        "score ratio must exceed the widest 95% interval of any agent there).",
+        "",
+        "| scenario | agents | best | worst | spread | widest interval | separates |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        lines.append(
+            f"| {row.scenario} | {row.agents} | {row.best} | {row.worst} | {row.spread:.3f} | {row.widest:.3f} | "
+            f"{'yes' if row.separates else 'no'} |"
+        )
+    return lines
 
 
 def plot_table(table: dict[str, Any], folder: Path, *, seed: int = 0) -> list[Path]:

@@ -1,0 +1,32 @@
+"""The reference table's checks: which scenarios tell the agents apart."""
+
+import json
+
+from aemadm_arena.evaluation.reference import TABLE_SCHEMA, reference_table_path, separation
+
+
+def _entry(label, ratios):
+    scenarios = [{"name": name, "score_ratio": {"value": v, "low": lo, "high": hi}} for name, (v, lo, hi) in ratios]
+    return {"entrant": {"label": label}, "scenarios": scenarios}
+
+
+def test_a_scenario_separates_when_the_spread_exceeds_the_widest_interval():
+    table = {
+        "schema": TABLE_SCHEMA,
+        "entries": [
+            _entry("a", [("open", (0.2, 0.15, 0.25)), ("close", (0.50, 0.30, 0.70))]),
+            _entry("b", [("open", (0.6, 0.50, 0.70)), ("close", (0.55, 0.50, 0.60))]),
+            _entry("c", [("close", (0.52, 0.51, 0.53))]),  # plays only one of them
+        ],
+    }
+    open_, close = separation(table)
+    assert (open_.scenario, open_.agents, open_.best, open_.worst) == ("open", 2, "b", "a")
+    assert abs(open_.spread - 0.4) < 1e-12 and abs(open_.widest - 0.2) < 1e-12 and open_.separates
+    assert (close.agents, close.best, close.worst) == (3, "b", "a")
+    assert abs(close.spread - 0.05) < 1e-12 and abs(close.widest - 0.4) < 1e-12 and not close.separates
+
+
+def test_every_scenario_of_the_shipped_arena_v0_table_tells_its_agents_apart():
+    rows = separation(json.loads(reference_table_path("arena-v0").read_text()))
+    assert len(rows) == 10 and all(row.agents >= 14 for row in rows)
+    assert [row.scenario for row in rows if not row.separates] == []  # the evaluation page says so
