@@ -16,13 +16,15 @@ local pool, or Ray tasks with ``--backend ray`` (the same results).
                                         [--workers 2] [--backend local|ray] [--out docs/results/v1-deep]
     python studies/v1_deep_baselines.py --report docs/results/v1-deep   # the report and figure again, no training
 
-Writes ``v1_deep.json`` (every seed's curve and wall-clock, and the rows), ``v1_deep.md`` and
-``figures/v1_deep.png``.
+Writes ``v1_deep.json`` (every seed's curve and wall-clock, and the rows), ``v1_deep.md``,
+``figures/v1_deep.png`` and each seed's final policy, ``policies/ALGORITHM-seedN.npz`` (a checkpoint that
+``aemadm-arena evaluate --suite arena-v1`` plays).
 """
 
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import sys
 import time
@@ -64,7 +66,9 @@ def train(job: Job, steps: int, checkpoints: int, eval_rounds: int, num_envs: in
     )  # fmt: skip
     snapshots = [round(steps * (i + 1) / checkpoints) for i in range(checkpoints)]
     trained = train_deep(config, snapshots=snapshots, on_snapshot=evaluate)
-    return {"curve": curve, "wall_s": trained.wall_s}
+    policy = io.BytesIO()
+    trained.agent.save(policy)  # the package's safe checkpoint (no pickle): the evaluation suite plays it
+    return {"curve": curve, "wall_s": trained.wall_s, "policy": policy.getvalue()}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -95,8 +99,11 @@ def main(argv: list[str] | None = None) -> int:
     runs: dict[str, list[dict[str, Any]]] = {LABELS[a]: [] for a in algorithms}
     with backend(args.backend, workers=args.workers):
         done = run_jobs(work, jobs, workers=args.workers, desc="train v1")
+    policies = Path(args.out) / "policies"
+    policies.mkdir(parents=True, exist_ok=True)
     for job, out in done:
         runs[LABELS[job.algorithm]].append({"seed": job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
+        (policies / f"{job.algorithm}-seed{job.seed}.npz").write_bytes(out["policy"])
     for label in runs:
         runs[label].sort(key=lambda run: run["seed"])
     command = "python studies/v1_deep_baselines.py " + " ".join(sys.argv[1:] if argv is None else argv)
