@@ -24,7 +24,6 @@ Writes ``v1_deep.json`` (every seed's curve and wall-clock, and the rows), ``v1_
 from __future__ import annotations
 
 import argparse
-import io
 import json
 import sys
 import time
@@ -35,11 +34,10 @@ from typing import Any
 
 from aemadm_arena.experiments import baselines
 from aemadm_arena.jobs import BACKENDS, backend, run_jobs
-from aemadm_arena.seeding import derive
 
 LABELS = {"ppo": "PPO", "maskable-ppo": "MaskablePPO", "dqn": "DQN"}
 MAX_CYCLES = 1000  # as the multi-agent baselines' training and evaluation
-ENV = f"aemadm_arena/TankDuel-v1:obs_type=vector:action_type=full:max_cycles={MAX_CYCLES}"
+ENV = baselines.v1_env(MAX_CYCLES)
 BASE_SEED = 2020
 
 
@@ -50,25 +48,8 @@ class Job:
 
 
 def train(job: Job, steps: int, checkpoints: int, eval_rounds: int, num_envs: int) -> dict[str, Any]:
-    from aemadm_arena.training.deep import DeepTrainConfig, train_deep
-    from aemadm_arena.training.hyperparameters import BATCHED_DQN_HYPERPARAMETERS, MARL_HYPERPARAMETERS
-    from aemadm_arena.training.marl import tracker_ratio
-
-    seed = derive(BASE_SEED, (4, list(LABELS).index(job.algorithm), job.seed))
-    curve: list[tuple[int, float]] = []
-
-    def evaluate(at: int, agent: Any) -> None:
-        curve.append((at, tracker_ratio(agent, eval_rounds, derive(seed, (at,)) % 2**31, max_cycles=MAX_CYCLES)))
-
-    config = DeepTrainConfig(
-        job.algorithm, ENV, steps=steps, seed=seed % 2**31, eval_episodes=0, num_envs=num_envs,
-        params=tuple((BATCHED_DQN_HYPERPARAMETERS if job.algorithm == "dqn" else MARL_HYPERPARAMETERS).items()),
-    )  # fmt: skip
-    snapshots = [round(steps * (i + 1) / checkpoints) for i in range(checkpoints)]
-    trained = train_deep(config, snapshots=snapshots, on_snapshot=evaluate)
-    policy = io.BytesIO()
-    trained.agent.save(policy)  # the package's safe checkpoint (no pickle): the evaluation suite plays it
-    return {"curve": curve, "wall_s": trained.wall_s, "policy": policy.getvalue()}
+    return baselines.train_v1(job.algorithm, job.seed, base_seed=BASE_SEED, steps=steps, checkpoints=checkpoints,
+                              eval_rounds=eval_rounds, num_envs=num_envs, max_cycles=MAX_CYCLES)  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -114,8 +95,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _write(folder: Path, runs: dict[str, list[dict[str, Any]]], settings: dict[str, Any]) -> int:
-    result = baselines.BaselinesResult(baselines.BaselinesConfig(seeds=settings["seeds"]), {}, {}, runs)
-    rows = result.marl_rows()
+    rows = baselines.tracker_rows(runs)
     (folder / "figures").mkdir(parents=True, exist_ok=True)
     data = {**{k: v for k, v in settings.items() if k not in ("runs", "rows")}, "runs": runs, "rows": rows}
     (folder / "v1_deep.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")

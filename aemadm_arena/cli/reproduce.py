@@ -42,6 +42,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="baselines: steps of each multi-agent training, every learning robot's (default: 2000000)",
     )
+    rep.add_argument(
+        "--v1",
+        type=_v1,
+        default=None,
+        help="baselines: also train single-agent deep baselines on TankDuel-v1 (the aimable gun), 64 batched "
+        "arenas, comma-separated: ppo,maskable-ppo,dqn (default: none, as the committed table)",
+    )
+    rep.add_argument(
+        "--v1-steps",
+        type=positive_int,
+        default=None,
+        help="baselines: env steps of each TankDuel-v1 training (default: 3000000)",
+    )
 
 
 def _marl(text: str) -> tuple[str, ...]:
@@ -53,6 +66,17 @@ def _marl(text: str) -> tuple[str, ...]:
     if unknown or not chosen or len(set(chosen)) != len(chosen):
         raise argparse.ArgumentTypeError(f"must be distinct names of {', '.join(names)}; got {text!r}")
     return tuple(names[name] for name in chosen)
+
+
+def _v1(text: str) -> tuple[str, ...]:
+    from aemadm_arena.experiments.baselines import V1_DEEP
+
+    labels = {algorithm: label for label, algorithm in V1_DEEP.items()}
+    chosen = [name.strip().lower() for name in text.split(",") if name.strip()]
+    unknown = [name for name in chosen if name not in labels]
+    if unknown or not chosen or len(set(chosen)) != len(chosen):
+        raise argparse.ArgumentTypeError(f"must be distinct names of {', '.join(labels)}; got {text!r}")
+    return tuple(labels[name] for name in chosen)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -69,11 +93,15 @@ def run(args: argparse.Namespace) -> int:
         missing = [m for m in ("stable_baselines3", "sb3_contrib", "torch") if importlib.util.find_spec(m) is None]
         if missing:
             raise UsageError(f"reproduce baselines trains SB3 policies: install the [sb3] extra (missing {missing[0]})")
-    for flag, value in (("--num-envs", args.num_envs), ("--marl", args.marl), ("--marl-steps", args.marl_steps)):
+    flags = (("--num-envs", args.num_envs), ("--marl", args.marl), ("--marl-steps", args.marl_steps),
+             ("--v1", args.v1), ("--v1-steps", args.v1_steps))  # fmt: skip
+    for flag, value in flags:
         if value is not None and names != ["baselines"]:
             raise UsageError(f"{flag} is for reproduce baselines (its deep and multi-agent baselines' training)")
     if args.marl_steps is not None and args.marl is None:
         raise UsageError("--marl-steps needs --marl (the multi-agent baselines to train)")
+    if args.v1_steps is not None and args.v1 is None:
+        raise UsageError("--v1-steps needs --v1 (the TankDuel-v1 baselines to train)")
     with backend(args.backend, workers=args.workers, address=args.address):
         for name in names:
             _reproduce(name, args)
@@ -84,6 +112,8 @@ def _reproduce(name: str, args: argparse.Namespace) -> None:
     more: dict[str, object] = {"num_envs": args.num_envs} if args.num_envs is not None else {}
     if args.marl is not None:
         more |= {"marl": args.marl, "marl_steps": args.marl_steps}
+    if args.v1 is not None:
+        more |= {"v1": args.v1, "v1_steps": args.v1_steps}
     paths = EXPERIMENTS[name](f"{args.out}/{name}", quick=args.quick, seeds=args.seeds, workers=args.workers, **more)
     report = next((p for p in paths if p.suffix == ".md"), None)
     if report is not None:

@@ -72,7 +72,7 @@ from aemadm_arena.tournament.runner import TournamentConfig, run_tournament
 from aemadm_arena.tournament.store import read_store
 from aemadm_arena.training.loop import transitions
 
-__all__ = ["ARENAS", "DEEP", "TABULAR", "BaselinesConfig", "reproduce", "run"]
+__all__ = ["ARENAS", "DEEP", "TABULAR", "V1_DEEP", "BaselinesConfig", "reproduce", "run", "tracker_rows", "train_v1"]
 
 ARENAS = {"1 v 1": (1, "line"), "1 v 2": (2, "wedge"), "1 v 4": (4, "wedge")}
 TABULAR: dict[str, tuple[str, dict[str, Any]]] = {
@@ -95,6 +95,12 @@ DEEP: dict[str, tuple[str, str, str]] = {
 #: the multi-agent baselines (label -> algorithm of aemadm_arena.training.marl): parameter-shared PPO on the
 #: batched tank_arena-v1, trained in ``marl_team_sizes`` against the pool, scored 1 v 1 against tracker
 MARL: dict[str, str] = {"IPPO": "ippo", "MAPPO": "mappo"}
+#: the single-agent deep baselines on TankDuel-v1 (label -> algorithm): vector observations, full actions with
+#: the aimable gun, trained against tracker on ``v1_num_envs`` batched arenas with the batched settings
+#: (:data:`~aemadm_arena.training.hyperparameters.MARL_HYPERPARAMETERS` for PPO and MaskablePPO,
+#: :data:`~aemadm_arena.training.hyperparameters.BATCHED_DQN_HYPERPARAMETERS` for DQN); "v1" tells them from
+#: the round robins' v0 PPO, DQN and MaskablePPO
+V1_DEEP: dict[str, str] = {"PPO v1": "ppo", "MaskablePPO v1": "maskable-ppo", "DQN v1": "dqn"}
 BOTS = ("sitting-duck", "spinner", "walls", "tracker", "rammer")
 TRAINER = Entrant("tracker", "tracker")
 
@@ -129,6 +135,14 @@ class BaselinesConfig:
     marl_steps: int = 2_000_000
     marl_num_envs: int = 64
     marl_team_sizes: tuple[int, int] = (2, 2)
+    # the single-agent deep baselines on TankDuel-v1 (labels of V1_DEEP): none by default, as the committed
+    # table; scored against tracker at v1_checkpoints points of v1_eval_rounds rounds (one per batched arena);
+    # the settings below are left out of the saved config while v1 is empty
+    v1: tuple[str, ...] = ()
+    v1_steps: int = 3_000_000
+    v1_num_envs: int = 64
+    v1_checkpoints: int = 10
+    v1_eval_rounds: int = 64
 
     @classmethod
     def smoke(cls, **overrides: Any) -> BaselinesConfig:
@@ -142,8 +156,13 @@ class BaselinesConfig:
 
     def __post_init__(self) -> None:
         at_least_one(self, "seeds", "steps", "deep_steps", "checkpoints", "eval_rounds", "rounds", "max_cycles",
-                     "deep_num_envs", "marl_steps", "marl_num_envs")  # fmt: skip
+                     "deep_num_envs", "marl_steps", "marl_num_envs", "v1_steps", "v1_num_envs", "v1_checkpoints",
+                     "v1_eval_rounds")  # fmt: skip
         object.__setattr__(self, "marl", tuple(self.marl))
+        object.__setattr__(self, "v1", tuple(self.v1))
+        unknown = [label for label in self.v1 if label not in V1_DEEP]
+        if unknown or len(set(self.v1)) != len(self.v1):
+            raise ArgumentValueError(f"v1 must be distinct names of {list(V1_DEEP)} (or none); got {list(self.v1)}")
         object.__setattr__(self, "marl_team_sizes", tuple(self.marl_team_sizes))
         unknown = [label for label in self.marl if label not in MARL]
         if unknown or len(set(self.marl)) != len(self.marl):
@@ -257,6 +276,67 @@ class MarlTraining:
     seed: int
 
 
+@dataclass(frozen=True)
+class V1Training:
+    """Stage 1 too: train one single-agent deep baseline on TankDuel-v1 (``label`` of :data:`V1_DEEP`)."""
+
+    label: str
+    seed: int
+
+
+def _train_v1(job: V1Training, config: BaselinesConfig) -> dict[str, Any]:
+    return train_v1(
+        V1_DEEP[job.label], job.seed, base_seed=config.base_seed, steps=config.v1_steps,
+        checkpoints=config.v1_checkpoints, eval_rounds=config.v1_eval_rounds, num_envs=config.v1_num_envs,
+        max_cycles=config.max_cycles,
+    )  # fmt: skip
+
+
+def train_v1(
+    algorithm: str,
+    seed: int,
+    *,
+    base_seed: int = 2020,
+    steps: int = 3_000_000,
+    checkpoints: int = 10,
+    eval_rounds: int = 64,
+    num_envs: int = 64,
+    max_cycles: int = 1000,
+) -> dict[str, Any]:
+    """Training seed ``seed`` of ``algorithm`` (a value of :data:`V1_DEEP`) on ``TankDuel-v1`` against
+    ``tracker`` on ``num_envs`` batched arenas; at each of ``checkpoints`` points its greedy policy so far
+    plays ``eval_rounds`` rounds against ``tracker``. Returns its curve ``[(steps, score ratio), ...]``, the
+    training wall-clock and the final policy's checkpoint bytes (the package's safe format)."""
+    import io
+
+    from aemadm_arena.training.deep import DeepTrainConfig, train_deep
+    from aemadm_arena.training.hyperparameters import BATCHED_DQN_HYPERPARAMETERS, MARL_HYPERPARAMETERS
+    from aemadm_arena.training.marl import tracker_ratio
+
+    run_seed = job_seed(base_seed, (4, list(V1_DEEP.values()).index(algorithm), seed))
+    curve: list[tuple[int, float]] = []
+
+    def evaluate(at: int, agent: Any) -> None:
+        ratio = tracker_ratio(agent, eval_rounds, job_seed(run_seed, (at,)) % 2**31, max_cycles=max_cycles)
+        curve.append((at, ratio))
+
+    hyper = BATCHED_DQN_HYPERPARAMETERS if algorithm == "dqn" else MARL_HYPERPARAMETERS
+    config = DeepTrainConfig(
+        algorithm, v1_env(max_cycles), steps=steps, seed=run_seed % 2**31, eval_episodes=0, num_envs=num_envs,
+        params=tuple(hyper.items()),
+    )  # fmt: skip
+    snapshots = [round(steps * (i + 1) / checkpoints) for i in range(checkpoints)]
+    trained = train_deep(config, snapshots=snapshots, on_snapshot=evaluate)
+    policy = io.BytesIO()
+    trained.agent.save(policy)
+    return {"curve": curve, "wall_s": trained.wall_s, "policy": policy.getvalue()}
+
+
+def v1_env(max_cycles: int) -> str:
+    """The env spec the v1 deep baselines train in: TankDuel-v1, vector observations, full actions."""
+    return f"aemadm_arena/TankDuel-v1:obs_type=vector:action_type=full:max_cycles={max_cycles}"
+
+
 def _train_marl(job: MarlTraining, config: BaselinesConfig) -> dict[str, Any]:
     """Train ``MARL[job.label]`` on tank_arena-v1 against the pool; score the actor against ``tracker``,
     1 v 1 in ``TankDuel-v1``, for ``eval_rounds`` rounds at each checkpoint."""
@@ -317,6 +397,7 @@ class BaselinesResult:
     training: dict[str, dict[str, list[dict[str, Any]]]]  # arena -> label -> per seed {curve, wall_s}
     boards: dict[str, list[dict[str, Any]]]  # arena -> per seed leaderboard
     marl: dict[str, list[dict[str, Any]]] = field(default_factory=dict)  # label -> per seed {curve, wall_s}
+    v1: dict[str, list[dict[str, Any]]] = field(default_factory=dict)  # label -> per seed {curve, wall_s}
 
     def ratios(self, arena: str, label: str) -> NDArray[np.float64]:
         """``label``'s score ratio per robot in each training seed's round robin."""
@@ -384,31 +465,13 @@ class BaselinesResult:
             rows.append({"label": label, **_curve(steps, y), "last_vs_first": test.to_dict()})
         return rows
 
-    def marl_evaluations(self, label: str) -> NDArray[np.float64]:
-        """Multi-agent baseline ``label``'s score ratio against ``tracker`` (1 v 1) at each checkpoint, per seed."""
-        return np.array([[ratio for _, ratio in run["curve"]] for run in self.marl[label]])
-
     def marl_rows(self) -> list[dict[str, Any]]:
-        """Per multi-agent baseline: its median curve over training seeds with 95% CIs, the seeds' spread at
-        the end, where it stops improving, and the test of its last evaluation against an even fight with
-        ``tracker`` (Wilcoxon signed-rank against 0.5 over seeds, Holm over the multi-agent baselines)."""
-        labels = list(self.marl)
-        tests = holm([compare_to_even(self.marl_evaluations(label)[:, -1], label=f"{label} against tracker",
-                                      seed=20 + i) for i, label in enumerate(labels)])  # fmt: skip
-        rows = []
-        for label, test in zip(labels, tests, strict=True):
-            y = self.marl_evaluations(label)
-            steps = [steps for steps, _ in self.marl[label][0]["curve"]]
-            rows.append(
-                {
-                    "label": label,
-                    **_curve(steps, y),
-                    "last_range": [float(y[:, -1].min()), float(y[:, -1].max())],
-                    "train_wall_s": float(np.median([run["wall_s"] for run in self.marl[label]])),
-                    "against_tracker": test.to_dict(),
-                }
-            )
-        return rows
+        """:func:`tracker_rows` of the multi-agent baselines."""
+        return tracker_rows(self.marl)
+
+    def v1_rows(self) -> list[dict[str, Any]]:
+        """:func:`tracker_rows` of the single-agent deep baselines on TankDuel-v1."""
+        return tracker_rows(self.v1)
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> BaselinesResult:
@@ -420,7 +483,7 @@ class BaselinesResult:
         settings.setdefault("maskable_ppo_features", "raw")  # saved before MaskablePPO read the aim features
         settings.setdefault("dqn_normalize_reward", False)  # and before DQN's rewards were normalized
         config = BaselinesConfig(**{**settings, "arenas": arenas})
-        return cls(config, data["training"], data["boards"], data.get("marl", {}))
+        return cls(config, data["training"], data["boards"], data.get("marl", {}), data.get("v1", {}))
 
     def to_json(self) -> dict[str, Any]:
         arenas = self.config.arenas
@@ -434,7 +497,34 @@ class BaselinesResult:
         }
         if self.marl:  # a run without the multi-agent baselines saves what the committed table saved
             out |= {"marl": self.marl, "marl_rows": self.marl_rows()}
+        if self.v1:
+            out |= {"v1": self.v1, "v1_rows": self.v1_rows()}
         return out
+
+
+def tracker_rows(runs: dict[str, list[dict[str, Any]]]) -> list[dict[str, Any]]:
+    """Per baseline of ``runs`` (label -> per seed ``{curve: [(steps, ratio against tracker)], wall_s}``): its
+    median curve over training seeds with 95% CIs, the seeds' spread at the end, where it stops improving, and
+    the test of its last evaluation against an even fight with ``tracker`` (Wilcoxon signed-rank against 0.5
+    over seeds, Holm over the baselines of ``runs``)."""
+    evaluations = {
+        label: np.array([[ratio for _, ratio in run["curve"]] for run in seeds]) for label, seeds in runs.items()
+    }
+    tests = holm([compare_to_even(y[:, -1], label=f"{label} against tracker", seed=20 + i)
+                  for i, (label, y) in enumerate(evaluations.items())])  # fmt: skip
+    rows = []
+    for (label, y), test in zip(evaluations.items(), tests, strict=True):
+        steps = [steps for steps, _ in runs[label][0]["curve"]]
+        rows.append(
+            {
+                "label": label,
+                **_curve(steps, y),
+                "last_range": [float(y[:, -1].min()), float(y[:, -1].max())],
+                "train_wall_s": float(np.median([run["wall_s"] for run in runs[label]])),
+                "against_tracker": test.to_dict(),
+            }
+        )
+    return rows
 
 
 def _saved_config(config: BaselinesConfig) -> dict[str, Any]:
@@ -445,6 +535,9 @@ def _saved_config(config: BaselinesConfig) -> dict[str, Any]:
         del saved["deep_num_envs"]
     if not config.marl:
         for key in ("marl", "marl_steps", "marl_num_envs", "marl_team_sizes"):
+            del saved[key]
+    if not config.v1:
+        for key in ("v1", "v1_steps", "v1_num_envs", "v1_checkpoints", "v1_eval_rounds"):
             del saved[key]
     return saved
 
@@ -494,13 +587,19 @@ def run(config: BaselinesConfig | None = None) -> BaselinesResult:
         marl[marl_job.label].append({"seed": marl_job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
     for runs in marl.values():
         runs.sort(key=lambda run: run["seed"])
+    v1: dict[str, list[dict[str, Any]]] = {label: [] for label in config.v1}
+    v1_jobs = [V1Training(label, s) for label in config.v1 for s in range(config.seeds)]
+    for v1_job, out in run_jobs(partial(_train_v1, config=config), v1_jobs, workers=config.workers, desc="train v1"):
+        v1[v1_job.label].append({"seed": v1_job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
+    for runs in v1.values():
+        runs.sort(key=lambda run: run["seed"])
     boards: dict[str, list[dict[str, Any]]] = {a: [] for a in config.arenas}
     tournaments = [RoundRobin(a, s) for a in config.arenas for s in range(config.seeds)]
     fn = partial(_round_robin, config=config, policies=policies)
     results = dict(run_jobs(fn, tournaments, workers=config.workers, desc="round robins"))
     for robin in tournaments:
         boards[robin.arena].append({**results[robin]["board"], "wall_s": results[robin]["wall_s"]})
-    return BaselinesResult(config, training, boards, marl)
+    return BaselinesResult(config, training, boards, marl, v1)
 
 
 def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
@@ -541,7 +640,21 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
     path = out_dir / "baselines_sample_efficiency.png"
     fig.savefig(path, dpi=100)
     plt.close(fig)
-    return [path, *([_plot_marl(result, out_dir)] if result.marl else [])]
+    return [
+        path,
+        *([_plot_marl(result, out_dir)] if result.marl else []),
+        *([_plot_v1(result, out_dir)] if result.v1 else []),
+    ]
+
+
+def _plot_v1(result: BaselinesResult, out_dir: Path) -> Path:
+    """The single-agent deep baselines' curves on TankDuel-v1 against tracker, by env steps."""
+    return plot_against_tracker(
+        result.v1_rows(),
+        out_dir / "baselines_v1.png",
+        xlabel=f"env steps of training ({result.config.v1_num_envs} arenas)",
+        title=f"TankDuel-v1 against tracker: median, 95% CI over {result.config.seeds} seeds",
+    )
 
 
 def _plot_marl(result: BaselinesResult, out_dir: Path) -> Path:
@@ -622,7 +735,27 @@ def markdown(result: BaselinesResult, command: str) -> str:
     lines += ["![sample efficiency](figures/baselines_sample_efficiency.png)", ""]
     if result.marl:
         lines += _marl_lines(result)
+    if result.v1:
+        lines += _v1_lines(result)
     return "\n".join(lines)
+
+
+def _v1_lines(result: BaselinesResult) -> list[str]:
+    """The single-agent deep baselines on TankDuel-v1: their table and whether each beats tracker."""
+    c = result.config
+    lines = [
+        "### Single-agent deep baselines on TankDuel-v1",
+        "",
+        f"Each trained {c.v1_steps:,} env steps against `tracker` in `{v1_env(c.max_cycles)}` on {c.v1_num_envs} "
+        "batched arenas with the batched settings (PPO and MaskablePPO: `MARL_HYPERPARAMETERS`; DQN: "
+        f"`BATCHED_DQN_HYPERPARAMETERS`); its greedy policy scored against `tracker` over {c.v1_eval_rounds} "
+        f"rounds at {c.v1_checkpoints} points. They play no round robin above: those are v0 arenas. Median over "
+        "training seeds [95% CI]; range: the seeds' lowest and highest last score; against tracker: Wilcoxon "
+        "signed-rank of the last scores against 0.5, Holm over these baselines.",
+        "",
+        *against_tracker_lines(result.v1_rows(), quick=c.quick),
+    ]
+    return [*lines, "", "![TankDuel-v1 sample efficiency](figures/baselines_v1.png)", ""]
 
 
 def _marl_lines(result: BaselinesResult) -> list[str]:
@@ -780,10 +913,14 @@ def reproduce(
     num_envs: int | None = None,
     marl: tuple[str, ...] = (),
     marl_steps: int | None = None,
+    v1: tuple[str, ...] = (),
+    v1_steps: int | None = None,
 ) -> list[Path]:
     """Run the experiment and write ``baselines.json``, ``baselines.md`` and the PNGs to ``out_dir``;
     ``num_envs``: arenas each deep baseline trains on at once (default 1); ``marl``: the multi-agent
-    baselines to train too (labels of :data:`MARL`; ``--quick``: 2,048 steps on 16 arenas, 1 v 1)."""
+    baselines to train too (labels of :data:`MARL`; ``--quick``: 2,048 steps on 16 arenas, 1 v 1); ``v1``: the
+    single-agent deep baselines on TankDuel-v1 to train too (labels of :data:`V1_DEEP`; ``--quick``: 2,048
+    steps on 16 arenas, 2 points of 2 rounds)."""
     extra: dict[str, Any] = {"deep_num_envs": num_envs} if num_envs is not None else {}
     flags = f" --num-envs {num_envs}" if num_envs is not None else ""
     if marl:
@@ -794,6 +931,14 @@ def reproduce(
         if marl_steps is not None:
             extra["marl_steps"] = marl_steps
             flags += f" --marl-steps {marl_steps}"
+    if v1:
+        extra["v1"] = tuple(v1)
+        flags += f" --v1 {','.join(V1_DEEP[label] for label in v1)}"
+        if quick:
+            extra |= {"v1_steps": 2048, "v1_num_envs": 16, "v1_checkpoints": 2, "v1_eval_rounds": 2}
+        if v1_steps is not None:
+            extra["v1_steps"] = v1_steps
+            flags += f" --v1-steps {v1_steps}"
     return reproduce_with(
         "baselines", BaselinesConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers,
         extra=extra, flags=flags,

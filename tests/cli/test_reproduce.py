@@ -85,6 +85,8 @@ def test_the_baselines_config_keeps_its_saved_form_at_one_env():
     [
         (["reproduce", "migration", "--quick", "--marl", "ippo"], "--marl is for reproduce baselines"),
         (["reproduce", "baselines", "--quick", "--marl-steps", "100"], "--marl-steps needs --marl"),
+        (["reproduce", "wmr", "--quick", "--v1", "ppo"], "--v1 is for reproduce baselines"),
+        (["reproduce", "baselines", "--quick", "--v1-steps", "100"], "--v1-steps needs --v1"),
     ],
 )
 def test_the_multi_agent_flags_are_the_baselines_and_checked(tmp_path, capsys, argv, message):
@@ -97,6 +99,19 @@ def test_an_unknown_multi_agent_baseline_is_refused_by_the_parser(tmp_path, caps
     with pytest.raises(SystemExit) as exit_:
         main(["reproduce", "baselines", "--marl", "ippo,vdn", "--out", str(tmp_path)])
     assert exit_.value.code == 2 and "must be distinct names of ippo, mappo" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_:
+        main(["reproduce", "baselines", "--v1", "ppo,a2c", "--out", str(tmp_path)])
+    assert exit_.value.code == 2 and "must be distinct names of ppo, maskable-ppo, dqn" in capsys.readouterr().err
+
+
+def test_reproduce_baselines_passes_the_v1_baselines_on(tmp_path, monkeypatch):
+    from aemadm_arena.experiments import baselines
+
+    calls = []
+    monkeypatch.setattr(baselines, "reproduce", lambda out, **options: calls.append(options) or [])
+    argv = ["reproduce", "baselines", "--v1", "dqn,ppo", "--v1-steps", "5000", "--out", str(tmp_path)]
+    assert main(argv) == 0
+    assert calls[0]["v1"] == ("DQN v1", "PPO v1") and calls[0]["v1_steps"] == 5000
 
 
 def test_reproduce_runs_the_experiment_inside_the_backend_it_is_given(tmp_path, monkeypatch):

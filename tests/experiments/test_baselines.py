@@ -211,10 +211,42 @@ def test_the_multi_agent_baselines_are_tested_against_tracker_and_said_plainly(t
 
 def test_without_multi_agent_baselines_the_json_is_the_committed_tables_shape():
     saved = _made_up().to_json()
-    assert "marl" not in saved and "marl_rows" not in saved
-    assert not {"marl", "marl_steps", "marl_num_envs", "marl_team_sizes", "deep_num_envs"} & set(saved["config"])
+    assert not {"marl", "marl_rows", "v1", "v1_rows"} & set(saved)
+    assert not {"marl", "marl_steps", "marl_num_envs", "marl_team_sizes", "deep_num_envs", "v1", "v1_steps",
+                "v1_num_envs", "v1_checkpoints", "v1_eval_rounds"} & set(saved["config"])  # fmt: skip
     with pytest.raises(ValueError, match="marl must be distinct names of"):
         baselines.BaselinesConfig(marl=("VDN",))
+    with pytest.raises(ValueError, match=r"v1 must be distinct names of \['PPO v1', 'MaskablePPO v1', 'DQN v1'\]"):
+        baselines.BaselinesConfig(v1=("PPO",))  # the v0 label
+
+
+def test_the_tankduel_v1_baselines_get_their_own_section_and_verdicts(tmp_path):
+    result = _made_up()
+    steps = (10, 20, 30, 40, 50)
+    config = dataclasses.replace(result.config, v1=("PPO v1", "DQN v1"), v1_steps=50, v1_checkpoints=5)
+    levels = {"PPO v1": (0.2, 0.4, 0.6, 0.7, 0.7), "DQN v1": (0.1, 0.2, 0.3, 0.3, 0.3)}
+    v1 = {label: [{"seed": s, "curve": [(x, v + s / 1000) for x, v in zip(steps, levels[label], strict=True)],
+                   "wall_s": 2.0} for s in range(10)] for label in levels}  # fmt: skip
+    result = dataclasses.replace(result, config=config, v1=v1)
+    assert result.v1_rows() == baselines.tracker_rows(v1) and result.v1_rows()[0]["stops_improving_at"] == 40
+    text = baselines.markdown(result, "aemadm-arena reproduce baselines --v1 ppo,dqn")
+    assert "### Single-agent deep baselines on TankDuel-v1" in text
+    assert "- PPO v1 beats `tracker` 1 v 1 at the end of training: yes" in text
+    assert "- DQN v1 beats `tracker` 1 v 1 at the end of training: no, it loses" in text
+    assert [p.name for p in baselines.plot(result, tmp_path)] == ["baselines_sample_efficiency.png", "baselines_v1.png"]
+    again = baselines.BaselinesResult.from_json(json.loads(json.dumps(result.to_json())))
+    assert again.config == result.config and again.v1 == json.loads(json.dumps(v1))
+
+
+def test_a_tankduel_v1_baseline_trains_the_same_twice_and_keeps_its_policy():
+    from aemadm_arena import agents
+
+    options = {"steps": 256, "checkpoints": 2, "eval_rounds": 1, "num_envs": 8, "max_cycles": 60}
+    first, second = (baselines.train_v1("ppo", 0, **options) for _ in range(2))
+    assert [steps for steps, _ in first["curve"]] == [128, 256] and first["curve"] == second["curve"]
+    assert first["policy"] == second["policy"]
+    policy = agents.load(first["policy"])
+    assert policy.name == "ppo" and policy.env_id == "aemadm_arena/TankDuel-v1"
 
 
 def test_a_multi_agent_baseline_trains_and_is_scored_at_its_checkpoints():
