@@ -71,13 +71,43 @@ def _bullet_slots(rules: Rules) -> int:
     return math.ceil(flight / between) + 1
 
 
+_OUTPUTS = ("_paper_out", "_vector_out")  # the observations; everything else of the layout is the state
+
+
+def _layout(team_sizes: tuple[int, int], rules: Rules, vector_size: int) -> dict[str, tuple[tuple[int, ...], Any]]:
+    """Every per-arena array of a batch: its name, its shape without the leading ``num_envs`` axis, its dtype.
+    The batch allocates these, and :func:`bytes_per_arena` counts them, so the estimate is the allocation."""
+    r = sum(team_sizes)
+    bullets = r * _bullet_slots(rules)
+    return {
+        "_rf": ((r, k.N_RF), np.float64),  # robots' floats
+        "_ri": ((r, k.N_RI), np.int8),  # robots' flags
+        "_ai": ((k.N_AI,), np.int64),
+        "_af": ((k.N_AF,), np.float64),
+        "_bf": ((bullets, k.N_BF), np.float64),
+        "_bi": ((bullets, k.N_BI), np.int64),
+        "_dd": ((r, r), np.float64),  # damage dealt, by robot and victim
+        "_ev": ((r, k.N_EV), np.int32),
+        "_comp": ((r, len(_COMPONENTS)), np.float64),
+        "_rng": ((ROW,), np.uint64),
+        "_rewards": ((r,), np.float64),
+        "_terminated": ((r,), np.bool_),
+        "_truncated": ((r,), np.bool_),
+        "_scores": ((r,), np.float64),  # every robot's score total, written by the step kernel and reset
+        "_needs_reset": ((), np.bool_),
+        "_everyone": ((), np.bool_),  # two constant masks over the arenas (made ones and zeros)
+        "_nobody": ((), np.bool_),
+        "_paper_out": ((r,), np.int64),
+        "_vector_out": ((r, vector_size), np.float32),
+    }
+
+
 def bytes_per_arena(team_sizes: tuple[int, int], rules: Rules = RULES, obs_bytes: int = 0) -> int:
     """The memory one arena of a batch takes: its state arrays and ``obs_bytes`` of observations."""
-    robots = sum(team_sizes)
-    bullets = robots * _bullet_slots(rules)
-    floats = robots * (k.N_RF + robots + len(_COMPONENTS)) + k.N_AF + bullets * k.N_BF
-    ints = k.N_AI * 8 + bullets * k.N_BI * 8 + robots * (k.N_RI + 2) + robots * k.N_EV * 4 + ROW * 8
-    return floats * 8 + ints + obs_bytes
+    layout = _layout(team_sizes, rules, 0)
+    state = sum(math.prod(shape) * np.dtype(dtype).itemsize for name, (shape, dtype) in layout.items()
+                if name not in _OUTPUTS)  # fmt: skip
+    return state + obs_bytes
 
 
 def arena_row(observations: Any, i: int) -> Any:
@@ -100,6 +130,26 @@ class BatchedTankArena:
     """``num_envs`` tank arenas with one set of options (see the module docstring)."""
 
     metadata: ClassVar[dict[str, Any]] = {"name": "tank_arena_v0_batched", "autoreset_mode": "NextStep"}
+    # the per-arena arrays (:func:`_layout`), each with a leading num_envs axis
+    _rf: np.ndarray
+    _ri: np.ndarray
+    _ai: np.ndarray
+    _af: np.ndarray
+    _bf: np.ndarray
+    _bi: np.ndarray
+    _dd: np.ndarray
+    _ev: np.ndarray
+    _comp: np.ndarray
+    _rng: np.ndarray
+    _rewards: np.ndarray
+    _terminated: np.ndarray
+    _truncated: np.ndarray
+    _scores: np.ndarray
+    _needs_reset: np.ndarray
+    _everyone: np.ndarray
+    _nobody: np.ndarray
+    _paper_out: np.ndarray
+    _vector_out: np.ndarray
 
     def __init__(
         self,
@@ -167,23 +217,8 @@ class BatchedTankArena:
 
     def _allocate(self, bullets: int) -> None:
         n, r, rules = self.num_envs, len(self.possible_agents), self.rules
-        self._rf = np.zeros((n, r, k.N_RF))
-        self._ri = np.zeros((n, r, k.N_RI), dtype=np.int8)
-        self._ai = np.zeros((n, k.N_AI), dtype=np.int64)
-        self._af = np.zeros((n, k.N_AF))
-        self._bf = np.zeros((n, bullets, k.N_BF))
-        self._bi = np.zeros((n, bullets, k.N_BI), dtype=np.int64)
-        self._dd = np.zeros((n, r, r))
-        self._ev = np.zeros((n, r, k.N_EV), dtype=np.int32)
-        self._comp = np.zeros((n, r, len(_COMPONENTS)))
-        self._rng = np.zeros((n, ROW), dtype=np.uint64)
-        self._rewards = np.zeros((n, r))
-        self._terminated = np.zeros((n, r), dtype=bool)
-        self._truncated = np.zeros((n, r), dtype=bool)
-        self._scores = np.zeros((n, r))  # every robot's score total, written by the step kernel and reset
-        self._paper_out = np.zeros((n, r), dtype=np.int64)
-        self._vector_out = np.zeros((n, r, self._vector_size()), dtype=np.float32)
-        self._needs_reset = np.zeros(n, dtype=bool)
+        for name, (shape, dtype) in _layout(self.options.team_sizes, rules, self._vector_size()).items():
+            setattr(self, name, np.zeros((n, *shape), dtype=dtype))
         self._generators: list[np.random.Generator | None] = [None] * n
         enemies = [[j for j in range(r) if self._team[j] != self._team[i]] for i in range(r)]
         self._enemies = np.array([e + [0] * (r - len(e)) for e in enemies], dtype=np.int64)
@@ -235,8 +270,7 @@ class BatchedTankArena:
         self._raise_masked = self.options.masked_actions is spec.MaskedActions.RAISE
         self._mask_in_obs = self.options.action_mask_in is not spec.MaskIn.INFOS
         self._mask_in_info = self.options.action_mask_in is not spec.MaskIn.OBSERVATION
-        self._everyone = np.ones(n, dtype=bool)
-        self._nobody = np.zeros(n, dtype=bool)
+        self._everyone[:] = True
 
     # -- spaces ---------------------------------------------------------------------------------------
     def observation_space(self, agent: str) -> spaces.Space[Any]:
@@ -281,14 +315,14 @@ class BatchedTankArena:
         if indices.size and (indices.min() < 0 or indices.max() >= self.num_envs):
             raise ArgumentValueError(f"arena indices must be in [0, {self.num_envs}); got {indices.tolist()}")
         seeds = [None] * indices.size if seeds is None else list(seeds)
-        if indices.size:
-            poses = np.array([self._start_poses(n, seed) for n, seed in zip(indices.tolist(), seeds, strict=True)])
-            self._start_rounds(indices, poses)
+        if not indices.size:
+            return
+        poses = np.array([self._start_poses(n, seed) for n, seed in zip(indices.tolist(), seeds, strict=True)])
+        self._start_rounds(indices, poses)
         self._needs_reset[indices] = False
-        if indices.size:
-            mask = np.zeros(self.num_envs, dtype=bool)
-            mask[indices] = True
-            self._observe(mask)
+        mask = np.zeros(self.num_envs, dtype=bool)
+        mask[indices] = True
+        self._observe(mask)
 
     def _start_poses(self, n: int, seed: int | None) -> list[tuple[float, float, float]]:
         """Arena ``n``'s start poses, drawn as a single env draws them, from its seed or its generator."""

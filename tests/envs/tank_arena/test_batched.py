@@ -232,7 +232,12 @@ def test_a_batch_larger_than_free_memory_is_refused_with_the_estimate(monkeypatc
         BatchedTankArena(100_000)
 
 
-def test_one_arena_of_one_v_one_takes_under_8_kib():
+@pytest.mark.parametrize("team_sizes", [(1, 1), (2, 2), (1, 4)])
+def test_the_memory_estimate_counts_every_array_an_arena_holds(team_sizes):
+    arena = BatchedTankArena(7, team_sizes=team_sizes)
+    per_arena = [v for k, v in vars(arena).items() if isinstance(v, np.ndarray) and v.shape[:1] == (7,)
+                 and k not in ("_paper_out", "_vector_out")]  # fmt: skip
+    assert sum(a.nbytes for a in per_arena) == 7 * batched.bytes_per_arena(team_sizes)
     assert batched.bytes_per_arena((1, 1)) < 8 * 1024
 
 
