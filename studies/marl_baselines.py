@@ -3,7 +3,8 @@
 ``reproduce baselines --marl ippo,mappo`` trains them beside the whole table (hours); this runs their part of
 it only, with the same jobs, seeds and report section (:mod:`aemadm_arena.experiments.baselines`):
 
-    python studies/marl_baselines.py [--seeds 10] [--steps 1000000] [--workers 2] [--out docs/results/marl]
+    python studies/marl_baselines.py [--seeds 10] [--steps 1000000] [--team-sizes 2,2] [--algorithms ippo,mappo]
+                                     [--workers 2] [--out docs/results/marl]
     python studies/marl_baselines.py --report docs/results/marl   # the report and figure again, no training
 
 Writes ``marl.json`` (every seed's curve and wall-clock, and the rows), ``marl.md`` (the report's section)
@@ -27,6 +28,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--steps", type=int, default=1_000_000)
+    parser.add_argument("--team-sizes", default="2,2", help="where they train, blue,red (default 2,2)")
+    parser.add_argument("--algorithms", default="ippo,mappo", help="comma-separated, of ippo, mappo")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", default="docs/results/marl")
     parser.add_argument("--report", default=None, help="a folder this script wrote: its report and figure again")
@@ -35,9 +38,15 @@ def main(argv: list[str] | None = None) -> int:
         folder = Path(args.report)
         data = json.loads((folder / "marl.json").read_text())
         seeds = len(next(iter(data["marl"].values())))
-        config = _config(seeds, data["steps"], data["workers"])
+        sizes = tuple(data.get("team_sizes", (2, 2)))
+        config = _config(seeds, data["steps"], data["workers"], sizes, tuple(data["marl"]))
         return _write(folder, config, data["marl"], data["command"], data["wall_s"])
-    config = _config(args.seeds, args.steps, args.workers)
+    labels = {algorithm: label for label, algorithm in baselines.MARL.items()}
+    chosen = [a.strip().lower() for a in args.algorithms.split(",") if a.strip()]
+    if not chosen or any(a not in labels for a in chosen):
+        parser.error(f"--algorithms: of {', '.join(labels)}; got {args.algorithms!r}")
+    sizes = tuple(int(n) for n in args.team_sizes.split(","))
+    config = _config(args.seeds, args.steps, args.workers, sizes, tuple(labels[a] for a in chosen))
     jobs = [baselines.MarlTraining(label, s) for label in config.marl for s in range(config.seeds)]
     start = time.perf_counter()
     marl: dict[str, list[dict[str, object]]] = {label: [] for label in config.marl}
@@ -48,8 +57,10 @@ def main(argv: list[str] | None = None) -> int:
     return _write(Path(args.out), config, marl, command.strip(), time.perf_counter() - start)
 
 
-def _config(seeds: int, steps: int, workers: int) -> baselines.BaselinesConfig:
-    return baselines.BaselinesConfig(seeds=seeds, marl=tuple(baselines.MARL), marl_steps=steps, workers=workers)
+def _config(
+    seeds: int, steps: int, workers: int, sizes: tuple[int, ...], labels: tuple[str, ...]
+) -> baselines.BaselinesConfig:
+    return baselines.BaselinesConfig(seeds=seeds, marl=labels, marl_steps=steps, workers=workers, marl_team_sizes=sizes)
 
 
 def _write(folder: Path, config: baselines.BaselinesConfig, marl: dict[str, list[dict[str, object]]], command: str,
@@ -58,6 +69,8 @@ def _write(folder: Path, config: baselines.BaselinesConfig, marl: dict[str, list
     (folder / "figures").mkdir(parents=True, exist_ok=True)
     data = {"command": command, "wall_s": wall, "steps": config.marl_steps, "workers": config.workers, "marl": marl,
             "rows": result.marl_rows()}  # fmt: skip
+    if config.marl_team_sizes != (2, 2):  # the committed 2 v 2 report's JSON stays as it was
+        data["team_sizes"] = list(config.marl_team_sizes)
     (folder / "marl.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
     text = [f"Made by `{command}` in {wall / 60:.0f} min on this machine ({config.workers} workers).", ""]
     (folder / "marl.md").write_text("\n".join([*text, *baselines._marl_lines(result)]) + "\n")
