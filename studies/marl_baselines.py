@@ -4,7 +4,7 @@
 it only, with the same jobs, seeds and report section (:mod:`aemadm_arena.experiments.baselines`):
 
     python studies/marl_baselines.py [--seeds 10] [--steps 1000000] [--team-sizes 2,2] [--algorithms ippo,mappo]
-                                     [--workers 2] [--out docs/results/marl]
+                                     [--checkpoints 5] [--eval-rounds 10] [--workers 2] [--out docs/results/marl]
     python studies/marl_baselines.py --report docs/results/marl   # the report and figure again, no training
 
 Writes ``marl.json`` (every seed's curve and wall-clock, and the rows), ``marl.md`` (the report's section)
@@ -30,6 +30,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=1_000_000)
     parser.add_argument("--team-sizes", default="2,2", help="where they train, blue,red (default 2,2)")
     parser.add_argument("--algorithms", default="ippo,mappo", help="comma-separated, of ippo, mappo")
+    parser.add_argument("--checkpoints", type=int, default=5, help="points scored against tracker (default 5)")
+    parser.add_argument("--eval-rounds", type=int, default=10, help="rounds at each point (default 10)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", default="docs/results/marl")
     parser.add_argument("--report", default=None, help="a folder this script wrote: its report and figure again")
@@ -39,14 +41,16 @@ def main(argv: list[str] | None = None) -> int:
         data = json.loads((folder / "marl.json").read_text())
         seeds = len(next(iter(data["marl"].values())))
         sizes = tuple(data.get("team_sizes", (2, 2)))
-        config = _config(seeds, data["steps"], data["workers"], sizes, tuple(data["marl"]))
+        config = _config(seeds, data["steps"], data["workers"], sizes, tuple(data["marl"]),
+                         data.get("checkpoints", 5), data.get("eval_rounds", 10))  # fmt: skip
         return _write(folder, config, data["marl"], data["command"], data["wall_s"])
     labels = {algorithm: label for label, algorithm in baselines.MARL.items()}
     chosen = [a.strip().lower() for a in args.algorithms.split(",") if a.strip()]
     if not chosen or any(a not in labels for a in chosen):
         parser.error(f"--algorithms: of {', '.join(labels)}; got {args.algorithms!r}")
     sizes = tuple(int(n) for n in args.team_sizes.split(","))
-    config = _config(args.seeds, args.steps, args.workers, sizes, tuple(labels[a] for a in chosen))
+    config = _config(args.seeds, args.steps, args.workers, sizes, tuple(labels[a] for a in chosen),
+                     args.checkpoints, args.eval_rounds)  # fmt: skip
     jobs = [baselines.MarlTraining(label, s) for label in config.marl for s in range(config.seeds)]
     start = time.perf_counter()
     marl: dict[str, list[dict[str, object]]] = {label: [] for label in config.marl}
@@ -57,10 +61,10 @@ def main(argv: list[str] | None = None) -> int:
     return _write(Path(args.out), config, marl, command.strip(), time.perf_counter() - start)
 
 
-def _config(
-    seeds: int, steps: int, workers: int, sizes: tuple[int, ...], labels: tuple[str, ...]
-) -> baselines.BaselinesConfig:
-    return baselines.BaselinesConfig(seeds=seeds, marl=labels, marl_steps=steps, workers=workers, marl_team_sizes=sizes)
+def _config(seeds: int, steps: int, workers: int, sizes: tuple[int, ...], labels: tuple[str, ...], checkpoints: int,
+            eval_rounds: int) -> baselines.BaselinesConfig:  # fmt: skip
+    return baselines.BaselinesConfig(seeds=seeds, marl=labels, marl_steps=steps, workers=workers, marl_team_sizes=sizes,
+                                     checkpoints=checkpoints, eval_rounds=eval_rounds)  # fmt: skip
 
 
 def _write(folder: Path, config: baselines.BaselinesConfig, marl: dict[str, list[dict[str, object]]], command: str,
@@ -71,6 +75,8 @@ def _write(folder: Path, config: baselines.BaselinesConfig, marl: dict[str, list
             "rows": result.marl_rows()}  # fmt: skip
     if config.marl_team_sizes != (2, 2):  # the committed 2 v 2 report's JSON stays as it was
         data["team_sizes"] = list(config.marl_team_sizes)
+    if (config.checkpoints, config.eval_rounds) != (5, 10):
+        data |= {"checkpoints": config.checkpoints, "eval_rounds": config.eval_rounds}
     (folder / "marl.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
     text = [f"Made by `{command}` in {wall / 60:.0f} min on this machine ({config.workers} workers).", ""]
     (folder / "marl.md").write_text("\n".join([*text, *baselines._marl_lines(result)]) + "\n")
