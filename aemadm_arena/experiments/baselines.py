@@ -49,7 +49,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
@@ -102,6 +102,18 @@ MARL: dict[str, str] = {"IPPO": "ippo", "MAPPO": "mappo"}
 #: the round robins' v0 PPO, DQN and MaskablePPO
 V1_DEEP: dict[str, str] = {"PPO v1": "ppo", "MaskablePPO v1": "maskable-ppo", "DQN v1": "dqn"}
 BOTS = ("sitting-duck", "spinner", "walls", "tracker", "rammer")
+
+
+class SeedRun(TypedDict):
+    """One training seed of one learner: its score ratio against ``tracker`` at each checkpoint,
+    ``[(env steps, ratio), ...]``, and its training wall-clock."""
+
+    seed: int
+    curve: list[tuple[int, float]]
+    wall_s: float
+
+
+Runs = dict[str, list[SeedRun]]  # learner label -> its training seeds, in seed order
 TRAINER = Entrant("tracker", "tracker")
 
 
@@ -394,10 +406,10 @@ def _round_robin(job: RoundRobin, config: BaselinesConfig, policies: dict[Any, E
 @dataclass
 class BaselinesResult:
     config: BaselinesConfig
-    training: dict[str, dict[str, list[dict[str, Any]]]]  # arena -> label -> per seed {curve, wall_s}
+    training: dict[str, Runs]  # arena -> label -> its training seeds
     boards: dict[str, list[dict[str, Any]]]  # arena -> per seed leaderboard
-    marl: dict[str, list[dict[str, Any]]] = field(default_factory=dict)  # label -> per seed {curve, wall_s}
-    v1: dict[str, list[dict[str, Any]]] = field(default_factory=dict)  # label -> per seed {curve, wall_s}
+    marl: Runs = field(default_factory=dict)
+    v1: Runs = field(default_factory=dict)
 
     def ratios(self, arena: str, label: str) -> NDArray[np.float64]:
         """``label``'s score ratio per robot in each training seed's round robin."""
@@ -502,7 +514,7 @@ class BaselinesResult:
         return out
 
 
-def tracker_rows(runs: dict[str, list[dict[str, Any]]]) -> list[dict[str, Any]]:
+def tracker_rows(runs: Runs) -> list[dict[str, Any]]:
     """Per baseline of ``runs`` (label -> per seed ``{curve: [(steps, ratio against tracker)], wall_s}``): its
     median curve over training seeds with 95% CIs, the seeds' spread at the end, where it stops improving, and
     the test of its last evaluation against an even fight with ``tracker`` (Wilcoxon signed-rank against 0.5
@@ -570,9 +582,7 @@ def run(config: BaselinesConfig | None = None) -> BaselinesResult:
     jobs = [  # the long ones first, so neither worker is left with one at the end
         Training(a, label, s) for a in config.arenas for label in config.learners(a)[::-1] for s in range(config.seeds)
     ]
-    training: dict[str, dict[str, list[dict[str, Any]]]] = {
-        a: {label: [] for label in config.learners(a)} for a in config.arenas
-    }
+    training: dict[str, Runs] = {a: {label: [] for label in config.learners(a)} for a in config.arenas}
     policies: dict[Any, Entrant] = {}
     for job, out in run_jobs(partial(_train, config=config), jobs, workers=config.workers, desc="train"):
         policies[job.arena, job.label, job.seed] = out["policy"]
@@ -580,14 +590,14 @@ def run(config: BaselinesConfig | None = None) -> BaselinesResult:
     for arena in training:
         for label in training[arena]:
             training[arena][label].sort(key=lambda run: run["seed"])
-    marl: dict[str, list[dict[str, Any]]] = {label: [] for label in config.marl}
+    marl: Runs = {label: [] for label in config.marl}
     marl_jobs = [MarlTraining(label, s) for label in config.marl for s in range(config.seeds)]
     for marl_job, out in run_jobs(partial(_train_marl, config=config), marl_jobs, workers=config.workers,
                                   desc="train multi-agent"):  # fmt: skip
         marl[marl_job.label].append({"seed": marl_job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
     for runs in marl.values():
         runs.sort(key=lambda run: run["seed"])
-    v1: dict[str, list[dict[str, Any]]] = {label: [] for label in config.v1}
+    v1: Runs = {label: [] for label in config.v1}
     v1_jobs = [V1Training(label, s) for label in config.v1 for s in range(config.seeds)]
     for v1_job, out in run_jobs(partial(_train_v1, config=config), v1_jobs, workers=config.workers, desc="train v1"):
         v1[v1_job.label].append({"seed": v1_job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
