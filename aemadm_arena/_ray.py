@@ -18,7 +18,10 @@ from typing import Any
 
 from aemadm_arena.errors import MissingExtraError
 
-__all__ = ["finished", "session"]
+__all__ = ["BACKENDS", "finished", "session"]
+
+#: where the package's pools run: local processes, or Ray
+BACKENDS = ("local", "ray")
 
 _PACKAGE = Path(__file__).resolve().parent  # aemadm_arena itself, as every host must import it
 

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from aemadm_arena._ray import BACKENDS
 from aemadm_arena.arena_spec import FORMATIONS, MAX_CYCLES, MAX_TEAM, ActionType, ObsType
 from aemadm_arena.errors import ArgumentValueError
 
@@ -153,7 +154,7 @@ def add_backend(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument(
         "--backend",
         default="local",
-        choices=["local", "ray"],
+        choices=list(BACKENDS),
         help=f"{what} on local processes, or Ray (the [ray] extra)",
     )
     parser.add_argument(

@@ -57,26 +57,25 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
 
 
-def _marl(text: str) -> tuple[str, ...]:
-    from aemadm_arena.experiments.baselines import MARL
-
-    names = {label.lower(): label for label in MARL}
-    chosen = [name.strip().lower() for name in text.split(",") if name.strip()]
-    unknown = [name for name in chosen if name not in names]
-    if unknown or not chosen or len(set(chosen)) != len(chosen):
-        raise argparse.ArgumentTypeError(f"must be distinct names of {', '.join(names)}; got {text!r}")
-    return tuple(names[name] for name in chosen)
-
-
-def _v1(text: str) -> tuple[str, ...]:
-    from aemadm_arena.experiments.baselines import V1_DEEP
-
-    labels = {algorithm: label for label, algorithm in V1_DEEP.items()}
+def _chosen(text: str, labels: dict[str, str]) -> tuple[str, ...]:
+    """The labels of the comma-separated names of ``text`` (``labels``: name -> label), each at most once."""
     chosen = [name.strip().lower() for name in text.split(",") if name.strip()]
     unknown = [name for name in chosen if name not in labels]
     if unknown or not chosen or len(set(chosen)) != len(chosen):
         raise argparse.ArgumentTypeError(f"must be distinct names of {', '.join(labels)}; got {text!r}")
     return tuple(labels[name] for name in chosen)
+
+
+def _marl(text: str) -> tuple[str, ...]:
+    from aemadm_arena.experiments.baselines import MARL
+
+    return _chosen(text, {label.lower(): label for label in MARL})
+
+
+def _v1(text: str) -> tuple[str, ...]:
+    from aemadm_arena.experiments.baselines import V1_DEEP
+
+    return _chosen(text, {algorithm: label for label, algorithm in V1_DEEP.items()})
 
 
 def run(args: argparse.Namespace) -> int:

@@ -172,21 +172,11 @@ class BaselinesConfig:
                      "v1_eval_rounds")  # fmt: skip
         object.__setattr__(self, "marl", tuple(self.marl))
         object.__setattr__(self, "v1", tuple(self.v1))
-        unknown = [label for label in self.v1 if label not in V1_DEEP]
-        if unknown or len(set(self.v1)) != len(self.v1):
-            raise ArgumentValueError(f"v1 must be distinct names of {list(V1_DEEP)} (or none); got {list(self.v1)}")
         object.__setattr__(self, "marl_team_sizes", tuple(self.marl_team_sizes))
-        unknown = [label for label in self.marl if label not in MARL]
-        if unknown or len(set(self.marl)) != len(self.marl):
-            raise ArgumentValueError(f"marl must be distinct names of {list(MARL)} (or none); got {list(self.marl)}")
-        unknown = [a for a in self.arenas if a not in ARENAS]
-        if unknown or not self.arenas or len(set(self.arenas)) != len(self.arenas):
-            raise ArgumentValueError(f"arenas must be distinct names of {list(ARENAS)}; got {list(self.arenas)}")
-        unknown = [a for a in self.deep_arenas if a not in ARENAS]
-        if unknown or len(set(self.deep_arenas)) != len(self.deep_arenas):
-            raise ArgumentValueError(
-                f"deep_arenas must be distinct names of {list(ARENAS)} (or none); got {list(self.deep_arenas)}"
-            )
+        _distinct_names("v1", self.v1, V1_DEEP)
+        _distinct_names("marl", self.marl, MARL)
+        _distinct_names("arenas", self.arenas, ARENAS, empty=False)
+        _distinct_names("deep_arenas", self.deep_arenas, ARENAS)
         check_features(self.maskable_ppo_features)
         if not isinstance(self.dqn_normalize_reward, bool):
             raise ArgumentValueError(f"dqn_normalize_reward must be True or False; got {self.dqn_normalize_reward!r}")
@@ -211,8 +201,19 @@ class BaselinesConfig:
 
     def snapshots(self, label: str) -> list[int]:
         """The env steps at which ``label``'s policy so far is scored against ``tracker``."""
-        steps = self.budget(label)
-        return [round(steps * (i + 1) / self.checkpoints) for i in range(self.checkpoints)]
+        return checkpoint_steps(self.budget(label), self.checkpoints)
+
+
+def checkpoint_steps(steps: int, checkpoints: int) -> list[int]:
+    """``checkpoints`` points evenly spread over ``steps`` env steps of training, the last at ``steps``."""
+    return [round(steps * (i + 1) / checkpoints) for i in range(checkpoints)]
+
+
+def _distinct_names(name: str, values: Sequence[str], known: Any, *, empty: bool = True) -> None:
+    """``values`` (the config field ``name``) are distinct keys of ``known``, and some unless ``empty``."""
+    if any(v not in known for v in values) or len(set(values)) != len(values) or not (values or empty):
+        none = " (or none)" if empty else ""
+        raise ArgumentValueError(f"{name} must be distinct names of {list(known)}{none}; got {list(values)}")
 
 
 def _score_ratio(policy: Entrant, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> float:
@@ -337,8 +338,7 @@ def train_v1(
         algorithm, v1_env(max_cycles), steps=steps, seed=run_seed % 2**31, eval_episodes=0, num_envs=num_envs,
         params=tuple(hyper.items()),
     )  # fmt: skip
-    snapshots = [round(steps * (i + 1) / checkpoints) for i in range(checkpoints)]
-    trained = train_deep(config, snapshots=snapshots, on_snapshot=evaluate)
+    trained = train_deep(config, snapshots=checkpoint_steps(steps, checkpoints), on_snapshot=evaluate)
     policy = io.BytesIO()
     trained.agent.save(policy)
     return {"curve": curve, "wall_s": trained.wall_s, "policy": policy.getvalue()}

@@ -27,7 +27,7 @@ from aemadm_arena.jobs import cache
 
 __all__ = ["BACKENDS", "backend", "run_jobs"]
 
-BACKENDS = ("local", "ray")
+BACKENDS = _ray.BACKENDS
 _RAY: ContextVar[Any] = ContextVar("ray_backend", default=None)  # the ray module inside a backend("ray") block
 
 J = TypeVar("J", bound=Hashable)

@@ -45,7 +45,7 @@ __all__ = ["BACKENDS", "DEFAULT_DB", "TournamentConfig", "WorkerError", "run_tou
 
 from aemadm_arena.paths import DEFAULT_DB
 
-BACKENDS = ("local", "ray")
+BACKENDS = _ray_pool.BACKENDS
 
 
 @dataclass(frozen=True)
