@@ -19,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from aemadm_arena.experiments._stats import compare_paired, compare_to_even, compare_unpaired, holm, table
+from aemadm_arena.experiments._stats import table
+from aemadm_arena.statistics import compare_paired, compare_to_even, compare_unpaired, holm
 
 HERE = Path(__file__).parents[1] / "docs" / "results" / "deep-fixes"  # the inputs and outputs
 TABLES = {made: json.loads((HERE / f"table-{made}.json").read_text()) for made in ("2d7b29d", "3341bfc")}

@@ -24,7 +24,8 @@ import numpy as np
 import aemadm_arena.agents as agents
 from aemadm_arena.evaluation import evaluate
 from aemadm_arena.evaluation.reference import reference_table_path
-from aemadm_arena.experiments._stats import compare_paired, compare_to_even, holm, table
+from aemadm_arena.experiments._stats import table
+from aemadm_arena.statistics import compare_paired, compare_to_even, holm
 
 HERE = Path(__file__).parents[1] / "docs" / "results" / "deep-fixes"  # the inputs and outputs
 DUELS = ["duel-sitting-duck", "duel-spinner", "duel-walls", "duel-tracker", "duel-rammer"]

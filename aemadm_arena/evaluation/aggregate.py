@@ -8,9 +8,10 @@ not counted (0: never worse than even). The probability of improvement P(X > Y) 
 probability that a run of X outscores a run of Y on a scenario, averaged over scenarios. A performance
 profile is the fraction of all runs and scenarios scoring above each threshold.
 
-The point estimates are rliable's own functions (``rliable.metrics``). The bootstrap is done here, the way
-rliable's ``StratifiedBootstrap`` does it (runs drawn with replacement within each scenario; for P(X > Y),
-X's and Y's runs independently; percentile intervals), with each statistic written batched over the
+The point estimates are rliable's own functions (``rliable.metrics``). The bootstrap is the statistics
+core's stratified one (:data:`aemadm_arena.statistics.EVALUATION`), drawn as rliable's
+``StratifiedBootstrap`` draws (runs with replacement within each scenario; for P(X > Y), X's and Y's runs
+independently; percentile intervals, 2,000 replicates), with each statistic written batched over the
 replicates (:data:`BATCHED`, tested equal to rliable's on every replicate). Why not ``rliable.library``: it
 costs seconds of import (arch, pandas, seaborn), evaluates a statistic one replicate at a time (P(X > Y)
 calls scipy's Mann-Whitney per scenario and replicate: a reference table's comparisons took minutes), and
@@ -26,6 +27,8 @@ from collections.abc import Callable, Mapping
 import numpy as np
 from numpy.typing import NDArray
 
+from aemadm_arena.statistics import EVALUATION
+
 __all__ = [
     "AGGREGATES",
     "BATCHED",
@@ -35,12 +38,10 @@ __all__ = [
     "per_scenario",
     "probability_of_improvement",
     "profiles",
-    "resample",
 ]
 
 EVEN = 0.5
 AGGREGATES = ("iqm", "mean", "median", "optimality_gap")
-REPS = 2000
 
 Matrix = NDArray[np.float64]
 
@@ -90,28 +91,18 @@ def _matrix(scores: Matrix, name: str = "scores") -> Matrix:
     return x
 
 
-def resample(x: Matrix, rng: np.random.Generator, reps: int) -> NDArray[np.float64]:
-    """``reps`` stratified bootstrap samples ``(reps, runs, scenarios)``: each scenario's runs drawn with
-    replacement from its own runs."""
-    runs, tasks = x.shape
-    return np.take_along_axis(x[None], rng.integers(0, runs, size=(reps, runs, tasks)), axis=1)
-
-
-def _bounds(replicates: NDArray[np.float64]) -> tuple[float, float]:
-    low, high = np.percentile(replicates, [2.5, 97.5])
-    return float(low), float(high)
-
-
-def _interval(value: float, low: float, high: float) -> dict[str, float]:
-    return {"value": float(value), "low": float(low), "high": float(high)}
+def _interval(value: float, replicates: NDArray[np.float64]) -> dict[str, float]:
+    interval = EVALUATION.interval(value, replicates)
+    low, high = interval.bounds()
+    return {"value": interval.value, "low": low, "high": high}
 
 
 def aggregates(scores: Matrix, *, seed: int) -> dict[str, dict[str, float]]:
     """IQM, mean, median and optimality gap of a ``(runs, scenarios)`` matrix, each with its 95% interval."""
     x = _matrix(scores)
     point = _point(x)
-    batch = resample(x, np.random.default_rng(seed), REPS)
-    return {name: _interval(point[i], *_bounds(BATCHED[name](batch))) for i, name in enumerate(AGGREGATES)}
+    batch = EVALUATION.resample_within(x, EVALUATION.generator(seed))
+    return {name: _interval(point[i], BATCHED[name](batch)) for i, name in enumerate(AGGREGATES)}
 
 
 def per_scenario(scores: Matrix, *, seed: int) -> list[dict[str, float]]:
@@ -119,8 +110,8 @@ def per_scenario(scores: Matrix, *, seed: int) -> list[dict[str, float]]:
     from rliable import metrics
 
     x = _matrix(scores)
-    batch = resample(x, np.random.default_rng(seed), REPS).mean(axis=1)
-    return [_interval(metrics.aggregate_mean(x[:, j : j + 1]), *_bounds(batch[:, j])) for j in range(x.shape[1])]
+    batch = EVALUATION.resample_within(x, EVALUATION.generator(seed)).mean(axis=1)
+    return [_interval(metrics.aggregate_mean(x[:, j : j + 1]), batch[:, j]) for j in range(x.shape[1])]
 
 
 def probability_of_improvement(x: Matrix, y: Matrix, *, seed: int, interval: bool = True) -> dict[str, float]:
@@ -134,8 +125,8 @@ def probability_of_improvement(x: Matrix, y: Matrix, *, seed: int, interval: boo
     value = float(metrics.probability_of_improvement(x, y))
     if not interval:
         return {"value": value}
-    rng = np.random.default_rng(seed)
-    return _interval(value, *_bounds(improvement(resample(x, rng, REPS), resample(y, rng, REPS))))
+    rng = EVALUATION.generator(seed)
+    return _interval(value, improvement(EVALUATION.resample_within(x, rng), EVALUATION.resample_within(y, rng)))
 
 
 def profiles(
@@ -148,9 +139,9 @@ def profiles(
     out = {}
     for i, (label, matrix) in enumerate(scores.items()):
         x = _matrix(matrix, label)
-        batch = resample(x, np.random.default_rng([seed, i]), REPS)
+        batch = EVALUATION.resample_within(x, EVALUATION.generator(np.random.SeedSequence([seed, i])))
         replicates = (batch[:, None] > taus[None, :, None, None]).mean(axis=(2, 3))
-        low, high = np.percentile(replicates, [2.5, 97.5], axis=0)
+        low, high = EVALUATION.bounds(replicates, axis=0)
         value = (x[None] > taus[:, None, None]).mean(axis=(1, 2))
         out[label] = {"value": value.tolist(), "low": low.tolist(), "high": high.tolist()}
     return out

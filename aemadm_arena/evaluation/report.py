@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.evaluation.reference import duel_aggregates, duel_names, scores_on, separation
+from aemadm_arena.statistics import Interval
 
 __all__ = ["markdown", "plot", "plot_table", "table_markdown"]
 
@@ -20,7 +21,7 @@ __all__ = ["markdown", "plot", "plot_table", "table_markdown"]
 def _ci(interval: dict[str, float], digits: int = 2) -> str:
     if interval["high"] - interval["low"] < 10**-digits / 2:  # an interval of no width says nothing: say why
         return f"{interval['value']:.{digits}f} (every resample gives it: no spread for an interval)"
-    return f"{interval['value']:.{digits}f} [{interval['low']:.{digits}f}, {interval['high']:.{digits}f}]"
+    return Interval(interval["value"], interval["low"], interval["high"]).format(digits)
 
 
 def markdown(data: dict[str, Any]) -> str:

@@ -16,6 +16,7 @@ from aemadm_arena.jobs import cache as jobcache
 from aemadm_arena.outputs import check_output_folder, recover, write_folder
 from aemadm_arena.report.page import reproduction_page
 from aemadm_arena.seeding import derive
+from aemadm_arena.statistics import SUMMARIES, median_interval
 
 __all__ = ["Summary", "at_least_one", "job_seed", "reproduce_with", "summarize"]
 
@@ -55,16 +56,15 @@ class Summary:
         return f"{show(self.median)} [{show(self.low)}, {show(self.high)}]"
 
 
-def summarize(values: Sequence[float], *, seed: int = 0, resamples: int = 2000) -> Summary:
-    """Median and 95% bootstrap CI (percentile method, ``resamples`` draws from a seeded Generator)."""
+def summarize(values: Sequence[float], *, seed: int = 0) -> Summary:
+    """Median and 95% bootstrap CI (:data:`~aemadm_arena.statistics.SUMMARIES`); ``inf`` marks a run that
+    never converged."""
     x = np.asarray(values, dtype=np.float64)
     if x.size == 0:
         raise ArgumentValueError("values must not be empty")
-    rng = np.random.default_rng(seed)
-    medians = np.median(x[rng.integers(0, x.size, size=(resamples, x.size))], axis=1)
-    low = np.quantile(medians, 0.025, method="lower")
-    high = np.quantile(medians, 0.975, method="higher")
-    return Summary(float(np.median(x)), float(low), float(high), int(x.size), int(np.isfinite(x).sum()))
+    interval = median_interval(x, seed=seed, bootstrap=SUMMARIES)
+    low, high = interval.bounds()
+    return Summary(interval.value, low, high, int(x.size), int(np.isfinite(x).sum()))
 
 
 def reproduce_with(

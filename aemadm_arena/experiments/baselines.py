@@ -60,11 +60,12 @@ from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
-from aemadm_arena.experiments._stats import Comparison, compare_paired, compare_to_even, holm, median_ci, smoke_banner
+from aemadm_arena.experiments._stats import smoke_banner
 from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import words
+from aemadm_arena.statistics import Comparison, compare_paired, compare_to_even, holm, median_interval
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.leaderboard import leaderboard
 from aemadm_arena.tournament.match import ArenaConfig
@@ -434,7 +435,7 @@ class BaselinesResult:
                     "kind": "tabular" if label in TABULAR else "deep" if label in DEEP else "scripted",
                     "rating": float(np.median(elo)),
                     "score_ratio": float(np.median(ratio)),
-                    "score_ratio_ci": list(median_ci(ratio, seed=index)),
+                    "score_ratio_ci": median_interval(ratio, seed=index).bounds(),
                     "score_ratio_range": [float(min(ratio)), float(max(ratio))],
                     "win_rate": float(np.median([e["win_rate"] for e in entries])),
                     "train_wall_s": float(np.median(walls)) if walls else None,
@@ -558,12 +559,12 @@ def _curve(steps: list[int], y: NDArray[np.float64]) -> dict[str, Any]:
     """A sample-efficiency curve from its evaluations ``y`` (a row per training seed): the median per
     checkpoint, its 95% CI, and where it stops improving."""
     median = np.median(y, axis=0)
-    ci = [median_ci(y[:, j], seed=j) for j in range(y.shape[1])]
+    ci = [median_interval(y[:, j], seed=j).bounds() for j in range(y.shape[1])]
     flat = stops_improving(median, [high for _, high in ci])
     return {
         "steps": steps,
         "median": median.tolist(),
-        "ci": [list(c) for c in ci],
+        "ci": ci,
         "stops_improving_at": None if flat is None else steps[flat],
     }
 

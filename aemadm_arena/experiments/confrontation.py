@@ -56,9 +56,10 @@ from aemadm_arena.experiments._arena import (
     stage1_jobs,
 )
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
-from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
+from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import fluctuation, fluctuation_spread, score_ratio
+from aemadm_arena.statistics import Comparison, compare_paired, holm
 from aemadm_arena.tournament.match import ArenaConfig
 
 __all__ = ["FIGHTS", "FIGURES", "ConfrontationConfig", "claims", "reproduce", "run"]

@@ -35,8 +35,9 @@ import aemadm_arena.agents as agents
 from aemadm_arena.envs.migration import GOAL_REWARD, MigrationEnv
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._common import Summary, job_seed, reproduce_with, summarize
-from aemadm_arena.experiments._stats import Comparison, claim, compare_unpaired, holm, smoke_banner, table
+from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
+from aemadm_arena.statistics import Comparison, compare_unpaired, holm
 from aemadm_arena.training.loop import transitions
 
 __all__ = ["METHODS", "PAPER", "Method", "MigrationConfig", "MigrationResult", "reproduce", "run"]

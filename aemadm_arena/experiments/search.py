@@ -50,12 +50,12 @@ import numpy as np
 
 from aemadm_arena.errors import ArenaError, ArgumentValueError
 from aemadm_arena.experiments._common import job_seed
-from aemadm_arena.experiments._stats import Comparison, compare_to_even, compare_unpaired, holm
 from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.experiments.baselines import DEEP, BaselinesConfig, _train_deep
 from aemadm_arena.jobs import cache as jobcache
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.outputs import check_output_folder, write_folder
+from aemadm_arena.statistics import Comparison, compare_to_even, compare_unpaired, holm
 from aemadm_arena.tournament.entrants import split_spec
 from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
 

@@ -32,8 +32,9 @@ import numpy as np
 import aemadm_arena.agents as agents
 from aemadm_arena.experiments._arena import Pretrain, TrainRobot, fight, learner_entrant, prepare, ratios, stage1_jobs
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
-from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
+from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
+from aemadm_arena.statistics import Comparison, compare_paired, holm
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig
 from aemadm_arena.tournament.store import RoundRow

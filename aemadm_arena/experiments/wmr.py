@@ -41,9 +41,10 @@ import numpy as np
 import aemadm_arena.agents as agents
 from aemadm_arena.envs.wmr.env import DEFAULT_BETAS, WMRServoEnv
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, summarize
-from aemadm_arena.experiments._stats import Comparison, claim, compare_paired, holm, smoke_banner, table
+from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.seeding import words
+from aemadm_arena.statistics import Comparison, compare_paired, holm
 from aemadm_arena.training.loop import run_episode
 
 __all__ = ["LEARNERS", "PAPER", "WMRConfig", "reproduce", "run"]

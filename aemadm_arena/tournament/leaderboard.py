@@ -40,7 +40,8 @@ from numpy.typing import NDArray
 from aemadm_arena._files import replacing
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import SESSION, fluctuation, score_ratio, session_sums
-from aemadm_arena.tournament.ratings import PRIOR_DRAWS, RESAMPLES, Pairing, fit_ratings
+from aemadm_arena.statistics import TOURNAMENT, Interval
+from aemadm_arena.tournament.ratings import PRIOR_DRAWS, Pairing, fit_ratings
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Packed, Rounds
 
@@ -139,25 +140,25 @@ def _matches(rounds: Sequence[dict[str, Any]]) -> list[_Match]:
 def _interval(strata: Sequence[Sequence[NDArray[np.float64]]], seed: int) -> dict[str, float | None]:
     """Mean over matches of ``own / (own + other)``, each match given as its (sessions, 2) sums, with the
     bootstrap interval over matches within each stratum (over sessions where a stratum has one match)."""
-    rng = np.random.default_rng(seed)
+    rng = TOURNAMENT.generator(seed)
     ratios = [float(score_ratio(m[:, 0].sum(), m[:, 1].sum())) for stratum in strata for m in stratum]
-    replicate_sums = np.zeros(RESAMPLES)
+    replicate_sums = np.zeros(TOURNAMENT.resamples)
     resampled = False
     for stratum in strata:
         if len(stratum) >= 2:
             values = np.array([score_ratio(m[:, 0].sum(), m[:, 1].sum()) for m in stratum])
-            replicate_sums += values[rng.integers(0, len(stratum), (RESAMPLES, len(stratum)))].sum(axis=1)
+            replicate_sums += TOURNAMENT.resample(values, rng).sum(axis=1)
             resampled = True
         elif len(stratum) == 1:
             sessions = stratum[0]
             if len(sessions) >= 2:
-                picked = sessions[rng.integers(0, len(sessions), (RESAMPLES, len(sessions)))].sum(axis=1)
+                picked = TOURNAMENT.resample(sessions, rng).sum(axis=1)
                 replicate_sums += score_ratio(picked[:, 0], picked[:, 1])
                 resampled = True
             else:
                 replicate_sums += score_ratio(sessions[:, 0].sum(), sessions[:, 1].sum())
     mean = float(np.mean(ratios))
-    low, high = np.quantile(replicate_sums / len(ratios), [0.025, 0.975])
+    low, high = TOURNAMENT.bounds(replicate_sums / len(ratios))
     if not resampled or high - low <= 1e-12:  # nothing to resample, or all alike: no zero-width interval
         return {"mean": mean, "low": None, "high": None}
     return {"mean": mean, "low": float(low), "high": float(high)}
@@ -317,7 +318,7 @@ def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> dic
             "model": "Bradley-Terry on the score share per robot, with a side term (aemadm_arena.tournament.ratings)",
             "scale": "Elo, mean 0 over the entrants of each connected group (entrants linked by played matches)",
             "prior_draws_per_pairing": PRIOR_DRAWS,
-            "bootstrap_resamples": RESAMPLES,
+            "bootstrap_resamples": TOURNAMENT.resamples,
             "side_advantage": side,
         },
         "entrants": rows,
@@ -362,9 +363,9 @@ def _num(value: float | None, digits: int = 3) -> str:
 
 
 def _ci(stat: dict[str, Any] | None, digits: int = 3) -> str:
-    if stat is None or stat.get("low") is None:
+    if stat is None:
         return "-"
-    return f"[{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
+    return Interval(stat.get("mean", 0.0), stat.get("low"), stat.get("high")).format(digits, value=False)
 
 
 def _group_name(group: int) -> str:

@@ -49,11 +49,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from aemadm_arena.statistics import TOURNAMENT
+
 __all__ = ["ELO_PER_UNIT", "PRIOR_DRAWS", "RESAMPLES", "Pairing", "RatingFit", "connected_groups", "fit_ratings"]
 
 ELO_PER_UNIT = 400.0 / np.log(10.0)
 PRIOR_DRAWS = 1.0
-RESAMPLES = 400
+RESAMPLES = TOURNAMENT.resamples
 
 
 @dataclass(frozen=True)
@@ -260,17 +262,17 @@ def fit_ratings(labels: Sequence[str], pairings: Sequence[Pairing], *, seed: int
     n = np.array([u[:, 0].sum() for u in units]) + PRIOR_DRAWS
     s = np.array([u[:, 1].sum() for u in units]) + 0.5 * PRIOR_DRAWS
     point = _fit(design, gauge, n, s)
-    rng = np.random.default_rng(seed)
+    rng = TOURNAMENT.generator(seed)
     n_b, s_b = np.empty((RESAMPLES, len(units))), np.empty((RESAMPLES, len(units)))
     for j, u in enumerate(units):
-        picked = u[rng.integers(0, len(u), (RESAMPLES, len(u)))]
+        picked = TOURNAMENT.resample(u, rng)
         n_b[:, j], s_b[:, j] = picked[..., 0].sum(axis=1), picked[..., 1].sum(axis=1)
     replicates = _refit(point, design, gauge, n_b + PRIOR_DRAWS, s_b + 0.5 * PRIOR_DRAWS)
     resampled = np.zeros(k, dtype=bool)
     for j, u in enumerate(units):
         if len(u) >= 2:
             resampled[blue[j]] = resampled[red[j]] = True
-    low, high = np.quantile(replicates, [0.025, 0.975], axis=0) * ELO_PER_UNIT
+    low, high = (bound * ELO_PER_UNIT for bound in TOURNAMENT.bounds(replicates, axis=0))
     resampled &= (high - low)[:k] > 1e-9  # units all alike: a zero-width interval would claim certainty
     elo = {label: float(point[i] * ELO_PER_UNIT) for label, i in index.items()}
     interval = {label: (float(low[i]), float(high[i])) for label, i in index.items() if resampled[i]}

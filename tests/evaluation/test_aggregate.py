@@ -8,6 +8,7 @@ from hypothesis.extra.numpy import arrays
 from rliable import metrics
 
 from aemadm_arena.evaluation import aggregate
+from aemadm_arena.statistics import Bootstrap
 
 matrices = st.tuples(st.integers(1, 6), st.integers(1, 5)).flatmap(
     lambda shape: arrays(np.float64, shape, elements=st.floats(0, 1, allow_nan=False))
@@ -17,7 +18,7 @@ matrices = st.tuples(st.integers(1, 6), st.integers(1, 5)).flatmap(
 @settings(max_examples=60, deadline=None)
 @given(matrices)
 def test_batched_aggregates_equal_rliable_on_each_matrix(x):
-    batch = aggregate.resample(x, np.random.default_rng(0), 7)
+    batch = Bootstrap(7).resample_within(x, np.random.default_rng(0))
     for i, name in enumerate(aggregate.AGGREGATES):
         expected = [aggregate._point(m)[i] for m in batch]
         np.testing.assert_allclose(aggregate.BATCHED[name](batch), expected, atol=1e-12)

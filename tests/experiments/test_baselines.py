@@ -6,7 +6,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 from aemadm_arena.experiments import baselines
-from aemadm_arena.experiments._stats import EVEN, Comparison
+from aemadm_arena.statistics import EVEN, Comparison
 
 TINY = {"seeds": 1, "steps": 400, "checkpoints": 2, "eval_rounds": 1, "rounds": 1, "max_cycles": 60, "workers": 1}
 TINY["arenas"] = tuple(baselines.ARENAS)  # every arena, though the smoke run plays only 1 v 1

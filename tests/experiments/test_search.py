@@ -5,7 +5,7 @@ import pytest
 
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments import search
-from aemadm_arena.experiments._stats import EVEN
+from aemadm_arena.statistics import EVEN
 from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
 
 

@@ -3,15 +3,21 @@ import math
 import numpy as np
 import pytest
 
-from aemadm_arena.experiments._stats import (
+from aemadm_arena.statistics import (
+    EVALUATION,
     EVEN,
+    EXPERIMENTS,
+    SUMMARIES,
+    TOURNAMENT,
+    Bootstrap,
     Comparison,
+    Interval,
     censor,
     compare_paired,
     compare_to_even,
     compare_unpaired,
     holm,
-    median_ci,
+    median_interval,
 )
 
 
@@ -71,14 +77,59 @@ def test_unpaired_direction_is_u_against_its_mean():
     assert c.direction == -1 and c.a_is_lower
 
 
-def test_median_ci_brackets_the_median_and_is_seeded():
+def test_median_interval_brackets_the_median_and_is_seeded():
     values = [0.1, 0.2, 0.3, 0.4, 0.9]
-    low, high = median_ci(values, seed=3)
-    assert low <= 0.3 <= high and low >= 0.1 and high <= 0.9
-    assert median_ci(values, seed=3) == (low, high)
-    assert median_ci([0.5], seed=0) == (0.5, 0.5)
+    interval = median_interval(values, seed=3)
+    assert interval.value == 0.3
+    assert interval.low <= 0.3 <= interval.high and interval.low >= 0.1 and interval.high <= 0.9
+    assert median_interval(values, seed=3) == interval
+    assert median_interval([0.5], seed=0).bounds() == [0.5, 0.5]
     with pytest.raises(ValueError, match="need at least one value"):
-        median_ci([])
+        median_interval([])
+
+
+def test_outward_bounds_are_sample_points_and_linear_ones_interpolate():
+    replicates = np.arange(41, dtype=np.float64)  # 2.5% of 40 is 1: both rules agree there
+    assert Bootstrap(10, "outward").bounds(replicates) == (1.0, 39.0)
+    odd = np.array([0.0, 1.0, 2.0, 3.0])  # the 2.5th percentile falls between the first two points
+    low, high = Bootstrap(10).bounds(odd)
+    assert low == pytest.approx(0.075) and high == pytest.approx(2.925)
+    assert Bootstrap(10, "outward").bounds(odd) == (0.0, 3.0)
+    np.testing.assert_array_equal(Bootstrap(10).bounds(odd), np.percentile(odd, [2.5, 97.5]))
+
+
+def test_resampling_draws_units_with_replacement_in_the_declared_count():
+    rng = np.random.default_rng(0)
+    units = np.array([[1.0, 10.0], [2.0, 20.0], [3.0, 30.0]])
+    drawn = Bootstrap(50).resample(units, rng)
+    assert drawn.shape == (50, 3, 2)
+    assert np.all(drawn[..., 1] == 10 * drawn[..., 0])  # whole rows move together
+    matrix = np.array([[0.0, 100.0], [1.0, 101.0]])
+    within = Bootstrap(50).resample_within(matrix, rng)
+    assert within.shape == (50, 2, 2)
+    assert set(np.unique(within[:, :, 0])) <= {0.0, 1.0} and set(np.unique(within[:, :, 1])) <= {100.0, 101.0}
+
+
+def test_the_same_seed_gives_the_same_draws_and_a_bad_seed_is_refused():
+    b = Bootstrap(20)
+    np.testing.assert_array_equal(b.indices(b.generator(7), 5), b.indices(b.generator(7), 5))
+    with pytest.raises(ValueError, match="seed must be >= 0"):
+        b.generator(-1)
+
+
+def test_interval_text_and_unknown_bounds():
+    assert Interval(0.5, 0.25, 0.75).format(2) == "0.50 [0.25, 0.75]"
+    unknown = Interval(0.5, None, None)
+    assert unknown.format(2) == "0.50" and not unknown.known
+    with pytest.raises(ValueError, match="unknown"):
+        unknown.bounds()
+
+
+def test_presets_declare_each_kind_of_result():
+    assert (TOURNAMENT.resamples, TOURNAMENT.rule) == (400, "linear")
+    assert (EVALUATION.resamples, EVALUATION.rule) == (2000, "linear")
+    assert (EXPERIMENTS.resamples, EXPERIMENTS.rule) == (4000, "outward")
+    assert (SUMMARIES.resamples, SUMMARIES.rule) == (2000, "outward")
 
 
 def test_compare_to_even_tests_score_ratios_against_half():
