@@ -6,7 +6,7 @@ of the 100,000 rounds in under 2 s on this 2-core machine (the ratings issue), a
 under 5 s and 1 GB of memory, imports included (the reliability issue: it took 75-89 s and 9.1 GB). Timed
 three times in a fresh process, as the ``leaderboard`` command would run: the first call also pays for
 importing scipy.optimize (about 1 s here, once per process), the 100,000 rounds' goal is judged on the others.
-The stores are made by the current code (schema 3: packed numbers per match). Prints one JSON object.
+The stores are made by the current code (schema 4: each round stored once, a digest per column). Prints one JSON object.
 
     python benchmarks/bench_leaderboard.py [--rounds 100000] [--entrants 1000] [--out docs/benchmarks/leaderboard.json]
 """

@@ -224,7 +224,8 @@ MAX_ROUNDS = 100_000
 #: of 500-step rounds (benchmarks/bench_tournament.py measured 22 rounds/s of two robots on one worker; deep
 #: policies and larger formations are slower, so the estimate is a floor)
 ROBOT_ROUNDS_PER_WORKER_S = 40.0
-#: the store's size per robot-round (a round row and its packed numbers), measured on synthetic stores
+#: the store's size per robot-round (its round row and its share of the match row), rounded up from the 132-166
+#: bytes measured on synthetic stores (benchmarks/bench_leaderboard.py)
 STORE_BYTES_PER_ROBOT_ROUND = 180
 
 

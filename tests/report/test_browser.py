@@ -169,7 +169,7 @@ def test_a_store_with_an_entrant_yet_to_play_opens_clean(browser, recorded, tmp_
     shutil.copy(db, partial)
     with sqlite3.connect(partial) as con:  # keep one match: the third entrant has not played yet
         (keep,) = con.execute("SELECT match_key FROM matches ORDER BY rowid LIMIT 1").fetchone()
-        for table in ("rounds", "packed", "matches"):
+        for table in ("rounds", "matches"):
             con.execute(f"DELETE FROM {table} WHERE match_key != ?", (keep,))
     page = tournament_page(partial, tmp_path / "page")
     _open(browser, page)

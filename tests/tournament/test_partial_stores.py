@@ -49,7 +49,7 @@ def keep_only(source, target, keys):
     shutil.copy(source, target)
     with sqlite3.connect(target) as con:
         marks = ", ".join("?" * len(keys))
-        for table in ("rounds", "packed", "matches"):
+        for table in ("rounds", "matches"):
             con.execute(f"DELETE FROM {table} WHERE match_key NOT IN ({marks})", tuple(keys))
     return target
 

@@ -4,7 +4,7 @@ import sqlite3
 import pytest
 
 from aemadm_arena.tournament import Store, StoreError, read_store
-from aemadm_arena.tournament.store import RoundRow
+from aemadm_arena.tournament.store import ROUND_COLUMNS, RoundRow
 
 ENTRANT = {"agent": "walls", "checkpoint_sha256": None, "learn": True, "params": {}}
 CONFIG = {
@@ -95,9 +95,15 @@ def _stored(tmp_path, rounds=2):
         ("UPDATE rounds SET total = 99 WHERE match_key = 'm1' AND robot = 'red_0'", "m1 does not match its digest"),
         ("UPDATE rounds SET won = 0 WHERE match_key = 'm2' AND round = 1", "m2 does not match its digest"),
         ("DELETE FROM rounds WHERE match_key = 'm1' AND round = 1", "m1 has 2 round rows, its match row says 2 rounds"),
-        ("INSERT INTO rounds SELECT 'm3', round, robot, side, entrant, survival, last_survivor, bullet_damage, "
-         "bullet_kill, ram_damage, ram_kill, total, damage_dealt, survived, won, length, epsilon FROM rounds "
+        (f"INSERT INTO rounds ({', '.join(ROUND_COLUMNS)}) SELECT 'm3', {', '.join(ROUND_COLUMNS[1:])} FROM rounds "
          "WHERE match_key = 'm1'", "m3 has rounds but no match row"),
+        ("UPDATE rounds SET bullet_damage = 2 WHERE match_key = 'm1' AND round = 0",
+         r"m1 does not match its digest \(its rounds were edited: bullet_damage\)"),
+        ("UPDATE rounds SET epsilon = 0.5 WHERE match_key = 'm2' AND robot = 'red_0'",
+         r"m2 does not match its digest \(its rounds were edited: epsilon\)"),
+        ("UPDATE rounds SET entrant = 'b' WHERE match_key = 'm1'", r"m1 does not match its digest \(its rounds "
+         r"were edited: entrant\)"),
+        ("UPDATE matches SET digest = 'x' WHERE match_key = 'm2'", "m2 has a digest that cannot be read"),
         ("UPDATE rounds SET round = 5 WHERE match_key = 'm2' AND round = 1", "m2 has its rounds out of order"),
         ("UPDATE meta SET value = replace(value, '\"rounds\":2', '\"rounds\":3') WHERE key = 'config'",
          "m1 has 2 rounds, the configuration plays 3"),
@@ -176,7 +182,7 @@ def _two_v_two(tmp_path):
     return db
 
 
-def test_the_leaderboard_reads_packed_numbers_and_they_give_the_rows_board_byte_for_byte(tmp_path):
+def test_the_leaderboard_reads_its_columns_packed_and_they_give_the_rows_board_byte_for_byte(tmp_path):
     from aemadm_arena.tournament.leaderboard import NEEDED
 
     db = _two_v_two(tmp_path)
@@ -188,63 +194,68 @@ def test_the_leaderboard_reads_packed_numbers_and_they_give_the_rows_board_byte_
     ]
 
 
-def test_a_version_2_store_is_read_by_its_rows_and_gains_its_packed_numbers_when_a_tournament_opens_it(tmp_path):
+def _schema_3(db):
+    """``db`` as schema 3 wrote it: a packed copy of the numbers, one SHA-256 over the leaderboard's columns."""
+    from aemadm_arena.tournament.store.integrity import LEGACY_DIGESTED, legacy_digest
+
+    con = sqlite3.connect(db)
+    rows = con.execute(f"SELECT {', '.join(LEGACY_DIGESTED)} FROM rounds ORDER BY match_key, round, robot").fetchall()
+    for key in {r[0] for r in rows}:
+        mine = [r for r in rows if r[0] == key]
+        columns = {c: [r[i] for r in mine] for i, c in enumerate(LEGACY_DIGESTED)}
+        con.execute("UPDATE matches SET digest = ? WHERE match_key = ?", (legacy_digest(columns), key))
+    con.execute("CREATE TABLE packed (match_key TEXT PRIMARY KEY, robots TEXT, totals BLOB, won BLOB)")
+    con.execute("UPDATE meta SET value = '3' WHERE key = 'schema_version'")
+    con.commit()
+    con.close()
+
+
+def test_a_schema_3_store_is_read_by_its_own_digest_and_upgraded_when_a_tournament_opens_it(tmp_path):
     from aemadm_arena.tournament.leaderboard import NEEDED
 
     db = _two_v_two(tmp_path)
-    packed_board = _board(db, columns=NEEDED)
-    con = sqlite3.connect(db)
-    con.execute("DROP TABLE packed")
-    con.execute("UPDATE meta SET value = '2' WHERE key = 'schema_version'")
-    con.commit()
-    con.close()
-    assert read_store(db, columns=NEEDED)[2].packed is None and _board(db, columns=NEEDED) == packed_board
-    stored = read_store(db)[0]
-    with Store(db, stored) as store:
-        assert not store.replayed
-    assert read_store(db, columns=NEEDED)[2].packed is not None and _board(db, columns=NEEDED) == packed_board
-
-
-@pytest.mark.parametrize(
-    ("edit", "message"),
-    [
-        ("UPDATE packed SET totals = zeroblob(length(totals)) WHERE match_key = 'm1'", "m1 does not match its digest"),
-        ("DELETE FROM packed WHERE match_key = 'm2'", "m2 has no packed numbers"),
-        ("UPDATE packed SET won = zeroblob(8) WHERE match_key = 'm1'", "m1 has packed numbers that cannot be read"),
-        ("UPDATE packed SET totals = zeroblob(7) WHERE match_key = 'm2'", "m2 has packed numbers that cannot be read"),
-    ],
-)
-def test_edited_packed_numbers_are_refused_and_replayed(tmp_path, edit, message):
-    from aemadm_arena.tournament.leaderboard import NEEDED
-
-    db = _two_v_two(tmp_path)
-    con = sqlite3.connect(db)
-    con.execute(edit)
-    con.commit()
-    con.close()
-    read_store(db)  # the rows are sound
-    with pytest.raises(StoreError, match=f"is damaged: match {message}"):
-        read_store(db, columns=NEEDED)
+    board = _board(db, columns=NEEDED)
+    _schema_3(db)
+    assert _board(db, columns=NEEDED) == board and _board(db) == board
     with Store(db, read_store(db)[0]) as store:
-        assert message.split()[0] in store.replayed
-    read_store(db, columns=NEEDED)
+        assert not store.replayed
+    con = sqlite3.connect(db)
+    assert con.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone() == ("4",)
+    assert not con.execute("SELECT name FROM sqlite_master WHERE name = 'packed'").fetchall()
+    con.execute("UPDATE rounds SET bullet_damage = 7 WHERE match_key = 'm1' AND round = 3")  # now every column
+    con.commit()
+    con.close()
+    assert _board(db, columns=NEEDED) == board
+    with pytest.raises(StoreError, match="m1 does not match its digest"):
+        read_store(db)
 
 
-def test_the_round_columns_are_the_round_record_and_the_envs_robot_result_fields():
-    from dataclasses import fields
+def test_a_schema_3_match_edited_before_the_upgrade_is_replayed_not_blessed(tmp_path):
+    db = _two_v_two(tmp_path)
+    _schema_3(db)
+    con = sqlite3.connect(db)
+    con.execute("UPDATE rounds SET total = total + 1 WHERE match_key = 'm2' AND round = 0")
+    con.commit()
+    con.close()
+    with pytest.raises(StoreError, match="m2 does not match its digest"):
+        read_store(db)
+    stored = json.loads(sqlite3.connect(db).execute("SELECT value FROM meta WHERE key = 'config'").fetchone()[0])
+    with Store(db, stored) as store:
+        assert list(store.replayed) == ["m2"]
+    assert [m["match_key"] for m in read_store(db).matches] == ["m1"]
 
+
+def test_the_rounds_table_is_generated_from_the_round_record():
     from aemadm_arena.envs.tank_arena.result import RobotResult
-    from aemadm_arena.tournament.store import ROUND_COLUMNS
-
-    assert ("match_key", *(f.name for f in fields(RoundRow))) == ROUND_COLUMNS
-    robot = {f.name: f.type for f in fields(RobotResult)}
-    row = {f.name: f.type for f in fields(RoundRow)}
-    assert robot.items() <= row.items()
-    con = sqlite3.connect(":memory:")
     from aemadm_arena.tournament.store import SCHEMA
 
+    assert issubclass(RoundRow, RobotResult)  # a stored round is the env's robot result and what is added to it
+    con = sqlite3.connect(":memory:")
     con.executescript(SCHEMA)
-    assert tuple(c[1] for c in con.execute("PRAGMA table_info(rounds)")) == ROUND_COLUMNS
+    table = {c[1]: (c[2], bool(c[3])) for c in con.execute("PRAGMA table_info(rounds)")}
+    assert tuple(table) == ROUND_COLUMNS
+    assert table["epsilon"] == ("REAL", False) and table["won"] == ("INTEGER", True)
+    assert table["entrant"] == ("TEXT", True) and table["total"] == ("REAL", True)
 
 
 def test_read_store_names_what_it_reads(tmp_path):
@@ -254,7 +265,7 @@ def test_read_store_names_what_it_reads(tmp_path):
     assert len(stored.rounds) == 8 and stored.rounds[0]["entrant"] == "a"
 
 
-def test_an_edited_round_row_is_refused_where_the_leaderboard_reads_the_packed_numbers(tmp_path, capsys):
+def test_an_edited_round_row_is_refused_by_the_leaderboard_in_one_line(tmp_path, capsys):
     from aemadm_arena.cli import main
     from aemadm_arena.tournament.leaderboard import NEEDED
 
@@ -266,7 +277,7 @@ def test_an_edited_round_row_is_refused_where_the_leaderboard_reads_the_packed_n
     with pytest.raises(StoreError, match="is damaged: match m1 does not match its digest"):
         read_store(db, columns=NEEDED)
     assert main(["leaderboard", "--db", str(db)]) == 2
-    assert "m1 does not match its digest (its rounds were edited)" in capsys.readouterr().err
+    assert "m1 does not match its digest (its rounds were edited: total)" in capsys.readouterr().err
 
 
 @pytest.fixture
