@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum, IntEnum
-from typing import Any, TypeVar
+from typing import Any, TypeVar, get_args, get_origin, get_type_hints
 
 from aemadm_arena._validate import choice, integer
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
@@ -42,6 +42,7 @@ __all__ = [
     "ActionType",
     "ArenaOptions",
     "BodyAction",
+    "Choice",
     "DeadAgents",
     "Formation",
     "GunAction",
@@ -56,6 +57,7 @@ __all__ = [
     "encode_full_action",
     "encode_full_action_v1",
     "encode_paper_observation",
+    "option_type",
     "side_types",
     "vector_size",
     "vector_size_v1",
@@ -207,7 +209,7 @@ def decode_full_action(action: int) -> tuple[BodyAction, GunAction, int]:
 # -- the arena's options ---------------------------------------------------------------------------
 
 
-class _Choice(str, Enum):
+class Choice(str, Enum):
     """A string option: compares equal to its value, and prints as it."""
 
     def __str__(self) -> str:
@@ -221,17 +223,17 @@ class _Choice(str, Enum):
         return tuple(str(m.value) for m in cls)
 
 
-class ObsType(_Choice):
+class ObsType(Choice):
     PAPER = "paper"
     VECTOR = "vector"
 
 
-class ActionType(_Choice):
+class ActionType(Choice):
     PAPER = "paper"
     FULL = "full"
 
 
-class Formation(_Choice):
+class Formation(Choice):
     LINE = "line"
     COLUMN = "column"
     WEDGE = "wedge"
@@ -239,17 +241,17 @@ class Formation(_Choice):
     RANDOM = "random"
 
 
-class DeadAgents(_Choice):
+class DeadAgents(Choice):
     REMOVE = "remove"
     KEEP = "keep"
 
 
-class MaskedActions(_Choice):
+class MaskedActions(Choice):
     RAISE = "raise"
     HOLD_FIRE = "hold_fire"
 
 
-class MaskIn(_Choice):
+class MaskIn(Choice):
     """Where a ``"full"``-action robot's action mask goes: the observation dict, the infos, or both."""
 
     BOTH = "both"
@@ -264,7 +266,7 @@ MAX_CYCLES = 2000  # env steps per round, by default
 #: tournament, the evaluation suite and TankDuel training alike, so a policy meets the bot it is scored against
 DEFAULT_TYPES = ("paper", "paper")
 
-_C = TypeVar("_C", bound=_Choice)
+_C = TypeVar("_C", bound=Choice)
 #: one type for both teams, or a (blue, red) pair
 Types = Any
 
@@ -301,15 +303,27 @@ class ArenaOptions:
     becomes one type. ``ArenaOptions(**kwargs)`` refuses what the env would; :meth:`kwargs` gives them back
     as the env's keyword arguments."""
 
-    team_sizes: tuple[int, int] = (1, 1)
-    formation: Formation = Formation.LINE
-    obs_type: ObsType | tuple[ObsType, ObsType] = ObsType.PAPER
-    action_type: ActionType | tuple[ActionType, ActionType] = ActionType.PAPER
-    friendly_fire: bool = False
-    max_cycles: int = MAX_CYCLES
-    masked_actions: MaskedActions = MaskedActions.RAISE
-    dead_agents: DeadAgents = DeadAgents.REMOVE
-    action_mask_in: MaskIn = MaskIn.BOTH
+    team_sizes: tuple[int, int] = field(default=(1, 1), metadata={"help": f"blue,red, each 1-{MAX_TEAM}"})
+    formation: Formation = field(default=Formation.LINE, metadata={"help": "where the robots start"})
+    obs_type: ObsType | tuple[ObsType, ObsType] = field(
+        default=ObsType.PAPER,
+        metadata={"help": "paper: Discrete(320) heading/bearing/distance bins; vector: floats for deep RL"},
+    )
+    action_type: ActionType | tuple[ActionType, ActionType] = field(
+        default=ActionType.PAPER,
+        metadata={"help": "paper: 4 moves, scripted gunner; full: body x gun x fire power, masked"},
+    )
+    friendly_fire: bool = field(default=False, metadata={"help": "bullets hit teammates"})
+    max_cycles: int = field(default=MAX_CYCLES, metadata={"help": "env steps per round at most"})
+    masked_actions: MaskedActions = field(
+        default=MaskedActions.RAISE, metadata={"help": "a masked full action: raise, or hold fire instead"}
+    )
+    dead_agents: DeadAgents = field(
+        default=DeadAgents.REMOVE, metadata={"help": "a dead robot leaves the agents (remove) or stays (keep)"}
+    )
+    action_mask_in: MaskIn = field(
+        default=MaskIn.BOTH, metadata={"help": "where a full-action robot's mask goes: observation, infos or both"}
+    )
 
     def __post_init__(self) -> None:
         fix = object.__setattr__
@@ -352,6 +366,16 @@ class ArenaOptions:
             "dead_agents": str(self.dead_agents),
             "action_mask_in": str(self.action_mask_in),
         }
+
+
+def option_type(name: str) -> Any:
+    """The type of the :class:`ArenaOptions` field ``name``: its :class:`Choice` enum (``ObsType``, ...;
+    the enum of a per-team pair too), else its plain type (``tuple``, ``bool``, ``int``)."""
+    hint = get_type_hints(ArenaOptions)[name]
+    for candidate in (hint, *get_args(hint)):
+        if isinstance(candidate, type) and issubclass(candidate, Choice):
+            return candidate
+    return get_origin(hint) or hint
 
 
 def side_types(

@@ -3,16 +3,19 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 from aemadm_arena._ray import BACKENDS
-from aemadm_arena.arena_spec import FORMATIONS, MAX_CYCLES, MAX_TEAM, ActionType, ObsType
+from aemadm_arena.arena_spec import MAX_TEAM, ArenaOptions, Choice, Formation, option_type
 from aemadm_arena.errors import ArgumentValueError
 
 __all__ = [
+    "ARENA_FLAGS",
     "UsageError",
     "add_arena_arguments",
+    "arena_options",
     "formation",
     "non_negative_int",
     "output_file",
@@ -64,39 +67,55 @@ def team_sizes(text: str) -> tuple[int, int]:
 
 
 def formation(text: str) -> str:
-    if text not in FORMATIONS:
-        raise argparse.ArgumentTypeError(f"expected one of {', '.join(FORMATIONS)}; got {text!r}")
-    return text
+    return _choice_parser(Formation)(text)
 
 
-def add_arena_arguments(
-    parser: argparse.ArgumentParser, *, obs_type: str | None = "paper", action_type: str | None = "paper"
-) -> None:
-    """The arena flags; a default of None means "what the entrants need" (watch)."""
-    parser.add_argument(
-        "--team-sizes", type=team_sizes, default=(1, 1), help=f"blue,red, each 1-{MAX_TEAM} (default: 1,1)"
-    )
-    parser.add_argument("--formation", type=formation, default="line", help=f"{', '.join(FORMATIONS)} (default: line)")
-    parser.add_argument(
-        "--obs-type",
-        default=obs_type,
-        choices=ObsType.values(),
-        help="paper: Discrete(320) heading/bearing/distance bins; vector: floats for deep RL "
-        f"(default: {obs_type or 'what each side needs, else paper, as in a tournament'})",
-    )
-    parser.add_argument(
-        "--action-type",
-        default=action_type,
-        choices=ActionType.values(),
-        help="paper: 4 moves, scripted gunner; full: body x gun x fire power, masked "
-        f"(default: {action_type or 'what each side needs, else paper, as in a tournament'})",
-    )
-    parser.add_argument(
-        "--max-cycles",
-        type=positive_int,
-        default=MAX_CYCLES,
-        help=f"env steps per round at most (default: {MAX_CYCLES})",
-    )
+def _choice_parser(kind: type[Choice]) -> Any:
+    def parse(text: str) -> str:
+        if text not in kind.values():
+            raise argparse.ArgumentTypeError(f"expected one of {', '.join(kind.values())}; got {text!r}")
+        return text
+
+    return parse
+
+
+#: the arena's options the subcommands take as flags (``--team-sizes``, ...): each flag's parser, choices,
+#: default and help come from the field of that name of :class:`~aemadm_arena.arena_spec.ArenaOptions`
+ARENA_FLAGS = ("team_sizes", "formation", "obs_type", "action_type", "max_cycles")
+
+
+def _flag_parser(name: str, kind: Any) -> Any:
+    if name == "team_sizes":
+        return team_sizes
+    if isinstance(kind, type) and issubclass(kind, Choice):
+        return _choice_parser(kind)
+    return positive_int
+
+
+def add_arena_arguments(parser: argparse.ArgumentParser, **needs_default: None) -> None:
+    """The arena's flags, one per :data:`ARENA_FLAGS` field of ``ArenaOptions``. ``obs_type=None`` or
+    ``action_type=None``: that flag's default is "what the entrants need" (watch), not the option's."""
+    declared = {f.name: f for f in fields(ArenaOptions)}
+    for name in ARENA_FLAGS:
+        option = declared[name]
+        kind = option_type(name)
+        default = needs_default.get(name, option.default)
+        shown = ",".join(map(str, default)) if isinstance(default, tuple) else default
+        if default is None:
+            shown = "what each side needs, else paper, as in a tournament"
+        choices = isinstance(kind, type) and issubclass(kind, Choice)
+        parser.add_argument(
+            "--" + name.replace("_", "-"),
+            type=_flag_parser(name, kind),
+            default=str(default) if isinstance(default, Choice) else default,
+            metavar="{" + ",".join(kind.values()) + "}" if choices else None,
+            help=f"{option.metadata['help']} (default: {shown})",
+        )
+
+
+def arena_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The :data:`ARENA_FLAGS` options as parsed, by field name (what ``ArenaConfig(**...)`` takes)."""
+    return {name: getattr(args, name) for name in ARENA_FLAGS}
 
 
 def output_file(path: str, flag: str, suffixes: tuple[str, ...]) -> Path:

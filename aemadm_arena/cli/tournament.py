@@ -10,6 +10,7 @@ from aemadm_arena.cli._args import (
     UsageError,
     add_arena_arguments,
     add_backend,
+    arena_options,
     check_backend,
     entrants_for,
     non_negative_int,
@@ -124,8 +125,7 @@ def config_from(args: argparse.Namespace) -> TournamentConfig:
     flag = "--entrants" if args.entrants else "--entrants-file"
     entrants = entrants_for(flag, parse_entrants, args.entrants, args.entrants_file)
     opponents = entrants_for("--opponents", parse_entrants, args.opponents) if args.opponents else []
-    arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles,
-                        args.arena_version)  # fmt: skip
+    arena = ArenaConfig(**arena_options(args), version=args.arena_version)
     if args.sprt is not None and (len(entrants), len(opponents), args.seeds) != (1, 1, 1):
         raise UsageError("--sprt needs exactly one --entrants, one --opponents and --seeds 1")
     return TournamentConfig(tuple(entrants), tuple(opponents), arena, args.rounds, args.seeds, args.seed, args.sprt)

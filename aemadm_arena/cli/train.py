@@ -7,10 +7,12 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from aemadm_arena.arena_spec import MAX_CYCLES
+from aemadm_arena.arena_spec import ArenaOptions
 from aemadm_arena.cli._args import (
+    ARENA_FLAGS,
     UsageError,
     add_arena_arguments,
+    arena_options,
     entrants_for,
     non_negative_int,
     output_file,
@@ -19,8 +21,9 @@ from aemadm_arena.cli._args import (
 
 DEEP = ("ppo", "dqn", "maskable-ppo")
 MARL = ("ippo", "mappo")
-ARENA_DEFAULTS = {"team_sizes": (1, 1), "formation": "line", "obs_type": "paper", "action_type": "paper"}
-TABULAR_ONLY = {"rounds": 500, "subtasks": False, "workers": 1, "max_cycles": MAX_CYCLES, **ARENA_DEFAULTS}
+#: the arena flags' defaults, ArenaOptions' own (a tabular training fills in those not given)
+ARENA_DEFAULTS = {name: ArenaOptions().kwargs()[name] for name in ARENA_FLAGS}
+TABULAR_ONLY = {"rounds": 500, "subtasks": False, "workers": 1, **ARENA_DEFAULTS}
 DEEP_ONLY = {"env": None, "steps": None, "num_envs": None}
 MARL_ONLY = {"teammate": None, "reward": None, "pool_self_share": None, "pool_keep": None, "snapshot_every": None,
              "pool_bots": None, "pool_learners": None}  # fmt: skip
@@ -61,7 +64,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "through SB3's DummyVecEnv",
     )
     add_arena_arguments(t)
-    t.set_defaults(**dict.fromkeys(ARENA_DEFAULTS), max_cycles=None)  # None: not given (checked per kind)
+    t.set_defaults(**dict.fromkeys(ARENA_DEFAULTS))  # None: not given (checked per kind)
     t.add_argument("--rounds", type=positive_int, default=None, help="tabular: rounds of training (default: 500)")
     t.add_argument("--seed", type=non_negative_int, default=0, help="seed of the training (default: 0)")
     t.add_argument(
@@ -148,7 +151,7 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"AGENT {args.agent!r} is a {kind}: it does not learn (learners: {', '.join(learners)})")
     if not entrant.learn:
         raise UsageError(f"{args.agent!r} is frozen (learn=false): nothing to train")
-    arena = ArenaConfig(args.team_sizes, args.formation, args.obs_type, args.action_type, args.max_cycles)
+    arena = ArenaConfig(**arena_options(args))
     rows: list[Any] = []
     with tqdm(total=args.rounds, desc="train", unit="round", disable=None) as bar:
         agent, pretrained = train_agent(

@@ -5,11 +5,14 @@
 1 v 1 arena with the paper's states and moves) and writes ``aemadm_arena/evaluation/data/reference-NAME.npz``.
 A changed reference policy changes every evaluation that plays it: it comes with a new suite version.
 
-``python -m aemadm_arena.evaluation.make table --deep DIR [--work DIR] [--workers N]`` evaluates every
-registered learner and scripted bot, and the deep policies ``DIR/ppo.npz``, ``DIR/dqn.npz`` and
-``DIR/maskable-ppo.npz`` (made with ``aemadm-arena train``: the command is recorded in the table), on
-``arena-v0`` and writes ``aemadm_arena/evaluation/data/arena-v0-reference.json``. Each agent's evaluation is
-kept in ``--work`` as it finishes, so a stopped run resumes.
+``python -m aemadm_arena.evaluation.make table --deep DIR [--suite arena-v0] [--work DIR] [--workers N]``
+evaluates every registered learner and scripted bot, and the deep policies ``DIR/ppo.npz``, ``DIR/dqn.npz``
+and ``DIR/maskable-ppo.npz`` (made with ``aemadm-arena train``: the command is recorded in the table), on
+``arena-v0`` and writes ``aemadm_arena/evaluation/data/arena-v0-reference.json``. With ``--suite arena-v1``
+the deep policies are every ``DIR/NAME.npz`` (a v1 checkpoint: it plays every scenario) beside a
+``DIR/NAME.json`` that says how it was made (``{"made_by": ...}``: the study's command and which training
+seed), and the table is ``arena-v1-reference.json``. Each agent's evaluation is kept in ``--work`` as it
+finishes, so a stopped run resumes.
 """
 
 from __future__ import annotations
@@ -65,35 +68,45 @@ def make_policies() -> list[Path]:
     return written
 
 
-def table_entrants(deep: Path) -> list[tuple[Entrant, str, list[str] | None]]:
-    """Every registered learner and bot (registry defaults), and the three deep policies, with how each was
-    made and the scenarios it plays (None: all; a deep policy's vector observation has one robot per enemy,
-    so a policy trained 1 v 1 plays the 1 v 1 scenarios only)."""
-    out: list[tuple[Entrant, str, list[str] | None]] = [
+Entries = list[tuple[Entrant, str, list[str] | None]]
+
+
+def table_entrants(deep: Path, suite: str = "arena-v0") -> Entries:
+    """Every registered learner and bot (registry defaults), and the deep policies, with how each was made and
+    the scenarios it plays (None: all). In ``arena-v0`` a deep policy's vector observation has one robot per
+    enemy, so a policy trained 1 v 1 plays the 1 v 1 scenarios only; in ``arena-v1`` one plays them all."""
+    out: Entries = [
         (parse_spec(name), f"registry defaults of {name!r}", None)
         for name in agents.names()
         if agents.kind(name) in ("learner", "scripted bot")
     ]
-    duels = [s.name for s in get_suite("arena-v0").scenarios if s.team_sizes == (1, 1)]
-    for name, command in DEEP_TRAINING.items():
-        path = deep / f"{name}.npz"
-        out.append((replace(parse_spec(str(path)), label=name), command, duels))
+    if suite == "arena-v0":
+        duels = [s.name for s in get_suite("arena-v0").scenarios if s.team_sizes == (1, 1)]
+        for name, command in DEEP_TRAINING.items():
+            path = deep / f"{name}.npz"
+            out.append((replace(parse_spec(str(path)), label=name), command, duels))
+        return out
+    for path in sorted(deep.glob("*.npz")):
+        made_by = json.loads(path.with_suffix(".json").read_text())["made_by"]
+        out.append((replace(parse_spec(str(path)), label=path.stem), str(made_by), None))
     return out
 
 
-def make_table(deep: Path, work: Path, *, workers: int | None = None) -> Path:
+def make_table(deep: Path, work: Path, *, suite: str = "arena-v0", workers: int | None = None) -> Path:
     """Evaluate every entrant of :func:`table_entrants` (resuming from ``work``) and write the shipped table."""
+    get_suite(suite)  # an unknown suite is refused before anything runs
     work.mkdir(parents=True, exist_ok=True)
     entries = []
-    for entrant, made_by, scenarios in table_entrants(deep):
+    for entrant, made_by, scenarios in table_entrants(deep, suite):
         kept = work / f"{entrant.label}.json"
         if not kept.exists():
             print(f"evaluating {entrant.label}", file=sys.stderr)
-            data = evaluate(entrant, "arena-v0", seed=0, scenarios=scenarios, workers=workers).to_json()
+            data = evaluate(entrant, suite, seed=0, scenarios=scenarios, workers=workers).to_json()
             kept.write_text(json.dumps({**data, "made_by": made_by}, indent=2, sort_keys=True) + "\n")
         entries.append(json.loads(kept.read_text()))
-    table = reference_table(entries, suite="arena-v0", made_by="python -m aemadm_arena.evaluation.make table")
-    path = reference_table_path("arena-v0")
+    made = "python -m aemadm_arena.evaluation.make table" + ("" if suite == "arena-v0" else f" --suite {suite}")
+    table = reference_table(entries, suite=suite, made_by=made)
+    path = reference_table_path(suite)
     path.write_text(json.dumps(table, indent=2, sort_keys=True, allow_nan=False) + "\n")
     print(path)
     return path
@@ -104,14 +117,15 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="what", required=True)
     sub.add_parser("policies", help="train the reference policies into the package")
     t = sub.add_parser("table", help="evaluate every registered agent and the deep policies into the package")
-    t.add_argument("--deep", type=Path, required=True, help="folder with ppo.npz, dqn.npz, maskable-ppo.npz")
+    t.add_argument("--deep", type=Path, required=True, help="folder with ppo.npz, dqn.npz, maskable-ppo.npz (v0)")
+    t.add_argument("--suite", default="arena-v0", help="arena-v0 (default) or arena-v1")
     t.add_argument("--work", type=Path, default=Path("results/reference-table"), help="kept evaluations (resume)")
     t.add_argument("--workers", type=int, default=None)
     args = parser.parse_args(argv)
     if args.what == "policies":
         make_policies()
     else:
-        make_table(args.deep, args.work, workers=args.workers)
+        make_table(args.deep, args.work, suite=args.suite, workers=args.workers)
     return 0
 
 

@@ -39,8 +39,7 @@ class RunJob:
 
 
 def _arena(scenario: Scenario, protocol: Protocol, version: int = 0) -> ArenaConfig:
-    return ArenaConfig(team_sizes=scenario.team_sizes, formation=scenario.formation, max_cycles=protocol.max_cycles,
-                       version=version)  # fmt: skip
+    return ArenaConfig.of_options(replace(scenario.arena, max_cycles=protocol.max_cycles), version=version)
 
 
 def _roster(env: Any, focal: Entrant, scenario: Scenario) -> dict[str, Entrant]:

@@ -16,9 +16,10 @@ a full evaluation's.
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 
+from aemadm_arena.arena_spec import ArenaOptions, Formation
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.tournament.entrants import REFERENCE_POLICIES, Entrant, reference_path, resolve_spec
 
@@ -53,21 +54,24 @@ class Scenario:
     name: str
     description: str
     opponent: str
-    red: int = 1
-    formation: str = "line"
-    blue: int = 1
+    #: its team sizes and formation (the protocol sets the round length)
+    arena: ArenaOptions = field(default_factory=ArenaOptions)
     teammate: str | None = None
 
     @property
     def team_sizes(self) -> tuple[int, int]:
-        return self.blue, self.red
+        return self.arena.team_sizes
+
+    @property
+    def red(self) -> int:
+        return self.arena.team_sizes[1]
 
     def to_dict(self) -> dict[str, object]:
         return {
             "name": self.name,
             "description": self.description,
             "team_sizes": list(self.team_sizes),
-            "formation": self.formation,
+            "formation": str(self.arena.formation),
             "opponent": self.opponent,
             "teammate": self.teammate,
         }
@@ -120,17 +124,20 @@ def _duels(version: int = 0) -> tuple[Scenario, ...]:
     return scripted + references
 
 
+def _wedge(red: int) -> ArenaOptions:
+    return ArenaOptions(team_sizes=(1, red), formation=Formation.WEDGE)
+
+
 def _scenarios(version: int) -> tuple[Scenario, ...]:
     return (
         *_duels(version),
-        Scenario("wedge2-tracker", "1 v 2 against a wedge of two trackers", "tracker", red=2, formation="wedge"),
-        Scenario("wedge4-tracker", "1 v 4 against a wedge of four trackers", "tracker", red=4, formation="wedge"),
+        Scenario("wedge2-tracker", "1 v 2 against a wedge of two trackers", "tracker", _wedge(2)),
+        Scenario("wedge4-tracker", "1 v 4 against a wedge of four trackers", "tracker", _wedge(4)),
         Scenario(
             "pair-tracker",
             "2 v 2: the evaluated agent beside a tracker teammate, against two trackers (only its own robot scores)",
             "tracker",
-            red=2,
-            blue=2,
+            ArenaOptions(team_sizes=(2, 2)),
             teammate="tracker",
         ),
     )

@@ -56,6 +56,7 @@ from numpy.typing import NDArray
 
 import aemadm_arena.agents as agents
 from aemadm_arena.agents.features import check_features
+from aemadm_arena.arena_spec import ArenaOptions, Formation
 from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
@@ -75,7 +76,12 @@ from aemadm_arena.training.loop import transitions
 
 __all__ = ["ARENAS", "DEEP", "TABULAR", "V1_DEEP", "BaselinesConfig", "reproduce", "run", "tracker_rows", "train_v1"]
 
-ARENAS = {"1 v 1": (1, "line"), "1 v 2": (2, "wedge"), "1 v 4": (4, "wedge")}
+#: the arenas the baselines play, by name (the round length is the config's ``max_cycles``)
+ARENAS = {
+    "1 v 1": ArenaOptions(),
+    "1 v 2": ArenaOptions(team_sizes=(1, 2), formation=Formation.WEDGE),
+    "1 v 4": ArenaOptions(team_sizes=(1, 4), formation=Formation.WEDGE),
+}
 TABULAR: dict[str, tuple[str, dict[str, Any]]] = {
     "AE-MADM": LEARNERS["AE-MADM"],
     "AE": LEARNERS["AE"],
@@ -183,8 +189,7 @@ class BaselinesConfig:
             raise ArgumentValueError(f"dqn_normalize_reward must be True or False; got {self.dqn_normalize_reward!r}")
 
     def arena(self, name: str) -> ArenaConfig:
-        k, formation = ARENAS[name]
-        return ArenaConfig(team_sizes=(1, k), formation=formation, max_cycles=self.max_cycles)
+        return ArenaConfig.of_options(replace(ARENAS[name], max_cycles=self.max_cycles))
 
     def learners(self, arena: str) -> list[str]:
         """The learners trained in ``arena``: every tabular one, and the deep ones where ``deep_arenas`` says."""
@@ -725,7 +730,7 @@ def markdown(result: BaselinesResult, command: str) -> str:
         "",
     ]
     for arena in c.arenas:
-        formation = ARENAS[arena][1]
+        formation = ARENAS[arena].formation
         lines += [
             f"### {arena} ({formation})",
             "",

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 import aemadm_arena.agents as agents
+from aemadm_arena.arena_spec import Formation
 from aemadm_arena.experiments._arena import Pretrain, TrainRobot, fight, learner_entrant, prepare, ratios, stage1_jobs
 from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
 from aemadm_arena.experiments._stats import claim, smoke_banner, table
@@ -42,7 +43,7 @@ from aemadm_arena.tournament.store import RoundRow
 __all__ = ["PAPER", "TransferConfig", "reproduce", "run"]
 
 PAPER = {"1 v 2": {"with TF": 0.7, "without TF": 0.6}}
-GROUPS = {"1 v 2": ArenaConfig(team_sizes=(1, 2), formation="wedge"), "1 v 4": ArenaConfig((1, 4), "wedge")}
+GROUPS = {f"1 v {k}": ArenaConfig(team_sizes=(1, k), formation=Formation.WEDGE) for k in (2, 4)}
 ROBOT = ("epsilon-greedy robot, eps = 0.05", "epsilon-greedy", {"epsilon": 0.05})
 EARLY_ROUNDS = 220  # the paper: no gain from transfer against 4 robots in the first 220 rounds
 

@@ -30,12 +30,12 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
 
-from aemadm_arena.arena_spec import DEFAULT_TYPES, MAX_CYCLES, ArenaOptions, side_types
+from aemadm_arena.arena_spec import ArenaOptions, DeadAgents, MaskedActions, MaskIn, side_types
 from aemadm_arena.envs import tank_arena_v0, tank_arena_v1
 from aemadm_arena.envs.tank_arena.replay import Recorder
 from aemadm_arena.errors import ArgumentValueError
@@ -65,44 +65,38 @@ def replace_types(options: ArenaOptions, obs_type: Any, action_type: Any) -> Are
     return dataclasses.replace(options, obs_type=obs_type, action_type=action_type)
 
 
-@dataclass(frozen=True)
-class ArenaConfig:
-    """The arena every match of a tournament is played in (``tank_arena_v0.parallel_env`` arguments)."""
+#: the options a tournament's loop plays with only (it reads every robot's observation dict and mask, and
+#: drops a robot when it dies)
+_FIXED = {"masked_actions": MaskedActions.RAISE, "dead_agents": DeadAgents.REMOVE, "action_mask_in": MaskIn.BOTH}
 
-    team_sizes: tuple[int, int] = (1, 1)
-    formation: str = "line"
-    obs_type: str = DEFAULT_TYPES[0]
-    action_type: str = DEFAULT_TYPES[1]
-    max_cycles: int = MAX_CYCLES
-    version: int = 0  # 1: tank_arena_v1 (one observation for any team size, the aimable gun)
+
+@dataclass(frozen=True)
+class ArenaConfig(ArenaOptions):
+    """The arena every match of a tournament is played in: the env's :class:`~aemadm_arena.arena_spec.ArenaOptions`
+    (checked, as enums) and its ``version`` (1: ``tank_arena_v1``, one observation for any team size, the
+    aimable gun)."""
+
+    version: int = 0
+
+    @classmethod
+    def of_options(cls, options: ArenaOptions, *, version: int = 0) -> ArenaConfig:
+        """The arena of ``options`` in tank_arena ``version``."""
+        return cls(**{f.name: getattr(options, f.name) for f in fields(ArenaOptions)}, version=version)
 
     def __post_init__(self) -> None:
+        super().__post_init__()  # refused here, as the env would refuse it, not in the first match
         if self.version not in (0, 1):
             raise ArgumentValueError(f"the arena's version must be 0 or 1; got {self.version!r}")
-        self.options()  # refused here, as the env would refuse it, not in the first match
-
-    def options(self) -> ArenaOptions:
-        """The arena's options, checked (:class:`~aemadm_arena.arena_spec.ArenaOptions`)."""
-        return ArenaOptions.of(
-            team_sizes=self.team_sizes,
-            formation=self.formation,
-            obs_type=self.obs_type,
-            action_type=self.action_type,
-            max_cycles=self.max_cycles,
-        )
+        for name, fixed in _FIXED.items():
+            if getattr(self, name) is not fixed:
+                raise ArgumentValueError(f"{name}: a tournament plays with {fixed}; got {getattr(self, name)}")
 
     def make(self, blue: Entrant | None = None, red: Entrant | None = None) -> Any:
         """The arena; a side whose entrant needs other observation or action types gets them (a checkpoint
         plays with the spaces it was made for, a tabular learner with ``paper`` ones)."""
         obs_type, action_type = self.types(blue, red)
         module = tank_arena_v1 if self.version == 1 else tank_arena_v0
-        return module.parallel_env(
-            team_sizes=self.team_sizes,
-            formation=self.formation,
-            obs_type=obs_type,
-            action_type=action_type,
-            max_cycles=self.max_cycles,
-        )
+        return module.parallel_env(**replace_types(self, obs_type, action_type).kwargs())
 
     def spaces(self, agent: str, blue: Entrant | None = None, red: Entrant | None = None) -> tuple[Any, Any]:
         """``agent``'s observation and action spaces in the arena :meth:`make` would build, from the options
@@ -110,7 +104,7 @@ class ArenaConfig:
         from aemadm_arena.envs.tank_arena import spaces
 
         obs_type, action_type = self.types(blue, red)
-        options = replace_types(self.options(), obs_type, action_type)
+        options = replace_types(self, obs_type, action_type)
         team = 0 if agent.startswith("blue") else 1
         return (spaces.observation_space(options, team, version=self.version),
                 spaces.action_space(options, team, version=self.version))  # fmt: skip
@@ -121,11 +115,15 @@ class ArenaConfig:
         return side_types((self.obs_type, self.action_type), blue_needs, red_needs)
 
     def to_dict(self) -> dict[str, Any]:
-        """The arena as a store's configuration says it; v0's leaves ``version`` out, as stores made before
-        v1 say it, so they resume."""
-        out = {**asdict(self), "team_sizes": list(self.team_sizes)}
-        if self.version == 0:
-            del out["version"]
+        """The arena as a store's configuration says it: plain values, ``friendly_fire`` only where it is on
+        and v0's without ``version``, as stores made before either say it, so they resume."""
+        plain = self.kwargs()
+        out = {name: plain[name] for name in ("team_sizes", "formation", "obs_type", "action_type", "max_cycles")}
+        out["team_sizes"] = list(self.team_sizes)
+        if self.friendly_fire:
+            out["friendly_fire"] = True
+        if self.version:
+            out["version"] = self.version
         return out
 
 

@@ -115,7 +115,7 @@ def run_match(name: str) -> dict[str, Any]:
     blue = parse_spec("ae-madm:h_c=0.025" if name.startswith("AE-MADM") else "madm:epsilon=0.05")
     red = parse_spec("epsilon-decreasing:epsilon=0.95:decay=0.999:min_epsilon=0.01")
     sizes, formation = MATCHES[name]
-    rows, policies = fight(blue, red, ArenaConfig(sizes, formation), rounds=6, env_seed=11,
+    rows, policies = fight(blue, red, ArenaConfig(team_sizes=sizes, formation=formation), rounds=6, env_seed=11,
                            robot_seeds=list(range(1 + sizes[1])))  # fmt: skip
     digest = hashlib.sha256(json.dumps(_encode([r.as_dict() for r in rows])).encode())
     for agent in sorted(policies):

@@ -19,7 +19,9 @@ ENTRANTS = ["tracker", "ae-madm", "epsilon-greedy"]
     list(itertools.product([(1, 1), (1, 4), (3, 2)], ["paper", "vector"], ["paper", "full"], [0, 1])),
 )
 def test_the_spaces_are_the_made_arenas(sizes, obs, act, version):
-    arena = ArenaConfig(sizes, "wedge", obs, act, 500, version)
+    arena = ArenaConfig(
+        team_sizes=sizes, formation="wedge", obs_type=obs, action_type=act, max_cycles=500, version=version
+    )
     for blue, red in [(None, None), (parse_spec("ae-madm"), parse_spec("tracker"))]:
         env = arena.make(blue, red)
         for agent in env.possible_agents:
