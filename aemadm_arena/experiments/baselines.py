@@ -405,7 +405,7 @@ def _round_robin(job: RoundRobin, config: BaselinesConfig, policies: dict[Any, E
         db = Path(folder) / "baselines.sqlite"
         run_tournament(tournament, db, progress=False)
         stored, _, rounds = read_store(db)
-    board = leaderboard(stored, rounds)
+    board = leaderboard(stored, rounds).to_json()
     return {"board": board, "wall_s": time.perf_counter() - start}
 
 

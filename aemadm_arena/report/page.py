@@ -141,12 +141,14 @@ def tournament_page(db: str | Path, out: str | Path, *, replays: list[Path] | No
     """Write ``out/index.html`` (and ``leaderboard.json``, ``replays/*.html``) for the store at ``db``;
     ``replays`` defaults to the store's ``DB.replays/*.json``. Returns the page's path."""
     from aemadm_arena.tournament import leaderboard, read_store
-    from aemadm_arena.tournament.leaderboard import NEEDED, comparability_notes
+    from aemadm_arena.tournament.leaderboard import NEEDED
+    from aemadm_arena.tournament.render import comparability_notes
     from aemadm_arena.tournament.runner import replays_folder
 
     out = check_output_folder(out)
     stored = read_store(db, columns=NEEDED)
-    board = leaderboard(stored.config, stored.rounds)
+    computed = leaderboard(stored.config, stored.rounds)
+    board = computed.to_json()
     if replays is None:
         folder = replays_folder(db)
         replays = sorted(folder.glob("*.json")) if folder.is_dir() else []
@@ -168,7 +170,7 @@ def tournament_page(db: str | Path, out: str | Path, *, replays: list[Path] | No
     title = f"Tournament: {Path(db).name}"
     page = _document(
         title,
-        _tournament_body(title, stored.config, made_with, comparability_notes(board)),
+        _tournament_body(title, stored.config, made_with, comparability_notes(computed)),
         "report-data",
         {"board": board, "matches": matches, "versions": made_with},
         "report.js",

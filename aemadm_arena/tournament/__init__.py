@@ -18,9 +18,10 @@ from aemadm_arena.tournament.entrants import (
     parse_entrants,
     parse_spec,
 )
-from aemadm_arena.tournament.leaderboard import leaderboard, plot, render
+from aemadm_arena.tournament.leaderboard import Leaderboard, leaderboard
 from aemadm_arena.tournament.match import ArenaConfig, MatchSpec, play_match
 from aemadm_arena.tournament.ratings import RatingFit, fit_ratings
+from aemadm_arena.tournament.render import plot, render
 from aemadm_arena.tournament.runner import BACKENDS, DEFAULT_DB, TournamentConfig, run_tournament, schedule
 from aemadm_arena.tournament.sprt import SPRT, parse_sprt
 from aemadm_arena.tournament.store import RoundRow, Rounds, Store, StoreContents, StoreError, read_store
@@ -33,6 +34,7 @@ __all__ = [
     "Entrant",
     "EntrantError",
     "EntrantPlayError",
+    "Leaderboard",
     "MatchSpec",
     "RatingFit",
     "RoundRow",

@@ -17,7 +17,7 @@ def test_recording_changes_no_result(tmp_path):
     plain, with_replays = tmp_path / "plain.sqlite", tmp_path / "recorded.sqlite"
     run_tournament(config, plain, progress=False)
     run_tournament(config, with_replays, progress=False, record=3)
-    boards = [json.dumps(leaderboard(*read_store(p)[::2]), sort_keys=True) for p in (plain, with_replays)]
+    boards = [json.dumps(leaderboard(*read_store(p)[::2]).to_json(), sort_keys=True) for p in (plain, with_replays)]
     assert boards[0] == boards[1]
     assert not replays_folder(plain).exists()
     assert len(list(replays_folder(with_replays).glob("*.json"))) == 2  # one per match
@@ -43,7 +43,7 @@ def test_the_page_is_one_offline_file_with_the_leaderboards_numbers(recorded):
     assert "http://" not in text.replace("http://www.w3.org/2000/svg", "") and "https://" not in text
     assert "fetch(" not in text and "XMLHttpRequest" not in text
     board = json.loads((page / "leaderboard.json").read_text())
-    assert board == json.loads(json.dumps(leaderboard(*read_store(db)[::2])))
+    assert board == json.loads(json.dumps(leaderboard(*read_store(db)[::2]).to_json()))
     assert HOSTILE not in text  # the label is in the page only as escaped JSON text
     assert sorted(p.suffix for p in (page / "replays").iterdir()) == [".html"] * 6
 

@@ -5,6 +5,7 @@ import json
 import pytest
 
 from aemadm_arena.tournament import (
+    Leaderboard,
     TournamentConfig,
     leaderboard,
     parse_entrants,
@@ -26,28 +27,29 @@ def board(tmp_path_factory):
 
 def test_score_ratio_hand_check_from_the_rounds(board):
     data, rounds = board
-    row = next(r for r in data["entrants"] if r["label"] == "ae-madm")
+    row = next(r for r in data.entrants if r.label == "ae-madm")
     ratios = []
     for key in sorted({r["match_key"] for r in rounds}):
         mine = [r for r in rounds if r["match_key"] == key]
         own = sum(r["total"] for r in mine if r["entrant"] == "ae-madm")
         other = sum(r["total"] for r in mine if r["entrant"] != "ae-madm")
         ratios.append(own / (own + other))
-    assert row["score_ratio"]["mean"] == pytest.approx(sum(ratios) / len(ratios))
-    assert row["score_ratio"]["low"] <= row["score_ratio"]["mean"] <= row["score_ratio"]["high"]
-    assert row["matches"] == 4 and row["rounds"] == 48
-    assert len(row["sessions"]) == 2  # 12 rounds: a full session and a partial one
+    assert row.score_ratio.mean == pytest.approx(sum(ratios) / len(ratios))
+    assert row.score_ratio.low <= row.score_ratio.mean <= row.score_ratio.high
+    assert row.matches == 4 and row.rounds == 48
+    assert len(row.sessions) == 2  # 12 rounds: a full session and a partial one
 
 
 def test_a_sitting_duck_ranks_last(board):
     data, _ = board
-    assert [r["label"] for r in data["entrants"]] == ["ae-madm", "sitting-duck"]
+    assert [r.label for r in data.entrants] == ["ae-madm", "sitting-duck"]
 
 
 def test_json_is_stable_csv_has_a_header_and_table_renders(board, tmp_path):
     data, _ = board
     text = render(data, "json")
-    assert text == render(json.loads(text), "json")
+    assert Leaderboard.from_json(json.loads(text)) == data  # the JSON is the whole leaderboard
+    assert text == render(Leaderboard.from_json(json.loads(text)), "json")
     rows = list(csv.reader(io.StringIO(render(data, "csv"))))
     assert rows[0][:3] == ["rank", "entrant", "rating"] and rows[3] == []  # two entrants, then the cross table
     assert rows[4][:3] == ["entrant", "opponent", "score ratio per robot"] and len(rows) == 4 + 1 + 2

@@ -54,7 +54,8 @@ def keep_only(source, target, keys):
     return target
 
 
-def check_board(board, played):
+def check_board(typed, played):
+    board = typed.to_json()
     rows = board["entrants"]
     for row in rows:
         if row["matches"] == 0:
@@ -68,7 +69,7 @@ def check_board(board, played):
         assert abs(np.mean(members)) < 1e-6  # mean 0 in each group
     assert bool(groups) == played
     for fmt in ("json", "csv", "table"):
-        assert render(board, fmt)
+        assert render(typed, fmt)
 
 
 def ladder(tmp_path):
@@ -108,7 +109,7 @@ def test_a_ladder_newcomer_without_a_match_is_listed_unrated(tmp_path, capsys):
     assert main(["leaderboard", "--db", str(before)]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "no match yet, so no rating: spinner" in out
-    board = leaderboard(*read_store(before)[::2])
+    board = leaderboard(*read_store(before)[::2]).to_json()
     assert [(r["label"], r["rank"]) for r in board["entrants"]][-1] == ("spinner", None)
 
 

@@ -43,7 +43,7 @@ def test_listing_the_bots_in_reverse_gives_the_same_leaderboard_byte_for_byte(bo
 
 
 def test_the_rating_order_follows_per_robot_score_ratios_where_their_intervals_separate(bots):
-    rows = board(bots / "forward.sqlite")["entrants"]
+    rows = board(bots / "forward.sqlite").to_json()["entrants"]
     for better, worse in itertools.pairwise(rows):
         a, b = better["score_ratio_per_robot"], worse["score_ratio_per_robot"]
         if a["low"] is not None and b["high"] is not None and (a["low"] > b["high"] or b["low"] > a["high"]):
@@ -52,7 +52,7 @@ def test_the_rating_order_follows_per_robot_score_ratios_where_their_intervals_s
 
 
 def test_the_formation_advantage_goes_to_the_side_term(bots):
-    data = board(bots / "forward.sqlite")
+    data = board(bots / "forward.sqlite").to_json()
     side = data["rating_model"]["side_advantage"]
     assert side["elo"] < 0 and side["high"] < 0  # red's two robots against blue's one
     for row in data["entrants"]:
@@ -68,7 +68,7 @@ def test_shuffled_rounds_give_the_same_leaderboard(bots):
 
 
 def test_cross_table_covers_every_pairing_with_its_rounds(bots):
-    data = board(bots / "forward.sqlite")
+    data = board(bots / "forward.sqlite").to_json()
     cells = {(c["entrant"], c["opponent"]): c for c in data["cross_table"]}
     assert len(cells) == 5 * 4
     walls = cells["walls", "sitting-duck"]
@@ -109,9 +109,9 @@ def test_one_match_of_one_session_has_no_interval_and_prints_a_dash(tmp_path):
     run_tournament(TournamentConfig(tuple(parse_entrants("walls")), tuple(parse_entrants("tracker")), rounds=5), db,
                    progress=False)  # fmt: skip
     data = board(db)
-    assert all(row["score_ratio_per_robot"]["low"] is None for row in data["entrants"])
-    assert all(row["rating"]["low"] is None for row in data["entrants"])
-    assert data["rating_model"]["side_advantage"] is None
+    assert all(row.score_ratio_per_robot.low is None for row in data.entrants)
+    assert all(row.rating.low is None for row in data.entrants)
+    assert data.rating_model.side_advantage is None
     rows = list(csv.reader(io.StringIO(render(data, "csv"))))
     header = rows[0]
     for row in rows[1:3]:
@@ -123,7 +123,7 @@ def test_against_opponents_the_two_pools_are_ranked_apart(tmp_path):
     config = TournamentConfig(tuple(parse_entrants("walls,sitting-duck")), tuple(parse_entrants("tracker,spinner")),
                               rounds=3, seeds=2)  # fmt: skip
     run_tournament(config, db, progress=False)
-    rows = board(db)["entrants"]
+    rows = board(db).to_json()["entrants"]
     assert [(r["pool"], r["rank"]) for r in rows] == [("entrants", 1), ("entrants", 2), ("opponents", 1),
                                                       ("opponents", 2)]  # fmt: skip
     assert rows[0]["label"] == "walls"

@@ -40,7 +40,7 @@ def test_walls_beats_sitting_duck_decided_well_before_200_rounds_and_stored_resu
     assert run_tournament(config, db, progress=False) == (1, 1)
     stored, _, rounds = read_store(db)
     board = leaderboard(stored, rounds)
-    sprt = board["sprt"]
+    sprt = board.sprt
     assert sprt["decision"] == "H1" and sprt["llr"] >= sprt["upper_bound"] and sprt["rounds"] < 100
     assert len({r["round"] for r in rounds}) == sprt["rounds"]
     text = " ".join(render(board, "table").split())
