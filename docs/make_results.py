@@ -33,14 +33,22 @@ def search_folder(algorithm: str, stage: str = "search") -> Path:
     return DOCS / "results" / "search" / (algorithm if stage == "search" else f"{algorithm}-{stage}")
 
 
-def reference_section() -> str:
+#: each suite's table: its markers on the evaluation page and its figures' folder under docs/
+TABLES = {
+    "arena-v0": ("reference-table", "results/evaluation/figures"),
+    "arena-v1": ("reference-table arena-v1", "results/evaluation-v1/figures"),
+}
+
+
+def reference_section(suite: str = "arena-v0") -> str:
     """The reference table as it appears on the evaluation page (its figures: :func:`reference_figures`)."""
     from aemadm_arena.evaluation import reference_table_path
     from aemadm_arena.evaluation.report import table_markdown
 
-    table = json.loads(reference_table_path("arena-v0").read_text())
+    table = json.loads(reference_table_path(suite).read_text())
+    folder = TABLES[suite][1]
     figures = "\n".join(
-        f"![{alt}](results/evaluation/figures/{name}.png)"
+        f"![{alt}]({folder}/{name}.png)"
         for name, alt in (
             ("aggregates", "IQM, mean and optimality gap of every agent with 95% intervals"),
             ("performance_profiles", "performance profiles: the fraction of runs scoring above each threshold"),
@@ -50,13 +58,18 @@ def reference_section() -> str:
     return table_markdown(table) + "\n\n" + figures
 
 
-def reference_figures() -> None:
+def markers(suite: str) -> tuple[str, str]:
+    name = TABLES[suite][0]
+    return f"<!-- {name} -->", f"<!-- /{name} -->"
+
+
+def reference_figures(suite: str = "arena-v0") -> None:
     from aemadm_arena.evaluation import reference_table_path
     from aemadm_arena.evaluation.report import plot_table
 
-    folder = DOCS / "results" / "evaluation" / "figures"
+    folder = DOCS / TABLES[suite][1]
     folder.mkdir(parents=True, exist_ok=True)
-    plot_table(json.loads(reference_table_path("arena-v0").read_text()), folder)
+    plot_table(json.loads(reference_table_path(suite).read_text()), folder)
 
 
 def _pages() -> None:
@@ -68,13 +81,19 @@ def _pages() -> None:
 
 
 def main() -> None:
+    from aemadm_arena.evaluation import reference_table_path
+
     text = PAGE.read_text()
-    begin, end = "<!-- reference-table -->", "<!-- /reference-table -->"
-    if begin not in text:
-        raise SystemExit(f"{PAGE} has no {begin} marker")
-    body = f"{begin}\n{reference_section()}\n{end}"
-    PAGE.write_text(re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: body, text, flags=re.S))
-    reference_figures()
+    for suite in TABLES:
+        if not reference_table_path(suite).exists():
+            continue
+        begin, end = markers(suite)
+        if begin not in text:
+            raise SystemExit(f"{PAGE} has no {begin} marker")
+        body = f"{begin}\n{reference_section(suite)}\n{end}"
+        text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _, body=body: body, text, flags=re.S)
+        reference_figures(suite)
+    PAGE.write_text(text)
     _pages()
 
 

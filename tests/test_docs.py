@@ -3,6 +3,8 @@ import json
 import re
 from pathlib import Path
 
+import pytest
+
 DOCS = Path(__file__).parent.parent / "docs"
 
 
@@ -80,10 +82,12 @@ def test_the_results_page_links_every_report_and_copies_none():
                 assert "Smoke run" not in (folder / f"{stage}.md").read_text(), f"{stage} {algorithm}: a --quick run"
 
 
-def test_the_evaluation_page_holds_the_reference_table_as_generated():
-    section = load(DOCS / "make_results.py").reference_section()
+@pytest.mark.parametrize("suite", ["arena-v0"])
+def test_the_evaluation_page_holds_each_reference_table_as_generated(suite):
+    maker = load(DOCS / "make_results.py")
+    begin, end = maker.markers(suite)
     page = (DOCS / "evaluation.md").read_text()
-    assert f"<!-- reference-table -->\n{section}\n<!-- /reference-table -->" in page, "run python docs/make_results.py"
+    assert f"{begin}\n{maker.reference_section(suite)}\n{end}" in page, "run python docs/make_results.py"
 
 
 def test_env_pages_carry_no_raw_rest_markup():

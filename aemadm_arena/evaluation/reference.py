@@ -208,10 +208,12 @@ class Separation:
         return self.spread > self.widest
 
 
-def separation(table: dict[str, Any]) -> list[Separation]:
-    """Every scenario of ``table``, in its order, over the agents that played it."""
+def separation(table: dict[str, Any], *, without: Sequence[str] = ()) -> list[Separation]:
+    """Every scenario of ``table``, in its order, over the agents that played it (less those ``without``)."""
     played: dict[str, list[tuple[str, dict[str, float]]]] = {}
     for entry in _entries(table):
+        if entry["entrant"]["label"] in without:
+            continue
         for scenario in entry["scenarios"]:
             played.setdefault(scenario["name"], []).append((entry["entrant"]["label"], scenario["score_ratio"]))
     result = []

@@ -126,12 +126,18 @@ def table_markdown(table: dict[str, Any]) -> str:
     names = [s["name"] for s in max(table["entries"], key=lambda e: len(e["scenarios"]))["scenarios"]]
     short = [n.replace("duel-reference-", "ref-").replace("duel-", "") for n in names]
     protocol = table["protocol"]
+    everyone = all(len(e["scenarios"]) == len(names) for e in table["entries"])
+    why = (
+        "every agent plays every scenario here"
+        if everyone
+        else "a deep policy's vector observation has one block per enemy: the 1 v 1 policies cannot play 1 v 2, "
+        "1 v 4 or 2 v 2"
+    )
     lines = [
         f"Suite `{table['suite']}`: {protocol['runs']} runs of {protocol['rounds']} rounds per scenario, seed "
         f"{table['entries'][0]['seed']}; made by `{table['made_by']}`. Ranked by the IQM over the "
-        f"{len(duel_names(table))} 1 v 1 scenarios, which every agent plays (a deep policy's vector observation has "
-        "one block per enemy: the 1 v 1 policies cannot play 1 v 2, 1 v 4 or 2 v 2). IQM and optimality gap (to 0.5) "
-        "with 95% stratified-bootstrap intervals; per scenario, the mean score ratio per robot over runs.",
+        f"{len(duel_names(table))} 1 v 1 scenarios, which every agent plays ({why}). IQM and optimality gap (to "
+        "0.5) with 95% stratified-bootstrap intervals; per scenario, the mean score ratio per robot over runs.",
         "",
         "| agent | IQM, 1 v 1 | IQM, all | optimality gap, all | " + " | ".join(short) + " |",
         "|---|---|---|---|" + "---|" * len(short),
@@ -146,8 +152,13 @@ def table_markdown(table: dict[str, Any]) -> str:
     return "\n".join([*lines, "", *_separation_lines(table)])
 
 
+#: left out of the separation check: as the evaluated agent it never moves (and in tank_arena_v1 never fires),
+#: so it is the worst agent everywhere and would make any scenario look as if it told the agents apart
+NOT_SEPARATING = ("sitting-duck",)
+
+
 def _separation_lines(table: dict[str, Any]) -> list[str]:
-    rows = separation(table)
+    rows = separation(table, without=NOT_SEPARATING)
     apart = [row.scenario for row in rows if not row.separates]
     verdict = (
         f"every one of the {len(rows)} scenarios tells the agents apart"
@@ -156,7 +167,8 @@ def _separation_lines(table: dict[str, Any]) -> list[str]:
     )
     lines = [
         f"Which scenarios tell the agents apart: {verdict} (the spread between the best and the worst agent's mean "
-        "score ratio must exceed the widest 95% interval of any agent there).",
+        "score ratio must exceed the widest 95% interval of any agent there; `sitting-duck` is left out: as the "
+        "evaluated agent it never moves, so it is the worst everywhere and would make any scenario pass).",
         "",
         "| scenario | agents | best | worst | spread | widest interval | separates |",
         "|---|---|---|---|---|---|---|",

@@ -108,9 +108,11 @@ class Suite:
 
 
 def _duels(version: int = 0) -> tuple[Scenario, ...]:
-    duck = "with the paper's actions the shared gunner fires for it" if version == 0 else "it never fires"
+    # In tank_arena_v1 the sitting duck never fires, so every agent that scores at all scores 1.0 against it
+    # (measured over the 14 other agents of a first arena-v1 table: spread 0.000): it tells nobody apart.
+    duck = {"sitting-duck": "a robot that never moves; with the paper's actions the shared gunner fires for it"}
     bots = {
-        "sitting-duck": f"a robot that never moves; {duck}",
+        **(duck if version == 0 else {}),
         "spinner": "drives in circles (Robocode's SpinBot)",
         "walls": "drives along the walls (Robocode's Walls)",
         "tracker": "closes to 100-150 px of its enemy and holds there (Robocode's Tracker)",
@@ -149,8 +151,8 @@ ARENA_V0 = Suite(
     protocol=Protocol(runs=10, rounds=10, max_cycles=1000),
     quick=Protocol(runs=2, rounds=2, max_cycles=300),
 )
-#: arena-v0's scenarios in tank_arena_v1, where v1 policies (ippo, mappo, TankDuel-v1 checkpoints) play and
-#: sitting-duck holds fire; no reference table is shipped for it yet
+#: arena-v0's scenarios in tank_arena_v1, where v1 policies (ippo, mappo, TankDuel-v1 checkpoints) play, less
+#: duel-sitting-duck (the duck never fires there, so it separates no agents)
 ARENA_V1 = Suite(name="arena-v1", scenarios=_scenarios(1), protocol=ARENA_V0.protocol, quick=ARENA_V0.quick, version=1)
 
 SUITES = {suite.name: suite for suite in (ARENA_V0, ARENA_V1)}

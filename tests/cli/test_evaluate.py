@@ -100,7 +100,7 @@ def test_a_v1_policy_plays_arena_v1_and_is_refused_in_arena_v0(tmp_path, capsys)
     policy.env_id = "aemadm_arena/tank_arena-v1"
     policy.save(tmp_path / "v1.npz")
     argv = ["evaluate", str(tmp_path / "v1.npz"), "--quick", "--workers", "1", "--scenarios",
-            "duel-sitting-duck,pair-tracker", "--suite", "arena-v1", "--out", str(tmp_path / "v1")]  # fmt: skip
+            "duel-spinner,pair-tracker", "--suite", "arena-v1", "--out", str(tmp_path / "v1")]  # fmt: skip
     assert main(argv) == 0
     data = json.loads((tmp_path / "v1" / "evaluation.json").read_text())
     assert data["suite"] == "arena-v1"

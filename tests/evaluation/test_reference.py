@@ -30,3 +30,22 @@ def test_every_scenario_of_the_shipped_arena_v0_table_tells_its_agents_apart():
     rows = separation(json.loads(reference_table_path("arena-v0").read_text()))
     assert len(rows) == 10 and all(row.agents >= 14 for row in rows)
     assert [row.scenario for row in rows if not row.separates] == []  # the evaluation page says so
+
+
+def test_an_agent_left_out_does_not_count_towards_a_scenarios_spread():
+    table = {
+        "schema": TABLE_SCHEMA,
+        "entries": [
+            _entry("a", [("s", (0.50, 0.45, 0.55))]),
+            _entry("b", [("s", (0.52, 0.47, 0.57))]),
+            _entry("duck", [("s", (0.0, 0.0, 0.0))]),
+        ],
+    }
+    assert separation(table)[0].separates  # the duck's zero makes anything look separating
+    (alike,) = separation(table, without=("duck",))
+    assert (alike.agents, alike.worst) == (2, "a") and not alike.separates
+
+
+def test_every_scenario_of_the_shipped_arena_v0_table_separates_without_the_sitting_duck():
+    rows = separation(json.loads(reference_table_path("arena-v0").read_text()), without=("sitting-duck",))
+    assert [row.scenario for row in rows if not row.separates] == []  # the evaluation page says so

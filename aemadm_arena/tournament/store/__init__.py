@@ -31,20 +31,10 @@ tournament next opens them (schema 3's ``packed`` copy of the numbers is dropped
 """
 
 from aemadm_arena.tournament.store.reader import Packed, Rounds, StoreContents, read_store
-from aemadm_arena.tournament.store.schema import (
-    APP,
-    MATCH_COLUMNS,
-    ROUND_COLUMNS,
-    SCHEMA,
-    SCHEMA_VERSION,
-    RoundRow,
-    StoreError,
-)
+from aemadm_arena.tournament.store.schema import ROUND_COLUMNS, SCHEMA, SCHEMA_VERSION, RoundRow, StoreError
 from aemadm_arena.tournament.store.writer import Store
 
 __all__ = [
-    "APP",
-    "MATCH_COLUMNS",
     "ROUND_COLUMNS",
     "SCHEMA",
     "SCHEMA_VERSION",
