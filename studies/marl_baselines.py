@@ -7,8 +7,9 @@ it only, with the same jobs, seeds and report section (:mod:`aemadm_arena.experi
                                      [--checkpoints 5] [--eval-rounds 10] [--workers 2] [--out docs/results/marl]
     python studies/marl_baselines.py --report docs/results/marl   # the report and figure again, no training
 
-Writes ``marl.json`` (every seed's curve and wall-clock, and the rows), ``marl.md`` (the report's section)
-and ``figures/baselines_marl.png``.
+Writes ``marl.json`` (every seed's curve and wall-clock, and the rows), ``marl.md`` (the report's section),
+``figures/baselines_marl.png`` and each seed's final actor, ``policies/ALGORITHM-seedN.npz`` (a ``ppo``
+checkpoint of tank_arena-v1 that ``aemadm-arena evaluate --suite arena-v1`` plays).
 """
 
 from __future__ import annotations
@@ -54,9 +55,12 @@ def main(argv: list[str] | None = None) -> int:
     jobs = [baselines.MarlTraining(label, s) for label in config.marl for s in range(config.seeds)]
     start = time.perf_counter()
     marl: dict[str, list[dict[str, object]]] = {label: [] for label in config.marl}
+    policies = Path(args.out) / "policies"
+    policies.mkdir(parents=True, exist_ok=True)
     for job, out in run_jobs(partial(baselines._train_marl, config=config), jobs, workers=config.workers,
                              desc="train multi-agent"):  # fmt: skip
         marl[job.label].append({"seed": job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
+        (policies / f"{baselines.MARL[job.label]}-seed{job.seed}.npz").write_bytes(out["policy"])
     command = "python studies/marl_baselines.py " + " ".join(sys.argv[1:] if argv is None else argv)
     return _write(Path(args.out), config, marl, command.strip(), time.perf_counter() - start)
 

@@ -3,7 +3,8 @@
 The table reports a deep baseline by one frozen policy, its seeds' median, not a lucky or unlucky seed: of
 the study's training seeds, the one whose last score against ``tracker`` is the median (of an even count,
 the lower of the two middle ones), with the seeds' range beside it. For each study folder (written by
-``studies/v1_deep_baselines.py``, with ``policies/``) this copies that seed's policy to
+``studies/v1_deep_baselines.py`` or ``studies/marl_baselines.py``, with ``policies/``) this copies that
+seed's policy to
 ``OUT/ALGORITHM.npz`` and writes ``OUT/ALGORITHM.json``: how it was made, which seed, and the spread.
 
     python studies/v1_reference_policies.py docs/results/v1-deep-ppo docs/results/v1-deep-dqn \\
@@ -19,7 +20,7 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-ALGORITHMS = {"PPO": "ppo", "MaskablePPO": "maskable-ppo", "DQN": "dqn"}
+ALGORITHMS = {"PPO": "ppo", "MaskablePPO": "maskable-ppo", "DQN": "dqn", "IPPO": "ippo", "MAPPO": "mappo"}
 
 
 def median_seed(runs: list[dict[str, Any]]) -> tuple[int, float, list[float]]:
@@ -30,9 +31,10 @@ def median_seed(runs: list[dict[str, Any]]) -> tuple[int, float, list[float]]:
 
 
 def pick(study: Path, out: Path) -> list[Path]:
-    data = json.loads((study / "v1_deep.json").read_text())
+    single = study / "v1_deep.json"
+    data = json.loads((single if single.exists() else study / "marl.json").read_text())
     written = []
-    for label, runs in data["runs"].items():
+    for label, runs in data["runs" if single.exists() else "marl"].items():
         name = ALGORITHMS[label]
         seed, score, scores = median_seed(runs)
         target = out / f"{name}.npz"

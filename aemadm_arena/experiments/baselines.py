@@ -43,6 +43,7 @@ side equally often): they are shown, not ranked by.
 
 from __future__ import annotations
 
+import io
 import tempfile
 import time
 from collections.abc import Sequence
@@ -326,8 +327,6 @@ def train_v1(
     ``tracker`` on ``num_envs`` batched arenas; at each of ``checkpoints`` points its greedy policy so far
     plays ``eval_rounds`` rounds against ``tracker``. Returns its curve ``[(steps, score ratio), ...]``, the
     training wall-clock and the final policy's checkpoint bytes (the package's safe format)."""
-    import io
-
     from aemadm_arena.training.deep import DeepTrainConfig, train_deep
     from aemadm_arena.training.hyperparameters import BATCHED_DQN_HYPERPARAMETERS, MARL_HYPERPARAMETERS
     from aemadm_arena.training.marl import tracker_ratio
@@ -345,9 +344,7 @@ def train_v1(
         params=tuple(hyper.items()),
     )  # fmt: skip
     trained = train_deep(config, snapshots=checkpoint_steps(steps, checkpoints), on_snapshot=evaluate)
-    policy = io.BytesIO()
-    trained.agent.save(policy)
-    return {"curve": curve, "wall_s": trained.wall_s, "policy": policy.getvalue()}
+    return {"curve": curve, "wall_s": trained.wall_s, "policy": _checkpoint(trained.agent)}
 
 
 def v1_env(max_cycles: int) -> str:
@@ -357,7 +354,8 @@ def v1_env(max_cycles: int) -> str:
 
 def _train_marl(job: MarlTraining, config: BaselinesConfig) -> dict[str, Any]:
     """Train ``MARL[job.label]`` on tank_arena-v1 against the pool; score the actor against ``tracker``,
-    1 v 1 in ``TankDuel-v1``, for ``eval_rounds`` rounds at each checkpoint."""
+    1 v 1 in ``TankDuel-v1``, for ``eval_rounds`` rounds at each checkpoint. Returns the curve, the training
+    wall-clock and the final actor's checkpoint bytes."""
     from aemadm_arena.training.marl import MarlTrainConfig, tracker_ratio, train_marl
 
     seed = job_seed(config.base_seed, (3, list(MARL).index(job.label), job.seed))
@@ -372,7 +370,14 @@ def _train_marl(job: MarlTraining, config: BaselinesConfig) -> dict[str, Any]:
         seed=seed % 2**31, eval_rounds=0, max_cycles=config.max_cycles,
     )  # fmt: skip
     trained = train_marl(run_config, snapshots=config.snapshots(job.label), on_snapshot=evaluate)
-    return {"curve": curve, "wall_s": trained.wall_s}
+    return {"curve": curve, "wall_s": trained.wall_s, "policy": _checkpoint(trained.agent)}
+
+
+def _checkpoint(agent: Any) -> bytes:
+    """``agent``'s checkpoint file, as bytes (the package's safe format)."""
+    buffer = io.BytesIO()
+    agent.save(buffer)
+    return buffer.getvalue()
 
 
 @dataclass(frozen=True)
