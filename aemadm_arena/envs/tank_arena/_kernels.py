@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from aemadm_arena._jit import kernel
-from aemadm_arena._pcg64 import shuffle
+from aemadm_arena._pcg64 import next_double, shuffle
 
 # -- robot float fields (rf[n, r, :]) -------------------------------------------------------------
 X, Y, HEADING, GUN, VEL, ENERGY, HEAT, DIST, TURN, GUN_TURN, FIRE = range(11)
@@ -912,3 +912,14 @@ def observe_v1(observing, rf, ri, paper_obs, team, enemies, n_enemies, paper_out
                     out[at + 11] = a_rf[o, ENERGY] / cfg[C_INITIAL_ENERGY]
                 at += 12
             out[at:] = 0.0
+
+
+@kernel()
+def start_centres(indices: np.ndarray, rng: np.ndarray, low: np.ndarray, high: np.ndarray, out: np.ndarray) -> None:
+    """The teams' centres of the arenas ``indices``: ``out[j, d] = rng.uniform(low[d], high[d])`` drawn in
+    ``d`` order from arena ``indices[j]``'s stream (blue x, blue y, red x, red y), as numpy's
+    ``Generator.uniform`` computes it (``low + (high - low) * random()``)."""
+    for j in range(indices.size):
+        row = rng[indices[j]]
+        for d in range(low.size):
+            out[j, d] = low[d] + (high[d] - low[d]) * next_double(row)

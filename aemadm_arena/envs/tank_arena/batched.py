@@ -44,7 +44,7 @@ from aemadm_arena._pcg64 import ROW, to_generator, to_row
 from aemadm_arena._validate import env_seed, integer
 from aemadm_arena.envs.tank_arena import _kernels as k
 from aemadm_arena.envs.tank_arena import spaces as arena_spaces
-from aemadm_arena.envs.tank_arena.env import MOVE_DISTANCE, TURN_ANGLE, start_poses
+from aemadm_arena.envs.tank_arena.env import MOVE_DISTANCE, TURN_ANGLE, fixed_starts, start_poses
 from aemadm_arena.envs.tank_arena.result import TEAMS
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
@@ -90,6 +90,7 @@ def _layout(team_sizes: tuple[int, int], rules: Rules, vector_size: int) -> dict
         "_ev": ((r, k.N_EV), np.int32),
         "_comp": ((r, len(_COMPONENTS)), np.float64),
         "_rng": ((ROW,), np.uint64),
+        "_seeded": ((), np.bool_),  # whether the arena's stream is in its rng row (it was reset once)
         "_rewards": ((r,), np.float64),
         "_terminated": ((r,), np.bool_),
         "_truncated": ((r,), np.bool_),
@@ -220,6 +221,7 @@ class BatchedTankArena:
         for name, (shape, dtype) in _layout(self.options.team_sizes, rules, self._vector_size()).items():
             setattr(self, name, np.zeros((n, *shape), dtype=dtype))
         self._generators: list[np.random.Generator | None] = [None] * n
+        self._starts = self._fixed_starts()
         enemies = [[j for j in range(r) if self._team[j] != self._team[i]] for i in range(r)]
         self._enemies = np.array([e + [0] * (r - len(e)) for e in enemies], dtype=np.int64)
         self._n_enemies = np.array([len(e) for e in enemies], dtype=np.int64)
@@ -317,7 +319,10 @@ class BatchedTankArena:
         seeds = [None] * indices.size if seeds is None else list(seeds)
         if not indices.size:
             return
-        poses = np.array([self._start_poses(n, seed) for n, seed in zip(indices.tolist(), seeds, strict=True)])
+        if self._starts is not None and all(seed is None for seed in seeds) and self._seeded[indices].all():
+            poses = self._drawn_poses(indices)  # an autoreset: the next draws of each arena's stream, compiled
+        else:
+            poses = np.array([self._start_poses(n, seed) for n, seed in zip(indices.tolist(), seeds, strict=True)])
         self._start_rounds(indices, poses)
         self._needs_reset[indices] = False
         mask = np.zeros(self.num_envs, dtype=bool)
@@ -334,6 +339,34 @@ class BatchedTankArena:
             to_generator(self._rng[n], generator)
         poses = start_poses(self.rules, self.options.team_sizes, str(self.options.formation), generator)
         to_row(generator, self._rng[n])
+        self._seeded[n] = True
+        return poses
+
+    def _fixed_starts(self) -> tuple[np.ndarray, ...] | None:
+        """The start geometry of a fixed formation as arrays: the centres' bounds (blue x, blue y, red x,
+        red y), every robot's offsets and facing, and its team; None for ``random`` (drawn in Python)."""
+        starts = fixed_starts(self.rules, self.options.team_sizes, str(self.options.formation))
+        if starts is None:
+            return None
+        low = np.array([v for t in starts for v in (t.low_x, t.low_y)])
+        high = np.array([v for t in starts for v in (t.high_x, t.high_y)])
+        x_offsets = np.array([t.mirror * dx for t in starts for dx, _ in t.offsets])
+        y_offsets = np.array([dy for t in starts for _, dy in t.offsets])
+        facing = np.array([t.facing for t in starts for _ in t.offsets])
+        team = np.array([i for i, t in enumerate(starts) for _ in t.offsets], dtype=np.int64)
+        return low, high, x_offsets, y_offsets, facing, team
+
+    def _drawn_poses(self, indices: np.ndarray) -> np.ndarray:
+        """:func:`start_poses` of a fixed formation for the arenas ``indices``, from their streams: the same
+        draws, in the same order, on the same doubles (``tests/envs/tank_arena/test_batched.py``)."""
+        assert self._starts is not None
+        low, high, x_offsets, y_offsets, facing, team = self._starts
+        centres = np.empty((indices.size, 4))
+        k.start_centres(indices, self._rng, low, high, centres)
+        poses = np.empty((indices.size, team.size, 3))
+        poses[:, :, 0] = centres[:, 2 * team] + x_offsets
+        poses[:, :, 1] = centres[:, 2 * team + 1] + y_offsets
+        poses[:, :, 2] = facing
         return poses
 
     def _start_rounds(self, indices: np.ndarray, poses: np.ndarray) -> None:

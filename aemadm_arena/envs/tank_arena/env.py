@@ -606,37 +606,65 @@ _BODY_COMMANDS: dict[int, tuple[float, float] | None] = {
 }
 
 
+@dataclasses.dataclass(frozen=True)
+class TeamStart:
+    """Where one team starts: its centre drawn as ``rng.uniform(low_x, high_x)``, then
+    ``rng.uniform(low_y, high_y)``; each robot at the centre plus its offset (``dx`` mirrored towards the
+    enemy), facing ``facing``."""
+
+    low_x: float
+    high_x: float
+    low_y: float
+    high_y: float
+    facing: float
+    mirror: float
+    offsets: tuple[tuple[float, float], ...]
+
+
+def team_start(rules: Rules, team: int, offsets: Sequence[tuple[float, float]]) -> TeamStart:
+    """Team ``team``'s start (blue on the left third, red on the right third) for its formation's offsets."""
+    margin = rules.robot_size * 2
+    span_x = max(abs(dx) for dx, _ in offsets)
+    span_y = max(abs(dy) for _, dy in offsets)
+    third = rules.arena_width / 3
+    lo_x = (margin if team == 0 else 2 * third) + span_x
+    hi_x = (third if team == 0 else rules.arena_width - margin) - span_x
+    if lo_x > hi_x:  # too deep for its third (a column of 6 or more): its half, closer spaced if need be,
+        half = rules.arena_width / 2  # a robot's width clear of the middle, so the two heads start apart
+        room = half - margin - rules.robot_size
+        offsets = [(dx * min(1.0, room / (2 * span_x)), dy) for dx, dy in offsets]
+        span_x = min(span_x, room / 2)
+        lo_x = (margin if team == 0 else half + rules.robot_size) + span_x
+        hi_x = lo_x + max(0.0, room - 2 * span_x)
+    lo_y, hi_y = margin + span_y, rules.arena_height - margin - span_y
+    if lo_y > hi_y:  # a lopsided formation (a wedge of 8) fits only by its exact extent
+        lo_y = margin - min(dy for _, dy in offsets)
+        hi_y = rules.arena_height - margin - max(dy for _, dy in offsets)
+    facing = math.pi / 2 if team == 0 else 3 * math.pi / 2
+    return TeamStart(lo_x, max(lo_x, hi_x), lo_y, hi_y, facing, 1.0 if team == 0 else -1.0, tuple(offsets))
+
+
+def fixed_starts(rules: Rules, team_sizes: tuple[int, int], formation: str) -> tuple[TeamStart, TeamStart] | None:
+    """Both teams' starts where the formation draws nothing but the centres (every one but ``random``)."""
+    if formation == "random":
+        return None
+    blue, red = (team_start(rules, team, _formation_offsets(formation, size, None)) for team, size in
+                 enumerate(team_sizes))  # fmt: skip
+    return blue, red
+
+
 def start_poses(
     rules: Rules, team_sizes: tuple[int, int], formation: str, rng: np.random.Generator
 ) -> list[tuple[float, float, float]]:
     """Blue on the left third, red on the right third, each team in ``formation`` around a seeded centre."""
-    margin = rules.robot_size * 2
     poses: list[tuple[float, float, float]] = []
     for team, size in enumerate(team_sizes):
-        offsets = _formation_offsets(formation, size, rng)
-        span_x = max(abs(dx) for dx, _ in offsets)
-        span_y = max(abs(dy) for _, dy in offsets)
-        third = rules.arena_width / 3
-        lo_x = (margin if team == 0 else 2 * third) + span_x
-        hi_x = (third if team == 0 else rules.arena_width - margin) - span_x
-        if lo_x > hi_x:  # too deep for its third (a column of 6 or more): its half, closer spaced if need be,
-            half = rules.arena_width / 2  # a robot's width clear of the middle, so the two heads start apart
-            room = half - margin - rules.robot_size
-            offsets = [(dx * min(1.0, room / (2 * span_x)), dy) for dx, dy in offsets]
-            span_x = min(span_x, room / 2)
-            lo_x = (margin if team == 0 else half + rules.robot_size) + span_x
-            hi_x = lo_x + max(0.0, room - 2 * span_x)
-        cx = rng.uniform(lo_x, max(lo_x, hi_x))
-        lo_y, hi_y = margin + span_y, rules.arena_height - margin - span_y
-        if lo_y > hi_y:  # a lopsided formation (a wedge of 8) fits only by its exact extent
-            lo_y = margin - min(dy for _, dy in offsets)
-            hi_y = rules.arena_height - margin - max(dy for _, dy in offsets)
-        cy = rng.uniform(lo_y, hi_y)
-        facing = math.pi / 2 if team == 0 else 3 * math.pi / 2
-        mirror = 1.0 if team == 0 else -1.0
-        for dx, dy in offsets:
-            heading = rng.uniform(0, 2 * math.pi) if formation == "random" else facing
-            poses.append((cx + mirror * dx, cy + dy, heading))
+        start = team_start(rules, team, _formation_offsets(formation, size, rng))
+        cx = rng.uniform(start.low_x, start.high_x)
+        cy = rng.uniform(start.low_y, start.high_y)
+        for dx, dy in start.offsets:
+            heading = rng.uniform(0, 2 * math.pi) if formation == "random" else start.facing
+            poses.append((cx + start.mirror * dx, cy + dy, heading))
     return poses
 
 
@@ -658,8 +686,8 @@ def _empty_components() -> dict[str, float]:
     return {"attack": 0.0, "evade": 0.0, "avoid_collision": 0.0}
 
 
-def _formation_offsets(formation: str, size: int, rng: np.random.Generator) -> list[tuple[float, float]]:
-    """Offsets (dx towards the enemy, dy) of a team's robots from its centre."""
+def _formation_offsets(formation: str, size: int, rng: np.random.Generator | None) -> list[tuple[float, float]]:
+    """Offsets (dx towards the enemy, dy) of a team's robots from its centre (``random`` draws from ``rng``)."""
     s = FORMATION_SPACING
     if formation == "line":  # side by side, facing the enemy
         return [(0.0, (k - (size - 1) / 2) * s) for k in range(size)]
@@ -674,6 +702,8 @@ def _formation_offsets(formation: str, size: int, rng: np.random.Generator) -> l
         rows = math.ceil(size / 2)
         return [((k // 2 - (rows - 1) / 2) * s, (k % 2 - 0.5) * s if size > 1 else 0.0) for k in range(size)]
     # "random": the box's places, each shifted by up to 10 px, so that no two robots overlap
+    if rng is None:
+        raise ArgumentValueError("a random formation draws its offsets: give it a generator")
     jitter = rng.uniform(-10.0, 10.0, size=(size, 2))
     return [
         (dx + float(jx), dy + float(jy))
