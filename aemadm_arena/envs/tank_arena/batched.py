@@ -142,6 +142,7 @@ class BatchedTankArena:
     _ev: np.ndarray
     _comp: np.ndarray
     _rng: np.ndarray
+    _seeded: np.ndarray
     _rewards: np.ndarray
     _terminated: np.ndarray
     _truncated: np.ndarray
