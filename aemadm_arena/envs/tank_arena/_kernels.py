@@ -923,3 +923,33 @@ def start_centres(indices: np.ndarray, rng: np.ndarray, low: np.ndarray, high: n
         row = rng[indices[j]]
         for d in range(low.size):
             out[j, d] = low[d] + (high[d] - low[d]) * next_double(row)
+
+
+@kernel()
+def fill_infos(
+    live: np.ndarray, reset: np.ndarray, rf: np.ndarray, ri: np.ndarray, ai: np.ndarray, scores: np.ndarray,
+    comp: np.ndarray, ev: np.ndarray, comp_out: np.ndarray, ev_out: np.ndarray, floats: np.ndarray,
+    flags: np.ndarray,
+) -> None:  # fmt: skip
+    """Every robot's step infos in one pass, robot-major (``[robot, field, arena]``): the reward components
+    and events (0 where the robot was not live, or its arena reset), the deaths so far (the last events
+    column), energy and score (``floats``), and alive, disabled, masked action, live and reset (``flags``)."""
+    n, robots = live.shape
+    n_events = ev.shape[2]
+    for r in range(robots):  # robot-major, arenas innermost: every output row is written in order
+        for i in range(n):
+            quiet = reset[i] or not live[i, r]
+            for c in range(comp.shape[2]):
+                comp_out[r, c, i] = 0.0 if quiet else comp[i, r, c]
+            for e in range(n_events):
+                ev_out[r, e, i] = 0 if quiet else ev[i, r, e]
+            ev_out[r, n_events, i] = 0 if quiet or reset[i] else ai[i, DEATHS]
+            energy = rf[i, r, ENERGY]
+            alive = ri[i, r, ALIVE] != 0
+            floats[r, 0, i] = energy
+            floats[r, 1, i] = scores[i, r]
+            flags[r, 0, i] = alive
+            flags[r, 1, i] = alive and energy == 0.0
+            flags[r, 2, i] = ri[i, r, MASKED] != 0 and (live[i, r] or reset[i])
+            flags[r, 3, i] = live[i, r]
+            flags[r, 4, i] = reset[i]

@@ -547,32 +547,26 @@ class BatchedTankArena:
         return self._scores.copy()
 
     def _infos(self, live: np.ndarray, reset: np.ndarray) -> dict[str, Any]:
-        scores, rf, ri = self._scores, self._rf, self._ri
         masks = self.action_masks() if not self._paper_act.all() and self._mask_in_info else None
-        quiet = reset[:, None] | ~live
-        deaths = np.where(reset, 0, self._ai[:, k.DEATHS])
+        robots, n = len(self.possible_agents), self.num_envs
+        comp = np.empty((robots, len(_COMPONENTS), n))
+        events = np.empty((robots, len(_EVENT_NAMES) + 1, n), dtype=np.int64)
+        floats = np.empty((robots, 2, n))
+        flags = np.empty((robots, 5, n), dtype=np.bool_)
+        k.fill_infos(live, reset, self._rf, self._ri, self._ai, self._scores, self._comp, self._ev, comp, events,
+                     floats, flags)  # fmt: skip
         infos: dict[str, Any] = {}
         for r, agent in enumerate(self.possible_agents):
-            alive = ri[:, r, k.ALIVE] != 0
-            energy = rf[:, r, k.ENERGY].copy()
             info: dict[str, Any] = {
-                "reward_components": {
-                    name: np.where(quiet[:, r], 0.0, self._comp[:, r, c]) for c, name in enumerate(_COMPONENTS)
-                },
-                "energy": energy,
-                "score": scores[:, r].copy(),
-                "alive": alive,
-                "disabled": alive & (energy == 0.0),
-                "masked_action": (ri[:, r, k.MASKED] != 0) & (live[:, r] | reset),
-                "events": {
-                    **{
-                        name: np.where(quiet[:, r], 0, self._ev[:, r, e]).astype(np.int64)
-                        for e, name in enumerate(_EVENT_NAMES)
-                    },
-                    "deaths": np.where(quiet[:, r], 0, deaths).astype(np.int64),
-                },
-                "live": live[:, r].copy(),
-                "reset": reset.copy(),
+                "reward_components": dict(zip(_COMPONENTS, comp[r], strict=True)),
+                "energy": floats[r, 0],
+                "score": floats[r, 1],
+                "alive": flags[r, 0],
+                "disabled": flags[r, 1],
+                "masked_action": flags[r, 2],
+                "events": dict(zip((*_EVENT_NAMES, "deaths"), events[r], strict=True)),
+                "live": flags[r, 3],
+                "reset": flags[r, 4],
             }
             if masks is not None and not self._paper_act[r]:
                 info["action_mask"] = masks[:, r].copy()
