@@ -82,7 +82,8 @@ def _write(folder: Path, config: baselines.BaselinesConfig, marl: dict[str, list
     if (config.checkpoints, config.eval_rounds) != (5, 10):
         data |= {"checkpoints": config.checkpoints, "eval_rounds": config.eval_rounds}
     (folder / "marl.json").write_text(json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
-    text = [f"Made by `{command}` in {wall / 60:.0f} min on this machine ({config.workers} workers).", ""]
+    workers = f"{config.workers} worker" + ("" if config.workers == 1 else "s")
+    text = [f"Made by `{command}` in {wall / 60:.0f} min on this machine ({workers}).", ""]
     (folder / "marl.md").write_text("\n".join([*text, *baselines._marl_lines(result)]) + "\n")
     baselines._plot_marl(result, folder / "figures")
     print((folder / "marl.md").read_text())

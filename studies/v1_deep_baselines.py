@@ -52,6 +52,10 @@ def train(job: Job, steps: int, checkpoints: int, eval_rounds: int, num_envs: in
                               eval_rounds=eval_rounds, num_envs=num_envs, max_cycles=MAX_CYCLES)  # fmt: skip
 
 
+def _workers(n: int) -> str:
+    return f"{n} worker" + ("" if n == 1 else "s")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--algorithms", default="ppo", help=f"comma-separated, of {', '.join(LABELS)} (default ppo)")
@@ -112,7 +116,7 @@ def _lines(rows: list[dict[str, Any]], data: dict[str, Any]) -> list[str]:
     lines = [
         "## Single-agent deep baselines on TankDuel-v1",
         "",
-        f"Made by `{data['command']}` in {data['wall_s'] / 60:.0f} min on this machine ({data['workers']} workers). "
+        f"Made by `{data['command']}` in {data['wall_s'] / 60:.0f} min on this machine ({_workers(data['workers'])}). "
         f"Each of {data['seeds']} training seeds trained {data['steps']:,} env steps against `tracker` in "
         f"`{data['env']}` on {data['num_envs']} batched arenas with {_settings(data['runs'])}; its greedy policy "
         f"scored against `tracker` over {data['eval_rounds']} rounds at each checkpoint. Median over training "
