@@ -82,7 +82,7 @@ def test_the_results_page_links_every_report_and_copies_none():
                 assert "Smoke run" not in (folder / f"{stage}.md").read_text(), f"{stage} {algorithm}: a --quick run"
 
 
-@pytest.mark.parametrize("suite", ["arena-v0"])
+@pytest.mark.parametrize("suite", ["arena-v0", "arena-v1"])
 def test_the_evaluation_page_holds_each_reference_table_as_generated(suite):
     maker = load(DOCS / "make_results.py")
     begin, end = maker.markers(suite)

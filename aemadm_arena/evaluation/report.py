@@ -122,21 +122,22 @@ def table_markdown(table: dict[str, Any]) -> str:
     """The reference table as markdown: agents by IQM over the 1 v 1 scenarios, with the suite's aggregates
     where an agent played every scenario, and the per-scenario means."""
     duel = duel_aggregates(table)
-    entries = sorted(table["entries"], key=lambda e: -duel[e["entrant"]["label"]]["iqm"]["value"])
     names = [s["name"] for s in max(table["entries"], key=lambda e: len(e["scenarios"]))["scenarios"]]
     short = [n.replace("duel-reference-", "ref-").replace("duel-", "") for n in names]
     protocol = table["protocol"]
-    everyone = all(len(e["scenarios"]) == len(names) for e in table["entries"])
-    why = (
-        "every agent plays every scenario here"
-        if everyone
-        else "a deep policy's vector observation has one block per enemy: the 1 v 1 policies cannot play 1 v 2, "
-        "1 v 4 or 2 v 2"
-    )
+    if all(len(e["scenarios"]) == len(names) for e in table["entries"]):  # every agent plays every scenario
+        entries = sorted(table["entries"], key=lambda e: -e["aggregates"]["iqm"]["value"])
+        ranked = f"Ranked by the IQM over all {len(names)} scenarios, which every agent plays here."
+    else:
+        entries = sorted(table["entries"], key=lambda e: -duel[e["entrant"]["label"]]["iqm"]["value"])
+        ranked = (
+            f"Ranked by the IQM over the {len(duel_names(table))} 1 v 1 scenarios, which every agent plays (a deep "
+            "policy's vector observation has one block per enemy: the 1 v 1 policies cannot play 1 v 2, 1 v 4 or "
+            "2 v 2)."
+        )
     lines = [
         f"Suite `{table['suite']}`: {protocol['runs']} runs of {protocol['rounds']} rounds per scenario, seed "
-        f"{table['entries'][0]['seed']}; made by `{table['made_by']}`. Ranked by the IQM over the "
-        f"{len(duel_names(table))} 1 v 1 scenarios, which every agent plays ({why}). IQM and optimality gap (to "
+        f"{table['entries'][0]['seed']}; made by `{table['made_by']}`. {ranked} IQM and optimality gap (to "
         "0.5) with 95% stratified-bootstrap intervals; per scenario, the mean score ratio per robot over runs.",
         "",
         "| agent | IQM, 1 v 1 | IQM, all | optimality gap, all | " + " | ".join(short) + " |",

@@ -49,3 +49,19 @@ def test_an_agent_left_out_does_not_count_towards_a_scenarios_spread():
 def test_every_scenario_of_the_shipped_arena_v0_table_separates_without_the_sitting_duck():
     rows = separation(json.loads(reference_table_path("arena-v0").read_text()), without=("sitting-duck",))
     assert [row.scenario for row in rows if not row.separates] == []  # the evaluation page says so
+
+
+def _v1_scores():
+    table = json.loads(reference_table_path("arena-v1").read_text())
+    return table, {e["entrant"]["label"]: {s["name"]: s["score_ratio"] for s in e["scenarios"]} for e in table["entries"]}
+
+
+def test_the_arena_v1_table_claims_the_evaluation_page_makes():
+    table, scores = _v1_scores()
+    assert "duel-sitting-duck" not in scores["ppo"]  # dropped: it separates nobody in v1
+    assert [row.scenario for row in separation(table, without=("sitting-duck",)) if not row.separates] == []
+    ranked = sorted(table["entries"], key=lambda e: -e["aggregates"]["iqm"]["value"])
+    assert [e["entrant"]["label"] for e in ranked[:2]] == ["walls", "ppo"]
+    assert scores["ppo"]["duel-tracker"]["low"] > 0.5  # PPO v1's median policy beats tracker 1 v 1
+    assert scores["ppo"]["duel-walls"]["high"] < 0.5 and scores["ppo"]["pair-tracker"]["high"] < 0.5
+    assert all(s["high"] < 0.5 for s in scores["dqn"].values())  # DQN v1 loses everywhere
