@@ -53,7 +53,8 @@ def test_every_scenario_of_the_shipped_arena_v0_table_separates_without_the_sitt
 
 def _v1_scores():
     table = json.loads(reference_table_path("arena-v1").read_text())
-    return table, {e["entrant"]["label"]: {s["name"]: s["score_ratio"] for s in e["scenarios"]} for e in table["entries"]}
+    scores = {e["entrant"]["label"]: {s["name"]: s["score_ratio"] for s in e["scenarios"]} for e in table["entries"]}
+    return table, scores
 
 
 def test_the_arena_v1_table_claims_the_evaluation_page_makes():
