@@ -24,25 +24,34 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import action_mask as check_mask
-from aemadm_arena._validate import choice, in_range, integer, positive, restored
-from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
+from aemadm_arena._validate import choice, integer, restored
+from aemadm_arena.declared import Declared, at_least, between, param
+from aemadm_arena.errors import ArgumentValueError
 
 __all__ = [
     "STRATEGIES",
     "UCB1",
     "VDBE",
     "AdaptiveExploration",
+    "AdaptiveExplorationParams",
     "EpsilonDecreasing",
+    "EpsilonDecreasingParams",
     "EpsilonGreedy",
+    "EpsilonGreedyParams",
     "Exploration",
     "Softmax",
     "SoftmaxAnnealing",
+    "SoftmaxAnnealingParams",
+    "SoftmaxParams",
+    "UCB1Params",
+    "VDBEParams",
     "greedy_action",
     "make_strategy",
     "normalized_entropy",
@@ -125,6 +134,9 @@ class Exploration(ABC):
     """Shared interface: ``select`` an action, ``observe`` each learning step, expose learnable state."""
 
     name: ClassVar[str]
+    Params: ClassVar[type[Declared]]  # what it takes: its declaration checks and records the values
+
+    settings: Declared  # the values it was built with, checked by its declaration
 
     def __init__(self, n_states: int, n_actions: int) -> None:
         self.n_states = integer(n_states, "n_states", minimum=1)
@@ -141,7 +153,7 @@ class Exploration(ABC):
 
     def params(self) -> dict[str, Any]:
         """Constructor parameters (JSON-able), for checkpoints and reports."""
-        return {}
+        return self.settings.record()
 
     def state_dict(self) -> dict[str, NDArray[Any]]:
         """Learnable state as arrays (saved in checkpoints)."""
@@ -198,36 +210,47 @@ class _EpsilonBased(Exploration):
         return {"epsilon_used": self.epsilon_used}
 
 
+@dataclass(frozen=True)
+class EpsilonGreedyParams(Declared):
+    epsilon: float = param(0.1, "probability of a random action, in [0, 1]", check=between(0.0, 1.0))
+
+
 class EpsilonGreedy(_EpsilonBased):
     """Fixed probability ``epsilon`` of a random action."""
 
     name = "epsilon-greedy"
+    Params = EpsilonGreedyParams
 
-    def __init__(self, n_states: int, n_actions: int, *, epsilon: float = 0.1) -> None:
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         super().__init__(n_states, n_actions)
-        self.eps = in_range(epsilon, "epsilon", 0.0, 1.0)
+        settings = self.settings = EpsilonGreedyParams.parse(params, owner=f"strategy {self.name!r}")
+        self.eps = settings.epsilon
 
     def epsilon(self, state: int) -> float:
         return self.eps
 
-    def params(self) -> dict[str, Any]:
-        return {"epsilon": self.eps}
+
+@dataclass(frozen=True)
+class EpsilonDecreasingParams(Declared):
+    epsilon: float = param(1.0, "the first epsilon, in [0, 1]", check=between(0.0, 1.0))
+    decay: float = param(0.999, "epsilon's factor per learning step, in (0, 1]", check=between(0.0, 1.0, low_open=True))
+    min_epsilon: float = param(0.01, "epsilon's floor, in [0, epsilon]", check=between(0.0, 1.0))
+
+    def _relations(self) -> None:
+        if self.min_epsilon > self.epsilon:
+            raise ArgumentValueError(f"min_epsilon ({self.min_epsilon}) must be <= epsilon ({self.epsilon})")
 
 
 class EpsilonDecreasing(_EpsilonBased):
     """``eps_t = max(min_epsilon, epsilon * decay**t)`` where t counts learning steps."""
 
     name = "epsilon-decreasing"
+    Params = EpsilonDecreasingParams
 
-    def __init__(
-        self, n_states: int, n_actions: int, *, epsilon: float = 1.0, decay: float = 0.999, min_epsilon: float = 0.01
-    ) -> None:
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         super().__init__(n_states, n_actions)
-        self.eps0 = in_range(epsilon, "epsilon", 0.0, 1.0)
-        self.decay = in_range(decay, "decay", 0.0, 1.0, low_open=True)
-        self.min_epsilon = in_range(min_epsilon, "min_epsilon", 0.0, 1.0)
-        if self.min_epsilon > self.eps0:
-            raise ArgumentValueError(f"min_epsilon ({self.min_epsilon}) must be <= epsilon ({self.eps0})")
+        settings = self.settings = EpsilonDecreasingParams.parse(params, owner=f"strategy {self.name!r}")
+        self.eps0, self.decay, self.min_epsilon = settings.epsilon, settings.decay, settings.min_epsilon
         self.steps = np.zeros((), dtype=np.int64)
 
     def epsilon(self, state: int) -> float:
@@ -236,29 +259,42 @@ class EpsilonDecreasing(_EpsilonBased):
     def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
         self.steps += 1
 
-    def params(self) -> dict[str, Any]:
-        return {"epsilon": self.eps0, "decay": self.decay, "min_epsilon": self.min_epsilon}
-
     def state_dict(self) -> dict[str, NDArray[Any]]:
         return {**super().state_dict(), "steps": self.steps}
+
+
+@dataclass(frozen=True)
+class SoftmaxParams(Declared):
+    temperature: float = param(1.0, "Boltzmann temperature, > 0", check=at_least(0.0, open=True))
 
 
 class Softmax(Exploration):
     """Boltzmann selection at a fixed temperature (Eq 4)."""
 
     name = "softmax"
+    Params = SoftmaxParams
 
-    def __init__(self, n_states: int, n_actions: int, *, temperature: float = 1.0) -> None:
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         super().__init__(n_states, n_actions)
-        self.temperature = positive(temperature, "temperature")
+        settings = self.settings = SoftmaxParams.parse(params, owner=f"strategy {self.name!r}")
+        self.temperature = settings.temperature
 
     def select(
         self, state: int, values: NDArray[np.float64], rng: np.random.Generator, action_mask: ArrayLike | None = None
     ) -> int:
         return boltzmann_action(values, self.temperature, rng, self._mask(action_mask))
 
-    def params(self) -> dict[str, Any]:
-        return {"temperature": self.temperature}
+
+@dataclass(frozen=True)
+class SoftmaxAnnealingParams(Declared):
+    t_max: float = param(0.1, "the first temperature, > 0", check=at_least(0.0, open=True))
+    t_min: float = param(0.01, "the temperature it anneals to, in (0, t_max]", check=at_least(0.0, open=True))
+    eta: float = param(0.9, "annealing factor per step, in [0, 1]", check=between(0.0, 1.0))
+    variant: str = param("repaired", "the cooling rule: repaired, or as printed (ERRATA)", choices=_VARIANTS)
+
+    def _relations(self) -> None:
+        if self.t_min > self.t_max:
+            raise ArgumentValueError(f"t_min ({self.t_min}) must be <= t_max ({self.t_max})")
 
 
 class SoftmaxAnnealing(Exploration):
@@ -271,24 +307,13 @@ class SoftmaxAnnealing(Exploration):
     """
 
     name = "softmax-sa"
+    Params = SoftmaxAnnealingParams
 
-    def __init__(
-        self,
-        n_states: int,
-        n_actions: int,
-        *,
-        t_max: float = 0.1,
-        t_min: float = 0.01,
-        eta: float = 0.9,
-        variant: Variant = "repaired",
-    ) -> None:
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         super().__init__(n_states, n_actions)
-        self.t_max = positive(t_max, "t_max")
-        self.t_min = positive(t_min, "t_min")
-        if self.t_min > self.t_max:
-            raise ArgumentValueError(f"t_min ({self.t_min}) must be <= t_max ({self.t_max})")
-        self.eta = in_range(eta, "eta", 0.0, 1.0)
-        self.variant: Variant = choice(variant, "variant", _VARIANTS)
+        settings = self.settings = SoftmaxAnnealingParams.parse(params, owner=f"strategy {self.name!r}")
+        self.t_max, self.t_min, self.eta = settings.t_max, settings.t_min, settings.eta
+        self.variant: Variant = settings.variant
         self.temperature = np.array(self.t_max)
 
     def select(
@@ -303,9 +328,6 @@ class SoftmaxAnnealing(Exploration):
         anchor = self.t_max if self.variant == "paper" else self.t_min
         self.temperature = np.array(self.eta * (float(self.temperature) - anchor) + self.t_min)
 
-    def params(self) -> dict[str, Any]:
-        return {"t_max": self.t_max, "t_min": self.t_min, "eta": self.eta, "variant": self.variant}
-
     def state_dict(self) -> dict[str, NDArray[Any]]:
         return {"temperature": self.temperature}
 
@@ -319,6 +341,13 @@ class SoftmaxAnnealing(Exploration):
         slack = 1e-9 * max(1.0, abs(low), abs(high))
         if not (math.isfinite(t) and low - slack <= t <= high + slack):
             raise ArgumentValueError(f"{self.name} state 'temperature' must be in [{low:g}, {high:g}]; got {t!r}")
+
+
+@dataclass(frozen=True)
+class AdaptiveExplorationParams(Declared):
+    h_c: float = param(0.02, "AE's threshold on the value change per visit, > 0", check=at_least(0.0, open=True))
+    variant: str = param("repaired", "AE's test: repaired, or as printed (ERRATA)", choices=_VARIANTS)
+    scope: str = param("state", "the action counts AE's entropy reads", choices=SCOPES)
 
 
 class AdaptiveExploration(_EpsilonBased):
@@ -351,20 +380,12 @@ class AdaptiveExploration(_EpsilonBased):
     """
 
     name = "ae"
+    Params = AdaptiveExplorationParams
 
-    def __init__(
-        self,
-        n_states: int,
-        n_actions: int,
-        *,
-        h_c: float = 0.02,
-        variant: Variant = "repaired",
-        scope: Scope = "state",
-    ) -> None:
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         super().__init__(n_states, n_actions)
-        self.h_c = positive(h_c, "h_c")
-        self.variant: Variant = choice(variant, "variant", _VARIANTS)
-        self.scope: Scope = choice(scope, "scope", SCOPES)
+        settings = self.settings = AdaptiveExplorationParams.parse(params, owner=f"strategy {self.name!r}")
+        self.h_c, self.variant, self.scope = settings.h_c, settings.variant, settings.scope
         self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
         self.epsilons = np.ones(self.n_states if self.scope == "state" else 1, dtype=np.float64)
         self._log_n = math.log(self.n_actions)
@@ -384,11 +405,13 @@ class AdaptiveExploration(_EpsilonBased):
         else:
             self.epsilons[slot] = explore * (1.0 - math.exp(-x))
 
-    def params(self) -> dict[str, Any]:
-        return {"h_c": self.h_c, "variant": self.variant, "scope": self.scope}
-
     def state_dict(self) -> dict[str, NDArray[Any]]:
         return {**super().state_dict(), "counts": self.counts, "epsilons": self.epsilons}
+
+
+@dataclass(frozen=True)
+class VDBEParams(Declared):
+    sigma: float = param(1.0, "VDBE's inverse sensitivity, > 0", check=at_least(0.0, open=True))
 
 
 class VDBE(_EpsilonBased):
@@ -399,10 +422,12 @@ class VDBE(_EpsilonBased):
     """
 
     name = "vdbe"
+    Params = VDBEParams
 
-    def __init__(self, n_states: int, n_actions: int, *, sigma: float = 1.0) -> None:
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         super().__init__(n_states, n_actions)
-        self.sigma = positive(sigma, "sigma")
+        settings = self.settings = VDBEParams.parse(params, owner=f"strategy {self.name!r}")
+        self.sigma = settings.sigma
         self.epsilons = np.ones(self.n_states, dtype=np.float64)
 
     def epsilon(self, state: int) -> float:
@@ -413,21 +438,25 @@ class VDBE(_EpsilonBased):
         d = 1.0 / self.n_actions
         self.epsilons[state] = d * (1.0 - e) / (1.0 + e) + (1.0 - d) * self.epsilons[state]
 
-    def params(self) -> dict[str, Any]:
-        return {"sigma": self.sigma}
-
     def state_dict(self) -> dict[str, NDArray[Any]]:
         return {**super().state_dict(), "epsilons": self.epsilons}
+
+
+@dataclass(frozen=True)
+class UCB1Params(Declared):
+    c: float = param(1.0, "UCB1's exploration weight, >= 0", check=at_least(0.0))
 
 
 class UCB1(Exploration):
     """``argmax_a Q(s, a) + c sqrt(2 ln N(s) / N(s, a))``; untried allowed actions first, at random."""
 
     name = "ucb"
+    Params = UCB1Params
 
-    def __init__(self, n_states: int, n_actions: int, *, c: float = 1.0) -> None:
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         super().__init__(n_states, n_actions)
-        self.c = in_range(c, "c", 0.0, math.inf, high_open=True)
+        settings = self.settings = UCB1Params.parse(params, owner=f"strategy {self.name!r}")
+        self.c = settings.c
         self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
 
     def select(
@@ -445,9 +474,6 @@ class UCB1(Exploration):
     def observe(self, state: int, action: int, td_error: float, q_change: float) -> None:
         self.counts[state, action] += 1
 
-    def params(self) -> dict[str, Any]:
-        return {"c": self.c}
-
     def state_dict(self) -> dict[str, NDArray[Any]]:
         return {"counts": self.counts}
 
@@ -461,9 +487,4 @@ STRATEGIES: dict[str, type[Exploration]] = {
 def make_strategy(name: str, n_states: int, n_actions: int, **params: Any) -> Exploration:
     """Build the strategy registered as ``name`` with its keyword ``params``."""
     choice(name, "strategy", tuple(STRATEGIES))
-    try:
-        return STRATEGIES[name](n_states, n_actions, **params)
-    except TypeError as exc:
-        if "unexpected keyword" in str(exc):
-            raise ArgumentTypeError(f"strategy {name!r}: {exc}") from None
-        raise
+    return STRATEGIES[name](n_states, n_actions, **params)

@@ -50,7 +50,7 @@ import importlib
 import inspect
 import os
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import cache
 from importlib.metadata import EntryPoint, entry_points
@@ -59,15 +59,19 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from aemadm_arena.agents.base import Agent, TabularBase, restore_agent, space_from_json
+from aemadm_arena.agents.base import Agent, restore_agent, space_from_json
 from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, import_sb3
-from aemadm_arena.agents.params import AGENT_PARAMS, Declared, NoParams
+from aemadm_arena.agents.params import AGENT_PARAMS, ONE_TABLE_STRATEGIES, NoParams
 from aemadm_arena.agents.scripted import BOTS, ScriptedBot
 from aemadm_arena.agents.tabular import MADMAgent, TabularAgent
+from aemadm_arena.arena_spec import ActionType, Choice, ObsType
+from aemadm_arena.declared import Declared
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
 __all__ = [
     "Agent",
+    "AgentKind",
+    "AgentSpec",
     "DeepAgent",
     "MADMAgent",
     "ScriptedBot",
@@ -85,22 +89,51 @@ __all__ = [
     "parameters",
     "register",
     "space_from_json",
+    "spec",
     "transfer",
 ]
 
 Factory = Callable[..., Agent]
-_REGISTRY: dict[str, Factory] = {}
+Needs = tuple[ObsType | None, ActionType | None]  # the arena's (obs_type, action_type) it plays; None: any
+
+
+class AgentKind(Choice):
+    """What an agent name is (compares equal to its text)."""
+
+    LEARNER = "learner"
+    SCRIPTED = "scripted bot"
+    DEEP = "deep policy (frozen)"
+    PLUGIN = "plugin"
+    IMPORT_PATH = "import path"
 
 
 @dataclass(frozen=True)
-class _Declaration:
-    kind: str  # "learner", "scripted bot", "deep policy (frozen)"
-    cls: str
-    params: type[Declared]
-    needs: tuple[str | None, str | None]  # the (obs_type, action_type) it plays in the arena; None: any
+class AgentSpec:
+    """A registered agent: its name, its factory, the declaration of what it takes, its kind and the arena's
+    observation and action types it plays with.
+
+    ``factory(name, observation_space, action_space, *, seed, params)`` is handed the declared instance that
+    :func:`make` parsed; without a declaration (``params=None``: an agent registered without one) it is
+    called with the keyword parameters as given."""
+
+    name: str
+    factory: Factory
+    params: type[Declared] | None = None
+    kind: AgentKind = AgentKind.LEARNER
+    needs: Needs = (None, None)
+
+    @property
+    def cls(self) -> str:
+        return str(getattr(self.factory, "__qualname__", type(self.factory).__name__))
+
+    def build(self, observation_space: Any, action_space: Any, seed: int | None, given: Mapping[str, Any]) -> Agent:
+        if self.params is None:
+            return self.factory(self.name, observation_space, action_space, seed=seed, **given)
+        declared = self.params.parse(given, owner=repr(self.name))
+        return self.factory(self.name, observation_space, action_space, seed=seed, params=declared)
 
 
-_DECLARED: dict[str, _Declaration] = {}
+_REGISTRY: dict[str, AgentSpec] = {}
 
 
 def register(
@@ -109,44 +142,55 @@ def register(
     *,
     overwrite: bool = False,
     params: type[Declared] | None = None,
-    kind: str = "learner",
-    needs: tuple[str | None, str | None] = (None, None),
+    kind: AgentKind | str = AgentKind.LEARNER,
+    needs: tuple[ObsType | str | None, ActionType | str | None] = (None, None),
 ) -> None:
-    """Make ``factory(name, observation_space, action_space, *, seed, **params)`` available as ``name``.
+    """Make ``factory`` available as ``name`` (an :class:`AgentSpec`).
 
-    ``params`` declares what it takes (a frozen dataclass on :class:`~aemadm_arena.agents.params.Declared`,
-    fields with defaults and help); without it the parameters are found by building one. ``kind`` and
-    ``needs`` (the arena's observation and action types it plays with, ``None`` for any) go with it."""
+    ``params`` declares what it takes (a frozen dataclass on :class:`~aemadm_arena.declared.Declared`,
+    fields with defaults, help and checks); the factory is then called as
+    ``factory(name, observation_space, action_space, *, seed, params=instance)``. Without it the factory
+    gets the keyword parameters as given. ``kind`` (an :class:`AgentKind`) and ``needs`` (the arena's
+    observation and action types it plays with, ``None`` for any) go with it."""
     if not isinstance(name, str) or not name:
         raise ArgumentValueError(f"name must be a non-empty string; got {name!r}")
     if name in _REGISTRY and not overwrite:
         raise ArgumentValueError(f"an agent named {name!r} is already registered (pass overwrite=True to replace it)")
     if params is not None and not (isinstance(params, type) and issubclass(params, Declared)):
-        raise ArgumentTypeError(f"params must be a dataclass on aemadm_arena.agents.params.Declared; got {params!r}")
-    _REGISTRY[name] = factory
-    _DECLARED.pop(name, None)
-    if params is not None:
-        cls = getattr(factory, "__qualname__", type(factory).__name__)
-        _DECLARED[name] = _Declaration(kind, cls, params, needs)
+        raise ArgumentTypeError(f"params must be a dataclass on aemadm_arena.declared.Declared; got {params!r}")
+    if kind not in AgentKind.values():
+        raise ArgumentValueError(f"kind must be one of {', '.join(map(repr, AgentKind.values()))}; got {kind!r}")
+    obs_type, action_type = needs
+    typed = (None if obs_type is None else ObsType(obs_type), None if action_type is None else ActionType(action_type))
+    _REGISTRY[name] = AgentSpec(name, factory, params, AgentKind(kind), typed)
+
+
+def spec(name: str) -> AgentSpec | None:
+    """The :class:`AgentSpec` registered as ``name`` (None: a plugin's or an import path)."""
+    return _REGISTRY.get(name)
 
 
 def parameters(name: str) -> type[Declared] | None:
-    """The parameters ``name`` declares (a frozen dataclass: defaults, types, help), or None where it declares
-    none (an import path, a plugin, or an agent registered without ``params``)."""
-    declaration = _DECLARED.get(name)
-    return None if declaration is None else declaration.params
+    """The parameters ``name`` declares (a frozen dataclass: defaults, types, help, checks), or None where it
+    declares none (an import path, a plugin, or an agent registered without ``params``)."""
+    registered = _REGISTRY.get(name)
+    return None if registered is None else registered.params
 
 
-def kind(name: str) -> str:
-    """What ``name`` is: ``learner``, ``scripted bot``, ``deep policy (frozen)``, ``plugin`` or ``import path``."""
-    declaration = _DECLARED.get(name)
-    return declaration.kind if declaration is not None else str(describe(name)["kind"])
+def kind(name: str) -> AgentKind:
+    """What ``name`` is: a learner, a scripted bot, a frozen deep policy, a plugin or an import path."""
+    registered = _REGISTRY.get(name)
+    if registered is not None:
+        return registered.kind
+    if _outside(name) is None:
+        raise _unknown(name)
+    return AgentKind.PLUGIN if name in _plugins() else AgentKind.IMPORT_PATH
 
 
-def needs(name: str) -> tuple[str | None, str | None]:
+def needs(name: str) -> Needs:
     """The arena's ``(obs_type, action_type)`` that ``name`` plays with (``None``: whatever the arena has)."""
-    declaration = _DECLARED.get(name)
-    return (None, None) if declaration is None else declaration.needs
+    registered = _REGISTRY.get(name)
+    return (None, None) if registered is None else registered.needs
 
 
 PLUGIN_GROUP = "aemadm_arena.agents"
@@ -233,7 +277,7 @@ def make(
     if env_id is not None and not isinstance(env_id, str):
         raise ArgumentTypeError(f"env_id must be a string or None; got {type(env_id).__name__}")
     if name in _REGISTRY:
-        agent = _REGISTRY[name](name, observation_space, action_space, seed=seed, **params)
+        agent = _REGISTRY[name].build(observation_space, action_space, seed, params)
         agent.env_id = env_id  # type: ignore[attr-defined]
         return agent
     factory = _outside(name)
@@ -267,41 +311,36 @@ def outside_params(name: str) -> list[str] | None:
 
 
 def describe(name: str) -> dict[str, Any]:
-    """What ``name`` is (``learner``, ``scripted bot`` or ``deep policy``) and its parameters with their defaults.
-
-    Learned from an agent built for the tank arena's paper spaces (``Discrete(320)`` states, 4 actions);
-    a deep policy's from its signature (no network is built, so this needs no torch).
-    """
-    if name not in _REGISTRY:
-        factory = _outside(name)
+    """What ``name`` is (its :class:`AgentKind`), its class, and its parameters with their defaults: from its
+    declaration (no agent is built, so a deep policy's needs no torch), else from its factory's signature."""
+    registered = _REGISTRY.get(name)
+    if registered is None or registered.params is None:
+        factory = registered.factory if registered is not None else _outside(name)
         if factory is None:
             raise _unknown(name)
-        kind = "plugin" if name in _plugins() else "import path"
-        defaults = {}
-        try:
-            signature = inspect.signature(factory).parameters
-            defaults = {k: p.default for k, p in signature.items() if p.default is not inspect.Parameter.empty}
-        except (TypeError, ValueError):
-            pass
-        defaults.pop("seed", None)
-        return {"kind": kind, "class": getattr(factory, "__qualname__", type(factory).__name__), "params": defaults}
-    declaration = _DECLARED.get(name)
-    if declaration is not None:
-        params = declaration.params.defaults()
-        if declaration.kind.startswith("deep"):
-            params["net_arch"] = list(params["net_arch"])
-            params["activation"] = "relu" if name == "dqn" else "tanh"
-        return {
-            "kind": declaration.kind,
-            "class": declaration.cls,
-            "params": params,
-            "help": declaration.params.help(),
-            "needs": list(declaration.needs),
-        }
-    probe = make(name, spaces.Discrete(320), spaces.Discrete(4), seed=0)
-    if isinstance(probe, TabularBase):
-        return {"kind": "learner", "class": type(probe).__name__, "params": probe._params()}
-    return {"kind": "scripted bot", "class": type(probe).__name__, "params": {}}
+        return {"kind": kind(name), "class": getattr(factory, "__qualname__", type(factory).__name__),
+                "params": _signature_defaults(factory)}  # fmt: skip
+    params = registered.params.defaults()
+    if registered.kind is AgentKind.DEEP:
+        params["net_arch"] = list(params["net_arch"])
+        params["activation"] = "relu" if name == "dqn" else "tanh"
+    return {
+        "kind": registered.kind,
+        "class": registered.cls,
+        "params": params,
+        "help": registered.params.help(),
+        "needs": list(registered.needs),
+    }
+
+
+def _signature_defaults(factory: Callable[..., Any]) -> dict[str, Any]:
+    try:
+        signature = inspect.signature(factory).parameters
+    except (TypeError, ValueError):
+        return {}
+    defaults = {k: p.default for k, p in signature.items() if p.default is not inspect.Parameter.empty}
+    defaults.pop("seed", None)
+    return defaults
 
 
 def load(source: str | os.PathLike[str] | bytes, *, name: str | None = None) -> Agent:
@@ -332,28 +371,34 @@ def transfer(source: Agent, *, seed: int | None = None, keep_exploration: bool =
     return target
 
 
-def _preset(cls: Callable[..., Agent], strategy: str, **defaults: Any) -> Factory:
-    def factory(
-        name: str, observation_space: Any, action_space: Any, *, seed: int | None = None, **params: Any
-    ) -> Agent:
-        return cls(name, observation_space, action_space, seed=seed, strategy=strategy, **{**defaults, **params})
+def _preset(cls: type[TabularAgent | MADMAgent], strategy: str) -> Factory:
+    def factory(name: str, observation_space: Any, action_space: Any, *, seed: int | None, params: Declared) -> Agent:
+        return cls(name, observation_space, action_space, seed=seed, strategy=strategy, params=params)
 
     factory.__qualname__ = cls.__name__
     return factory
 
 
-def _deep(name: str, observation_space: Any, action_space: Any, *, seed: int | None = None, **params: Any) -> Agent:
-    return DeepAgent(name, observation_space, action_space, seed=seed, **params)
+def _bot(cls: type[ScriptedBot]) -> Factory:
+    def factory(name: str, observation_space: Any, action_space: Any, *, seed: int | None, params: Declared) -> Agent:
+        return cls(name, observation_space, action_space, seed=seed)
+
+    factory.__qualname__ = cls.__qualname__
+    return factory
 
 
-_PAPER = ("paper", "paper")  # a tabular learner sees the paper's Discrete states and plays its 4 actions
+def _deep(name: str, observation_space: Any, action_space: Any, *, seed: int | None, params: Any) -> Agent:
+    return DeepAgent(name, observation_space, action_space, seed=seed, params=params)
+
+
+_PAPER = (ObsType.PAPER, ActionType.PAPER)  # a tabular learner sees the paper's Discrete states, plays its 4 actions
 register("ae-madm", _preset(MADMAgent, "ae"), params=AGENT_PARAMS["ae-madm"], needs=_PAPER)
 register("ae", _preset(TabularAgent, "ae"), params=AGENT_PARAMS["ae"], needs=_PAPER)
 register("madm", _preset(MADMAgent, "epsilon-greedy"), params=AGENT_PARAMS["madm"], needs=_PAPER)
-for _strategy in ("epsilon-greedy", "epsilon-decreasing", "softmax", "softmax-sa", "vdbe", "ucb"):
+for _strategy in ONE_TABLE_STRATEGIES:
     register(_strategy, _preset(TabularAgent, _strategy), params=AGENT_PARAMS[_strategy], needs=_PAPER)
-for _bot, _cls in BOTS.items():
-    register(_bot, _cls, params=NoParams, kind="scripted bot")
+for _name, _cls in BOTS.items():
+    register(_name, _bot(_cls), params=NoParams, kind=AgentKind.SCRIPTED)
 _deep.__qualname__ = "DeepAgent"
 for _algorithm in ALGORITHMS:
-    register(_algorithm, _deep, params=AGENT_PARAMS[_algorithm], kind="deep policy (frozen)")
+    register(_algorithm, _deep, params=AGENT_PARAMS[_algorithm], kind=AgentKind.DEEP)

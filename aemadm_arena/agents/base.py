@@ -10,7 +10,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
-from aemadm_arena._validate import in_range, real
+from aemadm_arena._validate import real
 from aemadm_arena.checkpoint import MAX_ARRAY_BYTES, CheckpointError, load_checkpoint, save_checkpoint
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.seeding import np_random
@@ -115,7 +115,7 @@ def _discrete(space: Any, name: str) -> spaces.Discrete:
 
 
 class TabularBase(Seeded):
-    """Discrete spaces, the Generator, TD hyper-parameters, index checks and checkpoint plumbing.
+    """Discrete spaces, the Generator, index checks and checkpoint plumbing.
 
     Subclasses define ``_arrays()``/``_restore(arrays)`` for their learnable state and ``_params()``
     for their constructor parameters.
@@ -130,8 +130,6 @@ class TabularBase(Seeded):
         action_space: spaces.Space[Any],
         *,
         seed: int | None = None,
-        alpha: float = 0.1,
-        gamma: float = 0.9,
     ) -> None:
         self.name = name
         self.observation_space = observation_space
@@ -142,8 +140,6 @@ class TabularBase(Seeded):
         self.n_states = int(self.states.n)
         self.n_actions = int(self.action_space.n)
         self.reseed(seed)
-        self.alpha = in_range(alpha, "alpha", 0.0, 1.0, low_open=True)
-        self.gamma = in_range(gamma, "gamma", 0.0, 1.0)
 
     def _state(self, observation: Any, name: str = "observation") -> int:
         """Row index of a Discrete observation (or of a masked dict's ``"observation"``), or a clear error."""
@@ -189,7 +185,7 @@ class TabularBase(Seeded):
 
     # -- checkpoints -------------------------------------------------------------------------------
     def _params(self) -> dict[str, Any]:
-        return {"alpha": self.alpha, "gamma": self.gamma}
+        raise NotImplementedError
 
     def _arrays(self) -> dict[str, NDArray[Any]]:
         raise NotImplementedError

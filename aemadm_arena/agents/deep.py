@@ -21,6 +21,7 @@ import importlib
 import os
 from collections.abc import Mapping, Sequence
 from contextlib import contextmanager
+from dataclasses import dataclass
 from typing import Any, BinaryIO, cast
 
 import numpy as np
@@ -29,7 +30,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import action_mask as checked_mask
 from aemadm_arena.agents.base import Seeded, _is_masked, save_agent, unmasked
-from aemadm_arena.agents.features import check_features, network_observation, network_space
+from aemadm_arena.agents.features import FEATURES, check_features, network_observation, network_space
+from aemadm_arena.declared import Declared, flag, param
 from aemadm_arena.errors import (
     ArgumentTypeError,
     ArgumentValueError,
@@ -38,7 +40,7 @@ from aemadm_arena.errors import (
     NotWritableError,
 )
 
-__all__ = ["ALGORITHMS", "DeepAgent", "from_model", "import_sb3", "sb3_class"]
+__all__ = ["ALGORITHMS", "DeepAgent", "DeepParams", "from_model", "import_sb3", "sb3_class"]
 
 # registry name -> (module, SB3 algorithm class, policy module, policy class)
 ALGORITHMS: dict[str, tuple[str, str, str, str]] = {
@@ -71,7 +73,7 @@ def sb3_class(algorithm: str) -> Any:
     return getattr(_import(module, algorithm), cls)
 
 
-def _net_arch(net_arch: Any) -> list[int]:
+def _net_arch(net_arch: Any, name: str = "net_arch") -> tuple[int, ...]:
     if isinstance(net_arch, (str, bytes)) or not isinstance(net_arch, Sequence) or len(net_arch) > MAX_LAYERS:
         raise ArgumentValueError(f"net_arch must be a list of at most {MAX_LAYERS} layer widths; got {net_arch!r}")
     widths = []
@@ -79,7 +81,7 @@ def _net_arch(net_arch: Any) -> list[int]:
         if isinstance(width, bool) or not isinstance(width, (int, np.integer)) or not 1 <= width <= MAX_UNITS:
             raise ArgumentValueError(f"net_arch widths must be ints in [1, {MAX_UNITS}]; got {net_arch!r}")
         widths.append(int(width))
-    return widths
+    return tuple(widths)
 
 
 def _json_scalars(value: Any, name: str) -> dict[str, Any]:
@@ -103,6 +105,18 @@ def _torch_seeded(seed: int | None) -> Any:
         yield
 
 
+@dataclass(frozen=True)
+class DeepParams(Declared):
+    net_arch: tuple[int, ...] = param((64, 64), "hidden layer sizes", check=_net_arch)
+    activation: str | None = param(None, "hidden activation (default: relu for dqn, tanh otherwise)",
+                                   choices=ACTIVATIONS)  # fmt: skip
+    deterministic: bool = param(True, "act greedily (False: sample the policy)", check=flag)
+    features: str = param("raw", "what the network reads of the arena's vector (aim: adds gun-to-enemy "
+                          "angles; robot-set: v1's blocks, order-free)", choices=FEATURES)  # fmt: skip
+    hyperparameters: dict[str, Any] | None = param(None, "the SB3 hyperparameters it was trained with (a record)",
+                                                   check=_json_scalars)  # fmt: skip
+
+
 class DeepAgent(Seeded):
     """An SB3 policy network as a frozen :class:`~aemadm_arena.agents.Agent` (see the module docstring).
 
@@ -121,11 +135,7 @@ class DeepAgent(Seeded):
         action_space: spaces.Space[Any],
         *,
         seed: int | None = None,
-        net_arch: Sequence[int] = (64, 64),
-        activation: str | None = None,
-        deterministic: bool = True,
-        features: str = "raw",
-        hyperparameters: Mapping[str, Any] | None = None,
+        params: DeepParams | Mapping[str, Any] | None = None,
     ) -> None:
         if name not in ALGORITHMS:
             raise ArgumentValueError(f"unknown deep algorithm {name!r} (known: {', '.join(ALGORITHMS)})")
@@ -136,7 +146,8 @@ class DeepAgent(Seeded):
         inner = unmasked(observation_space)
         if not isinstance(inner, (spaces.Box, spaces.Discrete)):
             raise ArgumentTypeError(f"{name} takes a Box or Discrete observation_space; got {inner!r}")
-        self.features = check_features(features)
+        params = self.settings = DeepParams.of(params, owner=repr(name))
+        self.features, features = params.features, params.features
         # SB3 one-hot encodes Discrete(n) as 0..n-1: the network sees observation - start
         if isinstance(inner, spaces.Discrete) and self.features == "raw":
             self.policy_observation_space: spaces.Space[Any] = spaces.Discrete(int(inner.n))
@@ -147,14 +158,10 @@ class DeepAgent(Seeded):
         ):
             allowed = "a Discrete or Box" if name == "ppo" else "a Discrete"
             raise ArgumentTypeError(f"{name} takes {allowed} action_space; got {action_space!r}")
-        self.net_arch = _net_arch(net_arch)
-        self.activation = activation or ("relu" if name == "dqn" else "tanh")
-        if self.activation not in ACTIVATIONS:
-            raise ArgumentValueError(f"activation must be one of {', '.join(ACTIVATIONS)}; got {activation!r}")
-        if not isinstance(deterministic, bool):
-            raise ArgumentTypeError(f"deterministic must be a bool; got {type(deterministic).__name__}")
-        self.deterministic = deterministic
-        self.hyperparameters = _json_scalars(hyperparameters, "hyperparameters")
+        self.net_arch = list(params.net_arch)
+        self.activation = params.activation or ("relu" if name == "dqn" else "tanh")
+        self.deterministic = params.deterministic
+        self.hyperparameters = dict(params.hyperparameters or {})
         self.reseed(seed)
         self.env_id: str | None = None
         self.policy = self._build_policy()
@@ -295,13 +302,11 @@ class DeepAgent(Seeded):
         """Frozen: a deep entrant does not learn during matches (train it with ``aemadm-arena train``)."""
 
     def _params(self) -> dict[str, Any]:
-        return {
-            "net_arch": list(self.net_arch),
-            "activation": self.activation,
-            "deterministic": self.deterministic,
-            **({"features": self.features} if self.features != "raw" else {}),  # a raw checkpoint is as before
-            "hyperparameters": dict(self.hyperparameters),
-        }
+        """The checkpoint's parameters: the declared instance's record, the activation resolved."""
+        params = {**self.settings.record(), "activation": self.activation, "hyperparameters": self.hyperparameters}
+        if self.features == "raw":  # a raw checkpoint is as before
+            del params["features"]
+        return params
 
     def save(self, path: str | os.PathLike[str] | BinaryIO) -> None:
         """Write the weights as arrays and the rest as JSON metadata (atomic; no pickle)."""
@@ -393,10 +398,12 @@ def from_model(
         space,
         model.action_space,
         seed=seed,
-        net_arch=default_arch if arch is None else arch,
-        activation=activation,
-        features=features,
-        hyperparameters=hyperparameters,
+        params={
+            "net_arch": default_arch if arch is None else arch,
+            "activation": activation,
+            "features": features,
+            "hyperparameters": hyperparameters,
+        },
     )
     agent.load_weights_from(model.policy)
     agent.env_id = env_id

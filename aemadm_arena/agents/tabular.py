@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -11,25 +11,29 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena import madm
 from aemadm_arena._validate import action_mask as check_mask
-from aemadm_arena._validate import as_float_array, choice, integer, positive, real, restored
+from aemadm_arena._validate import as_float_array, integer, real, restored
 from aemadm_arena.agents import _madm_fast
 from aemadm_arena.agents.base import TabularBase
+from aemadm_arena.agents.params import MADMParams, OneTableParams, RewardSignal, Rule, learner_params, strategy_values
+from aemadm_arena.declared import Declared
+from aemadm_arena.declared import names as checked_names
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.exploration import Exploration, make_strategy
 from aemadm_arena.rewards import RunningScale, RunningStandardizer, source_reward_paper
 
 __all__ = ["MADMAgent", "TabularAgent"]
 
-Rule = Literal["q-learning", "sarsa"]
-RULES: tuple[Rule, ...] = ("q-learning", "sarsa")
-STANDARDIZATIONS = ("scale", "running", "paper")
-RewardSignal = Literal["env", "subtasks"]
-REWARD_SIGNALS: tuple[RewardSignal, ...] = ("env", "subtasks")
 Transition = tuple[int, int, int, bool]  # (state, action, next_state, terminated) as row indices
 
 
 class _TDLearner(TabularBase):
-    """A source Q-table updated by Q-learning or SARSA (Algorithm 1), actions chosen by a strategy."""
+    """A source Q-table updated by Q-learning or SARSA (Algorithm 1), actions chosen by a strategy.
+
+    Its parameters are one declared instance (:func:`~aemadm_arena.agents.params.learner_params`), checked
+    where it was made; ``params=None`` is every default, and a mapping is parsed by the declaration.
+    """
+
+    Decision: type[Declared]  # the declaration part beyond TD's and the strategy's
 
     def __init__(
         self,
@@ -39,17 +43,18 @@ class _TDLearner(TabularBase):
         *,
         seed: int | None = None,
         strategy: str,
-        alpha: float = 0.1,
-        gamma: float = 0.9,
-        rule: Rule = "q-learning",
-        init_q: float = 0.0,
-        **strategy_params: Any,
+        params: Declared | Mapping[str, Any] | None = None,
     ) -> None:
-        super().__init__(name, observation_space, action_space, seed=seed, alpha=alpha, gamma=gamma)
-        self.rule: Rule = choice(rule, "rule", RULES)
-        self.init_q = real(init_q, "init_q")
+        settings: Any = learner_params(strategy, self.Decision).of(params, owner=repr(name))
+        self.settings = settings
+        super().__init__(name, observation_space, action_space, seed=seed)
+        self.alpha: float = settings.alpha
+        self.gamma: float = settings.gamma
+        self.rule: Rule = settings.rule
+        self.init_q: float = settings.init_q
         self.q = np.full((self.n_states, self.n_actions), self.init_q)
-        self.strategy: Exploration = make_strategy(strategy, self.n_states, self.n_actions, **strategy_params)
+        given = strategy_values(settings, strategy, self.Decision)
+        self.strategy: Exploration = make_strategy(strategy, self.n_states, self.n_actions, **given)
         self._pending: tuple[int, int] | None = None  # SARSA: (s', a') chosen while learning, taken by act
         self.subtasks: tuple[str, ...] = ()
         self.standardizer: RunningScale | RunningStandardizer | None = None
@@ -173,7 +178,7 @@ class _TDLearner(TabularBase):
 
     def _set_subtasks(self, names: Sequence[str]) -> None:
         """Name the sub-tasks; their rewards are standardized over time (MADM overrides: its tables too)."""
-        self.subtasks = _subtask_names(names)
+        self.subtasks = checked_names(names, "subtasks")
         self.standardizer = RunningStandardizer(len(self.subtasks))
 
     def mean_epsilon(self, *, reset: bool = True) -> float | None:
@@ -185,7 +190,8 @@ class _TDLearner(TabularBase):
         return self.strategy.mean_epsilon(reset=reset)
 
     def _params(self) -> dict[str, Any]:
-        return {**super()._params(), "rule": self.rule, "init_q": self.init_q, **self.strategy.params()}
+        """The checkpoint's parameters: the declared instance's record, the sub-tasks as learned so far."""
+        return {**self.settings.record(), "subtasks": list(self.subtasks) or None}
 
     def _arrays(self) -> dict[str, NDArray[Any]]:
         pending = np.array(self._pending if self._pending is not None else (-1, -1), dtype=np.int64)
@@ -242,6 +248,8 @@ class TabularAgent(_TDLearner):
     first ``reward_components`` seen); the rest go to the strategy (see :mod:`aemadm_arena.exploration`).
     """
 
+    Decision = OneTableParams
+
     def __init__(
         self,
         name: str,
@@ -250,16 +258,12 @@ class TabularAgent(_TDLearner):
         *,
         seed: int | None = None,
         strategy: str,
-        reward: RewardSignal = "env",
-        subtasks: Sequence[str] | None = None,
-        **td_and_strategy_params: Any,
+        params: Declared | Mapping[str, Any] | None = None,
     ) -> None:
-        super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, **td_and_strategy_params)
-        self.reward: RewardSignal = choice(reward, "reward", REWARD_SIGNALS)
-        if subtasks is not None:
-            if self.reward != "subtasks":
-                raise ArgumentValueError("subtasks is a parameter of reward='subtasks'; got reward='env'")
-            self._set_subtasks(subtasks)
+        super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, params=params)
+        self.reward: RewardSignal = self.settings.reward
+        if self.settings.subtasks is not None:
+            self._set_subtasks(self.settings.subtasks)
 
     def _learn_step(
         self, reward: float, info: Mapping[str, Any] | None, transition: Transition, next_mask: NDArray[np.bool_] | None
@@ -273,9 +277,10 @@ class TabularAgent(_TDLearner):
         return super()._learn_step(reward, info, transition, next_mask)
 
     def _params(self) -> dict[str, Any]:
-        if self.reward == "env":
-            return super()._params()  # the checkpoint of a learner on the env's reward is as before
-        return {**super()._params(), "reward": self.reward, "subtasks": list(self.subtasks) or None}
+        params = super()._params()
+        if self.reward == "env":  # the checkpoint of a learner on the env's reward is as before
+            del params["reward"], params["subtasks"]
+        return params
 
     def _arrays(self) -> dict[str, NDArray[Any]]:
         return {**super()._arrays(), **self._standardizer_arrays()}
@@ -283,12 +288,6 @@ class TabularAgent(_TDLearner):
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         super()._restore(arrays)
         self._restore_standardizer(arrays)
-
-
-def _subtask_names(names: Sequence[str]) -> tuple[str, ...]:
-    if not names or not all(isinstance(x, str) and x for x in names) or len(set(names)) != len(names):
-        raise ArgumentValueError(f"subtasks must be distinct non-empty names; got {list(names)!r}")
-    return tuple(names)
 
 
 class MADMAgent(_TDLearner):
@@ -313,6 +312,8 @@ class MADMAgent(_TDLearner):
     z-score), ``variant``, ``power`` (the support's exponent n) and ``normalize`` (of VOWA).
     """
 
+    Decision = MADMParams
+
     def __init__(
         self,
         name: str,
@@ -321,28 +322,18 @@ class MADMAgent(_TDLearner):
         *,
         seed: int | None = None,
         strategy: str,
-        subtasks: Sequence[str] | None = None,
-        subtask_tables: Mapping[str, ArrayLike] | None = None,
-        learn_subtasks: bool = True,
-        standardization: str = "running",
-        warmup: int = 10,
-        sigma_floor: float = 1e-6,
-        variant: madm.Variant = "repaired",
-        power: int = 1,
-        normalize: madm.Normalize = "minmax",
-        **td_and_strategy_params: Any,
+        params: Declared | Mapping[str, Any] | None = None,
     ) -> None:
-        super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, **td_and_strategy_params)
-        if not isinstance(learn_subtasks, bool):
-            raise ArgumentTypeError(f"learn_subtasks must be a bool; got {type(learn_subtasks).__name__}")
-        self.learn_subtasks = learn_subtasks
-        self.standardization = choice(standardization, "standardization", STANDARDIZATIONS)
-        self.warmup = integer(warmup, "warmup", minimum=0)
-        self.sigma_floor = positive(sigma_floor, "sigma_floor")
-        self.variant: madm.Variant = choice(variant, "variant", madm.VARIANTS)
-        self.power = integer(power, "power", minimum=1)
-        madm.vowa([0.0], n=self.power)  # validates the upper bound
-        self.normalize: madm.Normalize = choice(normalize, "normalize", madm.NORMALIZATIONS)
+        super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, params=params)
+        settings = self.settings
+        self.learn_subtasks: bool = settings.learn_subtasks
+        self.standardization: str = settings.standardization
+        self.warmup: int = settings.warmup
+        self.sigma_floor: float = settings.sigma_floor
+        self.variant: madm.Variant = settings.variant
+        self.power: int = settings.power
+        self.normalize: madm.Normalize = settings.normalize
+        subtasks, subtask_tables = settings.subtasks, settings.subtask_tables
         self.use_fast_path = True  # False: always the numpy reference path (the fast one is tested against it)
         self._fast_for: tuple[str, ...] | None = None
         self._fast_ok = False
@@ -355,7 +346,7 @@ class MADMAgent(_TDLearner):
             self.set_subtask_table(key, table)
 
     def _set_subtasks(self, names: Sequence[str]) -> None:
-        self.subtasks = _subtask_names(names)
+        self.subtasks = checked_names(names, "subtasks")
         self.subtask_q = np.full((len(names), self.n_states, self.n_actions), self.init_q)
         if self.standardization == "running":
             self.standardizer = RunningStandardizer(len(names), warmup=self.warmup, sigma_floor=self.sigma_floor)
@@ -450,19 +441,6 @@ class MADMAgent(_TDLearner):
             nxt = q[:, s_next, :] if next_mask is None else q[:, s_next, next_mask]
             bootstrap = self.gamma * nxt.max(axis=1)
         q[:, s, a] += self.alpha * (rewards + bootstrap - q[:, s, a])
-
-    def _params(self) -> dict[str, Any]:
-        return {
-            **super()._params(),
-            "subtasks": list(self.subtasks) or None,
-            "learn_subtasks": self.learn_subtasks,
-            "standardization": self.standardization,
-            "warmup": self.warmup,
-            "sigma_floor": self.sigma_floor,
-            "variant": self.variant,
-            "power": self.power,
-            "normalize": self.normalize,
-        }
 
     def _arrays(self) -> dict[str, NDArray[Any]]:
         return {**super()._arrays(), "subtask_q": self.subtask_q, **self._standardizer_arrays()}

@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import difflib
 import hashlib
-import inspect
 import io
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -229,31 +228,6 @@ def _value(text: str) -> Any:
     return text
 
 
-def _accepted_params(name: str) -> list[str] | None:
-    """The keyword parameters the agent takes: those it declares, else those its class's signature names
-    (None: it takes any)."""
-    declared = agents.parameters(name)
-    if declared is not None:
-        return sorted(declared.defaults())
-    try:
-        probe = agents.make(name, _PROBE_OBS, _PROBE_ACT, seed=0)
-    except (TypeError, ValueError, ImportError):
-        return None
-    params = inspect.signature(type(probe).__init__).parameters
-    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
-        return None
-    return sorted(k for k in params if k not in {"self", "name", "observation_space", "action_space", "seed"})
-
-
-def _probe_spaces() -> tuple[Any, Any]:
-    from gymnasium import spaces
-
-    return spaces.Discrete(320), spaces.Discrete(4)
-
-
-_PROBE_OBS, _PROBE_ACT = _probe_spaces()
-
-
 def _check_name(name: str, spec: str) -> None:
     if agents.import_path(name):
         try:
@@ -274,12 +248,12 @@ def _learn(params: dict[str, Any], agent: str, spec: str) -> bool:
     """``learn`` from the parameters: true by default, false (and only false) for what never learns in a match:
     the frozen deep policies and the scripted bots."""
     kind = agents.kind(agent) if agent in agents.names() else None
-    never = kind is not None and (kind.endswith("(frozen)") or kind == "scripted bot")
+    never = kind in (agents.AgentKind.DEEP, agents.AgentKind.SCRIPTED)
     learn = params.pop("learn", not never)
     if not isinstance(learn, bool):
         raise EntrantError(f"entrant {spec!r}: learn must be true or false; got {learn!r}")
     if learn and never:
-        what = "policies are frozen during matches" if kind and kind.endswith("(frozen)") else "is a scripted bot"
+        what = "policies are frozen during matches" if kind is agents.AgentKind.DEEP else "is a scripted bot"
         raise EntrantError(f"entrant {spec!r}: {agent} {what}; learn=true is not possible")
     return learn
 
@@ -303,18 +277,12 @@ def _entrant(label: str, agent: str | None, params: dict[str, Any], checkpoint: 
     learn = _learn(params, agent, spec)
     if agents.is_outside(agent):
         return _outside_entrant(label, agent, params, learn, spec)
-    accepted = _accepted_params(agent)
-    if accepted is not None:
-        unknown = sorted(set(params) - set(accepted))
-        if unknown:
-            raise EntrantError(
-                f"entrant {spec!r}: {agent!r} takes no parameter {', '.join(repr(u) for u in unknown)} "
-                f"(it takes: {', '.join(accepted) or 'none'})"
-            )
-    try:
-        agents.make(agent, _PROBE_OBS, _PROBE_ACT, seed=0, **params)  # values checked now, not in a worker
-    except (TypeError, ValueError, ImportError) as exc:
-        raise EntrantError(f"entrant {spec!r}: {exc}") from None
+    declared = agents.parameters(agent)
+    if declared is not None:  # names and values checked by the declaration now, not in a worker
+        try:
+            declared.parse(params, owner=repr(agent))
+        except (TypeError, ValueError) as exc:
+            raise EntrantError(f"entrant {spec!r}: {exc}") from None
     return Entrant(label, agent, tuple(sorted(params.items())), None, learn)
 
 

@@ -27,7 +27,7 @@ import time
 import warnings
 from collections.abc import Callable
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import gymnasium as gym
@@ -36,7 +36,7 @@ from gymnasium import spaces
 
 from aemadm_arena._validate import integer
 from aemadm_arena.agents.base import _is_masked, unmasked
-from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, sb3_class
+from aemadm_arena.agents.deep import ALGORITHMS, DeepAgent, DeepParams, sb3_class
 from aemadm_arena.agents.features import check_features, network_observation, network_space
 from aemadm_arena.arena_spec import DEFAULT_TYPES, side_types
 from aemadm_arena.errors import ArgumentValueError
@@ -58,7 +58,7 @@ TANK_DUEL, TANK_ARENA = "aemadm_arena/TankDuel-v0", "aemadm_arena/tank_arena-v0"
 DUELS = (TANK_DUEL, "aemadm_arena/TankDuel-v1")  # the learner against --opponent, v0's and v1's
 # the reviewed file's values (aemadm_arena.training.hyperparameters), as plain dicts
 DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {name: dict(values) for name, values in HYPERPARAMETERS.items()}
-_AGENT_PARAMS = ("net_arch", "activation", "deterministic", "features")
+_AGENT_PARAMS = tuple(f.name for f in fields(DeepParams) if f.name != "hyperparameters")  # the rest are SB3's
 # how it is trained, kept with the SB3 hyperparameters in the checkpoint's record but not passed to SB3:
 # normalize_reward wraps the training env in SB3's VecNormalize(norm_obs=False, norm_reward=True), as
 # rl-baselines3-zoo's ``normalize`` does (rewards scaled by a running std of the discounted return, clipped
@@ -317,7 +317,7 @@ def _progress(
             while pending and self.num_timesteps >= pending[0] and on_snapshot is not None:
                 start = time.perf_counter()
                 copy = DeepAgent(agent.name, agent.observation_space, agent.action_space, seed=agent.seed,
-                                 **agent._params())  # fmt: skip
+                                 params=agent.settings)  # fmt: skip
                 copy.load_weights_from(self.model.policy)
                 copy.env_id = agent.env_id
                 on_snapshot(pending.pop(0), copy)
@@ -381,7 +381,8 @@ def train_deep(
                 "dqn:normalize_reward=true needs a Box observation: SB3's DQN cannot normalize the rewards of an "
                 f"env with {obs_space} observations (its replay buffer indexes them as vectors)"
             )
-    agent = DeepAgent(config.algorithm, obs_space, act_space, seed=config.seed, **agent_params, hyperparameters=hyper)
+    agent = DeepAgent(config.algorithm, obs_space, act_space, seed=config.seed,
+                      params={**agent_params, "hyperparameters": hyper})  # fmt: skip
     agent.env_id = env_id
     with _one_thread():
         return _learn(config, agent, train_env, hyper, eval_id, eval_kwargs, notes, on_snapshot, snapshots)

@@ -479,7 +479,7 @@ def actor_spaces() -> tuple[spaces.Space[Any], spaces.Discrete]:
 def _actor(policy: Any, template: DeepAgent) -> DeepAgent:
     """A ``ppo`` DeepAgent acting as ``policy``'s actor (MAPPO's critic is not kept: it reads the state)."""
     agent = DeepAgent(template.name, template.observation_space, template.action_space, seed=template.seed,
-                      **template._params())  # fmt: skip
+                      params=template.settings)  # fmt: skip
     agent.env_id = ENV_ID
     agent.load_actor_from(policy)
     return agent
@@ -537,8 +537,8 @@ def train_marl(
     agent_params, hyper = _hyperparameters(config)
     with _one_thread():
         venv = TeamVecEnv(config, centralised=config.algorithm == "mappo")
-        template = DeepAgent("ppo", *actor_spaces(), seed=config.seed, **agent_params,
-                             hyperparameters=_record(config, hyper))  # fmt: skip
+        template = DeepAgent("ppo", *actor_spaces(), seed=config.seed,
+                             params={**agent_params, "hyperparameters": _record(config, hyper)})  # fmt: skip
         policy_kwargs = template.policy_kwargs()
         policy: Any = "MlpPolicy"
         if venv.centralised:

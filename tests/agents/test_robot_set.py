@@ -41,7 +41,7 @@ def test_permuting_the_other_robots_blocks_leaves_the_features():
 def test_one_policy_plays_every_team_size_and_survives_a_checkpoint(tmp_path):
     env = tank_arena_v1.parallel_env(obs_type="vector", action_type="full")
     agent = DeepAgent("ppo", env.observation_space("blue_0"), env.action_space("blue_0"), seed=3,
-                      features="robot-set")  # fmt: skip
+                      params={"features": "robot-set"})  # fmt: skip
     path = tmp_path / "rs.npz"
     agent.save(path)
     again = load(path)
@@ -57,4 +57,5 @@ def test_robot_set_needs_v1s_vector():
 
     env = tank_arena_v0.parallel_env(obs_type="vector")
     with pytest.raises(ArgumentValueError, match="features='robot-set' needs tank_arena_v1's vector"):
-        DeepAgent("ppo", env.observation_space("blue_0"), env.action_space("blue_0"), features="robot-set")
+        DeepAgent("ppo", env.observation_space("blue_0"), env.action_space("blue_0"),
+                  params={"features": "robot-set"})  # fmt: skip
