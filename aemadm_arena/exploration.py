@@ -25,7 +25,7 @@ import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -136,11 +136,14 @@ class Exploration(ABC):
     name: ClassVar[str]
     Params: ClassVar[type[Declared]]  # what it takes: its declaration checks and records the values
 
-    settings: Declared  # the values it was built with, checked by its declaration
-
-    def __init__(self, n_states: int, n_actions: int) -> None:
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         self.n_states = integer(n_states, "n_states", minimum=1)
         self.n_actions = integer(n_actions, "n_actions", minimum=1)
+        self.settings = self.Params.parse(params, owner=f"strategy {self.name!r}")  # checked by its declaration
+        self._start()
+
+    def _start(self) -> None:  # noqa: B027
+        """Take the settings' values and allocate the learnable state."""
 
     @abstractmethod
     def select(
@@ -182,9 +185,9 @@ class _EpsilonBased(Exploration):
     The epsilons used are summed (``epsilon_used = [sum, count]``) so an agent can report how much it explored.
     """
 
-    def __init__(self, n_states: int, n_actions: int) -> None:
-        super().__init__(n_states, n_actions)
+    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
         self.epsilon_used = np.zeros(2)
+        super().__init__(n_states, n_actions, **params)
 
     @abstractmethod
     def epsilon(self, state: int) -> float:
@@ -221,9 +224,8 @@ class EpsilonGreedy(_EpsilonBased):
     name = "epsilon-greedy"
     Params = EpsilonGreedyParams
 
-    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
-        super().__init__(n_states, n_actions)
-        settings = self.settings = EpsilonGreedyParams.parse(params, owner=f"strategy {self.name!r}")
+    def _start(self) -> None:
+        settings = cast(EpsilonGreedyParams, self.settings)
         self.eps = settings.epsilon
 
     def epsilon(self, state: int) -> float:
@@ -247,9 +249,8 @@ class EpsilonDecreasing(_EpsilonBased):
     name = "epsilon-decreasing"
     Params = EpsilonDecreasingParams
 
-    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
-        super().__init__(n_states, n_actions)
-        settings = self.settings = EpsilonDecreasingParams.parse(params, owner=f"strategy {self.name!r}")
+    def _start(self) -> None:
+        settings = cast(EpsilonDecreasingParams, self.settings)
         self.eps0, self.decay, self.min_epsilon = settings.epsilon, settings.decay, settings.min_epsilon
         self.steps = np.zeros((), dtype=np.int64)
 
@@ -274,9 +275,8 @@ class Softmax(Exploration):
     name = "softmax"
     Params = SoftmaxParams
 
-    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
-        super().__init__(n_states, n_actions)
-        settings = self.settings = SoftmaxParams.parse(params, owner=f"strategy {self.name!r}")
+    def _start(self) -> None:
+        settings = cast(SoftmaxParams, self.settings)
         self.temperature = settings.temperature
 
     def select(
@@ -309,11 +309,10 @@ class SoftmaxAnnealing(Exploration):
     name = "softmax-sa"
     Params = SoftmaxAnnealingParams
 
-    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
-        super().__init__(n_states, n_actions)
-        settings = self.settings = SoftmaxAnnealingParams.parse(params, owner=f"strategy {self.name!r}")
+    def _start(self) -> None:
+        settings = cast(SoftmaxAnnealingParams, self.settings)
         self.t_max, self.t_min, self.eta = settings.t_max, settings.t_min, settings.eta
-        self.variant: Variant = settings.variant
+        self.variant = cast(Variant, settings.variant)
         self.temperature = np.array(self.t_max)
 
     def select(
@@ -382,9 +381,8 @@ class AdaptiveExploration(_EpsilonBased):
     name = "ae"
     Params = AdaptiveExplorationParams
 
-    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
-        super().__init__(n_states, n_actions)
-        settings = self.settings = AdaptiveExplorationParams.parse(params, owner=f"strategy {self.name!r}")
+    def _start(self) -> None:
+        settings = cast(AdaptiveExplorationParams, self.settings)
         self.h_c, self.variant, self.scope = settings.h_c, settings.variant, settings.scope
         self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
         self.epsilons = np.ones(self.n_states if self.scope == "state" else 1, dtype=np.float64)
@@ -424,9 +422,8 @@ class VDBE(_EpsilonBased):
     name = "vdbe"
     Params = VDBEParams
 
-    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
-        super().__init__(n_states, n_actions)
-        settings = self.settings = VDBEParams.parse(params, owner=f"strategy {self.name!r}")
+    def _start(self) -> None:
+        settings = cast(VDBEParams, self.settings)
         self.sigma = settings.sigma
         self.epsilons = np.ones(self.n_states, dtype=np.float64)
 
@@ -453,9 +450,8 @@ class UCB1(Exploration):
     name = "ucb"
     Params = UCB1Params
 
-    def __init__(self, n_states: int, n_actions: int, **params: Any) -> None:
-        super().__init__(n_states, n_actions)
-        settings = self.settings = UCB1Params.parse(params, owner=f"strategy {self.name!r}")
+    def _start(self) -> None:
+        settings = cast(UCB1Params, self.settings)
         self.c = settings.c
         self.counts = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
 

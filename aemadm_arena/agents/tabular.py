@@ -58,6 +58,10 @@ class _TDLearner(TabularBase):
         self._pending: tuple[int, int] | None = None  # SARSA: (s', a') chosen while learning, taken by act
         self.subtasks: tuple[str, ...] = ()
         self.standardizer: RunningScale | RunningStandardizer | None = None
+        self._configure(settings)
+
+    def _configure(self, settings: Any) -> None:
+        """Take the decision's values from ``settings`` (the declared instance)."""
 
     def _values(self, state: int) -> NDArray[np.float64]:
         """The values the strategy is greedy on in ``state``."""
@@ -239,10 +243,10 @@ class TabularAgent(_TDLearner):
     The observation space is ``Discrete``, or PettingZoo's ``Dict(observation=Discrete, action_mask=...)``,
     whose mask ``act`` then honours unless an explicit ``action_mask`` is given.
 
-    Keyword parameters: ``alpha`` (learning rate, (0, 1]), ``gamma`` (discount, [0, 1]), ``rule``
-    (``"q-learning"`` or ``"sarsa"``), ``init_q`` (initial Q-value), ``reward`` (what the table learns from:
-    ``"env"``, the env's reward, by default; or ``"subtasks"``, the sub-task rewards of
-    ``info["reward_components"]`` standardized over time and averaged, exactly the signal
+    Parameters (declared in :mod:`aemadm_arena.agents.params`): ``alpha`` (learning rate, (0, 1]),
+    ``gamma`` (discount, [0, 1]), ``rule`` (``"q-learning"`` or ``"sarsa"``), ``init_q`` (initial Q-value),
+    ``reward`` (what the table learns from: ``"env"``, the env's reward, by default; or ``"subtasks"``, the
+    sub-task rewards of ``info["reward_components"]`` standardized over time and averaged, exactly the signal
     :class:`MADMAgent`'s source table learns from, so that a single-table learner and MADM can be compared
     on the same reward), ``subtasks`` (their names with ``reward="subtasks"``; ``None`` takes them from the
     first ``reward_components`` seen); the rest go to the strategy (see :mod:`aemadm_arena.exploration`).
@@ -250,20 +254,10 @@ class TabularAgent(_TDLearner):
 
     Decision = OneTableParams
 
-    def __init__(
-        self,
-        name: str,
-        observation_space: spaces.Space[Any],
-        action_space: spaces.Space[Any],
-        *,
-        seed: int | None = None,
-        strategy: str,
-        params: Declared | Mapping[str, Any] | None = None,
-    ) -> None:
-        super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, params=params)
-        self.reward: RewardSignal = self.settings.reward
-        if self.settings.subtasks is not None:
-            self._set_subtasks(self.settings.subtasks)
+    def _configure(self, settings: Any) -> None:
+        self.reward: RewardSignal = settings.reward
+        if settings.subtasks is not None:
+            self._set_subtasks(settings.subtasks)
 
     def _learn_step(
         self, reward: float, info: Mapping[str, Any] | None, transition: Transition, next_mask: NDArray[np.bool_] | None
@@ -314,18 +308,7 @@ class MADMAgent(_TDLearner):
 
     Decision = MADMParams
 
-    def __init__(
-        self,
-        name: str,
-        observation_space: spaces.Space[Any],
-        action_space: spaces.Space[Any],
-        *,
-        seed: int | None = None,
-        strategy: str,
-        params: Declared | Mapping[str, Any] | None = None,
-    ) -> None:
-        super().__init__(name, observation_space, action_space, seed=seed, strategy=strategy, params=params)
-        settings = self.settings
+    def _configure(self, settings: Any) -> None:
         self.learn_subtasks: bool = settings.learn_subtasks
         self.standardization: str = settings.standardization
         self.warmup: int = settings.warmup
