@@ -23,10 +23,12 @@ for byte.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from typing import Literal, overload
 
 import numpy as np
 from numpy.typing import NDArray
 
+from aemadm_arena.evaluation.records import Improvement, IntervalRecord
 from aemadm_arena.statistics import EVALUATION
 
 __all__ = [
@@ -91,13 +93,13 @@ def _matrix(scores: Matrix, name: str = "scores") -> Matrix:
     return x
 
 
-def _interval(value: float, replicates: NDArray[np.float64]) -> dict[str, float]:
+def _interval(value: float, replicates: NDArray[np.float64]) -> IntervalRecord:
     interval = EVALUATION.interval(value, replicates)
     low, high = interval.bounds()
     return {"value": interval.value, "low": low, "high": high}
 
 
-def aggregates(scores: Matrix, *, seed: int) -> dict[str, dict[str, float]]:
+def aggregates(scores: Matrix, *, seed: int) -> dict[str, IntervalRecord]:
     """IQM, mean, median and optimality gap of a ``(runs, scenarios)`` matrix, each with its 95% interval."""
     x = _matrix(scores)
     point = _point(x)
@@ -105,7 +107,7 @@ def aggregates(scores: Matrix, *, seed: int) -> dict[str, dict[str, float]]:
     return {name: _interval(point[i], BATCHED[name](batch)) for i, name in enumerate(AGGREGATES)}
 
 
-def per_scenario(scores: Matrix, *, seed: int) -> list[dict[str, float]]:
+def per_scenario(scores: Matrix, *, seed: int) -> list[IntervalRecord]:
     """Each scenario's mean over runs with its 95% bootstrap interval (its runs resampled)."""
     from rliable import metrics
 
@@ -114,7 +116,15 @@ def per_scenario(scores: Matrix, *, seed: int) -> list[dict[str, float]]:
     return [_interval(metrics.aggregate_mean(x[:, j : j + 1]), batch[:, j]) for j in range(x.shape[1])]
 
 
-def probability_of_improvement(x: Matrix, y: Matrix, *, seed: int, interval: bool = True) -> dict[str, float]:
+@overload
+def probability_of_improvement(
+    x: Matrix, y: Matrix, *, seed: int, interval: Literal[True] = True
+) -> IntervalRecord: ...
+@overload
+def probability_of_improvement(x: Matrix, y: Matrix, *, seed: int, interval: Literal[False]) -> Improvement: ...
+def probability_of_improvement(
+    x: Matrix, y: Matrix, *, seed: int, interval: bool = True
+) -> IntervalRecord | Improvement:
     """P(X > Y) over the scenarios (both ``(runs, scenarios)``, the runs may differ), with a 95% interval
     (X's and Y's runs resampled independently, within each scenario) when ``interval``."""
     from rliable import metrics

@@ -9,13 +9,21 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from aemadm_arena.errors import ArgumentValueError, MissingFileError
 from aemadm_arena.evaluation import aggregate
+from aemadm_arena.evaluation.records import (
+    ComparisonRecord,
+    EvaluationRecord,
+    IntervalRecord,
+    RankedRecord,
+    ReferenceTable,
+    StandingRecord,
+)
 from aemadm_arena.evaluation.suite import Protocol, Scenario, Suite
 
 __all__ = [
@@ -41,7 +49,7 @@ def reference_table_path(suite: str = "arena-v0") -> Path:
     return Path(str(resources.files("aemadm_arena.evaluation") / "data" / f"{suite}-reference.json"))
 
 
-def _read(path: Path, flag: str) -> dict[str, Any]:
+def _read(path: Path, flag: str) -> EvaluationRecord | ReferenceTable:
     try:
         data = json.loads(path.read_text())
     except FileNotFoundError:
@@ -60,14 +68,16 @@ def _read(path: Path, flag: str) -> dict[str, Any]:
             f"{flag} {str(path)!r}: not an evaluation or reference table (schema {found!r}; "
             f"expected {EVALUATION_SCHEMA!r} or {TABLE_SCHEMA!r})"
         )
-    return data
+    return cast("EvaluationRecord | ReferenceTable", data)  # the schema is checked; each field where it is read
 
 
-def _entries(data: dict[str, Any]) -> list[dict[str, Any]]:
-    return list(data.get("entries", [])) if data["schema"] == TABLE_SCHEMA else [data]
+def _entries(data: EvaluationRecord | ReferenceTable) -> list[EvaluationRecord]:
+    if data["schema"] == TABLE_SCHEMA:
+        return list(cast(ReferenceTable, data).get("entries", []))
+    return [cast(EvaluationRecord, data)]
 
 
-def scores_on(entry: dict[str, Any], names: Sequence[str], flag: str) -> NDArray[np.float64]:
+def scores_on(entry: EvaluationRecord, names: Sequence[str], flag: str) -> NDArray[np.float64]:
     """An evaluation's ``(runs, scenarios)`` scores for the scenarios ``names``, in that order."""
     try:
         by_name = {s["name"]: s["runs"] for s in entry["scenarios"]}
@@ -81,12 +91,12 @@ def scores_on(entry: dict[str, Any], names: Sequence[str], flag: str) -> NDArray
         raise ArgumentValueError(f"{flag}: a malformed evaluation entry ({type(exc).__name__}: {exc})") from None
 
 
-def scenario_names(entry: dict[str, Any]) -> list[str]:
+def scenario_names(entry: EvaluationRecord) -> list[str]:
     """The scenarios an evaluation played (a deep policy plays only those of the arena it was trained for)."""
     return [s["name"] for s in entry["scenarios"]]
 
 
-def shared(names: Sequence[str], entry: dict[str, Any]) -> list[str]:
+def shared(names: Sequence[str], entry: EvaluationRecord) -> list[str]:
     """The scenarios of ``names`` that ``entry`` also played, in ``names``' order."""
     theirs = set(scenario_names(entry))
     return [n for n in names if n in theirs]
@@ -125,7 +135,7 @@ def load_against(
     return out
 
 
-def comparisons(evaluation: Any, previous: list[tuple[str, list[str], NDArray[np.float64]]]) -> list[dict[str, Any]]:
+def comparisons(evaluation: Any, previous: list[tuple[str, list[str], NDArray[np.float64]]]) -> list[ComparisonRecord]:
     """P(this entrant > each earlier agent) over the scenarios both played, with its 95% interval."""
     from aemadm_arena.seeding import derive, label_key
 
@@ -144,10 +154,10 @@ def comparisons(evaluation: Any, previous: list[tuple[str, list[str], NDArray[np
     ]
 
 
-def improvement_matrix(entries: Sequence[dict[str, Any]]) -> list[list[float]]:
+def improvement_matrix(entries: Sequence[EvaluationRecord]) -> list[list[float]]:
     """P(row > column) for every pair of the entries over the scenarios both played (point estimates)."""
 
-    def p(x: dict[str, Any], y: dict[str, Any]) -> float:
+    def p(x: EvaluationRecord, y: EvaluationRecord) -> float:
         common = shared(scenario_names(x), y)
         a, b = scores_on(x, common, "reference table"), scores_on(y, common, "reference table")
         return aggregate.probability_of_improvement(a, b, seed=0, interval=False)["value"]
@@ -155,7 +165,7 @@ def improvement_matrix(entries: Sequence[dict[str, Any]]) -> list[list[float]]:
     return [[p(x, y) for y in entries] for x in entries]
 
 
-def reference_table(entries: Sequence[dict[str, Any]], *, suite: str, made_by: str) -> dict[str, Any]:
+def reference_table(entries: Sequence[EvaluationRecord], *, suite: str, made_by: str) -> ReferenceTable:
     """The reference table of evaluations made on one suite with one protocol."""
     if not entries:
         raise ArgumentValueError("a reference table needs at least one evaluation")
@@ -177,12 +187,12 @@ def reference_table(entries: Sequence[dict[str, Any]], *, suite: str, made_by: s
     }
 
 
-def duel_names(table: dict[str, Any]) -> list[str]:
+def duel_names(table: ReferenceTable) -> list[str]:
     """The 1 v 1 scenarios: the ones every entry of the table played (deep policies play only these)."""
     return [s["name"] for s in table["entries"][0]["scenarios"] if s["team_sizes"] == [1, 1]]
 
 
-def duel_aggregates(table: dict[str, Any]) -> dict[str, dict[str, dict[str, float]]]:
+def duel_aggregates(table: ReferenceTable) -> dict[str, dict[str, IntervalRecord]]:
     """Every entry's aggregates over the 1 v 1 scenarios (seed 0): the comparison every entry can enter."""
     names = duel_names(table)
     return {
@@ -208,9 +218,9 @@ class Separation:
         return self.spread > self.widest
 
 
-def separation(table: dict[str, Any], *, without: Sequence[str] = ()) -> list[Separation]:
+def separation(table: EvaluationRecord | ReferenceTable, *, without: Sequence[str] = ()) -> list[Separation]:
     """Every scenario of ``table``, in its order, over the agents that played it (less those ``without``)."""
-    played: dict[str, list[tuple[str, dict[str, float]]]] = {}
+    played: dict[str, list[tuple[str, IntervalRecord]]] = {}
     for entry in _entries(table):
         if entry["entrant"]["label"] in without:
             continue
@@ -226,19 +236,20 @@ def separation(table: dict[str, Any], *, without: Sequence[str] = ()) -> list[Se
     return result
 
 
-def standing(evaluation: Any, against: str | Path, suite: Suite) -> dict[str, Any] | None:
+def standing(evaluation: Any, against: str | Path, suite: Suite) -> StandingRecord | None:
     """Where ``evaluation``'s agent lands in the reference table ``against``, ranked by the table's own column
     (the IQM over its 1 v 1 scenarios, seed 0), with the agents just above and below; None where ``against`` is
     not a table or the evaluation did not play every one of those scenarios."""
     path = against_path(against, suite)
-    table = _read(path, "--against")
-    if table.get("schema") != TABLE_SCHEMA:
+    data = _read(path, "--against")
+    if data["schema"] != TABLE_SCHEMA:
         return None
+    table = cast(ReferenceTable, data)
     names, played = duel_names(table), [s.name for s in evaluation.scenarios]
     if not set(names) <= set(played):
         return None
     iqm = aggregate.aggregates(evaluation.scores[:, [played.index(n) for n in names]], seed=0)["iqm"]
-    rows: list[dict[str, Any]] = [{"label": label, "iqm": agg["iqm"]} for label, agg in duel_aggregates(table).items()]
+    rows: list[RankedRecord] = [{"label": label, "iqm": agg["iqm"]} for label, agg in duel_aggregates(table).items()]
     others = sorted((row for row in rows if row["label"] != evaluation.label), key=lambda row: -row["iqm"]["value"])
     above = [row for row in others if row["iqm"]["value"] > iqm["value"]]
     below = others[len(above) :]

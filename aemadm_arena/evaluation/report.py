@@ -12,19 +12,26 @@ from typing import Any
 
 import numpy as np
 
+from aemadm_arena.evaluation.records import (
+    EvaluationRecord,
+    IntervalRecord,
+    RankedRecord,
+    ReferenceTable,
+    StandingRecord,
+)
 from aemadm_arena.evaluation.reference import duel_aggregates, duel_names, scores_on, separation
 from aemadm_arena.statistics import Interval
 
 __all__ = ["markdown", "plot", "plot_table", "table_markdown"]
 
 
-def _ci(interval: dict[str, float], digits: int = 2) -> str:
+def _ci(interval: IntervalRecord, digits: int = 2) -> str:
     if interval["high"] - interval["low"] < 10**-digits / 2:  # an interval of no width says nothing: say why
         return f"{interval['value']:.{digits}f} (every resample gives it: no spread for an interval)"
     return Interval(interval["value"], interval["low"], interval["high"]).format(digits)
 
 
-def markdown(data: dict[str, Any]) -> str:
+def markdown(data: EvaluationRecord) -> str:
     """The evaluation as markdown: per scenario and over the suite, and against earlier agents if asked."""
     protocol = data["protocol"]
     lines = [
@@ -69,15 +76,15 @@ def markdown(data: dict[str, Any]) -> str:
         lines += ["| agent | scenarios both played | P(improvement) |", "|---|---|---|"]
         for row in data["against"]:
             lines.append(f"| {row['label']} | {row['scenarios']} | {_ci(row['probability_of_improvement'])} |")
-    if data.get("standing"):
+    if data["standing"] is not None:
         lines += ["", _standing(data["standing"])]
     return "\n".join(lines)
 
 
-def _standing(standing: dict[str, Any]) -> str:
+def _standing(standing: StandingRecord) -> str:
     """Where the agent lands in the table, by the table's own column, with its neighbours."""
 
-    def who(row: dict[str, Any] | None, where: str) -> str:
+    def who(row: RankedRecord | None, where: str) -> str:
         return f"{where}: {row['label']} ({_ci(row['iqm'])})" if row else f"nobody {where}"
 
     return (
@@ -87,7 +94,7 @@ def _standing(standing: dict[str, Any]) -> str:
     )
 
 
-def plot(data: dict[str, Any], path: Path) -> Path:
+def plot(data: EvaluationRecord, path: Path) -> Path:
     """Each scenario's score ratio with its interval, and the suite's aggregates, in one figure."""
     import matplotlib
 
@@ -107,7 +114,7 @@ def plot(data: dict[str, Any], path: Path) -> Path:
     return path
 
 
-def _bars(ax: Any, names: Sequence[str], intervals: Sequence[dict[str, float]], xlabel: str) -> None:
+def _bars(ax: Any, names: Sequence[str], intervals: Sequence[IntervalRecord], xlabel: str) -> None:
     values = np.array([i["value"] for i in intervals])
     errors = np.array([[i["value"] - i["low"] for i in intervals], [i["high"] - i["value"] for i in intervals]])
     y = np.arange(len(names))[::-1]
@@ -118,7 +125,7 @@ def _bars(ax: Any, names: Sequence[str], intervals: Sequence[dict[str, float]], 
     ax.set_xlabel(xlabel)
 
 
-def table_markdown(table: dict[str, Any]) -> str:
+def table_markdown(table: ReferenceTable) -> str:
     """The reference table as markdown: agents by IQM over the 1 v 1 scenarios, with the suite's aggregates
     where an agent played every scenario, and the per-scenario means."""
     duel = duel_aggregates(table)
@@ -158,7 +165,7 @@ def table_markdown(table: dict[str, Any]) -> str:
 NOT_SEPARATING = ("sitting-duck",)
 
 
-def _separation_lines(table: dict[str, Any]) -> list[str]:
+def _separation_lines(table: ReferenceTable) -> list[str]:
     rows = separation(table, without=NOT_SEPARATING)
     apart = [row.scenario for row in rows if not row.separates]
     verdict = (
@@ -182,7 +189,7 @@ def _separation_lines(table: dict[str, Any]) -> list[str]:
     return lines
 
 
-def plot_table(table: dict[str, Any], folder: Path, *, seed: int = 0) -> list[Path]:
+def plot_table(table: ReferenceTable, folder: Path, *, seed: int = 0) -> list[Path]:
     """The reference table's figures: aggregate intervals, performance profiles, probability of improvement."""
     import matplotlib
 

@@ -17,12 +17,13 @@ from numpy.typing import NDArray
 
 import aemadm_arena
 from aemadm_arena.evaluation import aggregate
+from aemadm_arena.evaluation.records import ComparisonRecord, EvaluationRecord, StandingRecord
 from aemadm_arena.evaluation.reference import EVALUATION_SCHEMA, comparisons, load_against, standing
 from aemadm_arena.evaluation.suite import Protocol, Scenario, Suite, get_suite, opponent
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive, derive_many, label_key
-from aemadm_arena.tournament.entrants import Entrant, check_builds, parse_spec
+from aemadm_arena.tournament.entrants import Entrant, EntrantRecord, check_builds, parse_spec
 from aemadm_arena.tournament.match import ArenaConfig, build_roster, play_rounds
 
 __all__ = ["SCHEMA", "Evaluation", "RunJob", "evaluate", "play_run"]
@@ -85,7 +86,7 @@ class Evaluation:
     """An entrant's scores on a suite: ``scores[run, scenario]`` is its per-robot score ratio in that run,
     ``wins`` the fraction of that run's rounds its side won."""
 
-    entrant: dict[str, Any]
+    entrant: EntrantRecord
     suite: str
     scenarios: tuple[Scenario, ...]
     protocol: Protocol
@@ -93,14 +94,14 @@ class Evaluation:
     quick: bool
     scores: NDArray[np.float64] = field(repr=False)
     wins: NDArray[np.float64] = field(repr=False)
-    against: tuple[dict[str, Any], ...] = ()
-    standing: dict[str, Any] | None = None  # where it lands in a reference table it was compared with
+    against: tuple[ComparisonRecord, ...] = ()
+    standing: StandingRecord | None = None  # where it lands in a reference table it was compared with
 
     @property
     def label(self) -> str:
         return str(self.entrant["label"])
 
-    def to_json(self) -> dict[str, Any]:
+    def to_json(self) -> EvaluationRecord:
         """The evaluation file's content (schema :data:`SCHEMA`): the same seed gives the same bytes."""
         stats_seed = derive(self.seed, (label_key("statistics"),))
         intervals = aggregate.per_scenario(self.scores, seed=stats_seed)

@@ -21,6 +21,7 @@ from functools import cache
 
 from aemadm_arena.arena_spec import ArenaOptions, Formation
 from aemadm_arena.errors import ArgumentValueError
+from aemadm_arena.evaluation.records import ScenarioSpec
 from aemadm_arena.tournament.entrants import REFERENCE_POLICIES, Entrant, reference_path, resolve_spec
 
 __all__ = ["REFERENCE_POLICIES", "SUITES", "Protocol", "Scenario", "Suite", "get_suite", "reference_path"]
@@ -66,7 +67,7 @@ class Scenario:
     def red(self) -> int:
         return self.arena.team_sizes[1]
 
-    def to_dict(self) -> dict[str, object]:
+    def to_dict(self) -> ScenarioSpec:
         return {
             "name": self.name,
             "description": self.description,

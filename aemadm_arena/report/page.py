@@ -16,12 +16,13 @@ import hashlib
 import html
 import json
 import platform
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import aemadm_arena
-from aemadm_arena.envs.tank_arena.replay import load_replay
+from aemadm_arena.envs.tank_arena.replay import Replay, load_replay
 from aemadm_arena.outputs import check_output_folder, write_folder
 
 __all__ = ["evaluation_page", "replay_page", "reproduction_page", "tournament_page", "versions"]
@@ -92,7 +93,7 @@ Figs 7-8).</figcaption></figure>
 </main>"""
 
 
-def _replay_title(replay: dict[str, Any], fallback: str) -> str:
+def _replay_title(replay: Replay, fallback: str) -> str:
     """A replay's title in words: who played on which side, and the match's seed (its key is JSON)."""
     robots = replay["robots"]
     blue = next((r["entrant"] for r in robots if r["side"] == "blue"), "?")
@@ -128,12 +129,12 @@ def _replay_body(title: str, *, standalone: bool = False) -> str:
 </main>"""
 
 
-def _replay_name(replay: dict[str, Any]) -> str:
+def _replay_name(replay: Replay) -> str:
     match = replay["rounds"][0]["match"] if replay["rounds"] else ""
     return hashlib.sha256(match.encode()).hexdigest()[:16]
 
 
-def _load_replays(paths: list[Path]) -> list[dict[str, Any]]:
+def _load_replays(paths: list[Path]) -> list[Replay]:
     return [load_replay(p) for p in sorted(paths)]
 
 
@@ -201,7 +202,7 @@ def replay_page(replay_file: str | Path, out: str | Path) -> Path:
     return out / "index.html"
 
 
-def evaluation_page(data: dict[str, Any], staged: Path) -> None:
+def evaluation_page(data: Mapping[str, Any], staged: Path) -> None:
     """Write an evaluation's ``index.html`` into ``staged`` (beside its evaluation.json)."""
     made_with = versions()
     title = f"{data['entrant']['label']} on {data['suite']}" + (" (smoke run)" if data["quick"] else "")

@@ -38,7 +38,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import tomllib
 
@@ -52,6 +52,7 @@ __all__ = [
     "Entrant",
     "EntrantError",
     "EntrantPlayError",
+    "EntrantRecord",
     "checkpoint_spaces",
     "from_toml",
     "parse_entrants",
@@ -81,6 +82,16 @@ class EntrantPlayError(EntrantError, PlayError):
         return type(self), (str(self), self.label)
 
 
+class EntrantRecord(TypedDict):
+    """What identifies an entrant in a store's configuration and an evaluation file."""
+
+    label: str
+    agent: str
+    params: dict[str, Any]
+    checkpoint_sha256: str | None
+    learn: bool
+
+
 @dataclass(frozen=True)
 class Entrant:
     """One contestant: a registry agent with parameters, or a checkpoint; ``learn=False`` freezes it."""
@@ -108,7 +119,7 @@ class Entrant:
         agent.save(buffer)
         return cls(label, agent.name, (), f"{agent.name}.npz", learn, buffer.getvalue())
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> EntrantRecord:
         """What identifies this entrant in a store's configuration (the checkpoint by its content)."""
         return {
             "label": self.label,

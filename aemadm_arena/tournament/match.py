@@ -31,13 +31,13 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import Any, NotRequired, TypedDict
 
 import numpy as np
 
 from aemadm_arena.arena_spec import ArenaOptions, DeadAgents, MaskedActions, MaskIn, side_types
 from aemadm_arena.envs import tank_arena_v0, tank_arena_v1
-from aemadm_arena.envs.tank_arena.replay import Recorder
+from aemadm_arena.envs.tank_arena.replay import Recorder, Replay
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive_many, label_key
@@ -408,9 +408,18 @@ def fight(
     return rows, policies
 
 
-def play_match(spec: MatchSpec) -> dict[str, Any]:
-    """Play the match; returns ``{"key", "rows", "wall_s"}`` with one row per round and robot (and
-    ``"replay"`` when the spec records rounds)."""
+class MatchResult(TypedDict):
+    """A played match: its key, one row per round and robot, its wall time, and its replay when the spec
+    records rounds."""
+
+    key: str
+    rows: list[RoundRow]
+    wall_s: float
+    replay: NotRequired[Replay]
+
+
+def play_match(spec: MatchSpec) -> MatchResult:
+    """Play the match (see :class:`MatchResult`)."""
     start = time.perf_counter()
     env_seed, *robot_seeds = derive_many(spec.tournament_seed, 1 + sum(spec.arena.team_sizes), spec.spawn_key)
     until = None if spec.sprt is None else _sprt_decided(spec.sprt)
@@ -427,7 +436,7 @@ def play_match(spec: MatchSpec) -> dict[str, Any]:
         record=spec.record,
         limits=spec.limits,
     )
-    result: dict[str, Any] = {"key": spec.key_text, "rows": rows, "wall_s": time.perf_counter() - start}
+    result: MatchResult = {"key": spec.key_text, "rows": rows, "wall_s": time.perf_counter() - start}
     if recorder is not None:
         result["replay"] = recorder.replay()
     return result

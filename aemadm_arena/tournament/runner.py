@@ -37,7 +37,15 @@ from aemadm_arena._validate import integer
 from aemadm_arena.envs.tank_arena.replay import save_replay
 from aemadm_arena.errors import ArenaError, ArgumentValueError
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, EntrantPlayError, check_builds, unique_labels
-from aemadm_arena.tournament.match import INTERRUPTED, ArenaConfig, MatchSpec, TimeLimits, noting_interrupts, play_match
+from aemadm_arena.tournament.match import (
+    INTERRUPTED,
+    ArenaConfig,
+    MatchResult,
+    MatchSpec,
+    TimeLimits,
+    noting_interrupts,
+    play_match,
+)
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Store
 
@@ -161,11 +169,11 @@ def _die_with(parent: int) -> None:
         os._exit(1)
 
 
-def _play_many(specs: Sequence[MatchSpec]) -> list[dict[str, Any]]:
+def _play_many(specs: Sequence[MatchSpec]) -> list[MatchResult]:
     return [play_match(spec) for spec in specs]
 
 
-def _local(specs: Sequence[MatchSpec], workers: int, inherited: tuple[int, ...] = ()) -> Iterator[dict[str, Any]]:
+def _local(specs: Sequence[MatchSpec], workers: int, inherited: tuple[int, ...] = ()) -> Iterator[MatchResult]:
     if workers == 1:
         for spec in specs:
             yield play_match(spec)
@@ -173,8 +181,8 @@ def _local(specs: Sequence[MatchSpec], workers: int, inherited: tuple[int, ...] 
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker, initargs=(os.getpid(), inherited))
     finished = False
     waiting = iter(specs)
-    key_of: dict[Future[dict[str, Any]], tuple[str, str, int]] = {}
-    pending: set[Future[dict[str, Any]]] = set()
+    key_of: dict[Future[MatchResult], tuple[str, str, int]] = {}
+    pending: set[Future[MatchResult]] = set()
 
     def submit() -> None:  # a few matches ahead of the workers, not the whole schedule at once
         for spec in itertools.islice(waiting, max(0, 4 * workers - len(pending))):
@@ -208,7 +216,7 @@ def _local(specs: Sequence[MatchSpec], workers: int, inherited: tuple[int, ...] 
         pool.shutdown(wait=finished, cancel_futures=True)
 
 
-def _ray(specs: Sequence[MatchSpec], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+def _ray(specs: Sequence[MatchSpec], workers: int, address: str | None) -> Iterator[MatchResult]:
     with _ray_pool.session(workers, address) as ray:
         remote = ray.remote(_play_many)
         chunk = max(1, len(specs) // (4 * workers))  # several short matches per task: Ray's per-task overhead
@@ -287,7 +295,7 @@ def run_tournament(
     backend: str = "local",
     address: str | None = None,
     progress: bool = True,
-    on_match: Callable[[dict[str, Any]], None] | None = None,
+    on_match: Callable[[MatchResult], None] | None = None,
     log: Callable[[str], None] | None = None,
     record: int = 0,
     limits: TimeLimits | None = None,
@@ -359,9 +367,7 @@ def run_tournament(
     return played, len(matches)
 
 
-def _saying_what_is_kept(
-    results: Iterator[dict[str, Any]], kept: Callable[[], int], db: Any
-) -> Iterator[dict[str, Any]]:
+def _saying_what_is_kept(results: Iterator[MatchResult], kept: Callable[[], int], db: Any) -> Iterator[MatchResult]:
     """The results; an entrant's failure is told again with what the store keeps and the way on."""
     try:
         yield from results

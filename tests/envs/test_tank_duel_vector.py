@@ -119,7 +119,7 @@ def test_a_deterministic_deep_opponent_acts_batched_as_it_acts_alone(algorithm):
 
     single = TankDuelEnv(opponent="tracker", make_policy="aemadm_arena.agents:make", obs_type="vector")
     space_obs, space_act = single.arena.observation_space("red_0"), single.arena.action_space("red_0")
-    policy = DeepAgent(algorithm, space_obs, space_act, seed=1, deterministic=True)
+    policy = DeepAgent(algorithm, space_obs, space_act, seed=1, params={"deterministic": True})
     batched = policy.batch(2)
     assert isinstance(batched, BatchedDeepPolicy)
     _play_both({"opponent": policy, "obs_type": "vector", "max_cycles": 60}, AutoresetMode.NEXT_STEP, steps=80,

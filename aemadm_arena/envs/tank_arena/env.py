@@ -15,6 +15,7 @@ from pettingzoo import ParallelEnv
 from aemadm_arena import arena_spec as spec
 from aemadm_arena._validate import choice, env_seed, integer
 from aemadm_arena.envs.tank_arena import spaces as arena_spaces
+from aemadm_arena.envs.tank_arena.replay import Frame
 from aemadm_arena.envs.tank_arena.result import TEAMS, RoundResult
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules, normal_relative_angle
 from aemadm_arena.envs.tank_arena.world import Robot, TickEvents, World
@@ -555,7 +556,7 @@ class TankArenaEnv(ParallelEnv):
         ]
 
     # -- rendering ------------------------------------------------------------------------------
-    def frame(self) -> dict[str, Any]:
+    def frame(self) -> Frame:
         """The arena now, for a replay (:mod:`aemadm_arena.envs.tank_arena.replay`): every robot's pose, gun,
         energy and score, the bullets in flight and the last step's events (all by robot index)."""
         if self.world is None:
@@ -565,7 +566,7 @@ class TankArenaEnv(ParallelEnv):
         ]
         bullets = [[b.x, b.y, b.power, b.owner.index] for b in self.world.bullets if b.active]
         events = self.last_events if self.cycles else TickEvents()
-        happened = {
+        happened: dict[str, list[Any]] = {
             "fired": [[i, p] for i, p in events.fired],
             "hits": [[s, v, d] for s, v, d in events.hits],
             "rams": [list(pair) for pair in events.rams],

@@ -24,12 +24,24 @@ import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NotRequired, TypedDict, cast
 
 from aemadm_arena._files import replacing
 from aemadm_arena.errors import ArgumentValueError, MissingFileError
 
-__all__ = ["FORMAT", "MAX_BYTES", "VERSION", "Recorder", "ReplayError", "load_replay", "round_size", "save_replay"]
+__all__ = [
+    "FORMAT",
+    "MAX_BYTES",
+    "VERSION",
+    "Frame",
+    "Recorder",
+    "Replay",
+    "ReplayError",
+    "ReplayRound",
+    "load_replay",
+    "round_size",
+    "save_replay",
+]
 
 FORMAT = "aemadm-arena/replay"
 VERSION = 1
@@ -48,7 +60,47 @@ class ReplayError(ArgumentValueError):
     """A replay file that is not one, of another version, or malformed; the message says which."""
 
 
-def _rounded_frame(frame: dict[str, Any]) -> dict[str, Any]:
+class Frame(TypedDict):
+    """The arena after one env step (see the module docstring): robots and bullets as lists of numbers by
+    robot index, and the kinds of events that happened."""
+
+    robots: list[list[float]]
+    bullets: list[list[float]]
+    events: NotRequired[dict[str, list[Any]]]
+
+
+class ReplayRound(TypedDict):
+    match: str
+    round: int
+    winner: str | None
+    scores: list[float]
+    frames: list[Frame]
+
+
+class ArenaSize(TypedDict):
+    width: float
+    height: float
+    robot_size: float
+    initial_energy: float
+
+
+class ReplayRobot(TypedDict):
+    name: str
+    side: str
+    entrant: str
+
+
+class Replay(TypedDict):
+    """A replay file's content."""
+
+    format: str
+    version: int
+    arena: ArenaSize
+    robots: list[ReplayRobot]
+    rounds: list[ReplayRound]
+
+
+def _rounded_frame(frame: Frame) -> Frame:
     robots = [
         [round(x, 1), round(y, 1), round(h, 3), round(g, 3), round(e, 1), int(alive), round(score, 2)]
         for x, y, h, g, e, alive, score in frame["robots"]
@@ -56,9 +108,9 @@ def _rounded_frame(frame: dict[str, Any]) -> dict[str, Any]:
     bullets = [[round(x, 1), round(y, 1), round(p, 2), int(owner)] for x, y, p, owner in frame["bullets"]]
     events = {
         kind: [[round(v, 2) if isinstance(v, float) else v for v in e] if isinstance(e, list) else e for e in items]
-        for kind, items in frame["events"].items()
+        for kind, items in frame.get("events", {}).items()
     }
-    out: dict[str, Any] = {"robots": robots, "bullets": bullets}
+    out: Frame = {"robots": robots, "bullets": bullets}
     if events:
         out["events"] = events
     return out
@@ -71,9 +123,9 @@ class Recorder:
 
     def __init__(self, match: str = "") -> None:
         self.match = match
-        self.header: dict[str, Any] = {}
-        self.rounds: list[dict[str, Any]] = []
-        self._frames: list[dict[str, Any]] | None = None
+        self.header: dict[str, object] = {}  # a Replay's fields but its rounds
+        self.rounds: list[ReplayRound] = []
+        self._frames: list[Frame] | None = None
         self.env: Any = None
 
     def start(self, env: Any, entrants: Sequence[str]) -> None:
@@ -114,12 +166,12 @@ class Recorder:
         )
         self._frames = None
 
-    def replay(self) -> dict[str, Any]:
+    def replay(self) -> Replay:
         """Everything recorded, as a replay file's content."""
-        return {**self.header, "rounds": self.rounds}
+        return cast(Replay, {**self.header, "rounds": self.rounds})
 
 
-def save_replay(path: str | os.PathLike[str], replays: Sequence[dict[str, Any]]) -> Path:
+def save_replay(path: str | os.PathLike[str], replays: Sequence[Replay]) -> Path:
     """Write one or more recorders' replays (same arena and robots) as one file, atomically."""
     if not replays:
         raise ArgumentValueError("save_replay needs at least one replay")
@@ -133,12 +185,12 @@ def save_replay(path: str | os.PathLike[str], replays: Sequence[dict[str, Any]])
     return path
 
 
-def round_size(replay_round: dict[str, Any]) -> int:
+def round_size(replay_round: ReplayRound) -> int:
     """The bytes one round takes in a replay file."""
     return len(json.dumps(replay_round, separators=(",", ":")))
 
 
-def load_replay(path: str | os.PathLike[str]) -> dict[str, Any]:
+def load_replay(path: str | os.PathLike[str]) -> Replay:
     """A replay file's content, checked field by field; anything else is a :class:`ReplayError`."""
     name = str(path)
     try:
