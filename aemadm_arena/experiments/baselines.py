@@ -122,6 +122,59 @@ class SeedRun(TypedDict):
 
 
 Runs = dict[str, list[SeedRun]]  # learner label -> its training seeds, in seed order
+
+
+class Trained(TypedDict):
+    """A training job's output: its curve against ``tracker``, its wall-clock, and its final policy (an
+    entrant for the round robins, or a checkpoint's bytes to keep)."""
+
+    curve: list[tuple[int, float]]
+    wall_s: float
+    policy: Entrant | bytes
+
+
+class Curve(TypedDict):
+    """A sample-efficiency curve over training seeds: the median per checkpoint, its 95% CI, and where it
+    stops improving."""
+
+    steps: list[int]
+    median: list[float]
+    ci: list[list[float]]
+    stops_improving_at: int | None
+
+
+class CurveRow(Curve):
+    label: str
+    last_vs_first: dict[str, Any]  # a Comparison's record
+
+
+class TrackerRow(Curve):
+    label: str
+    last_range: list[float]
+    train_wall_s: float
+    against_tracker: dict[str, Any]  # a Comparison's record
+
+
+class TableRow(TypedDict):
+    """An entrant's medians over training seeds in one arena's round robins."""
+
+    label: str
+    kind: str
+    rating: float
+    score_ratio: float
+    score_ratio_ci: list[float]
+    score_ratio_range: list[float]
+    win_rate: float
+    train_wall_s: float | None
+
+
+class Board(TypedDict):
+    """A round robin's output: its leaderboard's JSON and its wall-clock."""
+
+    board: dict[str, Any]
+    wall_s: float
+
+
 TRAINER = Entrant("tracker", "tracker")
 
 
@@ -231,7 +284,7 @@ def _score_ratio(policy: Entrant, arena: ArenaConfig, config: BaselinesConfig, s
     return float(score_ratio(blue, red))
 
 
-def _train_tabular(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> dict[str, Any]:
+def _train_tabular(label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int) -> Trained:
     name, params = TABULAR[label]
     env = TankDuelEnv(
         opponent="tracker",
@@ -258,7 +311,7 @@ def _train_tabular(label: str, arena: ArenaConfig, config: BaselinesConfig, seed
 
 def _train_deep(
     label: str, arena: ArenaConfig, config: BaselinesConfig, seed: int, params: tuple[tuple[str, Any], ...] = ()
-) -> dict[str, Any]:
+) -> Trained:
     """Train ``DEEP[label]`` (SB3 hyperparameters ``params`` over the reviewed file's), scored at the snapshots."""
     from aemadm_arena.training.deep import DeepTrainConfig, train_deep
 
@@ -304,7 +357,7 @@ class V1Training:
     seed: int
 
 
-def _train_v1(job: V1Training, config: BaselinesConfig) -> dict[str, Any]:
+def _train_v1(job: V1Training, config: BaselinesConfig) -> Trained:
     return train_v1(
         V1_DEEP[job.label], job.seed, base_seed=config.base_seed, steps=config.v1_steps,
         checkpoints=config.v1_checkpoints, eval_rounds=config.v1_eval_rounds, num_envs=config.v1_num_envs,
@@ -322,7 +375,7 @@ def train_v1(
     eval_rounds: int = 64,
     num_envs: int = 64,
     max_cycles: int = 1000,
-) -> dict[str, Any]:
+) -> Trained:
     """Training seed ``seed`` of ``algorithm`` (a value of :data:`V1_DEEP`) on ``TankDuel-v1`` against
     ``tracker`` on ``num_envs`` batched arenas; at each of ``checkpoints`` points its greedy policy so far
     plays ``eval_rounds`` rounds against ``tracker``. Returns its curve ``[(steps, score ratio), ...]``, the
@@ -352,7 +405,7 @@ def v1_env(max_cycles: int) -> str:
     return f"aemadm_arena/TankDuel-v1:obs_type=vector:action_type=full:max_cycles={max_cycles}"
 
 
-def _train_marl(job: MarlTraining, config: BaselinesConfig) -> dict[str, Any]:
+def _train_marl(job: MarlTraining, config: BaselinesConfig) -> Trained:
     """Train ``MARL[job.label]`` on tank_arena-v1 against the pool; score the actor against ``tracker``,
     1 v 1 in ``TankDuel-v1``, for ``eval_rounds`` rounds at each checkpoint. Returns the curve, the training
     wall-clock and the final actor's checkpoint bytes."""
@@ -388,13 +441,13 @@ class RoundRobin:
     seed: int
 
 
-def _train(job: Training, config: BaselinesConfig) -> dict[str, Any]:
+def _train(job: Training, config: BaselinesConfig) -> Trained:
     arena = config.arena(job.arena)
     seed = job_seed(config.base_seed, (1, list(ARENAS).index(job.arena), job.seed))
     return (_train_deep if job.label in DEEP else _train_tabular)(job.label, arena, config, seed)
 
 
-def _round_robin(job: RoundRobin, config: BaselinesConfig, policies: dict[Any, Entrant]) -> dict[str, Any]:
+def _round_robin(job: RoundRobin, config: BaselinesConfig, policies: dict[Any, Entrant]) -> Board:
     """One tournament: the seed's trained policies and the bots, every ordered pair; its leaderboard."""
     arena_name, seed_index = job.arena, job.seed
     entrants = [policies[arena_name, label, seed_index] for label in config.learners(arena_name)]
@@ -431,9 +484,9 @@ class BaselinesResult:
         """``label``'s score ratio against ``tracker`` at each checkpoint: one row per training seed."""
         return np.array([[ratio for _, ratio in run["curve"]] for run in self.training[arena][label]])
 
-    def table(self, arena: str) -> list[dict[str, Any]]:
+    def table(self, arena: str) -> list[TableRow]:
         """Per entrant, medians over training seeds: score ratio per robot (the ranking), rating, win rate."""
-        rows = []
+        rows: list[TableRow] = []
         for index, label in enumerate([*self.config.learners(arena), *BOTS]):
             entries = [next(e for e in b["entrants"] if e["label"] == label) for b in self.boards[arena]]
             elo = [e["rating"]["elo"] for e in entries]
@@ -451,7 +504,7 @@ class BaselinesResult:
                     "train_wall_s": float(np.median(walls)) if walls else None,
                 }
             )
-        rows.sort(key=lambda r: (-r["score_ratio"], r["label"]))  # type: ignore[operator]
+        rows.sort(key=lambda r: (-r["score_ratio"], r["label"]))
         return rows
 
     def claims(self, arena: str) -> list[Comparison]:
@@ -472,7 +525,7 @@ class BaselinesResult:
         ]
         return holm(tests)
 
-    def curves(self, arena: str) -> list[dict[str, Any]]:
+    def curves(self, arena: str) -> list[CurveRow]:
         """Per learner: the median curve with its 95% CI per checkpoint, where it stops improving, and the
         test of its last evaluation against its first (paired by seed; Holm over the arena's learners)."""
         evaluations = {label: self.evaluations(arena, label) for label in self.config.learners(arena)}
@@ -482,17 +535,17 @@ class BaselinesResult:
                 for i, (label, y) in enumerate(evaluations.items())
             ]
         )
-        rows = []
+        rows: list[CurveRow] = []
         for (label, y), test in zip(evaluations.items(), tests, strict=True):
             steps = [steps for steps, _ in self.training[arena][label][0]["curve"]]
             rows.append({"label": label, **_curve(steps, y), "last_vs_first": test.to_dict()})
         return rows
 
-    def marl_rows(self) -> list[dict[str, Any]]:
+    def marl_rows(self) -> list[TrackerRow]:
         """:func:`tracker_rows` of the multi-agent baselines."""
         return tracker_rows(self.marl)
 
-    def v1_rows(self) -> list[dict[str, Any]]:
+    def v1_rows(self) -> list[TrackerRow]:
         """:func:`tracker_rows` of the single-agent deep baselines on TankDuel-v1."""
         return tracker_rows(self.v1)
 
@@ -525,7 +578,7 @@ class BaselinesResult:
         return out
 
 
-def tracker_rows(runs: Runs) -> list[dict[str, Any]]:
+def tracker_rows(runs: Runs) -> list[TrackerRow]:
     """Per baseline of ``runs`` (label -> per seed ``{curve: [(steps, ratio against tracker)], wall_s}``): its
     median curve over training seeds with 95% CIs, the seeds' spread at the end, where it stops improving, and
     the test of its last evaluation against an even fight with ``tracker`` (Wilcoxon signed-rank against 0.5
@@ -535,7 +588,7 @@ def tracker_rows(runs: Runs) -> list[dict[str, Any]]:
     }
     tests = holm([compare_to_even(y[:, -1], label=f"{label} against tracker", seed=20 + i)
                   for i, (label, y) in enumerate(evaluations.items())])  # fmt: skip
-    rows = []
+    rows: list[TrackerRow] = []
     for (label, y), test in zip(evaluations.items(), tests, strict=True):
         steps = [steps for steps, _ in runs[label][0]["curve"]]
         rows.append(
@@ -565,7 +618,7 @@ def _saved_config(config: BaselinesConfig) -> dict[str, Any]:
     return saved
 
 
-def _curve(steps: list[int], y: NDArray[np.float64]) -> dict[str, Any]:
+def _curve(steps: list[int], y: NDArray[np.float64]) -> Curve:
     """A sample-efficiency curve from its evaluations ``y`` (a row per training seed): the median per
     checkpoint, its 95% CI, and where it stops improving."""
     median = np.median(y, axis=0)
@@ -596,7 +649,9 @@ def run(config: BaselinesConfig | None = None) -> BaselinesResult:
     training: dict[str, Runs] = {a: {label: [] for label in config.learners(a)} for a in config.arenas}
     policies: dict[Any, Entrant] = {}
     for job, out in run_jobs(partial(_train, config=config), jobs, workers=config.workers, desc="train"):
-        policies[job.arena, job.label, job.seed] = out["policy"]
+        policy = out["policy"]
+        assert isinstance(policy, Entrant)  # a tabular or v0 deep training: its frozen entrant
+        policies[job.arena, job.label, job.seed] = policy
         training[job.arena][job.label].append({"seed": job.seed, "curve": out["curve"], "wall_s": out["wall_s"]})
     for arena in training:
         for label in training[arena]:
@@ -689,7 +744,7 @@ def _plot_marl(result: BaselinesResult, out_dir: Path) -> Path:
     )
 
 
-def plot_against_tracker(rows: Sequence[dict[str, Any]], path: Path, *, xlabel: str, title: str) -> Path:
+def plot_against_tracker(rows: Sequence[TrackerRow], path: Path, *, xlabel: str, title: str) -> Path:
     """Curves of score ratio per robot against tracker (rows of :meth:`BaselinesResult.marl_rows`' shape):
     each median with its 95% CI band, a dashed line where it stops improving, and the even fight."""
     import matplotlib.pyplot as plt
@@ -800,7 +855,7 @@ def _marl_lines(result: BaselinesResult) -> list[str]:
     return [*lines, "", "![multi-agent sample efficiency](figures/baselines_marl.png)", ""]
 
 
-def against_tracker_lines(rows: Sequence[dict[str, Any]], *, quick: bool = False) -> list[str]:
+def against_tracker_lines(rows: Sequence[TrackerRow], *, quick: bool = False) -> list[str]:
     """The table of curves against tracker (rows of :meth:`BaselinesResult.marl_rows`' shape): first and last
     score, the seeds' range, where each stops improving, the test against an even fight; then each verdict."""
     lines = [

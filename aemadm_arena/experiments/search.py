@@ -44,7 +44,7 @@ import time
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, NotRequired, TypedDict, cast
 
 import numpy as np
 
@@ -78,15 +78,55 @@ __all__ = [
 SCHEMA = "aemadm-arena/search/1"
 CONFIRM_SCHEMA = "aemadm-arena/search-confirm/1"
 LABELS = {algorithm: label for label, (algorithm, _, _) in DEEP.items()}
-_PPO_GRID = {"learning_rate": (3e-4, 1e-3), "n_steps": (512, 2048), "ent_coef": (0.0, 0.01)}
-GRIDS: dict[str, dict[str, tuple[Any, ...]]] = {
+Grid = dict[str, tuple[float, ...]]  # hyperparameter name -> the values it takes
+_PPO_GRID: Grid = {
+    "learning_rate": (3e-4, 1e-3),
+    "n_steps": (512, 2048),
+    "ent_coef": (0.0, 0.01),
+}
+GRIDS: dict[str, Grid] = {
     "ppo": _PPO_GRID,
     "maskable-ppo": _PPO_GRID,
     "dqn": {"learning_rate": (1e-4, 5e-4), "exploration_fraction": (0.1, 0.3), "target_update_interval": (1000, 5000)},
 }
 
 
-def grid_points(algorithm: str) -> list[dict[str, Any]]:
+Point = dict[str, float]  # a grid point: hyperparameter name -> value
+
+
+class TrialRow(TypedDict):
+    """A grid point's trials: its values, the hyperparameters trained with, every seed's curve."""
+
+    index: int
+    point: Point
+    hyperparameters: dict[str, Any]
+    steps: list[int]
+    score_ratio_per_seed: list[list[float]]
+    median_curve: list[float]
+    final_median: float
+    train_wall_s: list[float]
+
+
+class TrialRun(TypedDict):
+    curve: list[tuple[int, float]]
+    wall_s: float
+
+
+class SearchResult(TypedDict):
+    """A screen's or a confirmation's JSON."""
+
+    schema: str
+    config: dict[str, Any]
+    grid: dict[str, list[float]]
+    reviewed: dict[str, Any]
+    settings: dict[str, Any]
+    trials: list[TrialRow]
+    ranking: list[int]
+    wall_s: float
+    tests: NotRequired[list[dict[str, Any]]]  # a confirmation's Comparisons
+
+
+def grid_points(algorithm: str) -> list[Point]:
     """Every combination of ``GRIDS[algorithm]``, in a fixed order."""
     grid = GRIDS[algorithm]
     return [dict(zip(grid, values, strict=True)) for values in itertools.product(*grid.values())]
@@ -98,13 +138,13 @@ def reviewed_point(algorithm: str) -> int:
     return next(i for i, p in enumerate(grid_points(algorithm)) if all(reviewed[k] == v for k, v in p.items()))
 
 
-def confirm_points(screen: dict[str, Any], top: int) -> tuple[int, ...]:
+def confirm_points(screen: SearchResult, top: int) -> tuple[int, ...]:
     """The reviewed point, then the ``top`` best other points of a screen's ranking."""
     reviewed = reviewed_point(screen["config"]["algorithm"])
     return (reviewed, *[i for i in screen["ranking"] if i != reviewed][:top])
 
 
-def point_name(point: dict[str, Any]) -> str:
+def point_name(point: Point) -> str:
     return ", ".join(f"{k}={v:g}" for k, v in point.items())
 
 
@@ -162,7 +202,7 @@ class Trial:
     confirm: bool = False  # a confirmation's trial: another seed stream than the screen's
 
 
-def _run_trial(trial: Trial, config: SearchConfig) -> dict[str, Any]:
+def _run_trial(trial: Trial, config: SearchConfig) -> TrialRun:
     baselines = config.baselines()
     params = tuple(sorted({**grid_points(config.algorithm)[trial.point], **dict(config.extra)}.items()))
     seed = job_seed(config.base_seed, (4 if trial.confirm else 3, trial.point, trial.seed))
@@ -170,7 +210,7 @@ def _run_trial(trial: Trial, config: SearchConfig) -> dict[str, Any]:
     return {"curve": out["curve"], "wall_s": out["wall_s"]}
 
 
-def run(config: SearchConfig) -> dict[str, Any]:
+def run(config: SearchConfig) -> SearchResult:
     """Every trial; the result as the JSON that :func:`markdown` (or :func:`confirm_markdown`) lays out."""
     points = grid_points(config.algorithm)
     indices = list(config.confirm) or list(range(len(points)))
@@ -178,7 +218,7 @@ def run(config: SearchConfig) -> dict[str, Any]:
     settings = config.settings()
     start = time.perf_counter()
     done = dict(run_jobs(partial(_run_trial, config=config), jobs, workers=config.workers, desc="trials"))
-    rows = []
+    rows: list[TrialRow] = []
     for index in indices:
         point = points[index]
         runs = [done[Trial(index, s, bool(config.confirm))] for s in range(config.seeds)]
@@ -196,7 +236,7 @@ def run(config: SearchConfig) -> dict[str, Any]:
             }
         )
     order = sorted(range(len(rows)), key=lambda i: (-rows[i]["final_median"], i))
-    result = {
+    result: SearchResult = {
         "schema": CONFIRM_SCHEMA if config.confirm else SCHEMA,
         "config": {k: _plain(v) for k, v in vars(config).items() if k != "workers"},
         "grid": {k: list(v) for k, v in GRIDS[config.algorithm].items()},
@@ -216,7 +256,7 @@ def _plain(value: Any) -> Any:
     return [_plain(v) for v in value] if isinstance(value, tuple) else value
 
 
-def _confirmation_tests(rows: list[dict[str, Any]]) -> list[Comparison]:
+def _confirmation_tests(rows: list[TrialRow]) -> list[Comparison]:
     """Each candidate against the reviewed point (rows[0]), each point against 0.5; Holm over them all."""
     finals = [np.array([seed[-1] for seed in row["score_ratio_per_seed"]]) for row in rows]
     names = [point_name(row["point"]) for row in rows]
@@ -232,7 +272,7 @@ def _confirmation_tests(rows: list[dict[str, Any]]) -> list[Comparison]:
     return holm(tests)
 
 
-def adopted(result: dict[str, Any]) -> dict[str, Any] | None:
+def adopted(result: SearchResult) -> TrialRow | None:
     """The confirmed point to adopt: the highest-scoring candidate significantly above the reviewed values."""
     better = [
         row
@@ -242,7 +282,7 @@ def adopted(result: dict[str, Any]) -> dict[str, Any] | None:
     return max(better, key=lambda row: row["final_median"], default=None)
 
 
-def _opening(result: dict[str, Any], too_short_to: str) -> tuple[dict[str, Any], str, str, list[str]]:
+def _opening(result: SearchResult, too_short_to: str) -> tuple[dict[str, Any], str, str, list[str]]:
     """A report's config, learner label, checkpoint list and (in a smoke run) the line saying so."""
     c = result["config"]
     checkpoints = " / ".join(f"{s:,}" for s in result["trials"][0]["steps"])
@@ -250,7 +290,7 @@ def _opening(result: dict[str, Any], too_short_to: str) -> tuple[dict[str, Any],
     return c, LABELS[c["algorithm"]], checkpoints, smoke
 
 
-def markdown(result: dict[str, Any], command: str) -> str:
+def markdown(result: SearchResult, command: str) -> str:
     """A screen's report: every grid point's curve, ranked by its median last score ratio."""
     c, label, checkpoints, smoke = _opening(result, "choose anything from")
     lines = [
@@ -284,13 +324,13 @@ def markdown(result: dict[str, Any], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _with_settings(result: dict[str, Any]) -> str:
+def _with_settings(result: SearchResult) -> str:
     """The baselines' settings the trials trained with (none in a result saved before there were any)."""
     settings = result.get("settings") or {}
     return f" (with {', '.join(f'{k}={v}' for k, v in settings.items())})" if settings else ""
 
 
-def confirm_markdown(result: dict[str, Any], command: str) -> str:
+def confirm_markdown(result: SearchResult, command: str) -> str:
     """A confirmation's report: every point's curve, the Holm-adjusted tests, and what to adopt."""
     c, label, checkpoints, smoke = _opening(result, "adopt anything from")
     lines = [
@@ -332,7 +372,7 @@ def confirm_markdown(result: dict[str, Any], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _read_screen(path: str, algorithm: str) -> dict[str, Any]:
+def _read_screen(path: str, algorithm: str) -> SearchResult:
     """The screen ``--confirm`` names, or an ``ArgumentValueError`` saying why it cannot be confirmed."""
     try:
         screen = json.loads(Path(path).read_text())
@@ -344,7 +384,7 @@ def _read_screen(path: str, algorithm: str) -> dict[str, Any]:
         raise ArgumentValueError(f"--confirm {path!r} screened {screen['config']['algorithm']}, not {algorithm}")
     if screen["grid"] != {k: list(v) for k, v in GRIDS[algorithm].items()}:
         raise ArgumentValueError(f"--confirm {path!r} screened another grid than GRIDS[{algorithm!r}]")
-    return screen
+    return cast(SearchResult, screen)  # its schema, algorithm and grid checked
 
 
 def main(argv: list[str] | None = None) -> None:
