@@ -24,6 +24,7 @@ from typing import Any
 import aemadm_arena
 from aemadm_arena.envs.tank_arena.replay import Replay, load_replay
 from aemadm_arena.outputs import check_output_folder, write_folder
+from aemadm_arena.tournament.records import TournamentRecord
 
 __all__ = ["evaluation_page", "replay_page", "reproduction_page", "tournament_page", "versions"]
 
@@ -56,7 +57,7 @@ def _document(title: str, body: str, data_id: str, data: Any, script: str) -> st
     )
 
 
-def _config_section(config: dict[str, Any], made_with: dict[str, str]) -> str:
+def _config_section(config: Mapping[str, Any], made_with: dict[str, str]) -> str:
     return (
         "<h2>Configuration and versions</h2>\n"
         f"<pre>{html.escape(json.dumps(config, indent=2, sort_keys=True))}</pre>\n"
@@ -64,7 +65,7 @@ def _config_section(config: dict[str, Any], made_with: dict[str, str]) -> str:
     )
 
 
-def _tournament_body(title: str, config: dict[str, Any], made_with: dict[str, str], notes: list[str]) -> str:
+def _tournament_body(title: str, config: TournamentRecord, made_with: dict[str, str], notes: list[str]) -> str:
     shown = "".join(f'<p class="note" data-role="comparability">{html.escape(note)}</p>\n' for note in notes)
     return f"""<header>
 <h1>{html.escape(title)}</h1>

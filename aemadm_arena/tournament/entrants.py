@@ -38,13 +38,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any, TypedDict
+from typing import Any
 
 import tomllib
 
 import aemadm_arena.agents as agents
 from aemadm_arena.checkpoint import CheckpointError, load_checkpoint
 from aemadm_arena.errors import ArenaError, ArgumentValueError, PlayError
+from aemadm_arena.tournament.records import EntrantRecord
 
 __all__ = [
     "ARENA_ENV_IDS",
@@ -80,16 +81,6 @@ class EntrantPlayError(EntrantError, PlayError):
 
     def __reduce__(self) -> tuple[Any, ...]:  # a worker process's failure keeps its label on the way back
         return type(self), (str(self), self.label)
-
-
-class EntrantRecord(TypedDict):
-    """What identifies an entrant in a store's configuration and an evaluation file."""
-
-    label: str
-    agent: str
-    params: dict[str, Any]
-    checkpoint_sha256: str | None
-    learn: bool
 
 
 @dataclass(frozen=True)

@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 from aemadm_arena.scoring import SESSION, fluctuation, score_ratio, session_sums
 from aemadm_arena.statistics import TOURNAMENT
 from aemadm_arena.tournament.ratings import PRIOR_DRAWS, Pairing, fit_ratings
+from aemadm_arena.tournament.records import SPRTReport, TournamentRecord
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Packed, Rounds
 
@@ -146,12 +147,12 @@ class Leaderboard:
     :func:`~aemadm_arena.tournament.render.plot` and the results page lay it out, and :meth:`to_json` is
     ``leaderboard --format json``."""
 
-    config: dict[str, Any]
+    config: TournamentRecord
     session_rounds: int
     rating_model: RatingModel
     entrants: tuple[Standing, ...]
     cross_table: tuple[CrossCell, ...]
-    sprt: dict[str, Any] | None
+    sprt: SPRTReport | None
 
     def to_json(self) -> dict[str, Any]:
         """Plain JSON data (the stable ``--format json``, sorted when written)."""
@@ -389,7 +390,7 @@ def _cross(played: dict[str, list[tuple[int, str, _Match]]], labels: Sequence[st
     return tuple(cells)
 
 
-def _sprt(config: dict[str, Any], matches: Sequence[_Match]) -> dict[str, Any] | None:
+def _sprt(config: TournamentRecord, matches: Sequence[_Match]) -> SPRTReport | None:
     if not config.get("sprt"):
         return None
     test = SPRT(**config["sprt"])
@@ -399,7 +400,7 @@ def _sprt(config: dict[str, Any], matches: Sequence[_Match]) -> dict[str, Any] |
     return test.report(outcomes, entrant, opponent)
 
 
-def leaderboard(config: dict[str, Any], rounds: Sequence[dict[str, Any]]) -> Leaderboard:
+def leaderboard(config: TournamentRecord, rounds: Sequence[dict[str, Any]]) -> Leaderboard:
     """The leaderboard of a store's rounds (``read_store``): ranked by rating, then label."""
     matches = _matches(rounds)
     labels = sorted({e["label"] for e in config["entrants"] + config["opponents"]})

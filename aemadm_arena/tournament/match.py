@@ -42,6 +42,7 @@ from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive_many, label_key
 from aemadm_arena.tournament.entrants import Entrant, EntrantError, EntrantPlayError
+from aemadm_arena.tournament.records import ArenaRecord
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import RoundRow
 
@@ -114,12 +115,17 @@ class ArenaConfig(ArenaOptions):
         blue_needs, red_needs = (e.needs() if e is not None else (None, None) for e in (blue, red))
         return side_types((self.obs_type, self.action_type), blue_needs, red_needs)
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> ArenaRecord:
         """The arena as a store's configuration says it: plain values, ``friendly_fire`` only where it is on
         and v0's without ``version``, as stores made before either say it, so they resume."""
         plain = self.kwargs()
-        out = {name: plain[name] for name in ("team_sizes", "formation", "obs_type", "action_type", "max_cycles")}
-        out["team_sizes"] = list(self.team_sizes)
+        out: ArenaRecord = {
+            "team_sizes": list(self.team_sizes),
+            "formation": plain["formation"],
+            "obs_type": plain["obs_type"],
+            "action_type": plain["action_type"],
+            "max_cycles": plain["max_cycles"],
+        }
         if self.friendly_fire:
             out["friendly_fire"] = True
         if self.version:

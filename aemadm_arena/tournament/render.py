@@ -18,6 +18,7 @@ from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import SESSION, fluctuation
 from aemadm_arena.statistics import Interval
 from aemadm_arena.tournament.leaderboard import CrossCell, Leaderboard, Rating, ScoreRatio, Standing
+from aemadm_arena.tournament.records import SPRTReport
 
 __all__ = ["CAPTION", "COLUMNS", "CROSS_COLUMNS", "comparability_notes", "plot", "render"]
 
@@ -133,7 +134,7 @@ def _title(board: Leaderboard) -> str:
     return f"{arena['team_sizes'][0]} v {arena['team_sizes'][1]} ({arena['formation']}{version}), {rounds}"
 
 
-def _sprt_line(s: dict[str, Any]) -> str:
+def _sprt_line(s: SPRTReport) -> str:
     """The test's state in words: where the LLR stands against the bounds it stops at."""
     llr, lower, upper = s["llr"], s["lower_bound"], s["upper_bound"]
     where = (

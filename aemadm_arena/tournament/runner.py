@@ -26,7 +26,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -46,6 +46,7 @@ from aemadm_arena.tournament.match import (
     noting_interrupts,
     play_match,
 )
+from aemadm_arena.tournament.records import TournamentRecord
 from aemadm_arena.tournament.sprt import SPRT
 from aemadm_arena.tournament.store import Store
 
@@ -88,18 +89,21 @@ class TournamentConfig:
                 f"--opponents and --seeds 1; got {len(self.entrants)}, {len(self.opponents)} and {self.seeds}"
             )
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> TournamentRecord:
         """The configuration a store is made for (compared on resume); entrants sorted by label, so the
         order they were listed in does not matter."""
-        return {
+        record: TournamentRecord = {
             "entrants": sorted((e.describe() for e in self.entrants), key=lambda d: d["label"]),
             "opponents": sorted((e.describe() for e in self.opponents), key=lambda d: d["label"]),
             "arena": self.arena.to_dict(),
             "rounds": self.rounds,
             "seeds": self.seeds,
             "seed": self.seed,
-            **({"sprt": asdict(self.sprt)} if self.sprt is not None else {}),
         }
+        if self.sprt is not None:
+            sprt = self.sprt
+            record["sprt"] = {"elo0": sprt.elo0, "elo1": sprt.elo1, "alpha": sprt.alpha, "beta": sprt.beta}
+        return record
 
 
 def replays_folder(db: str | os.PathLike[str]) -> Path:

@@ -21,10 +21,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
-from typing import Any
+from dataclasses import dataclass
 
 from aemadm_arena.errors import ArgumentValueError
+from aemadm_arena.tournament.records import SPRTReport
 
 __all__ = ["SPRT", "parse_sprt"]
 
@@ -66,7 +66,7 @@ class SPRT:
         lower, upper = self.bounds
         return "H1" if llr >= upper else "H0" if llr <= lower else None
 
-    def report(self, outcomes: Sequence[float], entrant: str, opponent: str) -> dict[str, Any]:
+    def report(self, outcomes: Sequence[float], entrant: str, opponent: str) -> SPRTReport:
         """The test's state as plain JSON data, with a sentence saying what it decided."""
         llr, decision = self.llr(outcomes), self.decision(outcomes)
         lower, upper = self.bounds
@@ -77,7 +77,10 @@ class SPRT:
         else:
             verdict = f"undecided after {len(outcomes)} rounds: play more (raise --rounds)"
         return {
-            **asdict(self),
+            "elo0": self.elo0,
+            "elo1": self.elo1,
+            "alpha": self.alpha,
+            "beta": self.beta,
             "llr": llr,
             "lower_bound": lower,
             "upper_bound": upper,

@@ -6,9 +6,10 @@ import json
 import os
 import sqlite3
 from pathlib import Path
-from typing import Any
+from typing import cast
 
 from aemadm_arena.errors import ArgumentTypeError
+from aemadm_arena.tournament.records import TournamentRecord
 from aemadm_arena.tournament.store.schema import APP, READABLE, StoreError
 
 __all__ = ["check_path", "config_of", "connect_readonly", "empty_sqlite", "read_meta"]
@@ -46,7 +47,7 @@ def read_meta(path: Path) -> dict[str, str]:
     return meta
 
 
-def config_of(path: Path, meta: dict[str, str]) -> dict[str, Any]:
+def config_of(path: Path, meta: dict[str, str]) -> TournamentRecord:
     """The stored configuration, with the keys the leaderboard reads, or a StoreError naming the store."""
     try:
         config = json.loads(meta["config"])
@@ -57,7 +58,7 @@ def config_of(path: Path, meta: dict[str, str]) -> dict[str, Any]:
         int(config["rounds"]), int(config["seeds"])
     except (KeyError, TypeError, ValueError, json.JSONDecodeError) as exc:
         raise StoreError(f"--db {str(path)!r}: its stored configuration is not a tournament's ({exc!r})") from None
-    return config
+    return cast(TournamentRecord, config)  # the keys the leaderboard reads checked
 
 
 def connect_readonly(path: Path) -> sqlite3.Connection:

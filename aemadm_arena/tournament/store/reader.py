@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from aemadm_arena.errors import ArgumentValueError
+from aemadm_arena.tournament.records import TournamentRecord
 from aemadm_arena.tournament.store._files import check_path, config_of, connect_readonly, empty_sqlite, read_meta
 from aemadm_arena.tournament.store.integrity import LEGACY_DIGESTED, problems
 from aemadm_arena.tournament.store.schema import (
@@ -92,7 +93,7 @@ class StoreContents(NamedTuple):
     """What :func:`read_store` reads: the tournament's configuration, its finished matches (one dict of
     :data:`MATCH_COLUMNS` each) and their rounds."""
 
-    config: dict[str, Any]
+    config: TournamentRecord
     matches: list[dict[str, Any]]
     rounds: Rounds
 

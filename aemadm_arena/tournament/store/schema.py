@@ -8,7 +8,7 @@ so a new field is a new column everywhere at once.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, fields
 from typing import TYPE_CHECKING, Any
 
@@ -110,5 +110,5 @@ class StoreError(ArgumentValueError):
     """A store that cannot be used as asked; the message names the file and what is wrong."""
 
 
-def canonical(config: dict[str, Any]) -> str:
+def canonical(config: Mapping[str, Any]) -> str:
     return json.dumps(config, sort_keys=True, separators=(",", ":"))

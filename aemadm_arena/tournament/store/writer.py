@@ -12,10 +12,11 @@ import fcntl
 import json
 import os
 import sqlite3
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from aemadm_arena.tournament.records import TournamentRecord
 from aemadm_arena.tournament.store._files import check_path, config_of, empty_sqlite, read_meta
 from aemadm_arena.tournament.store.integrity import match_digest, problems
 from aemadm_arena.tournament.store.reader import read_columns
@@ -89,7 +90,7 @@ def _without(stored: dict[str, Any], wanted: dict[str, Any], labels: list[str], 
 class Store:
     """An open store for one tournament configuration; use as a context manager."""
 
-    def __init__(self, path: str | os.PathLike[str], config: dict[str, Any], *, drop: Sequence[str] = ()) -> None:
+    def __init__(self, path: str | os.PathLike[str], config: TournamentRecord, *, drop: Sequence[str] = ()) -> None:
         """Open (or make) the store at ``path`` for ``config``: the same tournament, or a ladder of it. ``drop``:
         labels of stored entrants to remove first, with every match they played (the way on after a broken
         entrant: the rest of the store stays, and the run plays on without it)."""
@@ -104,7 +105,7 @@ class Store:
         if drop and not existing:
             raise StoreError(f"--drop: {str(self.path)!r} holds no tournament yet, so nothing can be dropped")
         if existing:
-            stored = config_of(self.path, read_meta(self.path))
+            stored: dict[str, Any] = dict(config_of(self.path, read_meta(self.path)))
             if drop:
                 stored = _without(stored, wanted, list(drop), self.path)
             if stored != wanted:
@@ -142,7 +143,7 @@ class Store:
                     [("app", APP), ("schema_version", str(SCHEMA_VERSION)), ("config", canonical(config))],
                 )
 
-    def _drop_entrants(self, labels: list[str], remaining: dict[str, Any]) -> None:
+    def _drop_entrants(self, labels: list[str], remaining: Mapping[str, Any]) -> None:
         """Remove every match ``labels`` played and store ``remaining`` as the configuration, in one transaction."""
         marks = ", ".join("?" * len(labels))
         query = f"SELECT match_key FROM matches WHERE blue IN ({marks}) OR red IN ({marks})"
@@ -201,7 +202,7 @@ class Store:
         return [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in self.con.execute(
             f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches ORDER BY match_key")]  # fmt: skip
 
-    def _upgrade_and_check(self, config: dict[str, Any]) -> None:
+    def _upgrade_and_check(self, config: TournamentRecord) -> None:
         """Check every stored match, every column, and remove the damaged ones (:attr:`replayed`); a store
         of schema 2 or 3 is checked by its own digest, then takes schema 4: a digest for every column, and
         no packed copy of the numbers (schema 3's ``packed`` table goes)."""
