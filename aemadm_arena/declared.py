@@ -18,7 +18,7 @@ from typing import Any, TypeVar
 from aemadm_arena._validate import in_range, integer, positive, real
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
-__all__ = ["Check", "Declared", "at_least", "between", "finite", "flag", "names", "param", "whole"]
+__all__ = ["Check", "Declared", "NoParams", "at_least", "between", "finite", "flag", "names", "param", "whole"]
 
 Check = Callable[[Any, str], Any]  # (value, name) -> the value normalised, or an error naming ``name``
 _D = TypeVar("_D", bound="Declared")
@@ -168,3 +168,8 @@ def names(value: Any, name: str) -> tuple[str, ...]:
     if not value or not all(isinstance(x, str) and x for x in value) or len(set(value)) != len(value):
         raise ArgumentValueError(f"{name} must be distinct non-empty names; got {list(value)!r}")
     return tuple(value)
+
+
+@dataclass(frozen=True)
+class NoParams(Declared):
+    """An agent that takes no parameters (the scripted bots)."""

@@ -381,7 +381,7 @@ def _preset(cls: type[TabularAgent | MADMAgent], strategy: str) -> Factory:
 
 def _bot(cls: type[ScriptedBot]) -> Factory:
     def factory(name: str, observation_space: Any, action_space: Any, *, seed: int | None, params: Declared) -> Agent:
-        return cls(name, observation_space, action_space, seed=seed)
+        return cls(name, observation_space, action_space, seed=seed, params=params)
 
     factory.__qualname__ = cls.__qualname__
     return factory

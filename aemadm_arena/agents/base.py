@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from typing import Any, BinaryIO, Protocol, runtime_checkable
+from typing import Any, BinaryIO, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 from gymnasium import spaces
@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena._validate import real
 from aemadm_arena.checkpoint import MAX_ARRAY_BYTES, CheckpointError, load_checkpoint, save_checkpoint
+from aemadm_arena.declared import Declared, NoParams
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.seeding import np_random
 
@@ -48,10 +49,46 @@ class Agent(Protocol):
 
 
 class Seeded:
-    """An agent's one ``numpy.random.Generator``, seeded by the caller."""
+    """What every registry agent is made of: its name, its spaces, its declared parameters and one
+    ``numpy.random.Generator``, seeded by the caller.
 
+    The one constructor: ``params`` (a declared instance, a mapping the declaration parses, or None for the
+    defaults) becomes ``settings``; then a subclass checks the spaces and reads what it needs of them in
+    ``_take_spaces``, and builds the rest of its state from ``settings`` in ``_start``, after the seed.
+    """
+
+    Params: ClassVar[type[Declared]] = NoParams
+    name: str
     seed: int | None
     rng: np.random.Generator
+
+    def __init__(
+        self,
+        name: str,
+        observation_space: spaces.Space[Any],
+        action_space: spaces.Space[Any],
+        *,
+        seed: int | None = None,
+        params: Declared | Mapping[str, Any] | None = None,
+    ) -> None:
+        self.name = name
+        self.observation_space = observation_space
+        self.action_space = action_space
+        self.settings: Any = self._declaration().of(params, owner=repr(name))
+        self._take_spaces()
+        self.reseed(seed)
+        self._start()
+
+    def _declaration(self) -> type[Declared]:
+        """The declaration ``params`` is parsed by."""
+        return self.Params
+
+    def _take_spaces(self) -> None:
+        """Check ``observation_space`` and ``action_space`` (a clear error for one the agent cannot use) and
+        keep what the agent reads of them."""
+
+    def _start(self) -> None:
+        """Build the agent's state from ``settings``."""
 
     def reseed(self, seed: int | None) -> None:
         """Restart the agent's random stream from ``seed`` (an int >= 0, or None for fresh entropy); what it
@@ -121,25 +158,14 @@ class TabularBase(Seeded):
     for their constructor parameters.
     """
 
-    name: str
+    action_space: spaces.Discrete
 
-    def __init__(
-        self,
-        name: str,
-        observation_space: spaces.Space[Any],
-        action_space: spaces.Space[Any],
-        *,
-        seed: int | None = None,
-    ) -> None:
-        self.name = name
-        self.observation_space = observation_space
-        self.masked = _is_masked(observation_space)  # PettingZoo's {"observation", "action_mask"} dict
-        inner = unmasked(observation_space)
-        self.states = _discrete(inner, "observation_space")
-        self.action_space = _discrete(action_space, "action_space")
+    def _take_spaces(self) -> None:
+        self.masked = _is_masked(self.observation_space)  # PettingZoo's {"observation", "action_mask"} dict
+        self.states = _discrete(unmasked(self.observation_space), "observation_space")
+        self.action_space = _discrete(self.action_space, "action_space")
         self.n_states = int(self.states.n)
         self.n_actions = int(self.action_space.n)
-        self.reseed(seed)
 
     def _state(self, observation: Any, name: str = "observation") -> int:
         """Row index of a Discrete observation (or of a masked dict's ``"observation"``), or a clear error."""

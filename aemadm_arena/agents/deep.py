@@ -128,41 +128,34 @@ class DeepAgent(Seeded):
     checkpoint, not used to act).
     """
 
-    def __init__(
-        self,
-        name: str,
-        observation_space: spaces.Space[Any],
-        action_space: spaces.Space[Any],
-        *,
-        seed: int | None = None,
-        params: DeepParams | Mapping[str, Any] | None = None,
-    ) -> None:
+    Params = DeepParams
+
+    def _take_spaces(self) -> None:
+        name, action_space = self.name, self.action_space
         if name not in ALGORITHMS:
             raise ArgumentValueError(f"unknown deep algorithm {name!r} (known: {', '.join(ALGORITHMS)})")
-        self.name = name
-        self.observation_space = observation_space
-        self.action_space = action_space
-        self.masked = _is_masked(observation_space)
-        inner = unmasked(observation_space)
+        self.masked = _is_masked(self.observation_space)
+        inner = unmasked(self.observation_space)
         if not isinstance(inner, (spaces.Box, spaces.Discrete)):
             raise ArgumentTypeError(f"{name} takes a Box or Discrete observation_space; got {inner!r}")
-        params = self.settings = DeepParams.of(params, owner=repr(name))
-        self.features, features = params.features, params.features
+        self.features = self.settings.features
         # SB3 one-hot encodes Discrete(n) as 0..n-1: the network sees observation - start
         if isinstance(inner, spaces.Discrete) and self.features == "raw":
             self.policy_observation_space: spaces.Space[Any] = spaces.Discrete(int(inner.n))
         else:
-            self.policy_observation_space = network_space(inner, features)
+            self.policy_observation_space = network_space(inner, self.features)
         if not isinstance(action_space, spaces.Discrete) and not (
             name == "ppo" and isinstance(action_space, spaces.Box)
         ):
             allowed = "a Discrete or Box" if name == "ppo" else "a Discrete"
             raise ArgumentTypeError(f"{name} takes {allowed} action_space; got {action_space!r}")
+
+    def _start(self) -> None:
+        params = self.settings
         self.net_arch = list(params.net_arch)
-        self.activation = params.activation or ("relu" if name == "dqn" else "tanh")
+        self.activation = params.activation or ("relu" if self.name == "dqn" else "tanh")
         self.deterministic = params.deterministic
         self.hyperparameters = dict(params.hyperparameters or {})
-        self.reseed(seed)
         self.env_id: str | None = None
         self.policy = self._build_policy()
 

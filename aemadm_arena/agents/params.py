@@ -19,7 +19,7 @@ from typing import Any, Literal, get_args
 
 from aemadm_arena import exploration, madm
 from aemadm_arena.agents.deep import DeepParams
-from aemadm_arena.declared import Declared, at_least, between, finite, flag, names, param, whole
+from aemadm_arena.declared import Declared, NoParams, at_least, between, finite, flag, names, param, whole
 from aemadm_arena.errors import ArgumentValueError
 
 __all__ = ["AGENT_PARAMS", "MADMParams", "NoParams", "OneTableParams", "TDParams", "learner_params", "table"]
@@ -29,11 +29,6 @@ RULES: tuple[Rule, ...] = ("q-learning", "sarsa")
 STANDARDIZATIONS = ("scale", "running", "paper")
 RewardSignal = Literal["env", "subtasks"]
 REWARD_SIGNALS: tuple[RewardSignal, ...] = ("env", "subtasks")
-
-
-@dataclass(frozen=True)
-class NoParams(Declared):
-    """A scripted bot: it takes no parameters."""
 
 
 # -- learners ----------------------------------------------------------------------------------------

@@ -107,27 +107,20 @@ def _steer(error: float, tolerance: float = math.radians(15)) -> Body | None:
 class ScriptedBot(Seeded):
     """Base of the bots: parses observations, chooses a body movement, aims and fires where it can."""
 
-    name: str
     shoots: ClassVar[bool] = True
 
-    def __init__(
-        self,
-        name: str,
-        observation_space: spaces.Space[Any],
-        action_space: spaces.Space[Any],
-        *,
-        seed: int | None = None,
-    ) -> None:
+    def _take_spaces(self) -> None:
         sizes = (len(spec.PaperAction), spec.N_FULL_ACTIONS, spec.N_FULL_ACTIONS_V1)
+        action_space = self.action_space
         if not isinstance(action_space, spaces.Discrete) or int(action_space.n) not in sizes:
             raise ArgumentTypeError(
                 f"scripted bots need the tank arena's Discrete({sizes[0]}), Discrete({sizes[1]}) or (v1) "
                 f"Discrete({sizes[2]}) action_space; got {action_space!r}"
             )
-        self.name, self.observation_space, self.action_space = name, observation_space, action_space
         self.full_actions = int(action_space.n) in sizes[1:]
         self.aims_v1 = int(action_space.n) == spec.N_FULL_ACTIONS_V1  # v1's gun turns by any of its bins
-        self.reseed(seed)
+
+    def _start(self) -> None:
         self.steps = 0
 
     def body(self, view: View) -> Body:
@@ -206,8 +199,8 @@ class Walls(ScriptedBot):
 
     _leg_steps: ClassVar[int] = 60
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
+    def _start(self) -> None:
+        super()._start()
         self.target: float | None = None
 
     def save(self, path: str | os.PathLike[str] | BinaryIO) -> None:

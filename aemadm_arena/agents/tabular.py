@@ -35,19 +35,18 @@ class _TDLearner(TabularBase):
 
     Decision: type[Declared]  # the declaration part beyond TD's and the strategy's
 
-    def __init__(
-        self,
-        name: str,
-        observation_space: spaces.Space[Any],
-        action_space: spaces.Space[Any],
-        *,
-        seed: int | None = None,
-        strategy: str,
-        params: Declared | Mapping[str, Any] | None = None,
-    ) -> None:
-        settings: Any = learner_params(strategy, self.Decision).of(params, owner=repr(name))
-        self.settings = settings
-        super().__init__(name, observation_space, action_space, seed=seed)
+    def __init__(self, name: str, observation_space: spaces.Space[Any], action_space: spaces.Space[Any],
+                 strategy: str, *, seed: int | None = None, params: Declared | Mapping[str, Any] | None = None,
+                 ) -> None:  # fmt: skip
+        """``strategy``: the exploration strategy's name (:data:`aemadm_arena.exploration.STRATEGIES`)."""
+        self.strategy_name = strategy
+        super().__init__(name, observation_space, action_space, seed=seed, params=params)
+
+    def _declaration(self) -> type[Declared]:
+        return learner_params(self.strategy_name, self.Decision)
+
+    def _start(self) -> None:
+        settings, strategy = self.settings, self.strategy_name
         self.alpha: float = settings.alpha
         self.gamma: float = settings.gamma
         self.rule: Rule = settings.rule
@@ -58,10 +57,6 @@ class _TDLearner(TabularBase):
         self._pending: tuple[int, int] | None = None  # SARSA: (s', a') chosen while learning, taken by act
         self.subtasks: tuple[str, ...] = ()
         self.standardizer: RunningScale | RunningStandardizer | None = None
-        self._configure(settings)
-
-    def _configure(self, settings: Any) -> None:
-        """Take the decision's values from ``settings`` (the declared instance)."""
 
     def _values(self, state: int) -> NDArray[np.float64]:
         """The values the strategy is greedy on in ``state``."""
@@ -254,7 +249,9 @@ class TabularAgent(_TDLearner):
 
     Decision = OneTableParams
 
-    def _configure(self, settings: Any) -> None:
+    def _start(self) -> None:
+        super()._start()
+        settings = self.settings
         self.reward: RewardSignal = settings.reward
         if settings.subtasks is not None:
             self._set_subtasks(settings.subtasks)
@@ -308,7 +305,9 @@ class MADMAgent(_TDLearner):
 
     Decision = MADMParams
 
-    def _configure(self, settings: Any) -> None:
+    def _start(self) -> None:
+        super()._start()
+        settings = self.settings
         self.learn_subtasks: bool = settings.learn_subtasks
         self.standardization: str = settings.standardization
         self.warmup: int = settings.warmup
