@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from aemadm_arena._figures import pyplot, save
 from aemadm_arena.evaluation.records import (
     EvaluationRecord,
     IntervalRecord,
@@ -96,10 +97,7 @@ def _standing(standing: StandingRecord) -> str:
 
 def plot(data: EvaluationRecord, path: Path) -> Path:
     """Each scenario's score ratio with its interval, and the suite's aggregates, in one figure."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     names = [s["name"] for s in data["scenarios"]]
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 0.4 * len(names) + 1.6), width_ratios=(3, 2))
@@ -108,9 +106,7 @@ def plot(data: EvaluationRecord, path: Path) -> Path:
     _bars(right, ["IQM", "mean", "median"], [agg["iqm"], agg["mean"], agg["median"]], "over the suite")
     title = f"{data['entrant']['label']} on {data['suite']}" + (" (smoke run)" if data["quick"] else "")
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -191,10 +187,7 @@ def _separation_lines(table: ReferenceTable) -> list[str]:
 
 def plot_table(table: ReferenceTable, folder: Path, *, seed: int = 0) -> list[Path]:
     """The reference table's figures: aggregate intervals, performance profiles, probability of improvement."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     from aemadm_arena.evaluation import aggregate
 
@@ -207,10 +200,7 @@ def plot_table(table: ReferenceTable, folder: Path, *, seed: int = 0) -> list[Pa
     fig, axes = plt.subplots(1, 3, figsize=(13, 0.35 * len(labels) + 1.5), sharey=True)
     for ax, name in zip(axes, ("iqm", "mean", "optimality_gap"), strict=True):
         _bars(ax, labels, [duel[label][name] for label in labels], name.replace("_", " ") + f" ({len(names)} 1 v 1)")
-    fig.tight_layout()
-    paths.append(folder / "aggregates.png")
-    fig.savefig(paths[-1], dpi=100)
-    plt.close(fig)
+    paths.append(save(fig, folder / "aggregates.png"))
 
     taus = np.linspace(0, 1, 41)
     scores = {e["entrant"]["label"]: scores_on(e, names, "reference table") for e in entries}
@@ -225,10 +215,7 @@ def plot_table(table: ReferenceTable, folder: Path, *, seed: int = 0) -> list[Pa
     ax.set_ylabel(f"fraction of runs with score > tau ({len(names)} 1 v 1 scenarios)")
     ax.axvline(0.5, color="#555555", linestyle="--", linewidth=1)
     ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    paths.append(folder / "performance_profiles.png")
-    fig.savefig(paths[-1], dpi=100)
-    plt.close(fig)
+    paths.append(save(fig, folder / "performance_profiles.png"))
 
     poi = table["probability_of_improvement"]
     order = [poi["labels"].index(label) for label in labels]
@@ -240,8 +227,5 @@ def plot_table(table: ReferenceTable, folder: Path, *, seed: int = 0) -> list[Pa
     ax.set_xlabel("Y")
     ax.set_ylabel("X")
     fig.colorbar(image, ax=ax, label="P(X > Y)")
-    fig.tight_layout()
-    paths.append(folder / "probability_of_improvement.png")
-    fig.savefig(paths[-1], dpi=100)
-    plt.close(fig)
+    paths.append(save(fig, folder / "probability_of_improvement.png"))
     return paths

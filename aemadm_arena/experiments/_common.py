@@ -18,7 +18,7 @@ from aemadm_arena.report.page import reproduction_page
 from aemadm_arena.seeding import derive
 from aemadm_arena.statistics import SUMMARIES, median_interval
 
-__all__ = ["Summary", "at_least_one", "job_seed", "reproduce_with", "summarize"]
+__all__ = ["Experiment", "Summary", "at_least_one", "job_seed", "summarize"]
 
 J = TypeVar("J", bound=Hashable)
 R = TypeVar("R")
@@ -67,45 +67,54 @@ def summarize(values: Sequence[float], *, seed: int = 0) -> Summary:
     return Summary(interval.value, low, high, int(x.size), int(np.isfinite(x).sum()))
 
 
-def reproduce_with(
-    name: str,
-    config_type: Any,
-    run: Callable[[Any], Any],
-    markdown: Callable[[Any, str], str],
-    plot: Callable[[Any, Path], list[Path]],
-    out_dir: str | Path,
-    *,
-    quick: bool,
-    seeds: int | None,
-    workers: int | None,
-    extra: dict[str, Any] | None = None,
-    flags: str = "",
-) -> list[Path]:
-    """What every ``reproduce`` does: check ``out_dir`` first, build the config (``config_type.smoke()`` or the
-    full one, with the overrides), run, write ``NAME.json``, ``NAME.md`` and the plots (under ``figures/``)
-    into a staging folder beside ``out_dir``, and swap it in only when everything is written. Finished
-    jobs are kept beside ``out_dir`` until then (:mod:`aemadm_arena.jobs.cache`): the same
-    command after a stop resumes."""
-    out = check_output_folder(out_dir)
-    recover(out)
-    config = config_type.smoke() if quick else config_type()
-    overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
-    config = replace(config, **overrides, **(extra or {}))
-    with jobcache.resuming(out, name, config) as cache:
-        result = run(config)
-    command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "") + (f" --seeds {seeds}" if seeds else "")
-    command += flags
+@dataclass(frozen=True)
+class Experiment:
+    """A figure's experiment: its name, its config type (with a ``smoke()`` for ``--quick``), how it runs, how
+    its report and its figures are made from the result."""
 
-    def fill(staged: Path) -> list[str]:
-        (staged / "figures").mkdir()
-        data = json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n"
-        (staged / f"{name}.json").write_text(data)
-        report = markdown(result, command)
-        (staged / f"{name}.md").write_text(report + "\n")
-        figures = [p.name for p in plot(result, staged / "figures")]
-        reproduction_page(staged, name, report)
-        return figures
+    name: str
+    config_type: Any
+    run: Callable[[Any], Any]
+    markdown: Callable[[Any, str], str]
+    plot: Callable[[Any, Path], list[Path]]
 
-    figures = write_folder(out, fill)
-    shutil.rmtree(cache, ignore_errors=True)
-    return [out / f"{name}.json", out / f"{name}.md", out / "index.html", *(out / "figures" / f for f in figures)]
+    def reproduce(
+        self,
+        out_dir: str | Path,
+        *,
+        quick: bool = False,
+        seeds: int | None = None,
+        workers: int | None = None,
+        extra: dict[str, Any] | None = None,
+        flags: str = "",
+    ) -> list[Path]:
+        """Run the experiment and write ``NAME.json``, ``NAME.md`` and its figures (under ``figures/``) to
+        ``out_dir``: check ``out_dir`` first, build the config (``config_type.smoke()`` or the full one, with
+        the overrides and ``extra``), run, write into a staging folder beside ``out_dir``, and swap it in only
+        when everything is written. Finished jobs are kept beside ``out_dir`` until then
+        (:mod:`aemadm_arena.jobs.cache`): the same command after a stop resumes. ``flags``: the command's
+        flags beyond ``--quick`` and ``--seeds``, for the report's provenance."""
+        name, run, markdown, plot = self.name, self.run, self.markdown, self.plot
+        out = check_output_folder(out_dir)
+        recover(out)
+        config = self.config_type.smoke() if quick else self.config_type()
+        overrides = {k: v for k, v in {"seeds": seeds, "workers": workers}.items() if v is not None}
+        config = replace(config, **overrides, **(extra or {}))
+        with jobcache.resuming(out, name, config) as cache:
+            result = run(config)
+        command = f"aemadm-arena reproduce {name}" + (" --quick" if quick else "")
+        command += (f" --seeds {seeds}" if seeds else "") + flags
+
+        def fill(staged: Path) -> list[str]:
+            (staged / "figures").mkdir()
+            data = json.dumps(result.to_json(), indent=2, sort_keys=True, allow_nan=False) + "\n"
+            (staged / f"{name}.json").write_text(data)
+            report = markdown(result, command)
+            (staged / f"{name}.md").write_text(report + "\n")
+            figures = [p.name for p in plot(result, staged / "figures")]
+            reproduction_page(staged, name, report)
+            return figures
+
+        figures = write_folder(out, fill)
+        shutil.rmtree(cache, ignore_errors=True)
+        return [out / f"{name}.json", out / f"{name}.md", out / "index.html", *(out / "figures" / f for f in figures)]

@@ -56,12 +56,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 import aemadm_arena.agents as agents
+from aemadm_arena._figures import pyplot, save
 from aemadm_arena.agents.features import check_features
 from aemadm_arena.arena_spec import ArenaOptions, Formation
 from aemadm_arena.envs.tank_duel import TankDuelEnv
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._arena import LEARNERS, TABLE2, fight
-from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
+from aemadm_arena.experiments._common import Experiment, at_least_one, job_seed
 from aemadm_arena.experiments._stats import smoke_banner
 from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.jobs import run_jobs
@@ -680,10 +681,7 @@ def run(config: BaselinesConfig | None = None) -> BaselinesResult:
 
 def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
     """Sample-efficiency curves: score ratio per robot against tracker by env steps of training."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     arenas = result.config.arenas
     curves = {arena: {row["label"]: row for row in result.curves(arena)} for arena in arenas}
@@ -711,11 +709,11 @@ def plot(result: BaselinesResult, out_dir: Path) -> list[Path]:
                 ax.set_ylabel("score ratio per robot")
             if row == rows - 1 or not groups[-1]:
                 ax.set_xlabel("env steps of training")
-    fig.suptitle(f"Median and its 95% bootstrap CI over {result.config.seeds} training seeds", fontsize=10)
-    fig.tight_layout()
-    path = out_dir / "baselines_sample_efficiency.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save(
+        fig,
+        out_dir / "baselines_sample_efficiency.png",
+        title=f"Median and its 95% bootstrap CI over {result.config.seeds} training seeds",
+    )
     return [
         path,
         *([_plot_marl(result, out_dir)] if result.marl else []),
@@ -760,9 +758,7 @@ def plot_against_tracker(rows: Sequence[TrackerRow], path: Path, *, xlabel: str,
     ax.set(xlabel=xlabel, ylabel="score ratio per robot", title=title)
     ax.title.set_fontsize(9)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1015,7 +1011,5 @@ def reproduce(
         if v1_steps is not None:
             extra["v1_steps"] = v1_steps
             flags += f" --v1-steps {v1_steps}"
-    return reproduce_with(
-        "baselines", BaselinesConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers,
-        extra=extra, flags=flags,
-    )  # fmt: skip
+    experiment = Experiment("baselines", BaselinesConfig, run, markdown, plot)
+    return experiment.reproduce(out_dir, quick=quick, seeds=seeds, workers=workers, extra=extra, flags=flags)

@@ -44,6 +44,7 @@ from typing import Any
 
 import numpy as np
 
+from aemadm_arena._figures import pyplot, save
 from aemadm_arena.experiments._arena import (
     LEARNERS,
     MADM_KINDS,
@@ -55,7 +56,7 @@ from aemadm_arena.experiments._arena import (
     ratios,
     stage1_jobs,
 )
-from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
+from aemadm_arena.experiments._common import Experiment, at_least_one, job_seed
 from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import fluctuation, fluctuation_spread, score_ratio
@@ -305,10 +306,7 @@ def run(config: ConfrontationConfig | None = None) -> ConfrontationResult:
 
 def plot(result: ConfrontationResult, out_dir: Path) -> list[Path]:
     """Figs 5-6 (score ratio per session, median and IQR over seeds) and Figs 7-8 (its first difference)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     paths = []
     styles = ("-", "--", ":", "-.")
@@ -334,10 +332,7 @@ def plot(result: ConfrontationResult, out_dir: Path) -> list[Path]:
         for ax in grid[:, 0]:
             ax.set_ylabel("score ratio (Eq 28)" if kind == "score_ratio" else "change of the score ratio")
         fig.suptitle(f"Median over {result.config.seeds} seeds" + (" and IQR" if kind == "score_ratio" else ""))
-        fig.tight_layout()
-        path = out_dir / f"confrontation_{kind}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
+        path = save(fig, out_dir / f"confrontation_{kind}.png")
         paths.append(path)
     return paths
 
@@ -446,10 +441,4 @@ def markdown(result: ConfrontationResult, command: str) -> str:
     return "\n".join(lines)
 
 
-def reproduce(
-    out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
-) -> list[Path]:
-    """Run the experiment and write ``confrontation.json``, ``confrontation.md`` and the PNGs to ``out_dir``."""
-    return reproduce_with(
-        "confrontation", ConfrontationConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers
-    )
+reproduce = Experiment("confrontation", ConfrontationConfig, run, markdown, plot).reproduce

@@ -32,9 +32,10 @@ from typing import Any
 import numpy as np
 
 import aemadm_arena.agents as agents
+from aemadm_arena._figures import pyplot, save
 from aemadm_arena.envs.migration import GOAL_REWARD, MigrationEnv
 from aemadm_arena.errors import ArgumentValueError
-from aemadm_arena.experiments._common import Summary, job_seed, reproduce_with, summarize
+from aemadm_arena.experiments._common import Experiment, Summary, job_seed, summarize
 from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.statistics import Comparison, compare_unpaired, holm
@@ -273,10 +274,7 @@ def _style(index: int) -> dict[str, Any]:
 
 def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
     """One PNG per tree: the median tracked value (IQR band), the share of runs converged, the epsilon used."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     paths = []
     for layers, by_label in result.curves.items():
@@ -323,10 +321,7 @@ def plot(result: MigrationResult, out_dir: Path) -> list[Path]:
             title="exploration used (median over seeds)",
         )
         ax.legend(fontsize=7, loc="upper left")
-        fig.tight_layout()
-        path = out_dir / f"migration_{layers}_layers_{name.lower()}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
+        path = save(fig, out_dir / f"migration_{layers}_layers_{name.lower()}.png")
         paths.append(path)
     return paths
 
@@ -402,10 +397,4 @@ def markdown(result: MigrationResult, command: str) -> str:
     return "\n".join(lines)
 
 
-def reproduce(
-    out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
-) -> list[Path]:
-    """Run the experiment and write ``migration.json``, ``migration.md`` and the PNGs to ``out_dir``."""
-    return reproduce_with(
-        "migration", MigrationConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers
-    )
+reproduce = Experiment("migration", MigrationConfig, run, markdown, plot).reproduce

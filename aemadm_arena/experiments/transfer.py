@@ -30,9 +30,10 @@ from typing import Any
 import numpy as np
 
 import aemadm_arena.agents as agents
+from aemadm_arena._figures import pyplot, save
 from aemadm_arena.arena_spec import Formation
 from aemadm_arena.experiments._arena import Pretrain, TrainRobot, fight, learner_entrant, prepare, ratios, stage1_jobs
-from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with
+from aemadm_arena.experiments._common import Experiment, at_least_one, job_seed
 from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.statistics import Comparison, compare_paired, holm
@@ -208,10 +209,7 @@ def run(config: TransferConfig | None = None) -> TransferResult:
 
 def plot(result: TransferResult, out_dir: Path) -> list[Path]:
     """Figs 11-12: the score ratio per session with and without transfer, both readings."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, grid = plt.subplots(2, 2, figsize=(12, 7.5), sharex=True)
     for col, group in enumerate(GROUPS):
@@ -232,11 +230,7 @@ def plot(result: TransferResult, out_dir: Path) -> list[Path]:
             ax.legend(fontsize=7)
     for ax in grid[1]:
         ax.set_xlabel("round")
-    fig.suptitle(f"Median and IQR over {result.config.seeds} seeds", fontsize=10)
-    fig.tight_layout()
-    path = out_dir / "transfer_score_ratio.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save(fig, out_dir / "transfer_score_ratio.png", title=f"Median and IQR over {result.config.seeds} seeds")
     return [path]
 
 
@@ -346,10 +340,4 @@ def _pretraining(result: TransferResult) -> list[str]:
     return [text + ".", ""]
 
 
-def reproduce(
-    out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
-) -> list[Path]:
-    """Run the experiment and write ``transfer.json``, ``transfer.md`` and the PNG to ``out_dir``."""
-    return reproduce_with(
-        "transfer", TransferConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers
-    )
+reproduce = Experiment("transfer", TransferConfig, run, markdown, plot).reproduce

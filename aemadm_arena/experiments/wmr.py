@@ -39,8 +39,9 @@ from typing import Any
 import numpy as np
 
 import aemadm_arena.agents as agents
+from aemadm_arena._figures import pyplot, save
 from aemadm_arena.envs.wmr.env import DEFAULT_BETAS, WMRServoEnv
-from aemadm_arena.experiments._common import at_least_one, job_seed, reproduce_with, summarize
+from aemadm_arena.experiments._common import Experiment, at_least_one, job_seed, summarize
 from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.seeding import words
@@ -226,10 +227,7 @@ def run(config: WMRConfig | None = None) -> WMRResult:
 def plot(result: WMRResult, out_dir: Path) -> list[Path]:
     """Fig 10: the two diagonal corners' errors over time on the real plant, one panel per method; and the
     mean epsilon of every training episode of the epsilon-based learners."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, grid = plt.subplots(3, 3, figsize=(13, 9.6), sharey=True, sharex=True)
     axes = grid.ravel()
@@ -253,10 +251,7 @@ def plot(result: WMRResult, out_dir: Path) -> list[Path]:
     fig.suptitle(
         "Feature errors of two diagonal corners on WMRServoReal-v0 (median and IQR over the test runs)", fontsize=10
     )
-    fig.tight_layout()
-    path = out_dir / "wmr_feature_error.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save(fig, out_dir / "wmr_feature_error.png")
 
     fig, ax = plt.subplots(figsize=(7, 4))
     for index, (method, trainings) in enumerate(result.train_epsilons.items()):
@@ -271,10 +266,7 @@ def plot(result: WMRResult, out_dir: Path) -> list[Path]:
     ax.set(xlabel="training episode", ylabel="mean epsilon used (median over trainings)", ylim=(-0.02, 1.02))
     ax.set_title("How much each epsilon-based learner explored while training", fontsize=10)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    eps_path = out_dir / "wmr_epsilon.png"
-    fig.savefig(eps_path, dpi=100)
-    plt.close(fig)
+    eps_path = save(fig, out_dir / "wmr_epsilon.png")
     return [path, eps_path]
 
 
@@ -370,8 +362,4 @@ def markdown(result: WMRResult, command: str) -> str:
     return "\n".join(lines)
 
 
-def reproduce(
-    out_dir: str | Path, *, quick: bool = False, seeds: int | None = None, workers: int | None = None
-) -> list[Path]:
-    """Run the experiment and write ``wmr.json``, ``wmr.md`` and the PNG to ``out_dir``."""
-    return reproduce_with("wmr", WMRConfig, run, markdown, plot, out_dir, quick=quick, seeds=seeds, workers=workers)
+reproduce = Experiment("wmr", WMRConfig, run, markdown, plot).reproduce

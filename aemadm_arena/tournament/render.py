@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from aemadm_arena._files import replacing
+from aemadm_arena._figures import pyplot, save
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import SESSION, fluctuation
 from aemadm_arena.statistics import Interval
@@ -277,10 +277,7 @@ def plot(board: Leaderboard, out_dir: str | Path) -> list[Path]:
             f"--plot: the curves need 2 sessions of {SESSION} rounds per match; this store has {rounds} rounds "
             "a match (raise --rounds)"
         )
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -301,14 +298,5 @@ def plot(board: Leaderboard, out_dir: str | Path) -> list[Path]:
         if name == "fluctuation":
             ax.axhline(0.0, color="k", lw=0.8)
         ax.legend(fontsize=7)
-        fig.tight_layout()
-        paths.append(_save_atomically(fig, out / f"{name}.png"))
-        plt.close(fig)
+        paths.append(save(fig, out / f"{name}.png"))
     return paths
-
-
-def _save_atomically(fig: Any, path: Path) -> Path:
-    """Write the figure beside ``path`` and rename it over: a full disk leaves the old file whole."""
-    with replacing(path, suffix=".png") as temporary:
-        fig.savefig(temporary, dpi=100)
-    return path

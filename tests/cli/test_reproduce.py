@@ -1,5 +1,7 @@
 """``aemadm-arena reproduce``: quick runs, output folders checked first and replaced whole."""
 
+import dataclasses
+
 import pytest
 
 from aemadm_arena.cli import main
@@ -28,7 +30,7 @@ def test_reproduce_checks_its_output_folder_before_any_work(out, tmp_path, monke
     assert "--out" in err and ("empty path" in err or "is a file, not a folder" in err)
 
 
-def test_a_reproduction_replaces_its_folder_whole_and_a_failed_one_keeps_the_old(tmp_path, monkeypatch):
+def test_a_reproduction_replaces_its_folder_whole_and_a_failed_one_keeps_the_old(tmp_path):
     from aemadm_arena.experiments import migration
 
     out = tmp_path / "m"
@@ -38,13 +40,12 @@ def test_a_reproduction_replaces_its_folder_whole_and_a_failed_one_keeps_the_old
     def broken_plot(result, folder):
         raise OSError("disk full")
 
-    monkeypatch.setattr(migration, "plot", broken_plot)
+    failing = dataclasses.replace(migration.reproduce.__self__, plot=broken_plot)  # the experiment, its plot broken
     with pytest.raises(OSError, match="disk full"):
-        migration.reproduce(out / "migration", quick=True, seeds=1, workers=1)
+        failing.reproduce(out / "migration", quick=True, seeds=1, workers=1)
     assert (out / "migration" / "migration.json").read_bytes() == before
     names = sorted(p.name for p in out.iterdir())  # no staging folder left behind; the finished jobs kept
     assert len(names) == 2 and names[0].startswith(".migration.migration.jobs-") and names[1] == "migration"
-    monkeypatch.undo()
     assert main(["reproduce", "migration", "--quick", "--seeds", "1", "--workers", "1", "--out", str(out)]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["migration"]  # done: the kept jobs go
     assert (out / "migration" / "migration.json").read_bytes() == before

@@ -9,7 +9,7 @@ def test_a_sigterm_while_writing_removes_the_staging_folder(tmp_path):
     script = f"""
 import time
 from dataclasses import dataclass
-from aemadm_arena.experiments._common import reproduce_with
+from aemadm_arena.experiments._common import Experiment
 
 @dataclass(frozen=True)
 class Config:
@@ -27,8 +27,8 @@ def slow_plot(result, folder):
     time.sleep(60)
     return []
 
-reproduce_with("demo", Config, lambda c: Result(), lambda r, c: "report", slow_plot, {str(tmp_path / "out")!r},
-               quick=True, seeds=None, workers=None)
+Experiment("demo", Config, lambda c: Result(), lambda r, c: "report", slow_plot).reproduce({str(tmp_path / "out")!r},
+                                                                                      quick=True)
 """
     proc = subprocess.Popen([sys.executable, "-c", script])
     deadline = time.time() + 60

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from aemadm_arena.experiments._common import reproduce_with
+from aemadm_arena.experiments._common import Experiment
 from aemadm_arena.jobs import cache as jobcache
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.tournament.entrants import Entrant
@@ -89,15 +89,15 @@ def test_a_stopped_reproduction_resumes_and_its_cache_goes_when_it_is_done(tmp_p
         return Result([v for _, v in run_jobs(job, [(s,) for s in range(config.seeds)], workers=1, desc="x")])
 
     out = tmp_path / "out"
-    args = (lambda r, c: "report", lambda r, f: [], out)
+    report, plot = (lambda r, c: "report"), (lambda r, f: [])
     with pytest.raises(RuntimeError, match="stopped"):
-        reproduce_with("demo", Config, lambda c: experiment(c, fail_at=2), *args, quick=False, seeds=None, workers=None)
+        Experiment("demo", Config, lambda c: experiment(c, fail_at=2), report, plot).reproduce(out)
     assert ran == [(0,), (1,)] and len(list(tmp_path.glob(".out.demo.jobs-*"))) == 1
     ran.clear()
-    reproduce_with("demo", Config, experiment, *args, quick=False, seeds=None, workers=None)
+    Experiment("demo", Config, experiment, report, plot).reproduce(out)
     assert ran == [(2,), (3,)]  # only what the stopped run had not finished
     assert (out / "demo.json").read_text().count("30") == 1 and not list(tmp_path.glob(".out.demo.jobs-*"))
-    reproduce_with("demo", Config, experiment, *args, quick=False, seeds=2, workers=None)  # another config
+    Experiment("demo", Config, experiment, report, plot).reproduce(out, seeds=2)  # another config
     assert ran == [(2,), (3,), (0,), (1,)]
 
 
