@@ -803,6 +803,24 @@ def _own_fields(out, a_rf, r, w, h, cfg) -> None:
     out[8] = math.cos(gun)
 
 
+@kernel(inline="always")
+def _observed_without_vector(n, r, a_rf, a_ri, paper_obs, enemies, n_enemies, paper_out, vector_out, icfg,
+                             two_pi) -> bool:  # fmt: skip
+    """Robot ``r``'s observation where it is not a vector to compute: a dead robot kept by
+    ``dead_agents="keep"`` sees 0 or zeros (one that just died sees where it fell), a paper-observing robot its
+    state. True where it was written."""
+    if not a_ri[r, ALIVE] and icfg[I_KEEP_DEAD]:
+        if paper_obs[r]:
+            paper_out[n, r] = 0
+        else:
+            vector_out[n, r, :] = 0.0
+        return True
+    if paper_obs[r]:
+        paper_out[n, r] = _paper_state(a_rf, a_ri, enemies, n_enemies, r, two_pi)
+        return True
+    return False
+
+
 @kernel()
 def observe(observing, rf, ri, paper_obs, enemies, n_enemies, slots, paper_out, vector_out, cfg, icfg) -> None:
     """Every robot's observation in every arena with ``observing[n]``: the env's ``_observe_paper`` and
@@ -813,16 +831,10 @@ def observe(observing, rf, ri, paper_obs, enemies, n_enemies, slots, paper_out, 
             continue
         a_rf, a_ri = rf[n], ri[n]
         for r in range(icfg[I_ROBOTS]):
-            if not a_ri[r, ALIVE] and icfg[I_KEEP_DEAD]:  # else a robot that just died sees where it fell
-                if paper_obs[r]:
-                    paper_out[n, r] = 0
-                else:
-                    vector_out[n, r, :] = 0.0
+            if _observed_without_vector(n, r, a_rf, a_ri, paper_obs, enemies, n_enemies, paper_out, vector_out, icfg,
+                                        two_pi):  # fmt: skip
                 continue
             me_x, me_y, heading = a_rf[r, X], a_rf[r, Y], a_rf[r, HEADING]
-            if paper_obs[r]:
-                paper_out[n, r] = _paper_state(a_rf, a_ri, enemies, n_enemies, r, two_pi)
-                continue
             out = vector_out[n, r]
             _own_fields(out, a_rf, r, w, h, cfg)
             at = 9
@@ -859,16 +871,10 @@ def observe_v1(observing, rf, ri, paper_obs, team, enemies, n_enemies, paper_out
             continue
         a_rf, a_ri = rf[n], ri[n]
         for r in range(n_robots):
-            if not a_ri[r, ALIVE] and icfg[I_KEEP_DEAD]:
-                if paper_obs[r]:
-                    paper_out[n, r] = 0
-                else:
-                    vector_out[n, r, :] = 0.0
+            if _observed_without_vector(n, r, a_rf, a_ri, paper_obs, enemies, n_enemies, paper_out, vector_out, icfg,
+                                        two_pi):  # fmt: skip
                 continue
             me_x, me_y, heading = a_rf[r, X], a_rf[r, Y], a_rf[r, HEADING]
-            if paper_obs[r]:
-                paper_out[n, r] = _paper_state(a_rf, a_ri, enemies, n_enemies, r, two_pi)
-                continue
             out = vector_out[n, r]
             _own_fields(out, a_rf, r, w, h, cfg)
             living = 0
