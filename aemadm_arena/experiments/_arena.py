@@ -25,7 +25,7 @@ Decisions of the protocol the paper leaves open (each also a line of the reports
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -45,6 +45,7 @@ __all__ = [
     "LEARNERS",
     "TABLE2",
     "Learner",
+    "Prepared",
     "Pretrain",
     "TrainRobot",
     "fight",
@@ -141,7 +142,7 @@ def prepare(
     base_seed: int,
     pretrain_blocks: int,
     train_rounds: int,
-) -> Any:
+) -> Pretrained | Entrant:
     """A reproduction's first stage: the sub-task tables (:class:`Pretrain`) or a trained, frozen robot
     (:class:`TrainRobot`, ``robots[k]`` as label, registry name, parameters), seeded by the job's key."""
     seed = job_seed(base_seed, job.seed_key)
@@ -149,6 +150,26 @@ def prepare(
         return pretrain(seed, max_blocks=pretrain_blocks)
     label, name, params = robots[job.robot]
     return trained_robot(label, name, params, rounds=train_rounds, seed=seed)
+
+
+@dataclass
+class Prepared:
+    """One seed's first stage: Algorithm 1's sub-task tables and the trained, frozen robots by label."""
+
+    tables: Pretrained | None = None
+    robots: dict[str, Entrant] = field(default_factory=dict)
+
+    def keep(self, job: Pretrain | TrainRobot, done: Pretrained | Entrant) -> None:
+        """Keep what ``job`` made: the tables, or the robot under its label."""
+        if isinstance(done, Pretrained):
+            self.tables = done
+        else:
+            self.robots[done.label] = done
+
+    def subtask_tables(self) -> Pretrained:
+        if self.tables is None:
+            raise RuntimeError("the sub-task tables of this seed were not trained")  # a bug: stage 1 runs first
+        return self.tables
 
 
 def stage1_jobs(seeds: int, robots: int) -> list[Pretrain | TrainRobot]:

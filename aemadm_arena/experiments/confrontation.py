@@ -40,7 +40,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, replace
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, TypedDict
 
 import numpy as np
 
@@ -48,6 +48,7 @@ from aemadm_arena._figures import pyplot, save
 from aemadm_arena.experiments._arena import (
     LEARNERS,
     MADM_KINDS,
+    Prepared,
     Pretrain,
     TrainRobot,
     fight,
@@ -61,7 +62,9 @@ from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import fluctuation, fluctuation_spread, score_ratio
 from aemadm_arena.statistics import Comparison, compare_paired, holm
+from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig
+from aemadm_arena.training.algorithm1 import Pretrained, SubtaskReport
 
 __all__ = ["FIGHTS", "FIGURES", "ConfrontationConfig", "claims", "reproduce", "run"]
 
@@ -112,7 +115,19 @@ FIGURES: dict[str, Figure] = {
     "Fig 6 (eps = 0.05), robots learning": Figure(EG_GREEDY, PAPER_FIVE, reading="robots learning", robot_learns=True),
 }
 FIGHTS: tuple[tuple[str, str], ...] = tuple((fig, learner) for fig, f in FIGURES.items() for learner in f.fought)
-STAGE1 = ("sub-task tables", *ROBOTS)
+Measure = Literal["ratio", "fluctuation"]
+MEASURES: tuple[Measure, ...] = ("ratio", "fluctuation")
+
+
+class FightRecord(TypedDict):
+    """One fight of a learner against its robot, one seed: the score ratio per session (Eq 28), over the
+    whole fight, its fluctuation, the share of rounds won and the learner's mean epsilon over the last 50."""
+
+    sessions: Any  # numpy's per-session ratios in memory, a list of floats in the JSON
+    ratio: float
+    fluctuation: float
+    won: float
+    epsilon_last_50: float | None
 
 
 @dataclass(frozen=True)
@@ -122,7 +137,7 @@ class Claim:
 
     a: str
     b: str
-    measure: str
+    measure: Measure
     paper: bool
     text: str
 
@@ -202,7 +217,7 @@ class Fight:
         return (2, self.index, self.seed_index)
 
 
-def _stage1(job: Pretrain | TrainRobot, config: ConfrontationConfig) -> Any:
+def _stage1(job: Pretrain | TrainRobot, config: ConfrontationConfig) -> Pretrained | Entrant:
     robots = [(label, name, params) for label, (name, params) in ROBOTS.items()]
     return prepare(
         job,
@@ -213,46 +228,46 @@ def _stage1(job: Pretrain | TrainRobot, config: ConfrontationConfig) -> Any:
     )
 
 
-def _stage2(job: Fight, config: ConfrontationConfig, prepared: dict[int, dict[str, Any]]) -> dict:
+def _stage2(job: Fight, config: ConfrontationConfig, prepared: dict[int, Prepared]) -> FightRecord:
     seed_index = job.seed_index
     figure, label = FIGHTS[job.index]
     f = FIGURES[figure]
-    robot = prepared[seed_index][f.robot]
+    robot = prepared[seed_index].robots[f.robot]
     if f.robot_learns:
         robot = replace(robot, learn=True)
-    learner = learner_entrant(label, prepared[seed_index]["sub-task tables"].tables, reward=f.reward)
+    learner = learner_entrant(label, prepared[seed_index].subtask_tables().tables, reward=f.reward)
     rows, _ = fight(learner, robot, ArenaConfig(), rounds=config.rounds, seed=job_seed(config.base_seed, job.seed_key))
     sessions = ratios(rows)["eq28"]
     blue = sum(r.total for r in rows if r.side == "blue")
     red = sum(r.total for r in rows if r.side == "red")
     eps = [r.epsilon for r in rows if r.side == "blue" and r.epsilon is not None]
-    return {
-        "sessions": sessions,
-        "ratio": float(score_ratio(blue, red)),
-        "fluctuation": fluctuation_spread(sessions),
-        "won": sum(1 for r in rows if r.side == "blue" and r.won) / config.rounds,
-        "epsilon_last_50": float(np.mean(eps[-50:])) if eps else None,
-    }
+    return FightRecord(
+        sessions=sessions,
+        ratio=float(score_ratio(blue, red)),
+        fluctuation=fluctuation_spread(sessions),
+        won=sum(1 for r in rows if r.side == "blue" and r.won) / config.rounds,
+        epsilon_last_50=float(np.mean(eps[-50:])) if eps else None,
+    )
 
 
 @dataclass
 class ConfrontationResult:
     config: ConfrontationConfig
-    fights: dict[str, dict[str, list[dict[str, Any]]]]  # figure -> learner -> one result per seed
-    pretraining: list[dict[str, dict[str, Any]]]  # per seed: sub-task -> Algorithm 1's report
+    fights: dict[str, dict[str, list[FightRecord]]]  # figure -> learner -> one result per seed
+    pretraining: list[dict[str, SubtaskReport]]  # per seed: sub-task -> Algorithm 1's report
 
-    def runs(self, figure: str, learner: str) -> list[dict[str, Any]]:
+    def runs(self, figure: str, learner: str) -> list[FightRecord]:
         f = FIGURES[figure]
         return self.fights[f.base if learner in f.borrow and f.base else figure][learner]
 
-    def values(self, figure: str, learner: str, what: str) -> np.ndarray:
+    def values(self, figure: str, learner: str, what: Literal["ratio", "fluctuation", "won"]) -> np.ndarray:
         return np.array([r[what] for r in self.runs(figure, learner)], dtype=np.float64)
 
     def comparisons(self, figure: str, family: str = "paper") -> list[tuple[Claim, Comparison]]:
         """The claims of ``figure`` in ``family`` (``"paper"`` or ``"extra"``), paired by seed; Holm-adjusted
         within each figure's family and measure (Figs 5-6 for the ratio, Figs 7-8 for the fluctuation)."""
         out: list[tuple[Claim, Comparison]] = []
-        for measure in ("ratio", "fluctuation"):
+        for measure in MEASURES:
             picked = [c for c in claims(figure) if c.measure == measure and c.paper == (family == "paper")]
             tests = [
                 compare_paired(
@@ -291,16 +306,16 @@ class ConfrontationResult:
 def run(config: ConfrontationConfig | None = None) -> ConfrontationResult:
     config = config or ConfrontationConfig()
     stage1 = stage1_jobs(config.seeds, len(ROBOTS))
-    prepared: dict[int, dict[str, Any]] = {s: {} for s in range(config.seeds)}
-    for job, out in run_jobs(partial(_stage1, config=config), stage1, workers=config.workers, desc="train"):
-        prepared[job.seed_index][STAGE1[0] if isinstance(job, Pretrain) else STAGE1[job.robot + 1]] = out
+    prepared = {s: Prepared() for s in range(config.seeds)}
+    for job, made in run_jobs(partial(_stage1, config=config), stage1, workers=config.workers, desc="train"):
+        prepared[job.seed_index].keep(job, made)
     stage2 = [Fight(f, s) for s in range(config.seeds) for f in range(len(FIGHTS))]
     fn = partial(_stage2, config=config, prepared=prepared)
-    fights: dict[str, dict[str, list[dict[str, Any]]]] = {fig: {} for fig in FIGURES}
+    fights: dict[str, dict[str, list[FightRecord]]] = {fig: {} for fig in FIGURES}
     for fought, out in run_jobs(fn, stage2, workers=config.workers, desc="fights"):
         figure, learner = FIGHTS[fought.index]
         fights[figure].setdefault(learner, []).append(out)
-    pretraining = [prepared[s]["sub-task tables"].report() for s in range(config.seeds)]
+    pretraining = [prepared[s].subtask_tables().report() for s in range(config.seeds)]
     return ConfrontationResult(config, fights, pretraining)
 
 

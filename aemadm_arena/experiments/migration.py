@@ -27,7 +27,7 @@ import itertools
 from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -136,7 +136,17 @@ class MigrationRun:
     seed: int
 
 
-def run_one(job: MigrationRun, config: MigrationConfig) -> dict[str, Any]:
+class MigrationRecord(TypedDict):
+    """One method, one tree, one seed: where its tracked Q-value converged (steps, episodes; ``inf``: it did
+    not within the budget), and that value and the mean epsilon at the curve's sampled steps."""
+
+    steps: float
+    episodes: float
+    curve: np.ndarray
+    epsilon: np.ndarray
+
+
+def run_one(job: MigrationRun, config: MigrationConfig) -> MigrationRecord:
     """Train one method on one tree with one seed; return its convergence point and a sampled curve."""
     layers, seed_index = job.layers, job.seed
     method = METHODS[job.method]
@@ -169,12 +179,12 @@ def run_one(job: MigrationRun, config: MigrationConfig) -> dict[str, Any]:
     last_out = -1 if outside.size == 0 else int(outside[-1])
     converged = last_out + 1 < budget
     sample = sampled_steps(budget, config.curve_points) - 1
-    return {
-        "steps": last_out + 2 if converged else float("inf"),
-        "episodes": int(episode_of_step[last_out + 1]) if converged else float("inf"),
-        "curve": trace[sample],
-        "epsilon": epsilon[sample],
-    }
+    return MigrationRecord(
+        steps=last_out + 2 if converged else float("inf"),
+        episodes=int(episode_of_step[last_out + 1]) if converged else float("inf"),
+        curve=trace[sample],
+        epsilon=epsilon[sample],
+    )
 
 
 @dataclass

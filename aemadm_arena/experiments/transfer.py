@@ -25,14 +25,23 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, replace
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, TypedDict, cast
 
 import numpy as np
 
 import aemadm_arena.agents as agents
 from aemadm_arena._figures import pyplot, save
 from aemadm_arena.arena_spec import Formation
-from aemadm_arena.experiments._arena import Pretrain, TrainRobot, fight, learner_entrant, prepare, ratios, stage1_jobs
+from aemadm_arena.experiments._arena import (
+    Prepared,
+    Pretrain,
+    TrainRobot,
+    fight,
+    learner_entrant,
+    prepare,
+    ratios,
+    stage1_jobs,
+)
 from aemadm_arena.experiments._common import Experiment, at_least_one, job_seed
 from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
@@ -40,6 +49,7 @@ from aemadm_arena.statistics import Comparison, compare_paired, holm
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig
 from aemadm_arena.tournament.store import RoundRow
+from aemadm_arena.training.algorithm1 import Pretrained, SubtaskReport
 
 __all__ = ["PAPER", "TransferConfig", "reproduce", "run"]
 
@@ -87,7 +97,7 @@ class Fresh:
     seed_index: int
 
 
-def _prepare(job: Pretrain | TrainRobot, config: TransferConfig) -> Any:
+def _prepare(job: Pretrain | TrainRobot, config: TransferConfig) -> Pretrained | Entrant:
     return prepare(
         job,
         [ROBOT],
@@ -97,23 +107,43 @@ def _prepare(job: Pretrain | TrainRobot, config: TransferConfig) -> Any:
     )
 
 
-def _measure(rows: list[RoundRow], rounds: int) -> dict[str, Any]:
-    out: dict[str, Any] = {}
+class Phases(TypedDict):
+    """One reading of a fight's score ratio: per session, and its mean over all, the early and the late
+    sessions."""
+
+    sessions: list[float]
+    all: float
+    early: float
+    late: float
+
+
+#: one fight: each reading of the score ratio (eq28, per_robot) and the share of rounds won
+Measured = dict[str, Phases | float]
+Phase = Literal["all", "early", "late"]
+PHASES: tuple[Phase, ...] = ("all", "early", "late")
+
+
+def _phases(run: Measured, reading: str) -> Phases:
+    return cast(Phases, run[reading])
+
+
+def _measure(rows: list[RoundRow], rounds: int) -> Measured:
+    out: Measured = {}
     for reading, sessions in ratios(rows).items():
         early = EARLY_ROUNDS // 10
-        out[reading] = {
-            "sessions": [float(x) for x in sessions],
-            "all": float(np.mean(sessions)),
-            "early": float(np.mean(sessions[:early])) if sessions.size > early else float(np.mean(sessions)),
-            "late": float(np.mean(sessions[early:])) if sessions.size > early else float(np.mean(sessions)),
-        }
+        out[reading] = Phases(
+            sessions=[float(x) for x in sessions],
+            all=float(np.mean(sessions)),
+            early=float(np.mean(sessions[:early])) if sessions.size > early else float(np.mean(sessions)),
+            late=float(np.mean(sessions[early:])) if sessions.size > early else float(np.mean(sessions)),
+        )
     out["won"] = sum(1 for r in rows if r.side == "blue" and r.won) / rounds
     return out
 
 
-def _chain(seed_index: int, config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
+def _chain(seed_index: int, config: TransferConfig, prepared: dict[int, Prepared]) -> dict[str, Measured]:
     """Source task, then group 1 and group 2 with transfer: one agent carried through."""
-    tables, robot = prepared[seed_index]["tables"].tables, prepared[seed_index]["robot"]
+    tables, robot = prepared[seed_index].subtask_tables().tables, prepared[seed_index].robots[ROBOT[0]]
     seed = partial(job_seed, config.base_seed)
     _, agent = fight(
         learner_entrant("AE-MADM", tables),
@@ -122,7 +152,7 @@ def _chain(seed_index: int, config: TransferConfig, prepared: dict[int, dict[str
         rounds=config.source_rounds,
         seed=seed((3, seed_index)),
     )
-    out = {}
+    out: dict[str, Measured] = {}
     for g, (group, arena) in enumerate(GROUPS.items()):
         carried = agents.transfer(agent, seed=seed((4, g, seed_index)), keep_exploration=config.keep_exploration)
         entrant = Entrant.from_agent("AE-MADM with TF", carried)
@@ -131,16 +161,16 @@ def _chain(seed_index: int, config: TransferConfig, prepared: dict[int, dict[str
     return out
 
 
-def _fresh(job: Fresh, config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
+def _fresh(job: Fresh, config: TransferConfig, prepared: dict[int, Prepared]) -> Measured:
     g, seed_index = job.group, job.seed_index
     arena = list(GROUPS.values())[g]
-    entrant = learner_entrant("AE-MADM", prepared[seed_index]["tables"].tables)
-    robot = prepared[seed_index]["robot"]
+    entrant = learner_entrant("AE-MADM", prepared[seed_index].subtask_tables().tables)
+    robot = prepared[seed_index].robots[ROBOT[0]]
     rows, _ = fight(entrant, robot, arena, rounds=config.rounds, seed=job_seed(config.base_seed, (6, g, seed_index)))
     return _measure(rows, config.rounds)
 
 
-def _job(job: Chain | Fresh, config: TransferConfig, prepared: dict[int, dict[str, Any]]) -> dict[str, Any]:
+def _job(job: Chain | Fresh, config: TransferConfig, prepared: dict[int, Prepared]) -> dict[str, Measured] | Measured:
     if isinstance(job, Chain):
         return _chain(job.seed_index, config, prepared)
     return _fresh(job, config, prepared)
@@ -149,21 +179,21 @@ def _job(job: Chain | Fresh, config: TransferConfig, prepared: dict[int, dict[st
 @dataclass
 class TransferResult:
     config: TransferConfig
-    runs: dict[str, dict[str, list[dict[str, Any]]]]  # group -> "with TF" / "without TF" -> per seed
-    pretraining: list[dict[str, dict[str, Any]]]  # per seed: sub-task -> Algorithm 1's report
+    runs: dict[str, dict[str, list[Measured]]]  # group -> "with TF" / "without TF" -> per seed
+    pretraining: list[dict[str, SubtaskReport]]  # per seed: sub-task -> Algorithm 1's report
 
     @property
     def splits(self) -> bool:
         """Whether the fights are longer than the paper's early phase, so 'early' and 'late' differ."""
         return self.config.rounds > EARLY_ROUNDS
 
-    def values(self, group: str, side: str, reading: str, what: str) -> np.ndarray:
-        return np.array([r[reading][what] for r in self.runs[group][side]], dtype=np.float64)
+    def values(self, group: str, side: str, reading: str, what: Phase) -> np.ndarray:
+        return np.array([_phases(r, reading)[what] for r in self.runs[group][side]], dtype=np.float64)
 
     def comparisons(self, group: str, reading: str = "per_robot") -> list[Comparison]:
         """With TF against without TF over all rounds, the first 220 and the rest; paired by seed, Holm.
         Fights of at most 220 rounds (a smoke run) have no late phase: only 'all' is tested."""
-        phases = ("all", "early", "late") if self.splits else ("all",)
+        phases = PHASES if self.splits else PHASES[:1]
         return holm(
             [
                 compare_paired(
@@ -190,21 +220,21 @@ class TransferResult:
 def run(config: TransferConfig | None = None) -> TransferResult:
     config = config or TransferConfig()
     first = stage1_jobs(config.seeds, 1)
-    prepared: dict[int, dict[str, Any]] = {s: {} for s in range(config.seeds)}
-    for job, out in run_jobs(partial(_prepare, config=config), first, workers=config.workers, desc="train"):
-        prepared[job.seed_index]["tables" if isinstance(job, Pretrain) else "robot"] = out
+    prepared = {s: Prepared() for s in range(config.seeds)}
+    for job, made in run_jobs(partial(_prepare, config=config), first, workers=config.workers, desc="train"):
+        prepared[job.seed_index].keep(job, made)
     jobs: list[Chain | Fresh] = []
     for s in range(config.seeds):
         jobs += [Chain(s), *(Fresh(g, s) for g in range(len(GROUPS)))]
     fn = partial(_job, config=config, prepared=prepared)
-    runs: dict[str, dict[str, list[dict[str, Any]]]] = {g: {"with TF": [], "without TF": []} for g in GROUPS}
+    runs: dict[str, dict[str, list[Measured]]] = {g: {"with TF": [], "without TF": []} for g in GROUPS}
     for fought, out in run_jobs(fn, jobs, workers=config.workers, desc="fights"):
         if isinstance(fought, Chain):
             for group in GROUPS:
-                runs[group]["with TF"].append(out[group])
+                runs[group]["with TF"].append(cast(dict[str, Measured], out)[group])
         else:
-            runs[list(GROUPS)[fought.group]]["without TF"].append(out)
-    return TransferResult(config, runs, [prepared[s]["tables"].report() for s in range(config.seeds)])
+            runs[list(GROUPS)[fought.group]]["without TF"].append(cast(Measured, out))
+    return TransferResult(config, runs, [prepared[s].subtask_tables().report() for s in range(config.seeds)])
 
 
 def plot(result: TransferResult, out_dir: Path) -> list[Path]:
@@ -217,7 +247,7 @@ def plot(result: TransferResult, out_dir: Path) -> list[Path]:
         for row, (reading, even) in enumerate((("per_robot", 0.5), ("eq28", 1 / (1 + k)))):
             ax = grid[row, col]
             for side, style in (("with TF", "-"), ("without TF", "--")):
-                curves = np.stack([r[reading]["sessions"] for r in result.runs[group][side]])
+                curves = np.stack([_phases(r, reading)["sessions"] for r in result.runs[group][side]])
                 x = np.arange(1, curves.shape[1] + 1) * 10
                 q25, q50, q75 = np.percentile(curves, [25, 50, 75], axis=0)
                 (line,) = ax.plot(x, q50, style, label=f"AE-MADM {side}")
@@ -260,7 +290,7 @@ def _score_row(result: TransferResult, group: str, side: str) -> str:
         if result.splits or what == "all"
         else "-"
         for reading in ("per_robot", "eq28")
-        for what in ("all", "early", "late")
+        for what in PHASES
     }
     won = np.median([r["won"] for r in result.runs[group][side]])
     paper = PAPER.get(group, {}).get(side, "-")

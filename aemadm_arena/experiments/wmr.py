@@ -34,7 +34,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, replace
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -111,7 +111,15 @@ def _train(method: str, seed: int, config: WMRConfig) -> tuple[Any, list[int], l
     return agent, lengths, epsilons
 
 
-def _test(policy: Any, plant: str, seed_index: int, config: WMRConfig) -> list[dict[str, Any]]:
+class ServoRun(TypedDict):
+    """One test run on one plant: the steps to converge (``inf``: not within the episode) and the diagonal
+    points' pixel errors at every step."""
+
+    steps: float
+    diagonal_error: np.ndarray
+
+
+def _test(policy: Any, plant: str, seed_index: int, config: WMRConfig) -> list[ServoRun]:
     env = WMRServoEnv(plant=plant)
     runs = []
     for k in range(config.tests_per_seed):
@@ -122,7 +130,8 @@ def _test(policy: Any, plant: str, seed_index: int, config: WMRConfig) -> list[d
             diagonal.append(np.linalg.norm(info["pixels"][list(DIAGONAL)] - env.desired_pixels[list(DIAGONAL)], axis=1))
             if terminated or truncated:
                 break
-        runs.append({"steps": env.steps if info["converged"] else float("inf"), "diagonal_error": np.array(diagonal)})
+        steps = env.steps if info["converged"] else float("inf")
+        runs.append(ServoRun(steps=steps, diagonal_error=np.array(diagonal)))
     return runs
 
 

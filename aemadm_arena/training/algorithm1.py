@@ -20,7 +20,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from functools import partial
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -30,12 +30,21 @@ from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.seeding import words
 from aemadm_arena.training.loop import run_episode, subtask_reward
 
-__all__ = ["LEARNER", "SUBTASKS", "Pretrained", "pretrain_subtasks"]
+__all__ = ["LEARNER", "SUBTASKS", "Pretrained", "SubtaskReport", "pretrain_subtasks"]
 
 #: the arena's sub-tasks, in the order MADM's decision matrix has them
 SUBTASKS = ("attack", "evade", "avoid_collision")
 #: each sub-task's learner unless told otherwise: epsilon-greedy Q-learning with the paper's Table 2 rates
 LEARNER = ("epsilon-greedy", {"alpha": 0.1, "gamma": 0.9, "epsilon": 0.1})
+
+
+class SubtaskReport(TypedDict):
+    """How Algorithm 1 went on one sub-task: the episodes it took, whether it converged, the last block's
+    relative change (None where it was not finite)."""
+
+    episodes: int
+    converged: bool
+    change: float | None
 
 
 @dataclass(frozen=True)
@@ -49,14 +58,14 @@ class Pretrained:
     converged: dict[str, bool]
     change: dict[str, float]
 
-    def report(self) -> dict[str, dict[str, Any]]:
+    def report(self) -> dict[str, SubtaskReport]:
         """Per sub-task: episodes, converged and the last block's relative change (JSON-ready)."""
         return {
-            name: {
-                "episodes": self.episodes[name],
-                "converged": self.converged[name],
-                "change": self.change[name] if np.isfinite(self.change[name]) else None,
-            }
+            name: SubtaskReport(
+                episodes=self.episodes[name],
+                converged=self.converged[name],
+                change=self.change[name] if np.isfinite(self.change[name]) else None,
+            )
             for name in self.tables
         }
 
