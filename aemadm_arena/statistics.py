@@ -39,7 +39,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any, Literal
+from typing import Any, Literal, TypedDict
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -58,6 +58,7 @@ __all__ = [
     "Bootstrap",
     "Comparison",
     "Interval",
+    "TestRecord",
     "censor",
     "compare_paired",
     "compare_to_even",
@@ -161,6 +162,21 @@ def censor(values: ArrayLike, at: float) -> NDArray[np.float64]:
     return np.where(np.isfinite(x), x, float(at))
 
 
+class TestRecord(TypedDict):
+    """A :class:`Comparison` as JSON (``Comparison.to_dict``)."""
+
+    a: str
+    b: str
+    test: str
+    n: int
+    difference: float
+    low: float
+    high: float
+    p: float
+    p_holm: float | None
+    direction: int
+
+
 @dataclass(frozen=True)
 class Comparison:
     """``a`` against ``b`` on one measure (lower is better): the test, its p-values and the CI of the difference."""
@@ -217,8 +233,11 @@ class Comparison:
         word = "FASTER than" if self.a_is_lower else "SLOWER than"
         return f"{self.a} is {word} {self.b} ({self.evidence(unit)})."
 
-    def to_dict(self) -> dict[str, Any]:
-        return dict(self.__dict__)
+    def to_dict(self) -> TestRecord:
+        return TestRecord(
+            a=self.a, b=self.b, test=self.test, n=self.n, difference=self.difference, low=self.low,
+            high=self.high, p=self.p, p_holm=self.p_holm, direction=self.direction,
+        )  # fmt: skip
 
 
 def compare_unpaired(

@@ -68,7 +68,7 @@ from aemadm_arena.experiments._stats import table as comparison_table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import words
-from aemadm_arena.statistics import Comparison, compare_paired, compare_to_even, holm, median_interval
+from aemadm_arena.statistics import Comparison, TestRecord, compare_paired, compare_to_even, holm, median_interval
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.leaderboard import leaderboard
 from aemadm_arena.tournament.match import ArenaConfig
@@ -146,14 +146,14 @@ class Curve(TypedDict):
 
 class CurveRow(Curve):
     label: str
-    last_vs_first: dict[str, Any]  # a Comparison's record
+    last_vs_first: TestRecord
 
 
 class TrackerRow(Curve):
     label: str
     last_range: list[float]
     train_wall_s: float
-    against_tracker: dict[str, Any]  # a Comparison's record
+    against_tracker: TestRecord
 
 
 class TableRow(TypedDict):

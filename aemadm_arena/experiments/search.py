@@ -55,7 +55,7 @@ from aemadm_arena.experiments.baselines import DEEP, BaselinesConfig, _train_dee
 from aemadm_arena.jobs import cache as jobcache
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.outputs import check_output_folder, write_folder
-from aemadm_arena.statistics import Comparison, compare_to_even, compare_unpaired, holm
+from aemadm_arena.statistics import Comparison, TestRecord, compare_to_even, compare_unpaired, holm
 from aemadm_arena.tournament.entrants import split_spec
 from aemadm_arena.training.hyperparameters import HYPERPARAMETERS
 
@@ -123,7 +123,7 @@ class SearchResult(TypedDict):
     trials: list[TrialRow]
     ranking: list[int]
     wall_s: float
-    tests: NotRequired[list[dict[str, Any]]]  # a confirmation's Comparisons
+    tests: NotRequired[list[TestRecord]]  # a confirmation's Comparisons
 
 
 def grid_points(algorithm: str) -> list[Point]:

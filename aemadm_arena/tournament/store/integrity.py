@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from aemadm_arena.tournament.records import TournamentRecord
-from aemadm_arena.tournament.store.schema import ROUND_COLUMNS, column_kind
+from aemadm_arena.tournament.store.schema import ROUND_COLUMNS, MatchRow, column_kind
 
 __all__ = ["LEGACY_DIGESTED", "column_digest", "legacy_digest", "match_digest", "problems"]
 
@@ -77,7 +77,7 @@ def _digest_problem(stored: str, columns: Mapping[str, Any], legacy: bool) -> st
 
 
 def problems(
-    config: TournamentRecord, matches: Sequence[dict[str, Any]], columns: Mapping[str, Sequence[Any]], *,
+    config: TournamentRecord, matches: Sequence[MatchRow], columns: Mapping[str, Sequence[Any]], *,
     legacy: bool = False,
 ) -> dict[str, str]:  # fmt: skip
     """``{match key: what is wrong}`` for every match whose rows fail its digests or the configuration.

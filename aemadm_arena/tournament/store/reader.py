@@ -7,7 +7,7 @@ import sqlite3
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, NamedTuple, overload
+from typing import Any, NamedTuple, cast, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +22,7 @@ from aemadm_arena.tournament.store.schema import (
     ROUND_COLUMNS,
     SCHEMA_VERSION,
     TEXT_COLUMNS,
+    MatchRow,
     StoreError,
     column_kind,
 )
@@ -94,8 +95,14 @@ class StoreContents(NamedTuple):
     :data:`MATCH_COLUMNS` each) and their rounds."""
 
     config: TournamentRecord
-    matches: list[dict[str, Any]]
+    matches: list[MatchRow]
     rounds: Rounds
+
+
+def read_matches(con: sqlite3.Connection) -> list[MatchRow]:
+    """Every finished match of an open store, in match-key order."""
+    query = f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches ORDER BY match_key"
+    return [cast(MatchRow, dict(zip(MATCH_COLUMNS, r, strict=True))) for r in con.execute(query)]
 
 
 def read_store(path: str | os.PathLike[str], *, columns: Sequence[str] = ROUND_COLUMNS) -> StoreContents:
@@ -121,8 +128,7 @@ def read_store(path: str | os.PathLike[str], *, columns: Sequence[str] = ROUND_C
     con = connect_readonly(path)
     try:
         con.execute("BEGIN")  # one snapshot for both tables, even while a tournament writes
-        matches = [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in con.execute(
-            f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches ORDER BY match_key")]  # fmt: skip
+        matches = read_matches(con)
         table = read_columns(con, wanted)
     finally:
         con.close()

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, fields
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 from aemadm_arena.envs.tank_arena.result import RobotResult
 from aemadm_arena.errors import ArgumentValueError
@@ -27,6 +27,7 @@ __all__ = [
     "SCHEMA",
     "SCHEMA_VERSION",
     "TEXT_COLUMNS",
+    "MatchRow",
     "RoundRow",
     "StoreError",
     "canonical",
@@ -83,7 +84,22 @@ _TYPES = {f.name: str(f.type) for f in fields(RoundRow)}
 TEXT_COLUMNS = tuple(name for name, kind in _TYPES.items() if kind == "str")
 #: the round columns that may be NULL (a robot whose agent has no epsilon)
 NULLABLE = tuple(name for name, kind in _TYPES.items() if kind.endswith("| None"))
-MATCH_COLUMNS = ("match_key", "blue", "red", "seed_index", "wall_s", "rounds", "digest")
+
+
+class MatchRow(TypedDict):
+    """A finished match, as the ``matches`` table holds it: its key (JSON ``[blue, red, seed index]``), the
+    entrants, its wall-clock, how many rounds it played and the digest of its rounds' columns."""
+
+    match_key: str
+    blue: str
+    red: str
+    seed_index: int
+    wall_s: float
+    rounds: int
+    digest: str
+
+
+MATCH_COLUMNS = tuple(MatchRow.__annotations__)
 
 
 def column_kind(name: str) -> str:

@@ -19,10 +19,9 @@ from typing import Any
 from aemadm_arena.tournament.records import TournamentRecord
 from aemadm_arena.tournament.store._files import check_path, config_of, empty_sqlite, read_meta
 from aemadm_arena.tournament.store.integrity import match_digest, problems
-from aemadm_arena.tournament.store.reader import read_columns
+from aemadm_arena.tournament.store.reader import read_columns, read_matches
 from aemadm_arena.tournament.store.schema import (
     APP,
-    MATCH_COLUMNS,
     ROUND_COLUMNS,
     SCHEMA,
     SCHEMA_VERSION,
@@ -198,17 +197,13 @@ class Store:
     def finished(self) -> set[str]:
         return {key for (key,) in self.con.execute("SELECT match_key FROM matches")}
 
-    def _matches(self) -> list[dict[str, Any]]:
-        return [dict(zip(MATCH_COLUMNS, r, strict=True)) for r in self.con.execute(
-            f"SELECT {', '.join(MATCH_COLUMNS)} FROM matches ORDER BY match_key")]  # fmt: skip
-
     def _upgrade_and_check(self, config: TournamentRecord) -> None:
         """Check every stored match, every column, and remove the damaged ones (:attr:`replayed`); a store
         of schema 2 or 3 is checked by its own digest, then takes schema 4: a digest for every column, and
         no packed copy of the numbers (schema 3's ``packed`` table goes)."""
         (version,) = self.con.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
         legacy = version != str(SCHEMA_VERSION)
-        matches = self._matches()
+        matches = read_matches(self.con)
         table = read_columns(self.con, ROUND_COLUMNS)
         columns = {c: table.column(c) for c in ROUND_COLUMNS}
         self.replayed = problems(config, matches, columns, legacy=legacy)
