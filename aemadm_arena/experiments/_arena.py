@@ -26,12 +26,14 @@ Decisions of the protocol the paper leaves open (each also a line of the reports
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import numpy as np
 
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.experiments._common import job_seed
+from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import SESSION, ratio_readings
 from aemadm_arena.seeding import derive_many
 from aemadm_arena.tournament.entrants import Entrant
@@ -49,6 +51,7 @@ __all__ = [
     "Pretrain",
     "TrainRobot",
     "fight",
+    "first_stage",
     "prepare",
     "pretrain",
     "ratios",
@@ -170,6 +173,18 @@ class Prepared:
         if self.tables is None:
             raise RuntimeError("the sub-task tables of this seed were not trained")  # a bug: stage 1 runs first
         return self.tables
+
+
+def first_stage(config: Any, robots: list[tuple[str, str, dict[str, Any]]]) -> dict[int, Prepared]:
+    """Every seed's first stage (the sub-task tables, and each of ``robots`` trained and frozen), on the
+    config's workers: ``config`` has ``seeds``, ``base_seed``, ``pretrain_blocks``, ``train_rounds`` and
+    ``workers``."""
+    job = partial(prepare, robots=robots, base_seed=config.base_seed, pretrain_blocks=config.pretrain_blocks,
+                  train_rounds=config.train_rounds)  # fmt: skip
+    prepared = {s: Prepared() for s in range(config.seeds)}
+    for done, made in run_jobs(job, stage1_jobs(config.seeds, len(robots)), workers=config.workers, desc="train"):
+        prepared[done.seed_index].keep(done, made)
+    return prepared
 
 
 def stage1_jobs(seeds: int, robots: int) -> list[Pretrain | TrainRobot]:

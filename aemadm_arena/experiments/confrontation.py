@@ -49,22 +49,18 @@ from aemadm_arena.experiments._arena import (
     LEARNERS,
     MADM_KINDS,
     Prepared,
-    Pretrain,
-    TrainRobot,
     fight,
+    first_stage,
     learner_entrant,
-    prepare,
     ratios,
-    stage1_jobs,
 )
 from aemadm_arena.experiments._common import Experiment, at_least_one, job_seed
 from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
 from aemadm_arena.scoring import fluctuation, fluctuation_spread, score_ratio
 from aemadm_arena.statistics import Comparison, compare_paired, holm
-from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig
-from aemadm_arena.training.algorithm1 import Pretrained, SubtaskReport
+from aemadm_arena.training.algorithm1 import SubtaskReport
 
 __all__ = ["FIGHTS", "FIGURES", "ConfrontationConfig", "claims", "reproduce", "run"]
 
@@ -217,17 +213,6 @@ class Fight:
         return (2, self.index, self.seed_index)
 
 
-def _stage1(job: Pretrain | TrainRobot, config: ConfrontationConfig) -> Pretrained | Entrant:
-    robots = [(label, name, params) for label, (name, params) in ROBOTS.items()]
-    return prepare(
-        job,
-        robots,
-        base_seed=config.base_seed,
-        pretrain_blocks=config.pretrain_blocks,
-        train_rounds=config.train_rounds,
-    )
-
-
 def _stage2(job: Fight, config: ConfrontationConfig, prepared: dict[int, Prepared]) -> FightRecord:
     seed_index = job.seed_index
     figure, label = FIGHTS[job.index]
@@ -305,10 +290,7 @@ class ConfrontationResult:
 
 def run(config: ConfrontationConfig | None = None) -> ConfrontationResult:
     config = config or ConfrontationConfig()
-    stage1 = stage1_jobs(config.seeds, len(ROBOTS))
-    prepared = {s: Prepared() for s in range(config.seeds)}
-    for job, made in run_jobs(partial(_stage1, config=config), stage1, workers=config.workers, desc="train"):
-        prepared[job.seed_index].keep(job, made)
+    prepared = first_stage(config, [(label, name, params) for label, (name, params) in ROBOTS.items()])
     stage2 = [Fight(f, s) for s in range(config.seeds) for f in range(len(FIGHTS))]
     fn = partial(_stage2, config=config, prepared=prepared)
     fights: dict[str, dict[str, list[FightRecord]]] = {fig: {} for fig in FIGURES}

@@ -32,16 +32,7 @@ import numpy as np
 import aemadm_arena.agents as agents
 from aemadm_arena._figures import pyplot, save
 from aemadm_arena.arena_spec import Formation
-from aemadm_arena.experiments._arena import (
-    Prepared,
-    Pretrain,
-    TrainRobot,
-    fight,
-    learner_entrant,
-    prepare,
-    ratios,
-    stage1_jobs,
-)
+from aemadm_arena.experiments._arena import Prepared, fight, first_stage, learner_entrant, ratios
 from aemadm_arena.experiments._common import Experiment, at_least_one, job_seed
 from aemadm_arena.experiments._stats import claim, smoke_banner, table
 from aemadm_arena.jobs import run_jobs
@@ -49,7 +40,7 @@ from aemadm_arena.statistics import Comparison, compare_paired, holm
 from aemadm_arena.tournament.entrants import Entrant
 from aemadm_arena.tournament.match import ArenaConfig
 from aemadm_arena.tournament.store import RoundRow
-from aemadm_arena.training.algorithm1 import Pretrained, SubtaskReport
+from aemadm_arena.training.algorithm1 import SubtaskReport
 
 __all__ = ["PAPER", "TransferConfig", "reproduce", "run"]
 
@@ -95,16 +86,6 @@ class Fresh:
 
     group: int
     seed_index: int
-
-
-def _prepare(job: Pretrain | TrainRobot, config: TransferConfig) -> Pretrained | Entrant:
-    return prepare(
-        job,
-        [ROBOT],
-        base_seed=config.base_seed,
-        pretrain_blocks=config.pretrain_blocks,
-        train_rounds=config.train_rounds,
-    )
 
 
 class Phases(TypedDict):
@@ -219,10 +200,7 @@ class TransferResult:
 
 def run(config: TransferConfig | None = None) -> TransferResult:
     config = config or TransferConfig()
-    first = stage1_jobs(config.seeds, 1)
-    prepared = {s: Prepared() for s in range(config.seeds)}
-    for job, made in run_jobs(partial(_prepare, config=config), first, workers=config.workers, desc="train"):
-        prepared[job.seed_index].keep(job, made)
+    prepared = first_stage(config, [ROBOT])
     jobs: list[Chain | Fresh] = []
     for s in range(config.seeds):
         jobs += [Chain(s), *(Fresh(g, s) for g in range(len(GROUPS)))]
