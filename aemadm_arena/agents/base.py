@@ -90,6 +90,10 @@ class Seeded:
     def _start(self) -> None:
         """Build the agent's state from ``settings``."""
 
+    def _params(self) -> dict[str, Any]:
+        """The checkpoint's parameters: the declared instance's record."""
+        return self.settings.record()
+
     def reseed(self, seed: int | None) -> None:
         """Restart the agent's random stream from ``seed`` (an int >= 0, or None for fresh entropy); what it
         has learnt stays. A tournament does this to every copy of a checkpoint it builds, one seed per robot."""
@@ -154,8 +158,8 @@ def _discrete(space: Any, name: str) -> spaces.Discrete:
 class TabularBase(Seeded):
     """Discrete spaces, the Generator, index checks and checkpoint plumbing.
 
-    Subclasses define ``_arrays()``/``_restore(arrays)`` for their learnable state and ``_params()``
-    for their constructor parameters.
+    Subclasses define ``_arrays()``/``_restore(arrays)`` for their learnable state (``_params()``, the
+    checkpoint's parameters, is the declared instance's record unless a subclass adds to it).
     """
 
     action_space: spaces.Discrete
@@ -210,9 +214,6 @@ class TabularBase(Seeded):
         return real(reward, "reward"), bool(terminated)
 
     # -- checkpoints -------------------------------------------------------------------------------
-    def _params(self) -> dict[str, Any]:
-        raise NotImplementedError
-
     def _arrays(self) -> dict[str, NDArray[Any]]:
         raise NotImplementedError
 
