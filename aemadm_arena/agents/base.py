@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from typing import Any, BinaryIO, ClassVar, Protocol, runtime_checkable
+from typing import Any, BinaryIO, ClassVar, Literal, Protocol, TypedDict, runtime_checkable
 
 import numpy as np
 from gymnasium import spaces
@@ -106,25 +106,44 @@ def _bound(x: float) -> float | str:
     return x if np.isfinite(x) else ("inf" if x > 0 else "-inf")
 
 
-def space_to_json(space: spaces.Space[Any]) -> dict[str, Any]:
+class DiscreteJSON(TypedDict):
+    type: Literal["Discrete"]
+    n: int
+    start: int
+
+
+class BoxJSON(TypedDict):
+    type: Literal["Box"]
+    shape: list[int]
+    dtype: str  # numpy's dtype.str, such as "<f4"
+    low: list[float | str]  # flattened; infinities as "inf" / "-inf"
+    high: list[float | str]
+
+
+class DictJSON(TypedDict):
+    type: Literal["Dict"]
+    spaces: dict[str, SpaceJSON]
+
+
+#: a space in a checkpoint's metadata (:func:`space_to_json`)
+SpaceJSON = DiscreteJSON | BoxJSON | DictJSON
+
+
+def space_to_json(space: spaces.Space[Any]) -> SpaceJSON:
     """A JSON description of a Discrete, Box or Dict space (checkpoints never pickle spaces)."""
     if isinstance(space, spaces.Discrete):
-        return {"type": "Discrete", "n": int(space.n), "start": int(space.start)}
+        return DiscreteJSON(type="Discrete", n=int(space.n), start=int(space.start))
     if isinstance(space, spaces.Box):
-        return {
-            "type": "Box",
-            "shape": list(space.shape),
-            "dtype": np.dtype(space.dtype).str,
-            "low": [_bound(x) for x in space.low.ravel().tolist()],
-            "high": [_bound(x) for x in space.high.ravel().tolist()],
-        }
+        low, high = ([_bound(x) for x in bound.ravel().tolist()] for bound in (space.low, space.high))
+        return BoxJSON(type="Box", shape=list(space.shape), dtype=np.dtype(space.dtype).str, low=low, high=high)
     if isinstance(space, spaces.Dict):
-        return {"type": "Dict", "spaces": {k: space_to_json(v) for k, v in space.spaces.items()}}
+        return DictJSON(type="Dict", spaces={k: space_to_json(v) for k, v in space.spaces.items()})
     raise ArgumentTypeError(f"cannot describe {space!r}; Discrete, Box and Dict spaces are supported")
 
 
-def space_from_json(data: dict[str, Any]) -> spaces.Space[Any]:
-    """The space :func:`space_to_json` described."""
+def space_from_json(data: Any) -> spaces.Space[Any]:
+    """The space :func:`space_to_json` described (a :data:`SpaceJSON` read from a file: anything else is
+    refused)."""
     if not isinstance(data, dict):
         raise ArgumentValueError(f"a space is described by a JSON object; got {type(data).__name__}")
     kind = data.get("type")
