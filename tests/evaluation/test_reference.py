@@ -66,3 +66,18 @@ def test_the_arena_v1_table_claims_the_evaluation_page_makes():
     assert scores["ppo"]["duel-tracker"]["low"] > 0.5  # PPO v1's median policy beats tracker 1 v 1
     assert scores["ppo"]["duel-walls"]["high"] < 0.5 and scores["ppo"]["pair-tracker"]["high"] < 0.5
     assert all(s["high"] < 0.5 for s in scores["dqn"].values())  # DQN v1 loses everywhere
+
+
+def test_the_arena_v1_table_holds_every_deep_baseline_and_the_page_says_where_each_lands():
+    table, scores = _v1_scores()
+    deep = ("ppo", "maskable-ppo", "dqn", "ippo", "mappo")
+    assert all(set(scores[name]) == set(scores["walls"]) for name in deep)  # every one plays every scenario
+    made_by = {e["entrant"]["label"]: e["made_by"] for e in table["entries"]}
+    assert all("the median of 10 seeds' last scores" in made_by[name] for name in deep)
+    iqm = {e["entrant"]["label"]: e["aggregates"]["iqm"] for e in table["entries"]}
+    assert iqm["tracker"]["low"] > iqm["maskable-ppo"]["high"]  # below tracker; above the single tables' IQMs
+    assert iqm["maskable-ppo"]["value"] > max(iqm[n]["value"] for n in ("ucb", "vdbe", "ae", "epsilon-greedy"))
+    assert scores["maskable-ppo"]["duel-tracker"]["low"] > 0.5  # this policy; its seeds are not shown above
+    assert all(scores["ppo"][n]["value"] >= s["value"] for n, s in scores["maskable-ppo"].items())
+    for name in ("ippo", "mappo"):  # the multi-agent actors lose everywhere
+        assert all(s["high"] < 0.5 for s in scores[name].values())
