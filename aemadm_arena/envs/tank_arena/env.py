@@ -519,7 +519,7 @@ class TankArenaEnv(ParallelEnv):
             info["action_mask"] = self._int8_mask(robot)
         return info
 
-    def _events(self, index: int, events: TickEvents) -> dict[str, Any]:
+    def _events(self, index: int, events: TickEvents) -> Events:
         """This step's events for one robot: counts (fixed structure), or the agent names with ``event_names``."""
         names = self.possible_agents
         named = {
@@ -669,10 +669,11 @@ def start_poses(
     return poses
 
 
-def _quiet_events(names: bool) -> dict[str, Any]:
+def _quiet_events(names: bool) -> Events:
     """:meth:`TankArenaEnv._events` of a step in which nothing was hit, rammed or killed."""
     if names:
-        return {"hits": [], "hit_by": [], "rams": [], "rammed_by": [], "deaths": []}
+        nobody: dict[str, list[str]] = {"hits": [], "hit_by": [], "rams": [], "rammed_by": [], "deaths": []}
+        return nobody
     return {"hits": 0, "hit_by": 0, "rams": 0, "rammed_by": 0, "deaths": 0}
 
 
@@ -681,6 +682,11 @@ def _flat(info: dict[str, Any]) -> dict[str, Any]:
     flat = {f"reward_{k}": float(v) for k, v in info.pop("reward_components").items()}
     events = info.pop("events")
     return {**flat, **info, **{f"events_{k}": int(v) for k, v in events.items()}}
+
+
+#: an agent's events of one step (``infos[agent]["events"]``): how many hits, rams and deaths, or with
+#: ``event_names`` the agents involved
+Events = dict[str, int] | dict[str, list[str]]
 
 
 def _empty_components() -> dict[str, float]:
