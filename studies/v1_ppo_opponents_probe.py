@@ -81,10 +81,14 @@ def main() -> None:
     played = {f"{bot} ({kind})": play(agent, bot, kind) for bot, kind in OPPONENTS}
     mean = {o: {k: float(np.mean(v)) for k, v in rows.items()} for o, rows in played.items()}
     print("## PPO v1 against tracker, walls and spinner: where the points go\n")
-    print(f"Made by `python studies/v1_ppo_opponents_probe.py` ({POLICY}, {ROUNDS} rounds per opponent, seeds "
-          f"0-{ROUNDS - 1}, TankDuel-v1, vector observation, full actions, max_cycles 1000). Means per round.\n")  # fmt: skip
-    print("Each bot with full actions (it aims its own gun, as PPO trained against tracker) and with paper actions "
-          "(the shared gunner aims and fires for it, as the arena-v1 suite plays it).\n")
+    print(
+        f"Made by `python studies/v1_ppo_opponents_probe.py` ({POLICY}, {ROUNDS} rounds per opponent, seeds "
+        f"0-{ROUNDS - 1}, TankDuel-v1, vector observation, full actions, max_cycles 1000). Means per round.\n"
+    )
+    print(
+        "Each bot with full actions (it aims its own gun, as PPO trained against tracker) and with paper actions "
+        "(the shared gunner aims and fires for it, as the arena-v1 suite plays it).\n"
+    )
     print("| | " + " | ".join(played) + " |")
     print("|---|" + "---|" * len(played))
     rows = [
