@@ -40,7 +40,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from aemadm_arena._validate import env_seed, integer
-from aemadm_arena.envs.tank_arena.batched import BatchedTankArena, arena_row
+from aemadm_arena.envs.tank_arena.batched import BatchedInfo, BatchedObservation, BatchedTankArena, arena_row
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules
 from aemadm_arena.envs.tank_duel import LEARNER, TankDuelEnv, TankDuelEnvV1
 from aemadm_arena.errors import ArgumentValueError
@@ -99,7 +99,7 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
         self._batched: dict[str, Any] = {}
         self._policies: dict[str, list[Any]] = {}
         self._duel_rngs: list[np.random.Generator | None] = [None] * self.num_envs
-        self._observations: dict[str, Any] = {}
+        self._observations: dict[str, BatchedObservation] = {}
         self.arena.autoreset_hook = self._autoreset
 
     # -- opponents ---------------------------------------------------------------------------------
@@ -223,7 +223,7 @@ class TankDuelVectorEnv(gym.vector.VectorEnv[Any, Any, Any]):
         infos["final_info"], infos["_final_info"] = _mask_rows(step_infos, ended), ended
         return infos
 
-    def _learner_infos(self, infos: dict[str, Any]) -> dict[str, Any]:
+    def _learner_infos(self, infos: dict[str, BatchedInfo]) -> dict[str, Any]:
         """``blue_0``'s infos as ``SyncVectorEnv`` batches TankDuel-v0's: every field with its ``_name`` mask."""
         mine = {k: v for k, v in infos[LEARNER].items() if k not in ("live", "reset")}
         scores = self.arena.scores()

@@ -32,12 +32,13 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import seeding
+from numpy.typing import ArrayLike, NDArray
 
 from aemadm_arena import arena_spec as spec
 from aemadm_arena._pcg64 import ROW, to_generator, to_row
@@ -49,7 +50,7 @@ from aemadm_arena.envs.tank_arena.result import TEAMS
 from aemadm_arena.envs.tank_arena.rules import RULES, Rules
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 
-__all__ = ["BatchedTankArena", "arena_row", "bytes_per_arena"]
+__all__ = ["BatchedInfo", "BatchedObservation", "BatchedTankArena", "arena_row", "bytes_per_arena"]
 
 _EVENT_NAMES = ("hits", "hit_by", "rams", "rammed_by")
 _COMPONENTS = ("attack", "evade", "avoid_collision")
@@ -125,6 +126,13 @@ def _available_memory() -> int | None:
         return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
     except (ValueError, OSError, AttributeError):  # pragma: no cover - not on Linux
         return None
+
+
+#: one agent's observations in every arena: an ``(N, ...)`` array, or PettingZoo's ``{"observation",
+#: "action_mask"}`` of such arrays
+BatchedObservation = NDArray[Any] | dict[str, NDArray[Any]]
+#: one agent's infos in every arena: ``(N,)`` arrays, and dicts of them (``reward_components``, ``events``)
+BatchedInfo = dict[str, NDArray[Any] | dict[str, NDArray[Any]]]
 
 
 class BatchedTankArena:
@@ -292,7 +300,7 @@ class BatchedTankArena:
     # -- reset ----------------------------------------------------------------------------------------
     def reset(
         self, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[dict[str, Any], dict[str, Any]]:
+    ) -> tuple[dict[str, BatchedObservation], dict[str, BatchedInfo]]:
         """Start a round in every arena: arena ``i`` seeded ``seed + i`` (or ``seed[i]`` for a sequence)."""
         seeds = self._seeds(seed)
         self.reset_arenas(np.arange(self.num_envs), seeds)
@@ -390,8 +398,14 @@ class BatchedTankArena:
 
     # -- step -----------------------------------------------------------------------------------------
     def step(
-        self, actions: dict[str, Any]
-    ) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any], dict[str, Any], dict[str, Any]]:
+        self, actions: Mapping[str, ArrayLike]
+    ) -> tuple[
+        dict[str, BatchedObservation],
+        dict[str, NDArray[np.float64]],
+        dict[str, NDArray[np.bool_]],
+        dict[str, NDArray[np.bool_]],
+        dict[str, BatchedInfo],
+    ]:
         """One env step of every arena (arenas that ended at the last step are reset instead, with
         ``autoreset``); ``actions[agent]`` is an int array of shape ``(num_envs,)``."""
         if self._generators[0] is None:
@@ -429,7 +443,7 @@ class BatchedTankArena:
         return observations, rewards, terminations, truncations, self._infos(was_live, reset=resetting.copy())
 
     def _commands(
-        self, actions: dict[str, Any], stepping: np.ndarray, live: np.ndarray
+        self, actions: Mapping[str, ArrayLike], stepping: np.ndarray, live: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """The checked actions as commands (-1: none), and which were masked and held fire."""
         if not isinstance(actions, dict):
@@ -530,8 +544,8 @@ class BatchedTankArena:
         u = rng.random(mask.shape) * mask
         return np.argmax(u, axis=1).astype(np.int64)
 
-    def _observations(self, mask: np.ndarray) -> dict[str, Any]:
-        out: dict[str, Any] = {}
+    def _observations(self, mask: np.ndarray) -> dict[str, BatchedObservation]:
+        out: dict[str, BatchedObservation] = {}
         masks = self.action_masks() if not self._paper_act.all() else None
         for r, agent in enumerate(self.possible_agents):
             base = self._paper_out[:, r].copy() if self._paper_obs[r] else self._vector_out[:, r].copy()
@@ -546,7 +560,7 @@ class BatchedTankArena:
         """``(num_envs, robots)``: every robot's Robocode score of the round so far."""
         return self._scores.copy()
 
-    def _infos(self, live: np.ndarray, reset: np.ndarray) -> dict[str, Any]:
+    def _infos(self, live: np.ndarray, reset: np.ndarray) -> dict[str, BatchedInfo]:
         masks = self.action_masks() if not self._paper_act.all() and self._mask_in_info else None
         robots, n = len(self.possible_agents), self.num_envs
         comp = np.empty((robots, len(_COMPONENTS), n))
@@ -555,9 +569,9 @@ class BatchedTankArena:
         flags = np.empty((robots, 5, n), dtype=np.bool_)
         k.fill_infos(live, reset, self._rf, self._ri, self._ai, self._scores, self._comp, self._ev, comp, events,
                      floats, flags)  # fmt: skip
-        infos: dict[str, Any] = {}
+        infos: dict[str, BatchedInfo] = {}
         for r, agent in enumerate(self.possible_agents):
-            info: dict[str, Any] = {
+            info: BatchedInfo = {
                 "reward_components": dict(zip(_COMPONENTS, comp[r], strict=True)),
                 "energy": floats[r, 0],
                 "score": floats[r, 1],
@@ -590,7 +604,7 @@ class BatchedTankArena:
         r = self.possible_agents.index(self._check_agent(agent))
         return (self._ri[:, r, k.ACTIVE] != 0) & (self._ri[:, r, k.ALIVE] != 0) & ~self._needs_reset
 
-    def observations(self) -> dict[str, Any]:
+    def observations(self) -> dict[str, BatchedObservation]:
         """Every agent's current observation in every arena (what the last ``step`` or reset returned)."""
         return self._observations(self._everyone)
 
