@@ -83,12 +83,12 @@ def test_a_full_disk_in_the_store_is_one_line_and_the_store_resumes(store, tmp_p
     [(errno.ENOSPC, "no space left"), (errno.EACCES, "permission denied"), (errno.EROFS, "read-only")],
 )
 def test_an_oserror_of_the_machine_is_one_line_naming_the_path(code, advice, store, tmp_path, capsys, monkeypatch):
-    leaderboard = importlib.import_module("aemadm_arena.tournament.render")  # where the plots are written
+    figures = importlib.import_module("aemadm_arena._figures")  # where every plot is written
 
     def fail(*_args, **_kwargs):
         raise OSError(code, "from the kernel", str(tmp_path / "plots" / "score_ratio.png"))
 
-    monkeypatch.setattr(leaderboard, "_save_atomically", fail)
+    monkeypatch.setattr(figures, "replacing", fail)
     main(["tournament", "--entrants", "walls,rammer", "--rounds", "20", "--db", str(tmp_path / "ten.sqlite")])
     capsys.readouterr()
     assert main(["leaderboard", "--db", str(tmp_path / "ten.sqlite"), "--plot", str(tmp_path / "plots")]) == 2
