@@ -1,6 +1,10 @@
 """Why PPO v1 beats ``tracker`` but loses to ``walls`` (issue 38 item 3: where a baseline cannot beat walls, show why)
 
     python studies/v1_ppo_opponents_probe.py > docs/results/evaluation-v1/ppo_opponents_probe.md
+    python studies/v1_ppo_opponents_probe.py docs/results/evaluation-v1/policies/maskable-ppo.npz \
+        > docs/results/evaluation-v1/maskable_ppo_opponents_probe.md
+
+Another v1 policy of the table (its file as the argument) is probed the same way and named by its algorithm.
 
 Plays the arena-v1 table's PPO policy (docs/results/evaluation-v1/policies/ppo.npz: training seed 3 of 10, 4M
 steps against ``tracker``, the median seed) in ``TankDuel-v1`` (PPO: vector observation, full actions; rounds of
@@ -17,6 +21,7 @@ from __future__ import annotations
 
 import math
 import sys
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -26,6 +31,7 @@ import aemadm_arena.agents as agents
 from aemadm_arena.arena_spec import FIRE_POWERS
 
 POLICY = "docs/results/evaluation-v1/policies/ppo.npz"
+LABELS = {"ppo": "PPO", "maskable-ppo": "MaskablePPO", "dqn": "DQN", "ippo": "IPPO", "mappo": "MAPPO"}
 #: (bot, its action type): full (it aims its own gun) or paper (the shared gunner aims and fires for it)
 OPPONENTS = (("tracker", "full"), ("tracker", "paper"), ("walls", "full"), ("walls", "paper"), ("spinner", "full"),
              ("spinner", "paper"))  # fmt: skip
@@ -77,29 +83,32 @@ def play(agent: agents.Agent, opponent: str, action_type: str) -> dict[str, list
 
 
 def main() -> None:
-    agent = agents.load(sys.argv[1] if len(sys.argv) > 1 else POLICY)
+    policy = sys.argv[1] if len(sys.argv) > 1 else POLICY
+    agent = agents.load(policy)
+    name = LABELS.get(Path(policy).stem, Path(policy).stem)  # the table names a policy file by its algorithm
     played = {f"{bot} ({kind})": play(agent, bot, kind) for bot, kind in OPPONENTS}
     mean = {o: {k: float(np.mean(v)) for k, v in rows.items()} for o, rows in played.items()}
-    print("## PPO v1 against tracker, walls and spinner: where the points go\n")
+    print(f"## {name} v1 against tracker, walls and spinner: where the points go\n")
+    argument = "" if policy == POLICY else f" {policy}"
     print(
-        f"Made by `python studies/v1_ppo_opponents_probe.py` ({POLICY}, {ROUNDS} rounds per opponent, seeds "
-        f"0-{ROUNDS - 1}, TankDuel-v1, vector observation, full actions, max_cycles 1000). Means per round.\n"
+        f"Made by `python studies/v1_ppo_opponents_probe.py{argument}` ({policy}, {ROUNDS} rounds per opponent, "
+        f"seeds 0-{ROUNDS - 1}, TankDuel-v1, vector observation, full actions, max_cycles 1000). Means per round.\n"
     )
     print(
-        "Each bot with full actions (it aims its own gun, as PPO trained against tracker) and with paper actions "
-        "(the shared gunner aims and fires for it, as the arena-v1 suite plays it).\n"
+        f"Each bot with full actions (it aims its own gun, as {name} trained against tracker) and with paper "
+        "actions (the shared gunner aims and fires for it, as the arena-v1 suite plays it).\n"
     )
     print("| | " + " | ".join(played) + " |")
     print("|---|" + "---|" * len(played))
     rows = [
-        ("score ratio (PPO / both)", lambda m: m["ppo_total"] / (m["ppo_total"] + m["bot_total"]), "{:.3f}"),
+        (f"score ratio ({name} / both)", lambda m: m["ppo_total"] / (m["ppo_total"] + m["bot_total"]), "{:.3f}"),
         ("rounds won / lost", lambda m: f"{m['won']:.2f} / {m['lost']:.2f}", "{}"),
         ("env steps a round", lambda m: m["steps"], "{:.0f}"),
-        ("PPO's score", lambda m: m["ppo_total"], "{:.1f}"),
+        (f"{name}'s score", lambda m: m["ppo_total"], "{:.1f}"),
         ("the bot's score", lambda m: m["bot_total"], "{:.1f}"),
-        *[(f"PPO: {c.replace('_', ' ')}", lambda m, c=c: m[f"ppo_{c}"], "{:.1f}") for c in CATEGORIES],
+        *[(f"{name}: {c.replace('_', ' ')}", lambda m, c=c: m[f"ppo_{c}"], "{:.1f}") for c in CATEGORIES],
         *[(f"bot: {c.replace('_', ' ')}", lambda m, c=c: m[f"bot_{c}"], "{:.1f}") for c in CATEGORIES],
-        ("shots PPO fires", lambda m: m["fired"], "{:.1f}"),
+        (f"shots {name} fires", lambda m: m["fired"], "{:.1f}"),
         ("its hits", lambda m: m["hits"], "{:.1f}"),
         ("its hit rate", lambda m: m["hits"] / max(m["fired"], 1e-9), "{:.3f}"),
         ("hits it takes", lambda m: m["hit_by"], "{:.1f}"),
