@@ -36,7 +36,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, cast
+from typing import Any, NamedTuple, cast
 
 import gymnasium as gym
 import numpy as np
@@ -49,7 +49,7 @@ from torch import nn
 from aemadm_arena import arena_spec as spec
 from aemadm_arena._validate import choice, integer, real
 from aemadm_arena.agents.deep import DeepAgent
-from aemadm_arena.envs.tank_arena.batched import BatchedTankArena, arena_row
+from aemadm_arena.envs.tank_arena.batched import BatchedObservation, BatchedTankArena, arena_row
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive
@@ -153,6 +153,16 @@ class MarlTrained:
 
 
 # -- who plays the robots that do not learn ---------------------------------------------------------------
+class RoundEnds(NamedTuple):
+    """The rounds a step of an arena group ended: the learners' last observations and the arenas' states
+    (``(n, ...)``, read at ``rows``), the blue robots' score ratio in each, and which arenas they were."""
+
+    terminal: np.ndarray
+    state: np.ndarray
+    ratios: np.ndarray
+    rows: np.ndarray
+
+
 class _Seat:
     """One robot that does not learn, in every arena of a group, played by one entrant: in one call where
     the entrant batches (the scripted bots, the frozen tabular learners), else by one policy per arena,
@@ -243,7 +253,7 @@ class _Group:
         blue_agents = [a for a in agents if a.startswith("blue")]
         self.learners = blue_agents[: config.learners()]
         seed = derive(config.seed, (1, index))
-        self.seats: dict[str, Any] = {}
+        self.seats: dict[str, _Seat | _PastSelves] = {}
         if config.teammate != SELF:
             teammate = _entrant(config.teammate)
             for k, agent in enumerate(blue_agents[1:]):
@@ -261,7 +271,7 @@ class _Group:
         # a robot whose agent never shoots holds fire: its paper gunner does not fire for it (full actions: its own)
         self.arena.set_hold_fire([a for a, seat in self.seats.items() if isinstance(seat, _Seat) and not seat.shoots])
         self.seed = derive(seed, (4,))
-        self.observations: dict[str, Any] = {}
+        self.observations: dict[str, BatchedObservation] = {}
 
     def reset(self) -> None:
         self.observations, _ = self.arena.reset(seed=[derive(self.seed, (i,)) for i in range(self.n)])
@@ -271,9 +281,9 @@ class _Group:
         for seat in {id(s): s for s in self.seats.values()}.values():
             seat.new_round(arenas)
 
-    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, RoundEnds | None]:
         """``actions`` ``(n, learners)``: the learners' observations (after any reset), rewards, dones and
-        truncations ``(n, learners)``, and what ended: ``terminal`` observations and the rounds' ratios."""
+        truncations ``(n, learners)``, and what ended (None where no round did)."""
         arena, live = self.arena, {a: self.arena.live(a) for a in self.arena.possible_agents}
         all_actions = {a: np.where(live[a], actions[:, k], 0) for k, a in enumerate(self.learners)}
         for agent, seat in self.seats.items():
@@ -285,10 +295,10 @@ class _Group:
         done = np.stack([terminations[a] | truncations[a] for a in self.learners], axis=1)
         truncated = np.stack([truncations[a] & ~terminations[a] for a in self.learners], axis=1)
         ended = arena.round_over()
-        ends: dict[str, Any] = {}
+        ends = None
         if ended.any():
-            ends = {"terminal": _views(observations, self.learners), "state": self.arena.state(),
-                    "ratios": self._ratios(ended), "rows": ended}  # fmt: skip
+            ends = RoundEnds(terminal=_views(observations, self.learners), state=self.arena.state(),
+                             ratios=self._ratios(ended), rows=ended)  # fmt: skip
             arena.reset_arenas(np.flatnonzero(ended))
             self._new_round(ended)
             observations = arena.observations()
@@ -311,7 +321,7 @@ def _entrant(spec_text: str) -> Any:
     return resolve_spec(spec_text)
 
 
-def _views(observations: dict[str, Any], learners: Sequence[str]) -> np.ndarray:
+def _views(observations: dict[str, BatchedObservation], learners: Sequence[str]) -> np.ndarray:
     """``(n, learners, 189)``: each learner's v1 vector (its masked dict's ``"observation"``)."""
     return np.stack([observations[a]["observation"] for a in learners], axis=1)
 
@@ -410,8 +420,8 @@ class TeamVecEnv(SlotsVecEnv):
             rewards.append(reward.reshape(-1))
             dones.append(done.reshape(-1))
             if ends:
-                terminal = self._slots(group, ends["terminal"], ends["state"])
-                for i, ratio in zip(np.flatnonzero(ends["rows"]).tolist(), ends["ratios"].tolist(), strict=True):
+                terminal = self._slots(group, ends.terminal, ends.state)
+                for i, ratio in zip(np.flatnonzero(ends.rows).tolist(), ends.ratios.tolist(), strict=True):
                     self.round_ratios.append((group.label, float(ratio)))
                     for k in range(self.per_arena):
                         slot = i * self.per_arena + k
