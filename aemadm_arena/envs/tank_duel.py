@@ -64,7 +64,7 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import Any, Protocol
 
 import gymnasium as gym
 import numpy as np
@@ -78,6 +78,14 @@ from aemadm_arena.seeding import opponent_seed
 __all__ = ["TankDuelEnv", "TankDuelEnvV1"]
 
 LEARNER = "blue_0"
+#: one agent's observation of the arena: a paper state, a vector, or PettingZoo's masked dict of one
+ArenaObservation = int | np.integer[Any] | np.ndarray | dict[str, np.ndarray]
+
+
+class Policy(Protocol):
+    """What plays a red robot: the package's agents and any object with their ``act``."""
+
+    def act(self, observation: Any, action_mask: Any = None) -> Any: ...
 
 
 def _load_factory(factory: Callable[..., Any] | str | None) -> Callable[..., Any] | None:
@@ -114,12 +122,12 @@ class TankDuelEnv(gym.Env[Any, Any]):
         self._factory = _load_factory(make_policy)
         self._reds = [a for a in self.arena.possible_agents if a != LEARNER]
         self._specs = self._opponent_specs(opponent)
-        self.policies: dict[str, Any] = {}
+        self.policies: dict[str, Policy] = {}
         self._build_policies(0)  # a misspelled opponent or parameter fails here, in make(), not at reset()
         self.policies = {}
-        self._observations: dict[str, Any] = {}
+        self._observations: dict[str, ArenaObservation] = {}
 
-    def _opponent_specs(self, opponent: Any) -> dict[str, Any]:
+    def _opponent_specs(self, opponent: Any) -> dict[str, str | Policy]:
         """Red agent name -> registry name or policy object, checked."""
         specs = dict(opponent) if isinstance(opponent, Mapping) else dict.fromkeys(self._reds, opponent)
         if set(specs) != set(self._reds):
