@@ -31,7 +31,7 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field, fields
-from typing import Any, NotRequired, TypedDict
+from typing import Any, NotRequired, Protocol, TypedDict, cast
 
 import numpy as np
 
@@ -213,9 +213,22 @@ class MatchSpec:
         return label_key(self.blue.label), label_key(self.red.label), self.seed_index
 
 
+class Player(Protocol):
+    """A robot's agent in a match: a registry agent, a checkpoint's or an outside entrant's (which may not
+    learn; who learns is asked with ``callable(getattr(player, "learn", None))``)."""
+
+    def act(self, observation: Any, action_mask: Any = None) -> Any: ...
+
+
+class LearningPlayer(Player, Protocol):
+    def learn(
+        self, observation: Any, action: Any, reward: float, next_observation: Any, terminated: bool, info: Any
+    ) -> None: ...
+
+
 def build_policies(
     env: Any, blue: Entrant, red: Entrant, robot_seeds: list[int], move_limit: float = TimeLimits.move
-) -> tuple[dict[str, Any], dict[str, bool], dict[str, str]]:
+) -> tuple[dict[str, Player], dict[str, bool], dict[str, str]]:
     """One agent per robot (its entrant's initial state, its own seed); who learns; each robot's entrant."""
     roster = {agent: blue if agent.startswith("blue") else red for agent in env.possible_agents}
     return build_roster(env, roster, robot_seeds, move_limit)
@@ -223,11 +236,13 @@ def build_policies(
 
 def build_roster(
     env: Any, roster: dict[str, Entrant], robot_seeds: list[int], move_limit: float = TimeLimits.move
-) -> tuple[dict[str, Any], dict[str, bool], dict[str, str]]:
+) -> tuple[dict[str, Player], dict[str, bool], dict[str, str]]:
     """As :func:`build_policies`, with each robot's entrant given (``roster``: robot -> entrant), so that
     one side may mix entrants (an evaluated agent beside a scripted teammate); an outside entrant's moves
     may take ``move_limit`` seconds each (0: no limit)."""
-    policies, learning, entrant_of = {}, {}, {}
+    policies: dict[str, Player] = {}
+    learning: dict[str, bool] = {}
+    entrant_of: dict[str, str] = {}
     for agent, seed in zip(env.possible_agents, robot_seeds, strict=True):
         entrant = roster[agent]
         policy = entrant.build(env.observation_space(agent), env.action_space(agent), seed=seed)
@@ -244,7 +259,7 @@ def build_roster(
 
 def play_rounds(
     env: Any,
-    policies: dict[str, Any],
+    policies: dict[str, Player],
     learning: dict[str, bool],
     entrant_of: dict[str, str],
     *,
@@ -274,8 +289,9 @@ def play_rounds(
             actions = {a: policies[a].act(observations[a]) for a in live}
             following, rewards, terminations, _, infos = env.step(actions)
             for a in live:
-                if learning[a]:
-                    policies[a].learn(observations[a], actions[a], rewards[a], following[a], terminations[a], infos[a])
+                if learning[a]:  # a player that learns has learn (build_roster asked)
+                    learner = cast(LearningPlayer, policies[a])
+                    learner.learn(observations[a], actions[a], rewards[a], following[a], terminations[a], infos[a])
             observations = following
             if recording is not None:
                 recording.step()
@@ -390,7 +406,7 @@ def fight(
     recorder: Recorder | None = None,
     record: int = 0,
     limits: TimeLimits | None = None,
-) -> tuple[list[RoundRow], dict[str, Any]]:
+) -> tuple[list[RoundRow], dict[str, Player]]:
     """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent;
     ``recorder`` records the first ``record`` rounds. ``limits``: the time limits (default: a move's only,
     as the reproductions play; a tournament's matches have both)."""
@@ -463,7 +479,7 @@ def _sprt_decided(test: SPRT) -> Callable[[list[RoundRow]], bool]:
     return lambda rows: test.decision(round_shares(rows)) is not None
 
 
-def _round_rows(env: Any, round_index: int, policies: dict[str, Any], entrant_of: dict[str, str]) -> list[RoundRow]:
+def _round_rows(env: Any, round_index: int, policies: dict[str, Player], entrant_of: dict[str, str]) -> list[RoundRow]:
     agents = env.possible_agents
     return RoundRow.of(
         env.round_result(), round_index, [entrant_of[a] for a in agents], [_mean_epsilon(policies[a]) for a in agents]
