@@ -28,7 +28,7 @@ def save(fig: Any, path: Path, *, title: str | None = None) -> Path:
     if title is not None:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    with replacing(path, suffix=path.suffix or ".png") as temporary:
-        fig.savefig(temporary, dpi=100, format=path.suffix.lstrip(".") or "png")
+    with replacing(path, suffix=path.suffix or ".png") as temporary:  # the suffix tells matplotlib the format
+        fig.savefig(temporary, dpi=100)
     plt.close(fig)
     return path

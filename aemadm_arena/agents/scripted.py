@@ -176,7 +176,7 @@ class ScriptedBot(Seeded):
         """Scripted bots do not learn."""
 
     def save(self, path: str | os.PathLike[str] | BinaryIO) -> None:
-        save_agent(path, self, {}, {"steps": np.array(self.steps)})
+        save_agent(path, self, self._params(), {"steps": np.array(self.steps)})
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         self.steps = int(arrays["steps"])
@@ -206,7 +206,7 @@ class Walls(ScriptedBot):
     def save(self, path: str | os.PathLike[str] | BinaryIO) -> None:
         """The leg it drives is part of its state: a checkpoint keeps it (empty before its first step)."""
         target = np.array([] if self.target is None else [self.target], dtype=np.float64)
-        save_agent(path, self, {}, {"steps": np.array(self.steps), "target": target})
+        save_agent(path, self, self._params(), {"steps": np.array(self.steps), "target": target})
 
     def _restore(self, arrays: dict[str, NDArray[Any]]) -> None:
         super()._restore(arrays)

@@ -75,7 +75,7 @@ from aemadm_arena.envs.tank_arena.env_v1 import TankArenaEnvV1
 from aemadm_arena.errors import ArgumentTypeError, ArgumentValueError
 from aemadm_arena.seeding import opponent_seed
 
-__all__ = ["TankDuelEnv", "TankDuelEnvV1"]
+__all__ = ["Policy", "TankDuelEnv", "TankDuelEnvV1"]
 
 LEARNER = "blue_0"
 #: one agent's observation of the arena: a paper state, a vector, or PettingZoo's masked dict of one
@@ -83,7 +83,8 @@ ArenaObservation = int | np.integer[Any] | np.ndarray | dict[str, np.ndarray]
 
 
 class Policy(Protocol):
-    """What plays a red robot: the package's agents and any object with their ``act``."""
+    """What plays a robot of the tank arena (here a red one; in a tournament's match any): the package's
+    agents and any object with their ``act``."""
 
     def act(self, observation: Any, action_mask: Any = None) -> Any: ...
 

@@ -162,8 +162,8 @@ class Prepared:
     tables: Pretrained | None = None
     robots: dict[str, Entrant] = field(default_factory=dict)
 
-    def keep(self, job: Pretrain | TrainRobot, done: Pretrained | Entrant) -> None:
-        """Keep what ``job`` made: the tables, or the robot under its label."""
+    def keep(self, done: Pretrained | Entrant) -> None:
+        """Keep what a first-stage job made: the tables, or the robot under its label."""
         if isinstance(done, Pretrained):
             self.tables = done
         else:
@@ -183,7 +183,7 @@ def first_stage(config: Any, robots: list[tuple[str, str, dict[str, Any]]]) -> d
                   train_rounds=config.train_rounds)  # fmt: skip
     prepared = {s: Prepared() for s in range(config.seeds)}
     for done, made in run_jobs(job, stage1_jobs(config.seeds, len(robots)), workers=config.workers, desc="train"):
-        prepared[done.seed_index].keep(done, made)
+        prepared[done.seed_index].keep(made)
     return prepared
 
 

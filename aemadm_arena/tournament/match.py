@@ -38,6 +38,7 @@ import numpy as np
 from aemadm_arena.arena_spec import ArenaOptions, DeadAgents, MaskedActions, MaskIn, side_types
 from aemadm_arena.envs import tank_arena_v0, tank_arena_v1
 from aemadm_arena.envs.tank_arena.replay import Recorder, Replay
+from aemadm_arena.envs.tank_duel import Policy
 from aemadm_arena.errors import ArgumentValueError
 from aemadm_arena.scoring import score_ratio
 from aemadm_arena.seeding import derive_many, label_key
@@ -213,14 +214,10 @@ class MatchSpec:
         return label_key(self.blue.label), label_key(self.red.label), self.seed_index
 
 
-class Player(Protocol):
-    """A robot's agent in a match: a registry agent, a checkpoint's or an outside entrant's (which may not
-    learn; who learns is asked with ``callable(getattr(player, "learn", None))``)."""
+class LearningPolicy(Policy, Protocol):
+    """A robot's agent that learns in the match (an outside entrant may not: who learns is asked with
+    ``callable(getattr(policy, "learn", None))``)."""
 
-    def act(self, observation: Any, action_mask: Any = None) -> Any: ...
-
-
-class LearningPlayer(Player, Protocol):
     def learn(
         self, observation: Any, action: Any, reward: float, next_observation: Any, terminated: bool, info: Any
     ) -> None: ...
@@ -228,7 +225,7 @@ class LearningPlayer(Player, Protocol):
 
 def build_policies(
     env: Any, blue: Entrant, red: Entrant, robot_seeds: list[int], move_limit: float = TimeLimits.move
-) -> tuple[dict[str, Player], dict[str, bool], dict[str, str]]:
+) -> tuple[dict[str, Policy], dict[str, bool], dict[str, str]]:
     """One agent per robot (its entrant's initial state, its own seed); who learns; each robot's entrant."""
     roster = {agent: blue if agent.startswith("blue") else red for agent in env.possible_agents}
     return build_roster(env, roster, robot_seeds, move_limit)
@@ -236,11 +233,11 @@ def build_policies(
 
 def build_roster(
     env: Any, roster: dict[str, Entrant], robot_seeds: list[int], move_limit: float = TimeLimits.move
-) -> tuple[dict[str, Player], dict[str, bool], dict[str, str]]:
+) -> tuple[dict[str, Policy], dict[str, bool], dict[str, str]]:
     """As :func:`build_policies`, with each robot's entrant given (``roster``: robot -> entrant), so that
     one side may mix entrants (an evaluated agent beside a scripted teammate); an outside entrant's moves
     may take ``move_limit`` seconds each (0: no limit)."""
-    policies: dict[str, Player] = {}
+    policies: dict[str, Policy] = {}
     learning: dict[str, bool] = {}
     entrant_of: dict[str, str] = {}
     for agent, seed in zip(env.possible_agents, robot_seeds, strict=True):
@@ -259,7 +256,7 @@ def build_roster(
 
 def play_rounds(
     env: Any,
-    policies: dict[str, Player],
+    policies: dict[str, Policy],
     learning: dict[str, bool],
     entrant_of: dict[str, str],
     *,
@@ -290,7 +287,7 @@ def play_rounds(
             following, rewards, terminations, _, infos = env.step(actions)
             for a in live:
                 if learning[a]:  # a player that learns has learn (build_roster asked)
-                    learner = cast(LearningPlayer, policies[a])
+                    learner = cast(LearningPolicy, policies[a])
                     learner.learn(observations[a], actions[a], rewards[a], following[a], terminations[a], infos[a])
             observations = following
             if recording is not None:
@@ -406,7 +403,7 @@ def fight(
     recorder: Recorder | None = None,
     record: int = 0,
     limits: TimeLimits | None = None,
-) -> tuple[list[RoundRow], dict[str, Player]]:
+) -> tuple[list[RoundRow], dict[str, Policy]]:
     """``blue`` against ``red`` for ``rounds`` rounds in a fresh arena: the round rows and every robot's agent;
     ``recorder`` records the first ``record`` rounds. ``limits``: the time limits (default: a move's only,
     as the reproductions play; a tournament's matches have both)."""
@@ -479,7 +476,7 @@ def _sprt_decided(test: SPRT) -> Callable[[list[RoundRow]], bool]:
     return lambda rows: test.decision(round_shares(rows)) is not None
 
 
-def _round_rows(env: Any, round_index: int, policies: dict[str, Player], entrant_of: dict[str, str]) -> list[RoundRow]:
+def _round_rows(env: Any, round_index: int, policies: dict[str, Policy], entrant_of: dict[str, str]) -> list[RoundRow]:
     agents = env.possible_agents
     return RoundRow.of(
         env.round_result(), round_index, [entrant_of[a] for a in agents], [_mean_epsilon(policies[a]) for a in agents]

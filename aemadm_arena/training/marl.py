@@ -419,7 +419,7 @@ class TeamVecEnv(SlotsVecEnv):
             observations.append(self._slots(group, views))
             rewards.append(reward.reshape(-1))
             dones.append(done.reshape(-1))
-            if ends:
+            if ends is not None:
                 terminal = self._slots(group, ends.terminal, ends.state)
                 for i, ratio in zip(np.flatnonzero(ends.rows).tolist(), ends.ratios.tolist(), strict=True):
                     self.round_ratios.append((group.label, float(ratio)))
